@@ -58,7 +58,7 @@ class Proof:
     holds: bool
     method: str
     residual: sp.Expr | None = None
-    where: tuple[int, int] | None = None
+    where: tuple[int, ...] | None = None
     detail: str = field(default="")
 
     def __bool__(self) -> bool:
@@ -69,14 +69,20 @@ def _entries(x: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
     if isinstance(x, sp.MatrixBase):
         return [((i, j), x[i, j]) for i in range(x.shape[0]) for j in range(x.shape[1])]
     if isinstance(x, (tuple, list)):
-        return [((0, k), sp.sympify(v)) for k, v in enumerate(x)]
+        out: list[tuple[tuple[int, int] | None, sp.Expr]] = []
+        for k, v in enumerate(x):
+            if isinstance(v, (sp.MatrixBase, tuple, list)):
+                out.extend(((k, *(w or ())), e) for w, e in _entries(v))  # type: ignore[misc]
+            else:
+                out.append(((k,), sp.sympify(v)))  # type: ignore[arg-type]
+        return out
     return [(None, sp.sympify(x))]
 
 
 def residual_entries(lhs: object, rhs: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
     """Entry-wise lhs - rhs; ValueError when the shapes differ."""
     a, b = _entries(lhs), _entries(rhs)
-    if len(a) != len(b) or (a and b and isinstance(lhs, sp.MatrixBase) and lhs.shape != rhs.shape):  # type: ignore[union-attr]
+    if len(a) != len(b) or [w for w, _ in a] != [w for w, _ in b]:
         raise ValueError(f"cannot compare objects of different shapes: {_shape(lhs)} vs {_shape(rhs)}")
     return [(pa, ea - eb) for (pa, ea), (_, eb) in zip(a, b)]
 

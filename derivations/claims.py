@@ -1,0 +1,301 @@
+"""The registry of the paper's claims, and the runner that proves them.
+
+A claim is registered by a section module with :func:`claim`.  Its check
+function derives the claim from the definitions (using the core), reads the
+printed form (from :mod:`derivations.printed`), and returns an
+:class:`Outcome`: the derived object, the *support* proofs that the derivation
+itself holds, and the *comparison* of derived against printed.
+
+Status, decided here and nowhere else:
+
+``failed``      a support proof does not hold, or the check raised: the toolkit's bug;
+``definition``  a definition (its ``kind``), whose stated checks all hold;
+``erratum``     the derivation holds and the printed form differs (both kept, with the correction);
+``verified``    the derivation holds and equals the printed form.
+
+Each claim also declares the status it is expected to reach (``expect``); the
+test suite pins the two together, so a sign flipped anywhere (core, printed
+data, tables) changes a status and fails CI.
+
+>>> from derivations.claims import verify
+>>> [rec.status for rec in verify("(9)")]
+['verified']
+"""
+
+from __future__ import annotations
+
+import importlib
+import time
+from collections.abc import Callable, Iterable
+from dataclasses import dataclass, field
+from typing import Any
+
+from .proof import Proof
+
+__all__ = [
+    "Claim",
+    "Outcome",
+    "Record",
+    "STATUSES",
+    "claim",
+    "registry",
+    "verify",
+    "verify_all",
+    "labels",
+    "SECTION_MODULES",
+]
+
+STATUSES = ("verified", "erratum", "definition", "failed")
+
+#: The section modules, in the paper's order; importing one registers its claims.
+SECTION_MODULES = (
+    "derivations.sections.isoclinic",
+    "derivations.sections.digression",
+    "derivations.sections.rotations",
+    "derivations.sections.translations",
+    "derivations.sections.kinematics",
+    "derivations.sections.examples",
+    "derivations.sections.appendix",
+)
+
+
+@dataclass
+class Outcome:
+    """What a check returns.
+
+    ``support``: proofs that the derivation holds (each must hold).
+    ``comparison``: derived versus printed (None when nothing is printed to compare).
+    ``printed``: the printed form as read, for display.
+    ``correction``: for an erratum, what the printed form should read.
+    """
+
+    derived: Any
+    support: list[Proof] = field(default_factory=list)
+    comparison: Proof | None = None
+    printed: Any = None
+    note: str = ""
+    correction: str = ""
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A registered claim of the paper."""
+
+    id: str
+    label: str
+    section: str
+    title: str
+    printed_key: str | None
+    check: Callable[[], Outcome]
+    kind: str  # "identity" or "definition"
+    expect: str
+
+
+@dataclass
+class Record:
+    """The result of proving one claim: what report.json, LaTeX, tests and notebooks read."""
+
+    id: str
+    label: str
+    section: str
+    title: str
+    status: str
+    method: str
+    seconds: float
+    printed_latex: str | None
+    derived_latex: str
+    note: str
+    correction: str
+    expect: str
+    derived: Any = field(default=None, repr=False)
+    printed: Any = field(default=None, repr=False)
+    residual: str = ""
+
+    def as_json(self) -> dict[str, Any]:
+        return {
+            "id": self.id,
+            "label": self.label,
+            "section": self.section,
+            "title": self.title,
+            "status": self.status,
+            "method": self.method,
+            "seconds": round(self.seconds, 6),
+            "printed_latex": self.printed_latex,
+            "derived_latex": self.derived_latex,
+            "note": self.note,
+            "correction": self.correction,
+        }
+
+
+_REGISTRY: dict[str, Claim] = {}
+
+
+def claim(
+    id: str,
+    *,
+    label: str,
+    section: str,
+    title: str,
+    printed: str | None = None,
+    kind: str = "identity",
+    expect: str = "verified",
+) -> Callable[[Callable[[], Outcome]], Callable[[], Outcome]]:
+    """Register a check function as a claim of the paper.
+
+    ``printed`` names the key of the printed form: ``"DISPLAYS:(23)"``,
+    ``"TABLES:(12)"``, ``"TABLE_ROWS:Table I R_x"`` or ``"INLINE:det (50)"``.
+    """
+    if kind not in ("identity", "definition"):
+        raise ValueError(f"kind must be 'identity' or 'definition', got {kind!r}")
+    if expect not in STATUSES:
+        raise ValueError(f"expect must be one of {STATUSES}, got {expect!r}")
+
+    def deco(fn: Callable[[], Outcome]) -> Callable[[], Outcome]:
+        if id in _REGISTRY:
+            raise ValueError(f"claim id {id!r} registered twice")
+        _REGISTRY[id] = Claim(id, label, section, title, printed, fn, kind, expect)
+        return fn
+
+    return deco
+
+
+def _load() -> None:
+    for mod in SECTION_MODULES:
+        importlib.import_module(mod)
+
+
+def registry() -> list[Claim]:
+    """Every claim, in the order of the paper (sections in order, claims as registered)."""
+    _load()
+    return list(_REGISTRY.values())
+
+
+def labels() -> list[str]:
+    """The distinct printed labels of the registry, in order."""
+    seen: dict[str, None] = {}
+    for c in registry():
+        seen.setdefault(c.label, None)
+    return list(seen)
+
+
+def printed_latex(key: str | None) -> str | None:
+    """The verbatim printed string for a claim's printed key."""
+    if key is None:
+        return None
+    from . import printed
+
+    where, _, name = key.partition(":")
+    data = getattr(printed, where)
+    value = data[name]
+    if isinstance(value, tuple):  # a table: rows of cells
+        return "\n".join("\t".join(row) for row in value)
+    return value
+
+
+def _latex(obj: Any) -> str:
+    from .latex import derived_latex
+
+    return derived_latex(obj)
+
+
+def run_claim(c: Claim) -> Record:
+    """Prove one claim and make its record (never raises for a failing claim)."""
+    start = time.perf_counter()
+    note = correction = residual = ""
+    derived = printed_obj = None
+    try:
+        out = c.check()
+        derived, printed_obj = out.derived, out.printed
+        note, correction = out.note, out.correction
+        methods = [p.method for p in out.support] + ([out.comparison.method] if out.comparison is not None else [])
+        method = ", ".join(dict.fromkeys(methods)) or "none"
+        bad = [p for p in out.support if not p.holds]
+        if bad:
+            status = "failed"
+            residual = f"support proof ({bad[0].method}) fails at {bad[0].where}: {bad[0].residual}"
+        elif c.kind == "definition":
+            status = "definition"
+            if out.comparison is not None and not out.comparison.holds:
+                status = "failed"
+                residual = f"definition differs from the printed form at {out.comparison.where}"
+        elif out.comparison is None:
+            status = "verified"
+        elif out.comparison.holds:
+            status = "verified"
+        else:
+            status = "erratum"
+            residual = f"differs at {out.comparison.where}: {out.comparison.residual}"
+            if not correction:
+                correction = "the printed form should read as derived"
+    except Exception as exc:  # a check that raises is a failed claim, reported, not a crash
+        status, method = "failed", "error"
+        residual = f"{type(exc).__name__}: {exc}"
+    seconds = time.perf_counter() - start
+    if residual and status in ("erratum", "failed"):
+        note = (note + " " if note else "") + f"[{residual}]"
+    try:
+        derived_tex = _latex(derived) if derived is not None else ""
+    except Exception as exc:  # pragma: no cover - printing must not hide a result
+        derived_tex = f"\\text{{unprintable: {type(exc).__name__}}}"
+    return Record(
+        id=c.id,
+        label=c.label,
+        section=c.section,
+        title=c.title,
+        status=status,
+        method=method,
+        seconds=seconds,
+        printed_latex=printed_latex(c.printed_key),
+        derived_latex=derived_tex,
+        note=note,
+        correction=correction,
+        expect=c.expect,
+        derived=derived,
+        printed=printed_obj,
+        residual=residual,
+    )
+
+
+def select(wanted: Iterable[str] | None) -> list[Claim]:
+    """Claims whose label or id is in ``wanted`` (all if None); ValueError naming unknown labels."""
+    claims = registry()
+    if wanted is None:
+        return claims
+    wanted = list(wanted)
+    known = {c.label for c in claims} | {c.id for c in claims}
+    unknown = [w for w in wanted if w not in known]
+    if unknown:
+        raise ValueError(
+            f"unknown label(s): {', '.join(unknown)}; labels look like '(23)', 'Table I', '(12)' "
+            "(see derivations.claims.labels())"
+        )
+    return [c for c in claims if c.label in wanted or c.id in wanted]
+
+
+def verify(label: str) -> list[Record]:
+    """Prove the claims with this label (or id).
+
+    >>> verify("(14)")[0].status
+    'verified'
+    """
+    return [run_claim(c) for c in select([label])]
+
+
+def verify_all(
+    labels: Iterable[str] | None = None, progress: Callable[[Record], None] | None = None
+) -> list[Record]:
+    """Prove every claim (or those labelled), calling ``progress(record)`` after each."""
+    out = []
+    for c in select(labels):
+        rec = run_claim(c)
+        if progress is not None:
+            progress(rec)
+        out.append(rec)
+    return out
+
+
+def summary(records: Iterable[Record]) -> dict[str, Any]:
+    """Counts by status and total seconds."""
+    records = list(records)
+    counts = {s: sum(1 for r in records if r.status == s) for s in STATUSES}
+    return {"counts": counts, "claims": len(records), "seconds": round(sum(r.seconds for r in records), 3)}

@@ -1,0 +1,1 @@
+"""One module per part of the paper; importing a module registers its claims."""

@@ -1,0 +1,69 @@
+"""Small helpers shared by the section modules: reading printed forms and comparing."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import sympy as sp
+from sympy import ImmutableMatrix
+
+from .. import printed
+from ..algebra import l, r
+from ..claims import Outcome
+from ..proof import Proof, prove_equal
+from ..transcription import evaluate_units, pieces, pmatrices, read
+
+__all__ = [
+    "display",
+    "member",
+    "members",
+    "matrices_of",
+    "units",
+    "Outcome",
+    "Proof",
+    "prove_equal",
+    "l",
+    "r",
+    "unit_norm_l",
+    "unit_norm_r",
+    "sym",
+    "mat",
+]
+
+unit_norm_l = sum(x**2 for x in l) - 1  # (4)
+unit_norm_r = sum(x**2 for x in r) - 1  # (5)
+
+
+def sym(name: str, **kw: Any) -> sp.Symbol:
+    """The symbol the transcription reader produces for ``name`` (same assumptions)."""
+    from ..transcription import SYMBOLS
+
+    return SYMBOLS.get(name, sp.Symbol(name, **kw))
+
+
+def display(key: str) -> str:
+    return printed.DISPLAYS[key]
+
+
+def members(key: str) -> list[str]:
+    """The '='-separated members of the printed display ``key``."""
+    return pieces(display(key))
+
+
+def member(key: str, index: int, *, evaluate: bool = True) -> Any:
+    """Member ``index`` of display ``key``, read (and its units evaluated to matrices)."""
+    value = read(members(key)[index])
+    return evaluate_units(value) if evaluate else value
+
+
+def matrices_of(text: str) -> list[ImmutableMatrix]:
+    """Every pmatrix of a printed string, read."""
+    return [ImmutableMatrix(read(m)) for m in pmatrices(text)]
+
+
+def units(value: Any) -> Any:
+    return evaluate_units(value)
+
+
+def mat(m: Any) -> ImmutableMatrix:
+    return ImmutableMatrix(m)

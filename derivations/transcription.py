@@ -1,0 +1,273 @@
+"""Reading the printed forms of :mod:`derivations.printed` as sympy objects.
+
+The paper's LaTeX is read by a small, strict reader for the subset it uses:
+bold units (``\\mathbf{A}_1`` -> the noncommutative unit A1), pmatrix/bmatrix,
+``\\frac``, ``\\sqrt``, ``\\cos``/``\\sin``, Greek letters, subscripts, decimals
+(read exactly as the decimal rationals they denote) and ``\\varepsilon`` (the
+dual unit).  The LaTeX is rewritten token by token into sympy syntax and parsed
+with ``parse_expr`` (implicit multiplication, no symbol splitting).  Why not
+``sympy.parsing.latex.parse_latex``: it makes every symbol commutative, so the
+printed A_2 A_1 would be reordered into A_1 A_2 before any check could see it,
+and it does not know bold units.  Anything the reader does not understand
+raises ValueError: a printed form is never silently half-read.
+
+Units stay symbolic (noncommutative symbols) until :func:`evaluate_units`
+replaces them by the matrices of :mod:`derivations.algebra`, keeping the
+printed order of every product.
+
+>>> read(r"\\mathbf{A}_2 \\mathbf{A}_1")
+A2*A1
+>>> evaluate_units(read(r"\\mathbf{A}_1 \\mathbf{A}_2")) == evaluate_units(read(r"\\mathbf{A}_3"))
+True
+>>> read(r"0.5 + 2\\varepsilon")
+2*varepsilon + 1/2
+"""
+
+from __future__ import annotations
+
+import re
+from typing import Any
+
+import sympy as sp
+from sympy.parsing.sympy_parser import (
+    convert_xor,
+    implicit_application,
+    implicit_multiplication,
+    parse_expr,
+    rationalize,
+    standard_transformations,
+)
+
+from .algebra import basis_by_name
+from .algebra import l as L_SYMS
+from .algebra import r as R_SYMS
+from .dual import eps
+
+__all__ = ["pieces", "read", "evaluate_units", "split_top", "UNITS", "SYMBOLS", "read_table", "pmatrices"]
+
+#: Noncommutative placeholders for the bold units of the paper.
+UNITS: dict[str, sp.Symbol] = {name: sp.Symbol(name, commutative=False) for name in basis_by_name()}
+UNITS["Zero"] = UNITS.pop("0")
+
+_REAL = ("t", "phi", "theta", "d", "delta", "q", "alpha_1", "alpha_2", "h")
+#: Symbols shared with the derivations (same names and assumptions as the sections use).
+SYMBOLS: dict[str, sp.Symbol] = {s.name: s for s in (*L_SYMS, *R_SYMS)}
+SYMBOLS.update({n: sp.Symbol(n, real=True) for n in _REAL})
+
+_TRANSFORMS = standard_transformations + (implicit_multiplication, implicit_application, convert_xor, rationalize)
+
+_GREEK = ("alpha", "theta", "phi", "delta", "pi")
+
+
+def _replace_frac(s: str) -> str:
+    # innermost-first: \frac{a}{b} with brace-free a, b
+    pat = re.compile(r"\\frac\{([^{}]*)\}\{([^{}]*)\}")
+    while True:
+        new = pat.sub(r"((\1)/(\2))", s)
+        if new == s:
+            return s
+        s = new
+
+
+def _replace_sqrt(s: str) -> str:
+    pat = re.compile(r"\\sqrt\{([^{}]*)\}")
+    while True:
+        new = pat.sub(r"sqrt(\1)", s)
+        if new == s:
+            return s
+        s = new
+
+
+def _matrix(body: str) -> str:
+    rows = [r_.strip() for r_ in body.split(r"\\") if r_.strip()]
+    return "Matrix([" + ", ".join("[" + ", ".join(c.strip() for c in row.split("&")) + "]" for row in rows) + "])"
+
+
+def _to_python(latex: str) -> str:
+    s = latex.strip().strip("$").strip().rstrip(".,").strip()
+    s = s.replace(r"\left(", "(").replace(r"\right)", ")").replace(r"\left[", "(").replace(r"\right]", ")")
+    s = s.replace(r"\Bigg", "").replace(r"\Big", "").replace(r"\,", " ").replace("[", "(").replace("]", ")")
+    s = re.sub(r"\\mathbf\{([ABDEKQ])\}_(\d)", r" \1\2 ", s)
+    s = re.sub(r"\\mathbf\{I\}", " I ", s)
+    s = re.sub(r"\\mathbf\{0\}", " Zero ", s)
+    s = s.replace(r"\varepsilon", " varepsilon ")
+    s = re.sub(r"\\hat\{([a-z])\}_([xyz])", r" \1hat_\2 ", s)
+    s = re.sub(r"\\hat\{\\theta\}", " thetahat ", s)
+    for g in _GREEK:
+        s = re.sub(rf"\\{g}(?![a-zA-Z])", f" {g}", s)
+    s = re.sub(r"\\(cos|sin)\b", r" \1", s)
+    s = _replace_sqrt(s)
+    s = _replace_frac(s)
+    s = _replace_sqrt(s)
+    # subscripts: x_0, x_{11}, alpha_1 -> identifiers, spaced for implicit multiplication
+    s = re.sub(r"([a-zA-Z]+)_\{([0-9a-z]+)\}", r" \1__\2 ", s)
+    s = re.sub(r"([a-zA-Z]+)_([0-9a-z])", r" \1_\2 ", s).replace("__", "_")
+    s = re.sub(r"\^\{([^{}]*)\}", r"**(\1)", s)
+    s = re.sub(r"\^(\w)", r"**\1", s)
+    s = s.replace(r"\cdot", "*").replace(r"\quad", " ")
+
+    def bracket(m: re.Match[str]) -> str:
+        rows = [r_.strip() for r_ in m.group(1).split(r"\\") if r_.strip()]
+        return "(" + ")*(".join(rows) + ")"
+
+    s = re.sub(r"\\begin\{pmatrix\}(.*?)\\end\{pmatrix\}", lambda m: _matrix(m.group(1)), s, flags=re.S)
+    # the twofold brackets of (30), (31), (34), (54): [left \\ right] is the product of the two factors
+    s = re.sub(r"\\begin\{bmatrix\}(.*?)\\end\{bmatrix\}", bracket, s, flags=re.S)
+    s = s.replace("{", "(").replace("}", ")")
+    if "\\" in s:
+        bad = re.search(r"\\[a-zA-Z]+", s)
+        raise ValueError(f"cannot read printed LaTeX: unknown command {bad.group(0) if bad else s!r} in {latex!r}")
+    # single letters adjacent to digits/identifiers, e.g. "2t" -> "2 t"
+    s = re.sub(r"(\d)([a-zA-Z])", r"\1 \2", s)
+    return s
+
+
+def read(latex: str) -> Any:
+    """Read one printed expression (no top-level '='): scalar, unit expression or Matrix.
+
+    >>> read(r"\\frac{1}{\\sqrt{t^2 + 1}} \\begin{pmatrix} 1 & -t \\\\ t & 1 \\end{pmatrix}")[0, 1]
+    -t/sqrt(t**2 + 1)
+    >>> read(r"\\unknown{x}")
+    Traceback (most recent call last):
+    ...
+    ValueError: cannot read printed LaTeX: unknown command \\unknown in '\\\\unknown{x}'
+    """
+    py = _to_python(latex)
+    local: dict[str, Any] = {"Matrix": sp.Matrix, "sqrt": sp.sqrt, "cos": sp.cos, "sin": sp.sin, "pi": sp.pi}
+    local.update(UNITS)
+    local.update(SYMBOLS)
+    local["varepsilon"] = eps
+    try:
+        value = parse_expr(py, local_dict=local, transformations=_TRANSFORMS)
+    except (SyntaxError, TypeError, sp.SympifyError, TokenError) as exc:
+        raise ValueError(f"cannot read printed LaTeX {latex!r} (as {py!r}): {exc}") from None
+    return value
+
+
+try:  # tokenize errors surface as TokenError from parse_expr
+    from tokenize import TokenError
+except ImportError:  # pragma: no cover
+    TokenError = SyntaxError  # type: ignore[misc,assignment]
+
+
+def _outside_matrices(s: str, old: str, new: str) -> str:
+    out, k, env = "", 0, 0
+    while k < len(s):
+        if s.startswith(r"\begin{pmatrix}", k) or s.startswith(r"\begin{bmatrix}", k):
+            env += 1
+        elif s.startswith(r"\end{pmatrix}", k) or s.startswith(r"\end{bmatrix}", k):
+            env -= 1
+        if env == 0 and s.startswith(old, k):
+            out += new
+            k += len(old)
+            continue
+        out += s[k]
+        k += 1
+    return out
+
+
+def pieces(latex: str) -> list[str]:
+    """The '='-separated members of a printed display, equation tag, aligned layout and line breaks removed.
+
+    >>> pieces(r"\mathbf{R}^L = l_0 \mathbf{I} + l_1 \mathbf{A}_1 \quad (7)")
+    ['\\mathbf{R}^L', 'l_0 \\mathbf{I} + l_1 \\mathbf{A}_1']
+    """
+    s = re.sub(r"\\quad \(\d+\)", "", latex.strip())
+    s = s.replace(r"\begin{aligned}", "").replace(r"\end{aligned}", "")
+    s = _outside_matrices(s, "&", " ")
+    s = _outside_matrices(s, r"\\", " ")
+    return [p for p in split_top(s.strip()) if p]
+
+
+def split_top(latex: str, sep: str = "=") -> list[str]:
+    """Split at a separator outside braces/parentheses/environments (for chains a = b = c).
+
+    >>> split_top(r"\\mathbf{A}_1^2 = \\mathbf{A}_2^2 = -\\mathbf{I}")
+    ['\\\\mathbf{A}_1^2', '\\\\mathbf{A}_2^2', '-\\\\mathbf{I}']
+    """
+    parts, depth, env, cur, k = [], 0, 0, "", 0
+    while k < len(latex):
+        if latex.startswith(r"\begin", k):
+            env += 1
+        elif latex.startswith(r"\end", k):
+            env -= 1
+        c = latex[k]
+        if c in "{([":
+            depth += 1
+        elif c in "})]":
+            depth -= 1
+        if latex.startswith(sep, k) and depth == 0 and env == 0:
+            parts.append(cur.strip())
+            cur = ""
+            k += len(sep)
+            continue
+        cur += c
+        k += 1
+    parts.append(cur.strip())
+    return parts
+
+
+def evaluate_units(expr: Any) -> Any:
+    """Replace the noncommutative units by their matrices, keeping the printed order of products.
+
+    >>> evaluate_units(read(r"\\mathbf{A}_1^2")) == -evaluate_units(read(r"\\mathbf{I}"))
+    True
+    """
+    mats = basis_by_name()
+    table = {UNITS[k if k != "0" else "Zero"]: v for k, v in mats.items()}
+
+    def ev(e: Any) -> Any:
+        if isinstance(e, sp.MatrixBase):
+            return sp.ImmutableMatrix(e)
+        if e in table:
+            return table[e]
+        if not isinstance(e, sp.Basic) or not (e.free_symbols & set(table)):
+            return e
+        if isinstance(e, sp.Add):
+            out = None
+            for a in e.args:
+                v = ev(a)
+                out = v if out is None else out + v
+            return out
+        if isinstance(e, sp.Mul):
+            out = sp.Integer(1)
+            for a in e.args:  # nc args keep their printed order
+                out = out * ev(a)
+            return out
+        if isinstance(e, sp.Pow):
+            base = ev(e.base)
+            n = int(e.exp)
+            return base**n
+        raise ValueError(f"cannot evaluate units in {e}")
+
+    v = ev(expr)
+    if isinstance(v, sp.MatrixBase):
+        return sp.ImmutableMatrix(v.applyfunc(sp.expand))
+    return v
+
+
+def pmatrices(latex: str) -> list[str]:
+    """The pmatrix environments of a printed string, in order (for table rows).
+
+    >>> len(pmatrices(r"\\begin{pmatrix} 1 \\end{pmatrix} = \\begin{pmatrix} 2 \\end{pmatrix}"))
+    2
+    """
+    return re.findall(r"\\begin\{pmatrix\}.*?\\end\{pmatrix\}", latex, flags=re.S)
+
+
+def read_table(rows: tuple[tuple[str, ...], ...]) -> dict[tuple[str, str], Any]:
+    """A product table as {(row unit, column unit): printed entry}, entries as unit expressions.
+
+    >>> from derivations.printed import TABLES
+    >>> read_table(TABLES["(12)"])[("A1", "A2")]
+    A3
+    """
+    header = [str(read(c)) for c in rows[0][1:]]
+    out: dict[tuple[str, str], Any] = {}
+    for row in rows[1:]:
+        left = str(read(row[0]))
+        if len(row) != len(header) + 1:
+            raise ValueError(f"table row {row!r} has {len(row) - 1} entries, header has {len(header)}")
+        for col, cell in zip(header, row[1:]):
+            out[(left, col)] = read(cell)
+    return out
