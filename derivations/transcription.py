@@ -43,11 +43,16 @@ from .algebra import l as L_SYMS
 from .algebra import r as R_SYMS
 from .dual import eps
 
-__all__ = ["pieces", "read", "evaluate_units", "split_top", "UNITS", "SYMBOLS", "read_table", "pmatrices"]
+__all__ = ["PLACEHOLDERS", "statements", "pieces", "read", "evaluate_units", "split_top", "UNITS", "SYMBOLS", "read_table", "pmatrices"]
 
 #: Noncommutative placeholders for the bold units of the paper.
 UNITS: dict[str, sp.Symbol] = {name: sp.Symbol(name, commutative=False) for name in basis_by_name()}
 UNITS["Zero"] = UNITS.pop("0")
+
+#: Noncommutative names for the matrix-valued quantities Q_0..Q_3 of (18) and K_1..K_4 of (23).
+PLACEHOLDERS: dict[str, sp.Symbol] = {
+    n: sp.Symbol(n, commutative=False) for n in ("Q0", "Q1", "Q2", "Q3", "K1", "K2", "K3", "K4")
+}
 
 _REAL = ("t", "phi", "theta", "d", "delta", "q", "alpha_1", "alpha_2", "h")
 #: Symbols shared with the derivations (same names and assumptions as the sections use).
@@ -135,6 +140,7 @@ def read(latex: str) -> Any:
     py = _to_python(latex)
     local: dict[str, Any] = {"Matrix": sp.Matrix, "sqrt": sp.sqrt, "cos": sp.cos, "sin": sp.sin, "pi": sp.pi}
     local.update(UNITS)
+    local.update(PLACEHOLDERS)
     local.update(SYMBOLS)
     local["varepsilon"] = eps
     try:
@@ -179,6 +185,24 @@ def pieces(latex: str) -> list[str]:
     return [p for p in split_top(s.strip()) if p]
 
 
+def statements(latex: str) -> list[list[str]]:
+    """A display of several comma-separated statements (a = b, c = d, ...) as lists of '='-members.
+
+    >>> statements(r"\mathbf{B}_1 = \mathbf{D}_1 \mathbf{A}_1, \quad \text{and} \quad \mathbf{B}_3 = x.")
+    [['\\mathbf{B}_1', '\\mathbf{D}_1 \\mathbf{A}_1'], ['\\mathbf{B}_3', 'x']]
+    """
+    s = re.sub(r"\\quad \(\d+\)", "", latex.strip())
+    s = s.replace(r"\begin{aligned}", "").replace(r"\end{aligned}", "").replace(r"\text{and}", " ")
+    s = _outside_matrices(s, "&", " ")
+    s = _outside_matrices(s, r"\\", " ")
+    s = s.replace(r"\quad", " ").strip().rstrip(".").strip()
+    out = []
+    for st in split_top(s, ","):
+        if st.strip():
+            out.append([p for p in split_top(st.strip()) if p])
+    return out
+
+
 def split_top(latex: str, sep: str = "=") -> list[str]:
     """Split at a separator outside braces/parentheses/environments (for chains a = b = c).
 
@@ -207,7 +231,7 @@ def split_top(latex: str, sep: str = "=") -> list[str]:
     return parts
 
 
-def evaluate_units(expr: Any) -> Any:
+def evaluate_units(expr: Any, extra: dict[str, Any] | None = None) -> Any:
     """Replace the noncommutative units by their matrices, keeping the printed order of products.
 
     >>> evaluate_units(read(r"\\mathbf{A}_1^2")) == -evaluate_units(read(r"\\mathbf{I}"))
@@ -215,6 +239,8 @@ def evaluate_units(expr: Any) -> Any:
     """
     mats = basis_by_name()
     table = {UNITS[k if k != "0" else "Zero"]: v for k, v in mats.items()}
+    for name, value in (extra or {}).items():
+        table[PLACEHOLDERS[name]] = value
 
     def ev(e: Any) -> Any:
         if isinstance(e, sp.MatrixBase):
