@@ -138,7 +138,7 @@ def claim(
     title: str,
     printed: str | None = None,
     kind: str = "identity",
-    expect: str = "verified",
+    expect: str | None = None,
 ) -> Callable[[Callable[[], Outcome]], Callable[[], Outcome]]:
     """Register a check function as a claim of the paper.
 
@@ -147,13 +147,15 @@ def claim(
     """
     if kind not in ("identity", "definition"):
         raise ValueError(f"kind must be 'identity' or 'definition', got {kind!r}")
+    if expect is None:
+        expect = "definition" if kind == "definition" else "verified"
     if expect not in STATUSES:
         raise ValueError(f"expect must be one of {STATUSES}, got {expect!r}")
 
     def deco(fn: Callable[[], Outcome]) -> Callable[[], Outcome]:
         if id in _REGISTRY:
             raise ValueError(f"claim id {id!r} registered twice")
-        _REGISTRY[id] = Claim(id, label, section, title, printed, fn, kind, expect)
+        _REGISTRY[id] = Claim(id, label, section, title, printed, fn, kind, str(expect))
         return fn
 
     return deco

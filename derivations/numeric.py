@@ -224,7 +224,8 @@ def _as_batch(x: ArrayLike, trailing: tuple[int, ...], what: str) -> tuple[Float
     try:
         arr = np.asarray(x)
     except (TypeError, ValueError) as exc:  # ragged nested sequences
-        raise ValueError(f"{what}: cannot read as an array of shape (..., {', '.join(map(str, trailing))}): {exc}")
+        want = ", ".join(map(str, trailing))
+        raise ValueError(f"{what}: cannot read as an array of shape (..., {want}): {exc}") from None
     if arr.dtype == object:
         try:
             arr = arr.astype(np.float64)
@@ -470,12 +471,12 @@ def dual_quaternion_from_homogeneous(
     >>> dual_quaternion_from_homogeneous(T)
     array([1. , 0. , 0. , 0. , 0. , 0.5, 1. , 1.5])
     >>> bent = T.copy(); bent[0, 1] = 1e-3
-    >>> dual_quaternion_from_homogeneous(bent)
+    >>> dual_quaternion_from_homogeneous(bent)  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    ValueError: drift from a rotation: max |R^T R - I| = 0.001 at batch index () exceeds tol = 1e-09 (1 element(s) beyond tol); pass on_drift='project' for the nearest rotation U V^T (SVD, Section V)
-    >>> np.round(dual_quaternion_from_homogeneous(bent, on_drift="project"), 6)
-    array([ 1.    , -0.    ,  0.    , -0.00025,  0.    ,  0.5   ,  1.    ,  1.5   ])
+    ValueError: drift from a rotation: max |R^T R - I| = 0.001 at batch index () exceeds tol = 1e-09 ...
+    >>> dual_quaternion_from_homogeneous(bent, on_drift="project")[:4].round(6)   # R = U V^T: about z by -0.0005
+    array([ 1.     ,  0.     ,  0.     , -0.00025])
     """
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(T, (4, 4), "homogeneous transform")

@@ -43,7 +43,7 @@ from .algebra import l as L_SYMS
 from .algebra import r as R_SYMS
 from .dual import eps
 
-__all__ = ["PLACEHOLDERS", "statements", "pieces", "read", "evaluate_units", "split_top", "UNITS", "SYMBOLS", "read_table", "pmatrices"]
+__all__ = ["real_symbol", "PLACEHOLDERS", "statements", "pieces", "read", "evaluate_units", "split_top", "UNITS", "SYMBOLS", "read_table", "pmatrices"]
 
 #: Noncommutative placeholders for the bold units of the paper.
 UNITS: dict[str, sp.Symbol] = {name: sp.Symbol(name, commutative=False) for name in basis_by_name()}
@@ -147,7 +147,21 @@ def read(latex: str) -> Any:
         value = parse_expr(py, local_dict=local, transformations=_TRANSFORMS)
     except (SyntaxError, TypeError, sp.SympifyError, TokenError) as exc:
         raise ValueError(f"cannot read printed LaTeX {latex!r} (as {py!r}): {exc}") from None
-    return value
+    return _realify(value)
+
+
+def _realify(value: Any) -> Any:
+    """Every scalar symbol of the paper is real: give read symbols the assumptions the sections use."""
+    if not isinstance(value, (sp.Basic, sp.MatrixBase)):
+        return value
+    free = value.free_symbols
+    swap = {x: real_symbol(x.name) for x in free if x.is_commutative and x != eps and x.is_real is not True}
+    return value.xreplace(swap) if swap else value
+
+
+def real_symbol(name: str) -> sp.Symbol:
+    """The real symbol named ``name``: the one convention shared by the reader and the derivations."""
+    return SYMBOLS.get(name) or sp.Symbol(name, real=True)
 
 
 try:  # tokenize errors surface as TokenError from parse_expr

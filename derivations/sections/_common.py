@@ -27,6 +27,7 @@ __all__ = [
     "unit_norm_l",
     "unit_norm_r",
     "sym",
+    "syms",
     "mat",
 ]
 
@@ -34,11 +35,15 @@ unit_norm_l = sum(x**2 for x in l) - 1  # (4)
 unit_norm_r = sum(x**2 for x in r) - 1  # (5)
 
 
-def sym(name: str, **kw: Any) -> sp.Symbol:
-    """The symbol the transcription reader produces for ``name`` (same assumptions)."""
-    from ..transcription import SYMBOLS
+def sym(name: str) -> sp.Symbol:
+    """The real symbol the transcription reader produces for ``name``."""
+    from ..transcription import real_symbol
 
-    return SYMBOLS.get(name, sp.Symbol(name, **kw))
+    return real_symbol(name)
+
+
+def syms(*names: str) -> tuple[sp.Symbol, ...]:
+    return tuple(sym(x) for x in names)
 
 
 def display(key: str) -> str:
