@@ -99,6 +99,15 @@ def _zero_cancel(e: sp.Expr) -> bool:
     return sp.cancel(sp.expand(e)) == 0
 
 
+def _monic_square_variable(c: sp.Expr) -> sp.Symbol | None:
+    """A variable v with c = v**2 + (terms free of v), if there is one."""
+    for v in sorted(c.free_symbols, key=str):
+        p = sp.Poly(c, v)
+        if p.degree() == 2 and p.coeff_monomial(v**2) == 1 and p.coeff_monomial(v) == 0:
+            return v
+    return None
+
+
 def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr], gens: Sequence[sp.Symbol]) -> bool:
     num, _den = sp.fraction(sp.together(sp.expand(e)))
     num = sp.expand(num)
@@ -106,8 +115,21 @@ def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr], gens: Sequence[sp.S
         return True
     if not constraints:
         return False
-    all_gens = sorted(set(gens) | set().union(*(c.free_symbols for c in constraints)) | num.free_symbols, key=str)
-    g = sp.groebner([sp.expand(c) for c in constraints], *all_gens, order="grevlex")
+    cons = [sp.expand(c) for c in constraints]
+    leads = [_monic_square_variable(c) for c in cons]
+    disjoint = all(v is not None for v in leads) and all(
+        leads[i] not in cons[j].free_symbols for i in range(len(cons)) for j in range(len(cons)) if i != j
+    )
+    if disjoint:
+        # each constraint is monic in its own v**2 and no other constraint mentions v: the leading
+        # monomials are coprime, so the constraints are a Groebner basis and successive division decides.
+        for c, v in zip(cons, leads):
+            num = sp.expand(sp.rem(num, c, v))
+            if num == 0:
+                return True
+        return False
+    all_gens = sorted(set(gens) | set().union(*(c.free_symbols for c in cons)) | num.free_symbols, key=str)
+    g = sp.groebner(cons, *all_gens, order="grevlex")
     _, rem = g.reduce(num)
     return sp.expand(rem) == 0
 
@@ -197,9 +219,10 @@ def prove_equal(
             ok = _zero_cancel(red) or (bool(cons) and _zero_reduce(red, cons, sorted(red.free_symbols, key=str)))
         elif method == "dual":
             a, b = split_dual(sp.expand(e))
-            ok = _zero_cancel(a) and _zero_cancel(b)
-            if not ok and cons:
+            if cons:
                 ok = _zero_reduce(a, cons, []) and _zero_reduce(b, cons, [])
+            else:
+                ok = _zero_cancel(a) and _zero_cancel(b)
         else:  # series
             if small is None:
                 raise ValueError("method 'series' needs small=<symbol>")

@@ -95,6 +95,8 @@ def _to_python(latex: str) -> str:
     s = re.sub(r"\\mathbf\{([ABDEKQ])\}_(\d)", r" \1\2 ", s)
     s = re.sub(r"\\mathbf\{I\}", " I ", s)
     s = re.sub(r"\\mathbf\{0\}", " Zero ", s)
+    # inline fractions: the paper writes d/2\delta for d/(2 delta); read it so
+    s = re.sub(r"/(\d+)\s*\\delta(?![a-zA-Z])", r"/(\1 delta)", s)
     s = s.replace(r"\varepsilon", " varepsilon ")
     s = re.sub(r"\\hat\{([a-z])\}_([xyz])", r" \1hat_\2 ", s)
     s = re.sub(r"\\hat\{\\theta\}", " thetahat ", s)

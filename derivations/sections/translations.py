@@ -1,1 +1,286 @@
-"""placeholder"""
+"""Section V: 3D translations and dual quaternions: the SVD, Table II, (31)-(34) and the map F.
+
+Statements "as delta -> oo" are checked as exact first-order expansions in
+x = 1/delta (method ``series``); statements with eps are checked modulo eps**2
+(method ``dual``).
+"""
+
+from __future__ import annotations
+
+import sympy as sp
+from sympy import ImmutableMatrix
+
+from ..algebra import I4, A, B, left_isoclinic, right_isoclinic
+from ..cayley import cayley_factor
+from ..claims import claim
+from ..dual import DualMatrix, eps, truncate
+from ..motions import homogeneous, homogeneous_from_rotation4d, rotation3_from_unit_quaternion, translation
+from ..motions import rotation4d_from_homogeneous as F
+from ..printed import DISPLAYS, TABLE_ROWS
+from ..transcription import evaluate_units, pieces, pmatrices, read, split_top
+from ._common import Outcome, matrices_of, members, prove_equal, sym, syms
+
+SEC = "V"
+d, delta = sym("d"), sym("delta")
+x = sp.Symbol("x", positive=True)  # x = 1/delta, the small parameter
+tx, ty, tz = syms("t_x", "t_y", "t_z")
+n = syms("n_x", "n_y", "n_z")
+AXIS = {"x": 0, "y": 1, "z": 2}
+
+
+def small(e: object) -> object:
+    """Rewrite delta as 1/x, so that 'delta -> oo' becomes a first-order expansion at x = 0."""
+    return sp.sympify(e).subs(delta, 1 / x) if not isinstance(e, sp.MatrixBase) else ImmutableMatrix(e).subs(delta, 1 / x)
+
+
+def first_order(lhs: object, rhs: object):  # noqa: ANN201
+    return prove_equal(small(lhs), small(rhs), "series", small=x)
+
+
+def nearest_rotation_first_order(m: ImmutableMatrix) -> ImmutableMatrix:
+    """The polar (nearest, Frobenius) rotation of m = I + N to first order: I + (N - N^T)/2."""
+    nn = ImmutableMatrix(m - I4)
+    return ImmutableMatrix(I4 + (nn - nn.T) / 2)
+
+
+@claim("SVD of T_x", label="Sec. V SVD", section=SEC, title="The SVD of the infinitesimal translation T_x(d/delta)",
+       printed="DISPLAYS:SVD of T_x", expect="erratum")
+def _svd() -> Outcome:
+    m, u, sigma, vt = matrices_of(DISPLAYS["SVD of T_x"])
+    h = d / delta
+    sigma_ok = ImmutableMatrix(sp.diag(1 + h / 2, 1, 1, 1 - h / 2))
+    return Outcome(
+        sigma_ok,
+        support=[
+            prove_equal(u.T * u, I4, "cancel"),
+            prove_equal(vt * vt.T, I4, "cancel"),
+            first_order(u * sigma_ok * vt, m),
+        ],
+        comparison=first_order(u * sigma * vt, m),
+        printed=sigma,
+        note="the printed U and V^T are orthogonal exactly; U Sigma V^T = T_x holds to first order in d/delta "
+        "only with Sigma = diag(1 + d/2delta, 1, 1, 1 - d/2delta)",
+        correction="Sigma = diag(1 + d/(2 delta), 1, 1, 1 - d/(2 delta)): the printed diagonal is in the wrong order "
+        "(with it, U Sigma V^T has (1,4) entry 0 and (4,1) entry -d/delta)",
+    )
+
+
+@claim("nearest rotation to T_x", label="Sec. V SVD", section=SEC,
+       title="The nearest rotation U V^T to T_x(d/delta), to first order", printed="DISPLAYS:nearest rotation to T_x")
+def _nearest() -> Outcome:
+    m, rot = matrices_of(DISPLAYS["nearest rotation to T_x"])
+    _, u, _, vt = matrices_of(DISPLAYS["SVD of T_x"])
+    h = d / delta
+    # exact polar factor of the shear [[1, h], [0, 1]]: the rotation by a with tan a = h/2
+    c, s = 2 / sp.sqrt(4 + h**2), h / sp.sqrt(4 + h**2)
+    exact = ImmutableMatrix([[c, 0, 0, s], [0, 1, 0, 0], [0, 0, 1, 0], [-s, 0, 0, c]])
+    sym_part = exact.T * m
+    return Outcome(
+        exact,
+        support=[
+            prove_equal(exact.T * exact, I4, "cancel"),
+            prove_equal(sym_part, sym_part.T, "cancel"),  # m = R P with P symmetric: R is the polar factor
+            first_order(u * vt, exact),
+        ],
+        comparison=first_order(exact, rot),
+        printed=rot,
+        note="exact polar factor: rotation by atan(d/2delta) in the (x, w) plane; R^T T_x is symmetric",
+    )
+
+
+def _table_ii_parts(axis: str) -> dict[str, object]:
+    row = TABLE_ROWS[f"Table II T_{axis}"]
+    mats = [ImmutableMatrix(read(m)) for m in pmatrices(row)]
+    dq = split_top(pieces(row)[-1].rstrip("$"), r"\cdot")
+    return {"T": mats[0], "approx": mats[1], "left": mats[2], "right": mats[3],
+            "dq_left": evaluate_units(read(dq[0])), "dq_right": evaluate_units(read(dq[1]))}
+
+
+def _translation_axis(axis: str, amount: object) -> ImmutableMatrix:
+    t = [0, 0, 0]
+    t[AXIS[axis]] = amount
+    return translation(t)
+
+
+def _table_ii_factors(axis: str) -> tuple[ImmutableMatrix, ImmutableMatrix]:
+    """Cayley factors of the approximating rotation, computed with d/delta -> eps d and read back at eps = 1/delta."""
+    approx = nearest_rotation_first_order(_translation_axis(axis, eps * d))
+    lq, rq = cayley_factor(approx)
+    back = {eps: 1 / delta}
+    return left_isoclinic(lq).subs(back), right_isoclinic(rq).subs(back)
+
+
+def _table_ii(axis: str, column: str) -> Outcome:
+    parts = _table_ii_parts(axis)
+    tm = _translation_axis(axis, d / delta)
+    approx = nearest_rotation_first_order(tm)
+    left, right = _table_ii_factors(axis)
+    note = ""
+    if axis == "z":
+        note = "the printed row writes the limit as d -> 0 where the others write delta -> oo: both mean d/delta -> 0"
+    if column == "transformation":
+        return Outcome(
+            approx,
+            support=[prove_equal(tm, parts["T"], "cancel")],
+            comparison=first_order(approx, parts["approx"]),
+            printed=parts["approx"],
+            note=(note + "; " if note else "") + "nearest rotation to first order: I + (N - N^T)/2, N = T - I",
+        )
+    if column in ("left", "right"):
+        derived = left if column == "left" else right
+        return Outcome(derived, comparison=prove_equal(derived, parts[column], "cancel"), printed=parts[column],
+                       note="Cayley's factorization (appendix) of the approximating rotation, d/delta as eps d")
+    k = AXIS[axis]
+    return Outcome(
+        (left, right),
+        support=[first_order(left * right, approx),
+                 prove_equal([left, right], [I4 - d / (4 * delta) * A[k], I4 + d / (4 * delta) * B[k]], "cancel")],
+        comparison=prove_equal([parts["dq_left"], parts["dq_right"]], [left, right], "cancel"),
+        printed=(parts["dq_left"], parts["dq_right"]),
+        note="the quaternion forms equal the factors; their product is the approximation to first order",
+    )
+
+
+for _axis in ("x", "y", "z"):
+    for _col in ("transformation", "left", "right", "double quaternion"):
+        claim(f"Table II T_{_axis} {_col}", label="Table II", section=SEC,
+              title=f"Table II, T_{_axis}(d/delta): {_col} column",
+              printed=f"TABLE_ROWS:Table II T_{_axis}")((lambda a, col: lambda: _table_ii(a, col))(_axis, _col))
+
+
+def _translation_factors_dual(scale: object) -> tuple[ImmutableMatrix, ImmutableMatrix, ImmutableMatrix]:
+    """The approximating rotation of T(eps t * scale) and its Cayley factors (dual)."""
+    approx = nearest_rotation_first_order(translation((eps * tx * scale, eps * ty * scale, eps * tz * scale)))
+    lq, rq = cayley_factor(approx)
+    return approx, left_isoclinic(lq), right_isoclinic(rq)
+
+
+@claim("infinitesimal translation", label="(31)", section=SEC,
+       title="T_x(t_x/delta) T_y(t_y/delta) T_z(t_z/delta) as a product of Table II factors, to first order",
+       printed="DISPLAYS:infinitesimal translation product")
+def _infinitesimal() -> Outcome:
+    lhs, prod6 = split_top(members("infinitesimal translation product")[0], r"\simeq")
+    six = evaluate_units(read(prod6))
+    res = members("infinitesimal translation result")
+    bracket_latex, matrix_latex = split_top(res[0], r"\simeq")[1], res[1]
+    bracket = evaluate_units(read(bracket_latex))
+    matrix = ImmutableMatrix(read(matrix_latex))
+    derived = nearest_rotation_first_order(translation((tx / delta, ty / delta, tz / delta)))
+    del lhs
+    return Outcome(
+        derived,
+        comparison=prove_equal([small(six), small(bracket), small(matrix)], [small(derived)] * 3, "series", small=x),
+        printed=matrix,
+        note="product of the six printed factors, the bracket and the matrix all agree to first order in 1/delta",
+    )
+
+
+@claim("(31)", label="(31)", section=SEC, title="T_x(eps t_x) T_y(eps t_y) T_z(eps t_z) with the dual unit",
+       printed="DISPLAYS:(31)")
+def _eq31() -> Outcome:
+    ms = members("(31)")
+    bracket = truncate(evaluate_units(read(ms[1])))
+    matrix = ImmutableMatrix(read(ms[2]))
+    approx, left, right = _translation_factors_dual(1)
+    return Outcome(
+        approx,
+        support=[prove_equal(truncate(left * right), approx, "dual")],
+        comparison=prove_equal([bracket, matrix], [approx, approx], "dual"),
+        printed=matrix,
+        note="the nearest rotation of T(eps t), and its Cayley factors (I - eps t.A/4)(I + eps t.B/4), modulo eps^2",
+    )
+
+
+def _is_dual_rotation(m: ImmutableMatrix) -> list:
+    dm = DualMatrix.from_matrix(m)
+    g = dm.T @ dm
+    return [prove_equal(g.real, I4, "cancel"), prove_equal(g.dual, sp.zeros(4, 4), "cancel"),
+            prove_equal(dm.real.det(), 1, "cancel")]
+
+
+@claim("(32)", label="(32)", section=SEC, title="Translations (I t; 0 1) <-> (I eps t; -eps t^T 1)",
+       printed="DISPLAYS:(32)", kind="definition")
+def _eq32() -> Outcome:
+    image = F(translation((tx, ty, tz)))
+    approx, _, _ = _translation_factors_dual(1)
+    return Outcome(
+        image,
+        support=_is_dual_rotation(image) + [prove_equal(image - I4, 2 * (approx - I4), "dual")],
+        note="checked: the image is a 4D rotation modulo eps^2, and is (31) with the factor 1/2 dropped",
+    )
+
+
+q1, q2 = syms("a_0", "a_1", "a_2", "a_3"), syms("b_0", "b_1", "b_2", "b_3")
+s1, s2 = syms("u_x", "u_y", "u_z"), syms("v_x", "v_y", "v_z")
+UNIT = [sum(v**2 for v in q1) - 1, sum(v**2 for v in q2) - 1]
+
+
+def generic_motion(q: tuple, t: tuple) -> ImmutableMatrix:
+    """T(t) R(q) with R from the unit quaternion q (|q| = 1 is imposed by reduction, never assumed)."""
+    return ImmutableMatrix(translation(t) * rotation3_from_unit_quaternion(q))
+
+
+@claim("(33)", label="(33)", section=SEC, title="The map F: (R t; 0 1) -> (R eps t; -eps t^T R 1)",
+       printed="DISPLAYS:(33)", kind="definition")
+def _eq33() -> Outcome:
+    rot = rotation3_from_unit_quaternion(q1)
+    t = translation(s1)
+    m = ImmutableMatrix(t * rot)
+    image = F(m, check=False)
+    g = DualMatrix.from_matrix(image)
+    gram = g.T @ g
+    return Outcome(
+        image,
+        support=[
+            prove_equal(truncate(F(t) * F(rot, check=False)), image, "dual", constraints=UNIT[:1]),
+            prove_equal(gram.real, I4, "reduce", constraints=UNIT[:1]),
+            prove_equal(gram.dual, sp.zeros(4, 4), "reduce", constraints=UNIT[:1]),
+        ],
+        note="checked: F(T) F(R) = F(T R) (the diagram of (33)) and F(M) is orthogonal modulo eps^2, for R from a "
+        "generic unit quaternion",
+    )
+
+
+@claim("F homomorphism", label="(33)", section=SEC, title="F(M1 M2) = F(M1) F(M2)")
+def _homomorphism() -> Outcome:
+    m1, m2 = generic_motion(q1, s1), generic_motion(q2, s2)
+    lhs = F(ImmutableMatrix(m1 * m2), check=False)
+    rhs = truncate(F(m1, check=False) * F(m2, check=False))
+    return Outcome(rhs, comparison=prove_equal(lhs, rhs, "dual", constraints=UNIT),
+                   note="generic rigid motions (unit quaternions a, b and translations u, v), modulo |a| = |b| = 1")
+
+
+@claim("F inverse", label="(33)", section=SEC, title="F(I) = I, F(M^-1) = F(M)^-1 and F^-1(F(M)) = M")
+def _inverse() -> Outcome:
+    m = generic_motion(q1, s1)
+    rot = ImmutableMatrix(m[:3, :3])
+    t = ImmutableMatrix(m[:3, 3])
+    minv = homogeneous(rot.T, list(-rot.T * t))
+    prod = truncate(F(m, check=False) * F(minv, check=False))
+    exact = homogeneous(sp.eye(3), (1, 2, 3))
+    return Outcome(
+        prod,
+        support=[prove_equal(F(ImmutableMatrix(I4)), I4, "expand"),
+                 prove_equal(homogeneous_from_rotation4d(F(exact)), exact, "expand")],
+        comparison=prove_equal(prod, I4, "dual", constraints=UNIT[:1]),
+        note="F(M) F(M^-1) = I modulo eps^2 and |a| = 1; the inverse map is checked on an exact motion",
+    )
+
+
+@claim("(34)", label="(34)", section=SEC, title="Cayley factors of F(T_n(d)): I -+ eps d/2 (n.A), (n.B)",
+       printed="DISPLAYS:(34)")
+def _eq34() -> Outcome:
+    image = F(translation((d * n[0], d * n[1], d * n[2])))
+    lq, rq = cayley_factor(image)
+    left, right = left_isoclinic(lq), right_isoclinic(rq)
+    printed = truncate(evaluate_units(read(members("(34)")[1])))
+    return Outcome(
+        (left, right),
+        support=[prove_equal(truncate(left * right), image, "dual")],
+        comparison=prove_equal(printed, image, "dual"),
+        printed=printed,
+        note="the factorization holds for any n (no unit norm needed); l = (1, -eps d n/2), r = (1, eps d n/2)",
+    )
+
+
+__all__: list[str] = ["first_order", "small", "generic_motion", "nearest_rotation_first_order", "B"]
