@@ -283,9 +283,7 @@ def verify(label: str) -> list[Record]:
     return [run_claim(c) for c in select([label])]
 
 
-def verify_all(
-    labels: Iterable[str] | None = None, progress: Callable[[Record], None] | None = None
-) -> list[Record]:
+def verify_all(labels: Iterable[str] | None = None, progress: Callable[[Record], None] | None = None) -> list[Record]:
     """Prove every claim (or those labelled), calling ``progress(record)`` after each."""
     out = []
     for c in select(labels):

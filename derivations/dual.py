@@ -323,4 +323,21 @@ class DualMatrix:
         return DualMatrix(self.real.applyfunc(f), self.dual.applyfunc(f))
 
 
-__all__ += ["dsin", "dcos", "dsqrt", "datan2", "dacos"]
+def dual_product(*factors: sp.MatrixBase) -> ImmutableMatrix:
+    """The product of matrices with entries a + eps b, reduced modulo eps**2 factor by factor.
+
+    Multiplying the (real, dual) pairs keeps every intermediate linear in eps, which
+    is much cheaper than expanding the full product and truncating at the end.
+
+    >>> dual_product(sp.Matrix([[1, eps]]), sp.Matrix([[eps], [1]]))
+    Matrix([[2*varepsilon]])
+    """
+    if not factors:
+        raise ValueError("dual_product needs at least one factor")
+    acc = DualMatrix.from_matrix(factors[0])
+    for f in factors[1:]:
+        acc = acc @ DualMatrix.from_matrix(f)
+    return acc.applyfunc(sp.expand).to_matrix()
+
+
+__all__ += ["dual_product", "dsin", "dcos", "dsqrt", "datan2", "dacos"]

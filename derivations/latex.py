@@ -34,7 +34,9 @@ def unit_symbols_for_latex() -> dict[sp.Symbol, sp.Symbol]:
 def derived_latex(obj: Any) -> str:
     """LaTeX for a derived object: sympy expression or matrix, or a tuple/list/dict of them."""
     if isinstance(obj, dict):
-        return r",\quad ".join(f"{derived_latex(k) if not isinstance(k, str) else k} = {derived_latex(v)}" for k, v in obj.items())
+        return r",\quad ".join(
+            f"{derived_latex(k) if not isinstance(k, str) else k} = {derived_latex(v)}" for k, v in obj.items()
+        )
     if isinstance(obj, (tuple, list)):
         return r"\left(" + ", ".join(derived_latex(x) for x in obj) + r"\right)"
     if isinstance(obj, str):

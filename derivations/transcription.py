@@ -43,7 +43,19 @@ from .algebra import l as L_SYMS
 from .algebra import r as R_SYMS
 from .dual import eps
 
-__all__ = ["real_symbol", "PLACEHOLDERS", "statements", "pieces", "read", "evaluate_units", "split_top", "UNITS", "SYMBOLS", "read_table", "pmatrices"]
+__all__ = [
+    "real_symbol",
+    "PLACEHOLDERS",
+    "statements",
+    "pieces",
+    "read",
+    "evaluate_units",
+    "split_top",
+    "UNITS",
+    "SYMBOLS",
+    "read_table",
+    "pmatrices",
+]
 
 #: Noncommutative placeholders for the bold units of the paper.
 UNITS: dict[str, sp.Symbol] = {name: sp.Symbol(name, commutative=False) for name in basis_by_name()}
@@ -191,7 +203,7 @@ def _outside_matrices(s: str, old: str, new: str) -> str:
 def pieces(latex: str) -> list[str]:
     """The '='-separated members of a printed display, equation tag, aligned layout and line breaks removed.
 
-    >>> pieces(r"\mathbf{R}^L = l_0 \mathbf{I} + l_1 \mathbf{A}_1 \quad (7)")
+    >>> pieces(r"\\mathbf{R}^L = l_0 \\mathbf{I} + l_1 \\mathbf{A}_1 \\quad (7)")
     ['\\mathbf{R}^L', 'l_0 \\mathbf{I} + l_1 \\mathbf{A}_1']
     """
     s = re.sub(r"\\quad \(\d+\)", "", latex.strip())
@@ -204,7 +216,7 @@ def pieces(latex: str) -> list[str]:
 def statements(latex: str) -> list[list[str]]:
     """A display of several comma-separated statements (a = b, c = d, ...) as lists of '='-members.
 
-    >>> statements(r"\mathbf{B}_1 = \mathbf{D}_1 \mathbf{A}_1, \quad \text{and} \quad \mathbf{B}_3 = x.")
+    >>> statements(r"\\mathbf{B}_1 = \\mathbf{D}_1 \\mathbf{A}_1, \\quad \text{and} \\quad \\mathbf{B}_3 = x.")
     [['\\mathbf{B}_1', '\\mathbf{D}_1 \\mathbf{A}_1'], ['\\mathbf{B}_3', 'x']]
     """
     s = re.sub(r"\\quad \(\d+\)", "", latex.strip())

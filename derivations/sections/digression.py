@@ -12,12 +12,19 @@ from ..transcription import evaluate_units, read, read_table, statements
 from ._common import Outcome, member, members, prove_equal
 
 SEC = "III"
-R_FULL = ImmutableMatrix((left_isoclinic(sp.symbols("l_0:4", real=True)) * right_isoclinic(sp.symbols("r_0:4", real=True))).expand())
+R_FULL = ImmutableMatrix(
+    (left_isoclinic(sp.symbols("l_0:4", real=True)) * right_isoclinic(sp.symbols("r_0:4", real=True))).expand()
+)
 
 
-@claim("D_i", label="D1-D3 (Sec. III)", section=SEC,
-       title="D1 = A1 B1^-1, D2 = -A2 B2^-1, D3 = A3 B3^-1 and their printed matrices", printed="DISPLAYS:D matrices",
-       expect="erratum")
+@claim(
+    "D_i",
+    label="D1-D3 (Sec. III)",
+    section=SEC,
+    title="D1 = A1 B1^-1, D2 = -A2 B2^-1, D3 = A3 B3^-1 and their printed matrices",
+    printed="DISPLAYS:D matrices",
+    expect="erratum",
+)
 def _d_matrices() -> Outcome:
     sts = statements(DISPLAYS["D matrices"])
     formulas = [evaluate_units(read(st[1])) for st in sts]
@@ -37,8 +44,12 @@ def _d_matrices() -> Outcome:
 @claim("(16)", label="(16)", section=SEC, title="D1^2 = D2^2 = D3^2 = D1 D2 D3 = I", printed="DISPLAYS:(16)")
 def _eq16() -> Outcome:
     vals = [evaluate_units(read(p)) for p in members("(16)")]
-    return Outcome(vals[-1], comparison=prove_equal(vals[:-1], [vals[-1]] * (len(vals) - 1), "expand"), printed=vals,
-                   note="with D_i from their defining products")
+    return Outcome(
+        vals[-1],
+        comparison=prove_equal(vals[:-1], [vals[-1]] * (len(vals) - 1), "expand"),
+        printed=vals,
+        note="with D_i from their defining products",
+    )
 
 
 @claim("(17)", label="(17)", section=SEC, title="Product table of I, D1, D2, D3", printed="TABLES:(17)")
@@ -48,9 +59,12 @@ def _eq17() -> Outcome:
     mats = dict(zip(names, (I4,) + D))
     keys = [(a, b) for a in names for b in names]
     derived = [mats[a] * mats[b] for a, b in keys]
-    return Outcome({f"{a}{b}": m for (a, b), m in zip(keys, derived)},
-                   comparison=prove_equal(derived, [evaluate_units(table[k]) for k in keys], "expand"), printed=table,
-                   note="D_i commute and square to I")
+    return Outcome(
+        {f"{a}{b}": m for (a, b), m in zip(keys, derived)},
+        comparison=prove_equal(derived, [evaluate_units(table[k]) for k in keys], "expand"),
+        printed=table,
+        note="D_i commute and square to I",
+    )
 
 
 @claim("D_i inverse", label="D1-D3 (Sec. III)", section=SEC, title="D_i = D_i^{-1}", printed="INLINE:D inverse")
@@ -58,8 +72,13 @@ def _d_inverse() -> Outcome:
     return Outcome([d.inv() for d in D], comparison=prove_equal([d.inv() for d in D], list(D), "expand"))
 
 
-@claim("B from D", label="D1-D3 (Sec. III)", section=SEC, title="B1 = D1 A1, B2 = -D2 A2, B3 = D3 A3",
-       printed="DISPLAYS:B from D")
+@claim(
+    "B from D",
+    label="D1-D3 (Sec. III)",
+    section=SEC,
+    title="B1 = D1 A1, B2 = -D2 A2, B3 = D3 A3",
+    printed="DISPLAYS:B from D",
+)
 def _b_from_d() -> Outcome:
     sts = statements(DISPLAYS["B from D"])
     lhs = [evaluate_units(read(st[0])) for st in sts]
@@ -102,8 +121,14 @@ def _e_claim(k: int) -> Outcome:
 
 
 for _k in range(4):
-    claim(f"({19 + _k})", label=f"({19 + _k})", section=SEC, title=f"E_{_k + 1} from I, D_i",
-          printed=f"DISPLAYS:({19 + _k})", expect="erratum")((lambda k: lambda: _e_claim(k))(_k))
+    claim(
+        f"({19 + _k})",
+        label=f"({19 + _k})",
+        section=SEC,
+        title=f"E_{_k + 1} from I, D_i",
+        printed=f"DISPLAYS:({19 + _k})",
+        expect="erratum",
+    )((lambda k: lambda: _e_claim(k))(_k))
 
 
 @claim("E table", label="E-basis table", section=SEC, title="E_i E_j = delta_ij E_i", printed="TABLES:E table")
@@ -113,12 +138,20 @@ def _e_table() -> Outcome:
     keys = [(a, b) for a in names for b in names]
     mats = dict(zip(names, E))
     derived = [mats[a] * mats[b] for a, b in keys]
-    return Outcome({f"{a}{b}": m for (a, b), m in zip(keys, derived)},
-                   comparison=prove_equal(derived, [evaluate_units(table[k]) for k in keys], "expand"), printed=table)
+    return Outcome(
+        {f"{a}{b}": m for (a, b), m in zip(keys, derived)},
+        comparison=prove_equal(derived, [evaluate_units(table[k]) for k in keys], "expand"),
+        printed=table,
+    )
 
 
-@claim("inversion of (19)-(22)", label="(19)-(22) inversion", section=SEC, title="I, D_i in the E basis",
-       printed="DISPLAYS:inversion of (19)-(22)")
+@claim(
+    "inversion of (19)-(22)",
+    label="(19)-(22) inversion",
+    section=SEC,
+    title="I, D_i in the E basis",
+    printed="DISPLAYS:inversion of (19)-(22)",
+)
 def _inversion() -> Outcome:
     sts = statements(DISPLAYS["inversion of (19)-(22)"])
     if len(sts) == 1:  # the extraction lays the four lines out as one chain
@@ -126,8 +159,12 @@ def _inversion() -> Outcome:
         sts = [[chain[0], chain[1]]] + [[None, c] for c in chain[2:]]
     printed = [evaluate_units(read(st[1].split(r"\mathbf{D}")[0])) for st in sts]
     derived = [sum((c * e for c, e in zip(row, E)), Z4) for row in d_in_e_basis()]
-    return Outcome(derived, support=[prove_equal(derived, [I4, *D], "expand")],
-                   comparison=prove_equal(derived, printed, "expand"), printed=printed)
+    return Outcome(
+        derived,
+        support=[prove_equal(derived, [I4, *D], "expand")],
+        comparison=prove_equal(derived, printed, "expand"),
+        printed=printed,
+    )
 
 
 def _printed_k() -> tuple[dict[str, ImmutableMatrix], dict[str, ImmutableMatrix]]:

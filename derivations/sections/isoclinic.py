@@ -23,17 +23,28 @@ def _is_rotation(m: ImmutableMatrix, method: str, **kw: object) -> list:
     ]
 
 
-@claim("(1)", label="(1)", section=SEC, title="A 4D rotation in its two invariant planes", printed="DISPLAYS:(1)",
-       kind="definition")
+@claim(
+    "(1)",
+    label="(1)",
+    section=SEC,
+    title="A 4D rotation in its two invariant planes",
+    printed="DISPLAYS:(1)",
+    kind="definition",
+)
 def _eq1() -> Outcome:
     m = ImmutableMatrix(member("(1)", 0))
-    return Outcome(m, support=_is_rotation(m, "trig-expand"), printed=m,
-                   note="checked: (1) is orthogonal with determinant +1")
+    return Outcome(
+        m, support=_is_rotation(m, "trig-expand"), printed=m, note="checked: (1) is orthogonal with determinant +1"
+    )
 
 
-@claim("(1) isoclinic", label="(1)", section=SEC,
-       title="alpha_1 = alpha_2 is left-isoclinic (A_3), alpha_1 = -alpha_2 right-isoclinic (B_3); (1) = R^L R^R",
-       printed="DISPLAYS:(1)")
+@claim(
+    "(1) isoclinic",
+    label="(1)",
+    section=SEC,
+    title="alpha_1 = alpha_2 is left-isoclinic (A_3), alpha_1 = -alpha_2 right-isoclinic (B_3); (1) = R^L R^R",
+    printed="DISPLAYS:(1)",
+)
 def _eq1_isoclinic() -> Outcome:
     m = ImmutableMatrix(member("(1)", 0))
     left = m.subs(a2, a1)
@@ -64,14 +75,26 @@ def _isoclinic_definition(key: str, core: ImmutableMatrix, norm: sp.Expr) -> Out
     )
 
 
-@claim("(2)", label="(2)", section=SEC, title="Left-isoclinic rotation matrix R^L", printed="DISPLAYS:(2)",
-       kind="definition")
+@claim(
+    "(2)",
+    label="(2)",
+    section=SEC,
+    title="Left-isoclinic rotation matrix R^L",
+    printed="DISPLAYS:(2)",
+    kind="definition",
+)
 def _eq2() -> Outcome:
     return _isoclinic_definition("(2)", left_isoclinic(l), unit_norm_l)
 
 
-@claim("(3)", label="(3)", section=SEC, title="Right-isoclinic rotation matrix R^R", printed="DISPLAYS:(3)",
-       kind="definition")
+@claim(
+    "(3)",
+    label="(3)",
+    section=SEC,
+    title="Right-isoclinic rotation matrix R^R",
+    printed="DISPLAYS:(3)",
+    kind="definition",
+)
 def _eq3() -> Outcome:
     return _isoclinic_definition("(3)", right_isoclinic(r), unit_norm_r)
 
@@ -82,8 +105,13 @@ def _unit_rows(key: str, m: ImmutableMatrix) -> Outcome:
     # every row (and column) has squared norm equal to the left-hand side of (4)/(5)
     support = [prove_equal(gram[i, i], lhs, "expand") for i in range(4)]
     support += [prove_equal((m.T * m)[i, i], lhs, "expand") for i in range(4)]
-    return Outcome(sp.Eq(gram[0, 0], 1), support=support, comparison=prove_equal(gram[0, 0] - rhs, lhs - 1, "expand"),
-                   printed=sp.Eq(lhs, rhs), note="each row and column of the matrix has squared norm equal to it")
+    return Outcome(
+        sp.Eq(gram[0, 0], 1),
+        support=support,
+        comparison=prove_equal(gram[0, 0] - rhs, lhs - 1, "expand"),
+        printed=sp.Eq(lhs, rhs),
+        note="each row and column of the matrix has squared norm equal to it",
+    )
 
 
 @claim("(4)", label="(4)", section=SEC, title="Unit norm of the left coefficients", printed="DISPLAYS:(4)")
@@ -100,14 +128,19 @@ def _eq5() -> Outcome:
 def _eq6() -> Outcome:
     lr = left_isoclinic(l) * right_isoclinic(r)
     rl = right_isoclinic(r) * left_isoclinic(l)
-    return Outcome(lr, comparison=prove_equal(lr, rl, "expand"),
-                   note="left- and right-isoclinic matrices commute (property 2)")
+    return Outcome(
+        lr, comparison=prove_equal(lr, rl, "expand"), note="left- and right-isoclinic matrices commute (property 2)"
+    )
 
 
 def _basis_combination(key: str, core: ImmutableMatrix) -> Outcome:
     printed = member(key, 1)
-    return Outcome(core, comparison=prove_equal(core, printed, "expand"), printed=printed,
-                   note="the printed combination, with the units of the printed A_i/B_i display, rebuilds (2)/(3)")
+    return Outcome(
+        core,
+        comparison=prove_equal(core, printed, "expand"),
+        printed=printed,
+        note="the printed combination, with the units of the printed A_i/B_i display, rebuilds (2)/(3)",
+    )
 
 
 @claim("(7)", label="(7)", section=SEC, title="R^L = l0 I + l1 A1 + l2 A2 + l3 A3", printed="DISPLAYS:(7)")
@@ -120,9 +153,13 @@ def _eq8() -> Outcome:
     return _basis_combination("(8)", right_isoclinic(r))
 
 
-@claim("A_i, B_i", label="(7)-(8) bases", section=SEC,
-       title="The printed matrices A_1..A_3, B_1..B_3 are the coefficient matrices of (2), (3)",
-       printed="DISPLAYS:A, B matrices")
+@claim(
+    "A_i, B_i",
+    label="(7)-(8) bases",
+    section=SEC,
+    title="The printed matrices A_1..A_3, B_1..B_3 are the coefficient matrices of (2), (3)",
+    printed="DISPLAYS:A, B matrices",
+)
 def _bases() -> Outcome:
     ms = members("A, B matrices")  # 'A_1', 'matrix, A_2', 'matrix, B_1', ..., 'matrix'
     names, mats = [ms[0].strip()], []
@@ -132,21 +169,35 @@ def _bases() -> Outcome:
         mats.append(ImmutableMatrix(read(m[:cut])))
         if m[cut:].strip(" ,."):
             names.append(m[cut:].strip(" ,."))
-    derived = {r"\mathbf{A}_1": A[0], r"\mathbf{A}_2": A[1], r"\mathbf{A}_3": A[2],
-               r"\mathbf{B}_1": B[0], r"\mathbf{B}_2": B[1], r"\mathbf{B}_3": B[2]}
+    derived = {
+        r"\mathbf{A}_1": A[0],
+        r"\mathbf{A}_2": A[1],
+        r"\mathbf{A}_3": A[2],
+        r"\mathbf{B}_1": B[0],
+        r"\mathbf{B}_2": B[1],
+        r"\mathbf{B}_3": B[2],
+    }
     printed = dict(zip(names, mats))
     if set(printed) != set(derived):
         raise ValueError(f"printed display names {sorted(printed)}, expected {sorted(derived)}")
     order = list(derived)
-    return Outcome(derived, comparison=prove_equal([derived[k] for k in order], [printed[k] for k in order], "expand"),
-                   printed=printed, note="A_i = d R^L / d l_i, B_i = d R^R / d r_i")
+    return Outcome(
+        derived,
+        comparison=prove_equal([derived[k] for k in order], [printed[k] for k in order], "expand"),
+        printed=printed,
+        note="A_i = d R^L / d l_i, B_i = d R^R / d r_i",
+    )
 
 
 def _chain(key: str) -> Outcome:
     vals = [evaluate_units(read(p)) for p in members(key)]
     derived = vals[-1]
-    return Outcome(derived, comparison=prove_equal(vals[:-1], [derived] * (len(vals) - 1), "expand"),
-                   printed=vals, note="every member of the chain, computed with the matrices, equals the last")
+    return Outcome(
+        derived,
+        comparison=prove_equal(vals[:-1], [derived] * (len(vals) - 1), "expand"),
+        printed=vals,
+        note="every member of the chain, computed with the matrices, equals the last",
+    )
 
 
 @claim("(9)", label="(9)", section=SEC, title="A1^2 = A2^2 = A3^2 = A1 A2 A3 = -I", printed="DISPLAYS:(9)")
@@ -168,8 +219,12 @@ def _eq11() -> Outcome:
     pairs = list(zip(flat[0::2], flat[1::2]))
     lhs = [evaluate_units(read(a)) for a, _ in pairs]
     rhs = [evaluate_units(read(b)) for _, b in pairs]
-    return Outcome(lhs, comparison=prove_equal(lhs, rhs, "expand"), printed=rhs,
-                   note=f"{len(pairs)} products, each computed from the matrices")
+    return Outcome(
+        lhs,
+        comparison=prove_equal(lhs, rhs, "expand"),
+        printed=rhs,
+        note=f"{len(pairs)} products, each computed from the matrices",
+    )
 
 
 def _product_table(key: str, units: tuple, prefix: str) -> Outcome:
@@ -216,8 +271,12 @@ def _eq15() -> Outcome:
     return Outcome(rhs, comparison=prove_equal(lhs, rhs, "expand"), note="generic coefficients, no constraint needed")
 
 
-@claim("property 1", label="Sec. II properties", section=SEC,
-       title="1) products of left- (right-) isoclinic matrices are left- (right-) isoclinic")
+@claim(
+    "property 1",
+    label="Sec. II properties",
+    section=SEC,
+    title="1) products of left- (right-) isoclinic matrices are left- (right-) isoclinic",
+)
 def _prop1() -> Outcome:
     ll = left_isoclinic(L1) * left_isoclinic(L2)
     rr = right_isoclinic(R1) * right_isoclinic(R2)
@@ -225,28 +284,36 @@ def _prop1() -> Outcome:
     return Outcome(
         (ll, rr),
         comparison=prove_equal(
-            [ll, rr], [left_isoclinic(quaternion_product(L1, L2)), right_isoclinic(quaternion_product(R1, R2))], "expand"
+            [ll, rr],
+            [left_isoclinic(quaternion_product(L1, L2)), right_isoclinic(quaternion_product(R1, R2))],
+            "expand",
         ),
         note="R^L(a) R^L(b) = R^L(a b) and R^R(c) R^R(e) = R^R(c e), Hamilton products (the same order for both); "
         f"right coefficients read off: {len(rc)}",
     )
 
 
-@claim("property 2", label="Sec. II properties", section=SEC,
-       title="2) a right- and a left-isoclinic matrix commute")
+@claim("property 2", label="Sec. II properties", section=SEC, title="2) a right- and a left-isoclinic matrix commute")
 def _prop2() -> Outcome:
     lr = left_isoclinic(L1) * right_isoclinic(R1)
     return Outcome(lr, comparison=prove_equal(lr, right_isoclinic(R1) * left_isoclinic(L1), "expand"))
 
 
-@claim("property 3", label="Sec. II properties", section=SEC,
-       title="3) every 4D rotation is R^L R^R (Cayley): the A_i, B_i span so(4)")
+@claim(
+    "property 3",
+    label="Sec. II properties",
+    section=SEC,
+    title="3) every 4D rotation is R^L R^R (Cayley): the A_i, B_i span so(4)",
+)
 def _prop3() -> Outcome:
     gens = list(A) + list(B)
     skew = [prove_equal(g.T, -g, "expand") for g in gens]
     rank = sp.Matrix([list(g) for g in gens]).rank()
     # the image of (l, r) -> R^L R^R is a compact connected subgroup of SO(4) whose Lie algebra
     # contains the six independent skew matrices A_i, B_i: all of so(4) (dimension 6), hence all of SO(4).
-    return Outcome(rank, support=skew, comparison=prove_equal(rank, 6, "expand"),
-                   note="the six A_i, B_i are skew and independent (rank 6 = dim so(4)); "
-                   "the appendix constructs the factors")
+    return Outcome(
+        rank,
+        support=skew,
+        comparison=prove_equal(rank, 6, "expand"),
+        note="the six A_i, B_i are skew and independent (rank 6 = dim so(4)); the appendix constructs the factors",
+    )

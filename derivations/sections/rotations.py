@@ -8,10 +8,17 @@ from sympy import ImmutableMatrix
 from ..algebra import I4, A, B, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from ..cayley import cayley_factor
 from ..claims import claim
-from ..motions import half_angle, rotation3_from_unit_quaternion, rotation_about_axis, rotation_x, rotation_y, rotation_z
+from ..motions import (
+    half_angle,
+    rotation3_from_unit_quaternion,
+    rotation_about_axis,
+    rotation_x,
+    rotation_y,
+    rotation_z,
+)
 from ..printed import DISPLAYS, TABLE_ROWS
 from ..transcription import evaluate_units, pieces, read, split_top, statements
-from ._common import Outcome, matrices_of, member, members, prove_equal, sym, syms
+from ._common import Outcome, member, members, prove_equal, sym, syms
 
 SEC = "IV"
 t, phi, theta = sym("t"), sym("phi"), sym("theta")
@@ -34,21 +41,35 @@ def _factors(axis: str) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     return left_isoclinic(lq), right_isoclinic(rq)
 
 
-@claim("(24)", label="(24)", section=SEC, title="R_x(phi) in homogeneous coordinates", printed="DISPLAYS:(24)",
-       kind="definition")
+@claim(
+    "(24)",
+    label="(24)",
+    section=SEC,
+    title="R_x(phi) in homogeneous coordinates",
+    printed="DISPLAYS:(24)",
+    kind="definition",
+)
 def _eq24() -> Outcome:
     printed = ImmutableMatrix(member("(24)", 1))
     m = rotation_x(phi)
-    return Outcome(m, support=[prove_equal(m.T * m, I4, "trig-expand"), prove_equal(m.det(), 1, "trig-expand")],
-                   comparison=prove_equal(m, printed, "expand"), printed=printed,
-                   note="checked: a rotation of R^4 (orthogonal, det +1), equal to the core's R_x")
+    return Outcome(
+        m,
+        support=[prove_equal(m.T * m, I4, "trig-expand"), prove_equal(m.det(), 1, "trig-expand")],
+        comparison=prove_equal(m, printed, "expand"),
+        printed=printed,
+        note="checked: a rotation of R^4 (orthogonal, det +1), equal to the core's R_x",
+    )
 
 
 def _factor_claim(key: str, which: int) -> Outcome:
     printed = ImmutableMatrix(member(key, 1))
     derived = _factors("x")[which]
-    return Outcome(derived, comparison=prove_equal(derived, printed, "cancel"), printed=printed,
-                   note="Cayley's factorization of R_x(phi) by the appendix's procedure (pivot i = 1, j = 1), t = tan(phi/2)")
+    return Outcome(
+        derived,
+        comparison=prove_equal(derived, printed, "cancel"),
+        printed=printed,
+        note="Cayley's factorization of R_x(phi) by the appendix's procedure (pivot i = 1, j = 1), t = tan(phi/2)",
+    )
 
 
 @claim("(25)", label="(25)", section=SEC, title="Left-isoclinic factor of R_x(phi)", printed="DISPLAYS:(25)")
@@ -66,8 +87,12 @@ def _eq27() -> Outcome:
     printed = member("(27)", 1)
     derived = rotation_half_angle("x")
     left, right = _factors("x")
-    return Outcome(derived, support=[prove_equal(left * right, derived, "cancel")],
-                   comparison=prove_equal(printed, derived, "cancel"), printed=printed)
+    return Outcome(
+        derived,
+        support=[prove_equal(left * right, derived, "cancel")],
+        comparison=prove_equal(printed, derived, "cancel"),
+        printed=printed,
+    )
 
 
 def _table_i_parts(axis: str) -> dict[str, object]:
@@ -123,18 +148,31 @@ def _table_i(axis: str, column: str) -> Outcome:
 
 
 for _axis in ("x", "y", "z"):
-    for _col, _expect in (("transformation", "verified"), ("left", "verified"), ("right", "verified"),
-                          ("double quaternion", "verified")):
+    for _col, _expect in (
+        ("transformation", "verified"),
+        ("left", "verified"),
+        ("right", "verified"),
+        ("double quaternion", "verified"),
+    ):
         if _axis == "y" and _col == "transformation":
             _expect = "erratum"
-        claim(f"Table I R_{_axis} {_col}", label="Table I", section=SEC,
-              title=f"Table I, R_{_axis}(phi): {_col} column", printed=f"TABLE_ROWS:Table I R_{_axis}",
-              expect=_expect)((lambda a, col: lambda: _table_i(a, col))(_axis, _col))
+        claim(
+            f"Table I R_{_axis} {_col}",
+            label="Table I",
+            section=SEC,
+            title=f"Table I, R_{_axis}(phi): {_col} column",
+            printed=f"TABLE_ROWS:Table I R_{_axis}",
+            expect=_expect,
+        )((lambda a, col: lambda: _table_i(a, col))(_axis, _col))
 
 
-@claim("Cardan product", label="(28)", section=SEC,
-       title="R_x(phi1) R_y(phi2) R_z(phi3) as the product of the three factorizations of Table I",
-       printed="DISPLAYS:Cardan product")
+@claim(
+    "Cardan product",
+    label="(28)",
+    section=SEC,
+    title="R_x(phi1) R_y(phi2) R_z(phi3) as the product of the three factorizations of Table I",
+    printed="DISPLAYS:Cardan product",
+)
 def _cardan() -> Outcome:
     ms = members("Cardan product")[1:]  # the extraction writes '=' between the three factor lines
     lines = [evaluate_units(read(m)) for m in ms]
@@ -157,13 +195,22 @@ def _cardan_quaternions() -> tuple[ImmutableMatrix, ImmutableMatrix]:
     return ImmutableMatrix(q1.expand()), ImmutableMatrix(q2.expand())
 
 
-@claim("(28)", label="(28)", section=SEC, title="R_x R_y R_z = Q1 Q2 = Q2 Q1 with the printed Q1, Q2",
-       printed="DISPLAYS:Q1 of (28)")
+@claim(
+    "(28)",
+    label="(28)",
+    section=SEC,
+    title="R_x R_y R_z = Q1 Q2 = Q2 Q1 with the printed Q1, Q2",
+    printed="DISPLAYS:Q1 of (28)",
+)
 def _eq28() -> Outcome:
     q1, q2 = _cardan_quaternions()
     pq1 = evaluate_units(read(members("Q1 of (28)")[1]))
     pq2 = evaluate_units(read(members("Q2 of (28)")[1]))
-    rxyz = rotation_half_angle("x").subs(t, t1) * rotation_half_angle("y").subs(t, t2) * rotation_half_angle("z").subs(t, t3)
+    rxyz = (
+        rotation_half_angle("x").subs(t, t1)
+        * rotation_half_angle("y").subs(t, t2)
+        * rotation_half_angle("z").subs(t, t3)
+    )
     return Outcome(
         {"Q1": left_coefficients(q1), "Q2": right_coefficients(q2)},
         support=[prove_equal(q1 * q2, rxyz, "cancel"), prove_equal(q2 * q1, rxyz, "cancel")],
@@ -173,8 +220,14 @@ def _eq28() -> Outcome:
     )
 
 
-@claim("(29)", label="(29)", section=SEC, title="(p0 I + p.A)(p0 I + p.B) is the quaternion-to-matrix formula",
-       printed="DISPLAYS:(29)", expect="erratum")
+@claim(
+    "(29)",
+    label="(29)",
+    section=SEC,
+    title="(p0 I + p.A)(p0 I + p.B) is the quaternion-to-matrix formula",
+    printed="DISPLAYS:(29)",
+    expect="erratum",
+)
 def _eq29() -> Outcome:
     unit = sum(x**2 for x in p) - 1
     derived = ImmutableMatrix((left_isoclinic(p) * right_isoclinic(p)).expand())
@@ -195,8 +248,13 @@ def _axis_angle_subs(e: object) -> object:
     return sp.sympify(e).subs({sp.cos(theta / 2): c, sp.sin(theta / 2): s})
 
 
-@claim("(30)", label="(30)", section=SEC, title="R_n(theta) = [cos(theta/2) I + sin(theta/2) n.A][... n.B]",
-       printed="DISPLAYS:(30)")
+@claim(
+    "(30)",
+    label="(30)",
+    section=SEC,
+    title="R_n(theta) = [cos(theta/2) I + sin(theta/2) n.A][... n.B]",
+    printed="DISPLAYS:(30)",
+)
 def _eq30() -> Outcome:
     sts = statements(DISPLAYS["p of (30)"])
     pvals = [read(st[1]) for st in sts]
@@ -215,15 +273,22 @@ def _eq30() -> Outcome:
     )
 
 
-@claim("(30) Cayley", label="(30)", section=SEC,
-       title="Cayley's factorization of a rotation gives its axis and angle (exact example)")
+@claim(
+    "(30) Cayley",
+    label="(30)",
+    section=SEC,
+    title="Cayley's factorization of a rotation gives its axis and angle (exact example)",
+)
 def _eq30_cayley() -> Outcome:
     # the rotation by 2 pi / 3 about (1, 1, 1)/sqrt(3): p = (1/2, 1/2, 1/2, 1/2)
     m = rotation_about_axis([1 / sp.sqrt(3)] * 3, 2 * sp.pi / 3)
     lq, rq = cayley_factor(m)
     want = (sp.Rational(1, 2),) * 4
-    return Outcome((lq, rq), comparison=prove_equal([lq, rq], [want, want], "cancel"),
-                   note="l = r = (cos(theta/2), n sin(theta/2)) for theta = 2 pi/3, n = (1, 1, 1)/sqrt(3)")
+    return Outcome(
+        (lq, rq),
+        comparison=prove_equal([lq, rq], [want, want], "cancel"),
+        note="l = r = (cos(theta/2), n sin(theta/2)) for theta = 2 pi/3, n = (1, 1, 1)/sqrt(3)",
+    )
 
 
 __all__: list[str] = ["rotation_half_angle", "phi1", "phi2", "phi3"]

@@ -13,7 +13,7 @@ from sympy import ImmutableMatrix
 from ..algebra import I4, A, B, left_isoclinic, right_isoclinic
 from ..cayley import cayley_factor
 from ..claims import claim
-from ..dual import DualMatrix, eps, truncate
+from ..dual import DualMatrix, dual_product, eps, truncate
 from ..motions import homogeneous, homogeneous_from_rotation4d, rotation3_from_unit_quaternion, translation
 from ..motions import rotation4d_from_homogeneous as F
 from ..printed import DISPLAYS, TABLE_ROWS
@@ -30,7 +30,9 @@ AXIS = {"x": 0, "y": 1, "z": 2}
 
 def small(e: object) -> object:
     """Rewrite delta as 1/x, so that 'delta -> oo' becomes a first-order expansion at x = 0."""
-    return sp.sympify(e).subs(delta, 1 / x) if not isinstance(e, sp.MatrixBase) else ImmutableMatrix(e).subs(delta, 1 / x)
+    return (
+        sp.sympify(e).subs(delta, 1 / x) if not isinstance(e, sp.MatrixBase) else ImmutableMatrix(e).subs(delta, 1 / x)
+    )
 
 
 def first_order(lhs: object, rhs: object):  # noqa: ANN201
@@ -43,8 +45,14 @@ def nearest_rotation_first_order(m: ImmutableMatrix) -> ImmutableMatrix:
     return ImmutableMatrix(I4 + (nn - nn.T) / 2)
 
 
-@claim("SVD of T_x", label="Sec. V SVD", section=SEC, title="The SVD of the infinitesimal translation T_x(d/delta)",
-       printed="DISPLAYS:SVD of T_x", expect="erratum")
+@claim(
+    "SVD of T_x",
+    label="Sec. V SVD",
+    section=SEC,
+    title="The SVD of the infinitesimal translation T_x(d/delta)",
+    printed="DISPLAYS:SVD of T_x",
+    expect="erratum",
+)
 def _svd() -> Outcome:
     m, u, sigma, vt = matrices_of(DISPLAYS["SVD of T_x"])
     h = d / delta
@@ -65,8 +73,13 @@ def _svd() -> Outcome:
     )
 
 
-@claim("nearest rotation to T_x", label="Sec. V SVD", section=SEC,
-       title="The nearest rotation U V^T to T_x(d/delta), to first order", printed="DISPLAYS:nearest rotation to T_x")
+@claim(
+    "nearest rotation to T_x",
+    label="Sec. V SVD",
+    section=SEC,
+    title="The nearest rotation U V^T to T_x(d/delta), to first order",
+    printed="DISPLAYS:nearest rotation to T_x",
+)
 def _nearest() -> Outcome:
     m, rot = matrices_of(DISPLAYS["nearest rotation to T_x"])
     _, u, _, vt = matrices_of(DISPLAYS["SVD of T_x"])
@@ -92,8 +105,14 @@ def _table_ii_parts(axis: str) -> dict[str, object]:
     row = TABLE_ROWS[f"Table II T_{axis}"]
     mats = [ImmutableMatrix(read(m)) for m in pmatrices(row)]
     dq = split_top(pieces(row)[-1].rstrip("$"), r"\cdot")
-    return {"T": mats[0], "approx": mats[1], "left": mats[2], "right": mats[3],
-            "dq_left": evaluate_units(read(dq[0])), "dq_right": evaluate_units(read(dq[1]))}
+    return {
+        "T": mats[0],
+        "approx": mats[1],
+        "left": mats[2],
+        "right": mats[3],
+        "dq_left": evaluate_units(read(dq[0])),
+        "dq_right": evaluate_units(read(dq[1])),
+    }
 
 
 def _translation_axis(axis: str, amount: object) -> ImmutableMatrix:
@@ -128,13 +147,19 @@ def _table_ii(axis: str, column: str) -> Outcome:
         )
     if column in ("left", "right"):
         derived = left if column == "left" else right
-        return Outcome(derived, comparison=prove_equal(derived, parts[column], "cancel"), printed=parts[column],
-                       note="Cayley's factorization (appendix) of the approximating rotation, d/delta as eps d")
+        return Outcome(
+            derived,
+            comparison=prove_equal(derived, parts[column], "cancel"),
+            printed=parts[column],
+            note="Cayley's factorization (appendix) of the approximating rotation, d/delta as eps d",
+        )
     k = AXIS[axis]
     return Outcome(
         (left, right),
-        support=[first_order(left * right, approx),
-                 prove_equal([left, right], [I4 - d / (4 * delta) * A[k], I4 + d / (4 * delta) * B[k]], "cancel")],
+        support=[
+            first_order(left * right, approx),
+            prove_equal([left, right], [I4 - d / (4 * delta) * A[k], I4 + d / (4 * delta) * B[k]], "cancel"),
+        ],
         comparison=prove_equal([parts["dq_left"], parts["dq_right"]], [left, right], "cancel"),
         printed=(parts["dq_left"], parts["dq_right"]),
         note="the quaternion forms equal the factors; their product is the approximation to first order",
@@ -143,9 +168,13 @@ def _table_ii(axis: str, column: str) -> Outcome:
 
 for _axis in ("x", "y", "z"):
     for _col in ("transformation", "left", "right", "double quaternion"):
-        claim(f"Table II T_{_axis} {_col}", label="Table II", section=SEC,
-              title=f"Table II, T_{_axis}(d/delta): {_col} column",
-              printed=f"TABLE_ROWS:Table II T_{_axis}")((lambda a, col: lambda: _table_ii(a, col))(_axis, _col))
+        claim(
+            f"Table II T_{_axis} {_col}",
+            label="Table II",
+            section=SEC,
+            title=f"Table II, T_{_axis}(d/delta): {_col} column",
+            printed=f"TABLE_ROWS:Table II T_{_axis}",
+        )((lambda a, col: lambda: _table_ii(a, col))(_axis, _col))
 
 
 def _translation_factors_dual(scale: object) -> tuple[ImmutableMatrix, ImmutableMatrix, ImmutableMatrix]:
@@ -155,9 +184,13 @@ def _translation_factors_dual(scale: object) -> tuple[ImmutableMatrix, Immutable
     return approx, left_isoclinic(lq), right_isoclinic(rq)
 
 
-@claim("infinitesimal translation", label="(31)", section=SEC,
-       title="T_x(t_x/delta) T_y(t_y/delta) T_z(t_z/delta) as a product of Table II factors, to first order",
-       printed="DISPLAYS:infinitesimal translation product")
+@claim(
+    "infinitesimal translation",
+    label="(31)",
+    section=SEC,
+    title="T_x(t_x/delta) T_y(t_y/delta) T_z(t_z/delta) as a product of Table II factors, to first order",
+    printed="DISPLAYS:infinitesimal translation product",
+)
 def _infinitesimal() -> Outcome:
     lhs, prod6 = split_top(members("infinitesimal translation product")[0], r"\simeq")
     six = evaluate_units(read(prod6))
@@ -175,8 +208,13 @@ def _infinitesimal() -> Outcome:
     )
 
 
-@claim("(31)", label="(31)", section=SEC, title="T_x(eps t_x) T_y(eps t_y) T_z(eps t_z) with the dual unit",
-       printed="DISPLAYS:(31)")
+@claim(
+    "(31)",
+    label="(31)",
+    section=SEC,
+    title="T_x(eps t_x) T_y(eps t_y) T_z(eps t_z) with the dual unit",
+    printed="DISPLAYS:(31)",
+)
 def _eq31() -> Outcome:
     ms = members("(31)")
     bracket = truncate(evaluate_units(read(ms[1])))
@@ -184,7 +222,7 @@ def _eq31() -> Outcome:
     approx, left, right = _translation_factors_dual(1)
     return Outcome(
         approx,
-        support=[prove_equal(truncate(left * right), approx, "dual")],
+        support=[prove_equal(dual_product(left, right), approx, "dual")],
         comparison=prove_equal([bracket, matrix], [approx, approx], "dual"),
         printed=matrix,
         note="the nearest rotation of T(eps t), and its Cayley factors (I - eps t.A/4)(I + eps t.B/4), modulo eps^2",
@@ -194,12 +232,21 @@ def _eq31() -> Outcome:
 def _is_dual_rotation(m: ImmutableMatrix) -> list:
     dm = DualMatrix.from_matrix(m)
     g = dm.T @ dm
-    return [prove_equal(g.real, I4, "cancel"), prove_equal(g.dual, sp.zeros(4, 4), "cancel"),
-            prove_equal(dm.real.det(), 1, "cancel")]
+    return [
+        prove_equal(g.real, I4, "cancel"),
+        prove_equal(g.dual, sp.zeros(4, 4), "cancel"),
+        prove_equal(dm.real.det(), 1, "cancel"),
+    ]
 
 
-@claim("(32)", label="(32)", section=SEC, title="Translations (I t; 0 1) <-> (I eps t; -eps t^T 1)",
-       printed="DISPLAYS:(32)", kind="definition")
+@claim(
+    "(32)",
+    label="(32)",
+    section=SEC,
+    title="Translations (I t; 0 1) <-> (I eps t; -eps t^T 1)",
+    printed="DISPLAYS:(32)",
+    kind="definition",
+)
 def _eq32() -> Outcome:
     image = F(translation((tx, ty, tz)))
     approx, _, _ = _translation_factors_dual(1)
@@ -220,8 +267,14 @@ def generic_motion(q: tuple, t: tuple) -> ImmutableMatrix:
     return ImmutableMatrix(translation(t) * rotation3_from_unit_quaternion(q))
 
 
-@claim("(33)", label="(33)", section=SEC, title="The map F: (R t; 0 1) -> (R eps t; -eps t^T R 1)",
-       printed="DISPLAYS:(33)", kind="definition")
+@claim(
+    "(33)",
+    label="(33)",
+    section=SEC,
+    title="The map F: (R t; 0 1) -> (R eps t; -eps t^T R 1)",
+    printed="DISPLAYS:(33)",
+    kind="definition",
+)
 def _eq33() -> Outcome:
     rot = rotation3_from_unit_quaternion(q1)
     t = translation(s1)
@@ -232,7 +285,7 @@ def _eq33() -> Outcome:
     return Outcome(
         image,
         support=[
-            prove_equal(truncate(F(t) * F(rot, check=False)), image, "dual", constraints=UNIT[:1]),
+            prove_equal(dual_product(F(t), F(rot, check=False)), image, "dual", constraints=UNIT[:1]),
             prove_equal(gram.real, I4, "reduce", constraints=UNIT[:1]),
             prove_equal(gram.dual, sp.zeros(4, 4), "reduce", constraints=UNIT[:1]),
         ],
@@ -245,9 +298,12 @@ def _eq33() -> Outcome:
 def _homomorphism() -> Outcome:
     m1, m2 = generic_motion(q1, s1), generic_motion(q2, s2)
     lhs = F(ImmutableMatrix(m1 * m2), check=False)
-    rhs = truncate(F(m1, check=False) * F(m2, check=False))
-    return Outcome(rhs, comparison=prove_equal(lhs, rhs, "dual", constraints=UNIT),
-                   note="generic rigid motions (unit quaternions a, b and translations u, v), modulo |a| = |b| = 1")
+    rhs = dual_product(F(m1, check=False), F(m2, check=False))
+    return Outcome(
+        rhs,
+        comparison=prove_equal(lhs, rhs, "dual", constraints=UNIT),
+        note="generic rigid motions (unit quaternions a, b and translations u, v), modulo |a| = |b| = 1",
+    )
 
 
 @claim("F inverse", label="(33)", section=SEC, title="F(I) = I, F(M^-1) = F(M)^-1 and F^-1(F(M)) = M")
@@ -256,19 +312,26 @@ def _inverse() -> Outcome:
     rot = ImmutableMatrix(m[:3, :3])
     t = ImmutableMatrix(m[:3, 3])
     minv = homogeneous(rot.T, list(-rot.T * t))
-    prod = truncate(F(m, check=False) * F(minv, check=False))
+    prod = dual_product(F(m, check=False), F(minv, check=False))
     exact = homogeneous(sp.eye(3), (1, 2, 3))
     return Outcome(
         prod,
-        support=[prove_equal(F(ImmutableMatrix(I4)), I4, "expand"),
-                 prove_equal(homogeneous_from_rotation4d(F(exact)), exact, "expand")],
+        support=[
+            prove_equal(F(ImmutableMatrix(I4)), I4, "expand"),
+            prove_equal(homogeneous_from_rotation4d(F(exact)), exact, "expand"),
+        ],
         comparison=prove_equal(prod, I4, "dual", constraints=UNIT[:1]),
         note="F(M) F(M^-1) = I modulo eps^2 and |a| = 1; the inverse map is checked on an exact motion",
     )
 
 
-@claim("(34)", label="(34)", section=SEC, title="Cayley factors of F(T_n(d)): I -+ eps d/2 (n.A), (n.B)",
-       printed="DISPLAYS:(34)")
+@claim(
+    "(34)",
+    label="(34)",
+    section=SEC,
+    title="Cayley factors of F(T_n(d)): I -+ eps d/2 (n.A), (n.B)",
+    printed="DISPLAYS:(34)",
+)
 def _eq34() -> Outcome:
     image = F(translation((d * n[0], d * n[1], d * n[2])))
     lq, rq = cayley_factor(image)
@@ -276,7 +339,7 @@ def _eq34() -> Outcome:
     printed = truncate(evaluate_units(read(members("(34)")[1])))
     return Outcome(
         (left, right),
-        support=[prove_equal(truncate(left * right), image, "dual")],
+        support=[prove_equal(dual_product(left, right), image, "dual")],
         comparison=prove_equal(printed, image, "dual"),
         printed=printed,
         note="the factorization holds for any n (no unit norm needed); l = (1, -eps d n/2), r = (1, eps d n/2)",
