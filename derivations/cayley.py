@@ -58,7 +58,7 @@ __all__ = [
 ]
 
 #: s_11 .. s_44 of (60), row-major.
-S_SYMS: tuple[sp.Symbol, ...] = tuple(sp.Symbol(f"s_{i}{j}") for i in range(1, 5) for j in range(1, 5))
+S_SYMS: tuple[sp.Symbol, ...] = tuple(sp.Symbol(f"s_{i}{j}", real=True) for i in range(1, 5) for j in range(1, 5))
 
 DEFAULT_FLOAT_TOL = 1e-9
 

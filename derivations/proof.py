@@ -95,8 +95,75 @@ def _shape(x: object) -> object:
     return "scalar"
 
 
+def _polynomial(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> sp.Poly | None:
+    """e as a polynomial over QQ in its symbols (``first`` leading), or None if it is not one."""
+    gens = list(first) + sorted(e.free_symbols - set(first), key=str)
+    if not gens:
+        gens = [sp.Dummy("x")]
+    try:
+        p = sp.Poly(e, *gens)
+    except sp.PolynomialError:
+        return None
+    if not (p.domain.is_QQ or p.domain.is_ZZ):
+        return None
+    return p
+
+
+def _poly_reduce(p: sp.Poly, constraints: Sequence[sp.Expr]) -> sp.Poly | None:
+    """Remainder of p modulo constraints that are monic squares in disjoint variables; None if not that case."""
+    cons = [sp.expand(c) for c in constraints]
+    leads = [_monic_square_variable(c) for c in cons]
+    if not all(v is not None for v in leads) or any(
+        leads[i] in cons[j].free_symbols for i in range(len(cons)) for j in range(len(cons)) if i != j
+    ):
+        return None
+    gens = list(dict.fromkeys(list(p.gens) + sorted(set().union(*(c.free_symbols for c in cons)), key=str)))
+    for c, v in zip(cons, leads):
+        order = [v] + [g for g in gens if g != v]
+        # lex order with v first: the leading monomial of c is v**2, so division leaves v-degree < 2
+        p = sp.Poly(p.as_expr(), *order) if set(p.gens) != set(order) else p.reorder(*order)
+        p = p.rem(sp.Poly(c, *order))
+        if p.is_zero:
+            return p
+    return p
+
+
+def _zero_poly_or_none(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | None:
+    """Fast exact zero test for polynomial residuals; None when e is not a polynomial over QQ."""
+    p = _polynomial(e)
+    if p is None:
+        return None
+    if p.is_zero:
+        return True
+    if not constraints:
+        return False
+    red = _poly_reduce(p, constraints)
+    if red is None:
+        return None
+    return red.is_zero
+
+
 def _zero_cancel(e: sp.Expr) -> bool:
+    fast = _zero_poly_or_none(e)
+    if fast is not None:
+        return fast
     return sp.cancel(sp.expand(e)) == 0
+
+
+def _dual_parts(e: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """(a, b) with e = a + eps b; ValueError on eps**2 terms (via the polynomial form when possible)."""
+    p = _polynomial(e, first=(eps,))
+    if p is None:
+        return split_dual(sp.expand(e))
+    if p.degree(eps) > 1:
+        return split_dual(p.as_expr())  # raises, naming the eps**2 term
+    d = p.as_dict()
+    rest = p.gens[1:]
+    if not rest:
+        return (sp.sympify(d.get((0,), 0)), sp.sympify(d.get((1,), 0)))
+    a = sp.Poly.from_dict({m[1:]: c for m, c in d.items() if m[0] == 0} or {(0,) * len(rest): 0}, *rest)
+    b = sp.Poly.from_dict({m[1:]: c for m, c in d.items() if m[0] == 1} or {(0,) * len(rest): 0}, *rest)
+    return a.as_expr(), b.as_expr()
 
 
 def _monic_square_variable(c: sp.Expr) -> sp.Symbol | None:
@@ -109,6 +176,9 @@ def _monic_square_variable(c: sp.Expr) -> sp.Symbol | None:
 
 
 def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr], gens: Sequence[sp.Symbol]) -> bool:
+    fast = _zero_poly_or_none(e, constraints)
+    if fast is not None:
+        return fast
     num, _den = sp.fraction(sp.together(sp.expand(e)))
     num = sp.expand(num)
     if num == 0:
@@ -205,7 +275,8 @@ def prove_equal(
         return _prove_decimal(lhs, rhs, decimals)
     for where, e in residual_entries(lhs, rhs):
         if method == "expand":
-            ok = sp.expand(e) == 0
+            fast = _zero_poly_or_none(e)
+            ok = fast if fast is not None else sp.expand(e) == 0
         elif method == "cancel":
             ok = _zero_cancel(e)
         elif method == "reduce":
@@ -218,7 +289,7 @@ def prove_equal(
             red = _sin_cos_reduce(e)
             ok = _zero_cancel(red) or (bool(cons) and _zero_reduce(red, cons, sorted(red.free_symbols, key=str)))
         elif method == "dual":
-            a, b = split_dual(sp.expand(e))
+            a, b = _dual_parts(e)
             if cons:
                 ok = _zero_reduce(a, cons, []) and _zero_reduce(b, cons, [])
             else:

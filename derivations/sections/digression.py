@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 from sympy import ImmutableMatrix
 
@@ -86,6 +88,7 @@ def _b_from_d() -> Outcome:
     return Outcome(rhs, comparison=prove_equal(lhs, rhs, "expand"), printed=rhs)
 
 
+@cache
 def _printed_q() -> dict[str, ImmutableMatrix]:
     return {str(read(st[0])): evaluate_units(read(st[1])) for st in statements(DISPLAYS["Q of (18)"])}
 
@@ -167,6 +170,7 @@ def _inversion() -> Outcome:
     )
 
 
+@cache
 def _printed_k() -> tuple[dict[str, ImmutableMatrix], dict[str, ImmutableMatrix]]:
     """(K_k as the printed Q combination, K_k as the printed expansion), each with the printed Q_i."""
     pq = _printed_q()

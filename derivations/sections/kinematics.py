@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import re
+from functools import cache
 
 import sympy as sp
 from sympy import ImmutableMatrix
@@ -32,10 +33,12 @@ def rational_rotation(q: tuple[int, int, int, int]) -> ImmutableMatrix:
     return rotation3_from_unit_quaternion([sp.Integer(x) / norm for x in q])
 
 
-def chain() -> list[ImmutableMatrix]:
-    return [ImmutableMatrix(translation(t) * rational_rotation(q)) for t, q in zip(tvars, QUATS)]
+@cache
+def chain() -> tuple[ImmutableMatrix, ...]:
+    return tuple(ImmutableMatrix(translation(t) * rational_rotation(q)) for t, q in zip(tvars, QUATS))
 
 
+@cache
 def dual_factors(m: ImmutableMatrix) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     lq, rq = cayley_factor(F(m))
     return left_isoclinic(lq), right_isoclinic(rq)
@@ -142,6 +145,7 @@ def _rotation_cs() -> ImmutableMatrix:
     return ImmutableMatrix(rotation_about_axis(n, theta).subs({sp.cos(theta): c**2 - s**2, sp.sin(theta): 2 * c * s}))
 
 
+@cache
 def screw_cs() -> ImmutableMatrix:
     """S = R_n(theta) T_n(d) of (40), in half-angle variables."""
     return ImmutableMatrix(_rotation_cs() * translation_along(n, d))
@@ -168,6 +172,7 @@ def _eq40() -> Outcome:
 NB = n[0] * B[0] + n[1] * B[1] + n[2] * B[2]
 
 
+@cache
 def right_factor_screw() -> ImmutableMatrix:
     """The right-isoclinic factor of F(S), by (39): (c I + s n.B)(I + eps d/2 n.B), truncated."""
     return truncate((c * I4 + s * NB) * (I4 + eps * d / 2 * NB))

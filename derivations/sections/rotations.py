@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 from sympy import ImmutableMatrix
 
@@ -31,11 +33,13 @@ HALF = {phi: t}
 AXES = {"x": (rotation_x, 0), "y": (rotation_y, 1), "z": (rotation_z, 2)}
 
 
+@cache
 def rotation_half_angle(axis: str) -> ImmutableMatrix:
     """R_axis(phi) with t = tan(phi/2), from the trigonometric matrices of (24) and its y, z analogues."""
     return half_angle(AXES[axis][0](phi), phi, t)
 
 
+@cache
 def _factors(axis: str) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     lq, rq = cayley_factor(rotation_half_angle(axis))
     return left_isoclinic(lq), right_isoclinic(rq)
@@ -188,6 +192,7 @@ def _cardan() -> Outcome:
     )
 
 
+@cache
 def _cardan_quaternions() -> tuple[ImmutableMatrix, ImmutableMatrix]:
     norm = 1 / sp.sqrt((t1**2 + 1) * (t2**2 + 1) * (t3**2 + 1))
     q1 = norm * (I4 + t1 * A[0]) * (I4 + t2 * A[1]) * (I4 + t3 * A[2])

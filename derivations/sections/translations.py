@@ -7,6 +7,8 @@ x = 1/delta (method ``series``); statements with eps are checked modulo eps**2
 
 from __future__ import annotations
 
+from functools import cache
+
 import sympy as sp
 from sympy import ImmutableMatrix
 
@@ -121,6 +123,7 @@ def _translation_axis(axis: str, amount: object) -> ImmutableMatrix:
     return translation(t)
 
 
+@cache
 def _table_ii_factors(axis: str) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     """Cayley factors of the approximating rotation, computed with d/delta -> eps d and read back at eps = 1/delta."""
     approx = nearest_rotation_first_order(_translation_axis(axis, eps * d))
@@ -177,6 +180,7 @@ for _axis in ("x", "y", "z"):
         )((lambda a, col: lambda: _table_ii(a, col))(_axis, _col))
 
 
+@cache
 def _translation_factors_dual(scale: object) -> tuple[ImmutableMatrix, ImmutableMatrix, ImmutableMatrix]:
     """The approximating rotation of T(eps t * scale) and its Cayley factors (dual)."""
     approx = nearest_rotation_first_order(translation((eps * tx * scale, eps * ty * scale, eps * tz * scale)))
