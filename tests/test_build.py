@@ -1,0 +1,167 @@
+"""The LaTeX build: goldens byte for byte, the command line, atomic writes, determinism, compilation."""
+
+from __future__ import annotations
+
+import hashlib
+import os
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+
+from derivations import build
+from derivations.build import main, render
+from derivations.claims import Record
+from derivations.latex import FRAGMENT_ORDER
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN = ROOT / "tests" / "golden"
+REGENERATE = "python build_paper_tables.py --out tests/golden --no-pdf && rm tests/golden/report.json"
+
+
+@pytest.fixture(scope="module")
+def files(records):
+    return render(list(records.values()), total_seconds=0.0)
+
+
+def test_every_fragment_matches_its_golden(files):
+    names = [n for n in files if n.endswith(".tex")]
+    assert set(names) == set(FRAGMENT_ORDER) | {"paper_tables.tex"}
+    for name in names:
+        golden = GOLDEN / name
+        assert golden.is_file(), f"missing golden {name}; regenerate with: {REGENERATE}"
+        assert files[name] == golden.read_bytes(), f"{name} differs from its golden; regenerate with: {REGENERATE}"
+
+
+def test_report_has_the_promised_shape(files, records):
+    import json
+
+    report = json.loads(files["report.json"])
+    assert set(report) == {"paper", "generated_by", "claims", "summary"}
+    assert len(report["claims"]) == len(records)
+    for c in report["claims"]:
+        assert {
+            "label",
+            "section",
+            "title",
+            "status",
+            "method",
+            "seconds",
+            "printed_latex",
+            "derived_latex",
+            "note",
+        } <= set(c)
+        assert c["status"] in ("verified", "erratum", "definition", "failed")
+    s = report["summary"]
+    assert s["failed"] == 0 and s["verified"] + s["erratum"] + s["definition"] == len(records)
+
+
+def test_tex_holds_no_times(files):
+    for name, data in files.items():
+        if name.endswith(".tex"):
+            assert b" ms" not in data and b"seconds" not in data
+
+
+def test_unknown_label_exits_2(capsys):
+    assert main(["--only", "(99)", "--quiet"]) == 2
+    assert "unknown label(s): (99)" in capsys.readouterr().err
+
+
+def test_bad_option_exits_2(capsys):
+    assert main(["--frobnicate"]) == 2
+    assert "unrecognized arguments: --frobnicate" in capsys.readouterr().err
+
+
+def test_unwritable_out_exits_2(tmp_path, capsys):
+    target = tmp_path / "afile"
+    target.write_text("x")
+    assert main(["--out", str(target), "--quiet"]) == 2
+    assert "is not a folder" in capsys.readouterr().err
+    if os.geteuid() != 0:  # root can write anywhere
+        ro = tmp_path / "ro"
+        ro.mkdir()
+        ro.chmod(0o500)
+        assert main(["--out", str(ro / "out"), "--quiet"]) == 2
+
+
+def _fake_records(records, fail: bool):
+    out = []
+    for r in records.values():
+        copy = Record(**{**r.__dict__})
+        out.append(copy)
+    if fail:
+        out[0].status = "failed"
+        out[0].residual = "seeded failure"
+    return out
+
+
+def test_a_failed_claim_exits_1_and_leaves_outputs(tmp_path, records, monkeypatch, capsys):
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "table_I.tex").write_text("previous")
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _fake_records(records, fail=True))
+    assert main(["--out", str(out), "--quiet", "--no-pdf"]) == 1
+    assert (out / "table_I.tex").read_text() == "previous"
+    assert sorted(p.name for p in out.iterdir()) == ["table_I.tex"]
+    assert "FAILED" in capsys.readouterr().err
+
+
+def test_a_latex_error_leaves_outputs(tmp_path, records, monkeypatch):
+    if shutil.which("pdflatex") is None:
+        pytest.skip("pdflatex not on PATH: cannot provoke a LaTeX error")
+    out = tmp_path / "out"
+    out.mkdir()
+    (out / "table_I.tex").write_text("previous")
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _fake_records(records, fail=False))
+    real = build.fragments
+    monkeypatch.setattr(build, "fragments", lambda recs: {**real(recs), "errata.tex": "\\undefinedcommand\n"})
+    assert main(["--out", str(out), "--quiet"]) == 1
+    assert (out / "table_I.tex").read_text() == "previous"
+
+
+def test_successful_write_and_check(tmp_path, records, monkeypatch, capsys):
+    out = tmp_path / "out"
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _fake_records(records, fail=False))
+    assert main(["--out", str(out), "--quiet", "--no-pdf"]) == 0
+    assert (out / "report.json").is_file() and (out / "paper_tables.tex").is_file()
+    assert main(["--out", str(out), "--quiet", "--check"]) == 0
+    (out / "table_II.tex").write_text("tampered")
+    assert main(["--out", str(out), "--quiet", "--check"]) == 1
+    assert "differs: " in capsys.readouterr().err
+
+
+def _digest(seed: str) -> str:
+    code = (
+        "import hashlib; from derivations.claims import verify_all; from derivations.build import render;"
+        "f = render(verify_all(), total_seconds=0.0);"
+        "print(hashlib.sha256(b''.join(f[k] for k in sorted(f) if k.endswith('.tex'))).hexdigest())"
+    )
+    env = {**os.environ, "PYTHONHASHSEED": seed}
+    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
+    assert proc.returncode == 0, proc.stderr
+    return proc.stdout.strip()
+
+
+def test_tex_is_identical_across_hash_seeds(files):
+    here = hashlib.sha256(b"".join(files[k] for k in sorted(files) if k.endswith(".tex"))).hexdigest()
+    assert _digest("1") == here
+    assert _digest("12345") == here
+
+
+def test_paper_tables_compiles(tmp_path):
+    exe = shutil.which("pdflatex")
+    if exe is None:
+        pytest.skip("pdflatex not on PATH (CI installs texlive-latex-base and texlive-latex-recommended)")
+    for f in GOLDEN.glob("*.tex"):
+        shutil.copy(f, tmp_path / f.name)
+    proc = subprocess.run(
+        [exe, "-interaction=nonstopmode", "-halt-on-error", "paper_tables.tex"],
+        cwd=tmp_path,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stdout[-3000:]
+    assert (tmp_path / "paper_tables.pdf").stat().st_size > 10_000
