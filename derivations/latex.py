@@ -230,7 +230,8 @@ def _table_rows(recs: dict[str, Any], table: str, letter_pair: tuple[str, str], 
             + f" & ${matrix_latex(t.derived)}$"
             + f" & ${matrix_latex(left.derived, factor_out=True)}$"
             + f" & ${matrix_latex(right.derived, factor_out=True)}$"
-            + f" & ${_paren(quaternion_latex(lq, letter_pair[0]))} \\cdot {_paren(quaternion_latex(rq, letter_pair[1]))}$"
+            + f" & ${_paren(quaternion_latex(lq, letter_pair[0]))}"
+            + f" \\cdot {_paren(quaternion_latex(rq, letter_pair[1]))}$"
             + r" \\[1ex]"
         )
     return "\n".join(rows)
