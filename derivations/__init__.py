@@ -12,6 +12,7 @@ True
 
 from .algebra import I4, A, B, D, E, left_isoclinic, right_isoclinic
 from .cayley import CayleyFactors, cayley_factor
+from .claims import verify_all
 from .dual import Dual, DualMatrix, eps, truncate
 from .motions import homogeneous_from_rotation4d, rotation4d_from_homogeneous
 
@@ -35,10 +36,3 @@ __all__ = [
     "truncate",
     "verify_all",
 ]
-
-
-def verify_all(labels=None, progress=None):  # noqa: ANN001, ANN201 - re-exported below with hints
-    """Prove every claim of the paper (or those labelled); see :func:`derivations.claims.verify_all`."""
-    from .claims import verify_all as _verify_all
-
-    return _verify_all(labels=labels, progress=progress)

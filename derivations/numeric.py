@@ -362,25 +362,35 @@ def _index(k: int, batch: tuple[int, ...]) -> tuple[int, ...]:
     return tuple(int(i) for i in np.unravel_index(k, batch)) if batch else ()
 
 
-def _refuse_nonfinite(flat: FloatArray, batch: tuple[int, ...], what: str) -> None:
+def _check_finite(flat: FloatArray, batch: tuple[int, ...], what: str, offset: int = 0) -> None:
+    """ValueError naming the first element with a NaN or infinite entry, if any."""
     bad = ~np.isfinite(flat).all(axis=1)
     if bad.any():
-        raise ValueError(f"{what}: NaN or infinite entries at batch index {_index(int(np.argmax(bad)), batch)}")
+        k = offset + int(np.argmax(bad))
+        raise ValueError(f"{what}: NaN or infinite entries at batch index {_index(k, batch)}")
+
+
+def _refuse_nonfinite(flat: FloatArray, batch: tuple[int, ...], what: str, offset: int = 0) -> None:
+    """Called when a computed quantity is not finite: NaN/inf input, or else overflow."""
+    _check_finite(flat, batch, what, offset)
+    raise ValueError(f"{what}: overflow (entries too large for float64 arithmetic)")
 
 
 def _raise_drift(err: FloatArray, batch: tuple[int, ...], tol: float, name: str) -> None:
     k = int(np.argmax(err))
+    _raise_drift_at(float(err[k]), k, int((err > tol).sum()), batch, tol, name)
+
+
+def _raise_drift_at(worst: float, k: int, count: int, batch: tuple[int, ...], tol: float, name: str) -> None:
     raise ValueError(
-        f"drift from a rotation: {name} = {err[k]:.3g} at batch index {_index(k, batch)} exceeds tol = {tol:g} "
-        f"({int((err > tol).sum())} element(s) beyond tol); pass on_drift='project' for the nearest rotation "
-        "U V^T (SVD, Section V)"
+        f"drift from a rotation: {name} = {worst:.3g} at batch index {_index(k, batch)} exceeds tol = {tol:g} "
+        f"({count} element(s) beyond tol); pass on_drift='project' for the nearest rotation U V^T (SVD, Section V)"
     )
 
 
-def _refuse_reflection(det: FloatArray, batch: tuple[int, ...], name: str, what: str) -> None:
-    k = int(np.argmax(~(det > 0)))
+def _refuse_reflection(value: float, index: tuple[int, ...], name: str, what: str) -> None:
     raise ValueError(
-        f"{what}: {name} = {det[k]:.6g} at batch index {_index(k, batch)}: a reflection (or singular), "
+        f"{what}: {name} = {value:.6g} at batch index {index}: a reflection (or singular), "
         "not a rotation; refused with either on_drift policy"
     )
 
@@ -447,7 +457,7 @@ def dual_quaternion_normalize(dq: ArrayLike) -> FloatArray:
     array([1., 0., 0., 0., 0., 1., 0., 0.])
     """
     flat, batch = _as_batch(dq, (8,), "dual quaternion")
-    _refuse_nonfinite(flat, batch, "dual quaternion")
+    _check_finite(flat, batch, "dual quaternion")
     zero = ~(np.einsum("nk,nk->n", flat[:, :4], flat[:, :4]) > 0)
     if zero.any():
         raise ValueError(f"dual quaternion with zero real part at batch index {_index(int(np.argmax(zero)), batch)}")
@@ -518,11 +528,11 @@ def cayley_factor_batch(
         det[s : s + k] = c[10]
         p = wp.fn(xt, wbuf[:, :k])  # (61): w_ij = 4 l_{i-1} r_{j-1}
         l_out[s : s + k], r_out[s : s + k] = _factor_block(p, ar[:k])
-    if not (np.isfinite(err).all() and np.isfinite(det).all()):
+    if not (np.isfinite(err).all() and np.isfinite(det).all() and np.isfinite(l_out).all()):
         _refuse_nonfinite(flat, batch, "4D rotation")
-        raise ValueError("4D rotation: overflow (entries too large for float64 arithmetic)")
     if not (det > 0).all():
-        _refuse_reflection(det, batch, "det S", "4D rotation")
+        k = int(np.argmax(~(det > 0)))
+        _refuse_reflection(float(det[k]), _index(k, batch), "det S", "4D rotation")
     bad = err > tol
     if bad.any():
         if on_drift == "raise":
@@ -603,44 +613,41 @@ def dual_quaternion_from_homogeneous(
     """
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(T, (4, 4), "homogeneous transform")
-    n = flat.shape[0]
-    out = np.empty((n, 8))
-    err, det, last = np.empty(n), np.empty(n), np.empty(n)
-    _dq_kernel(flat, out, err, det, last)
-    if not (np.isfinite(out).all() and np.isfinite(err).all() and np.isfinite(last).all()):
-        _refuse_nonfinite(flat, batch, "homogeneous transform")
-        raise ValueError("homogeneous transform: overflow (entries too large for float64 arithmetic)")
-    bad_last = last > tol
-    if bad_last.any():
-        k = int(np.argmax(bad_last))
-        raise ValueError(
-            "last row of a homogeneous transform must be (0, 0, 0, 1); at batch index "
-            f"{_index(k, batch)} it is {tuple(float(v) for v in flat[k, 12:])}"
-        )
-    if not (det > 0).all():
-        _refuse_reflection(det, batch, "det R", "homogeneous transform")
-    bad = err > tol
-    if bad.any():
+    out = np.empty((flat.shape[0], 8))
+    drift = _dq_kernel(flat, out, batch, tol)
+    if drift.bad.size:
         if on_drift == "raise":
-            _raise_drift(err, batch, tol, "max |R^T R - I|")
-        fixed = flat[bad].reshape(-1, 4, 4).copy()
+            _raise_drift_at(drift.worst, drift.worst_index, drift.bad.size, batch, tol, "max |R^T R - I|")
+        fixed = flat[drift.bad].reshape(-1, 4, 4).copy()
         fixed[:, :3, :3] = _nearest_rotation(fixed[:, :3, :3])
         sub = np.empty((fixed.shape[0], 8))
-        _dq_kernel(fixed.reshape(-1, 16), sub, *(np.empty(fixed.shape[0]) for _ in range(3)))
-        out[bad] = sub
+        _dq_kernel(fixed.reshape(-1, 16), sub, (fixed.shape[0],), np.inf)
+        out[drift.bad] = sub
     return out.reshape(batch + (8,))
 
 
-def _dq_kernel(flat: FloatArray, out: FloatArray, err: FloatArray, det: FloatArray, last: FloatArray) -> None:
-    """The dual Cayley factorization of F(M), blockwise; also the check quantities per element."""
+class _Drift(NamedTuple):
+    worst: float  # the largest max |R^T R - I| of the batch
+    worst_index: int  # its flat index
+    bad: NDArray[np.intp]  # flat indices of the elements beyond tol
+
+
+def _dq_kernel(flat: FloatArray, out: FloatArray, batch: tuple[int, ...], tol: float) -> _Drift:
+    """The dual Cayley factorization of F(M) blockwise, into out (n, 8); refuses bad elements as it goes.
+
+    Returns the drift of R (max |R^T R - I|) for the caller's policy; NaN/inf, a last row other than
+    (0, 0, 0, 1) and det R <= 0 raise at the first offending element.
+    """
     prog, chk = _dq_program(), _homogeneous_check_program()
     n = flat.shape[0]
     buf = np.empty((16, _BLOCK))
     z = prog.buffer(_BLOCK)  # rows: W(F) real part 0-15, eps part 16-31 (row-major 4x4)
     zflat = z.reshape(-1)
     cbuf = chk.buffer(_BLOCK)
+    err, last = np.empty(_BLOCK), np.empty(_BLOCK)
     ar = np.arange(_BLOCK)
     offsets = np.array([0, 1, 2, 3, 16, 17, 18, 19])[:, None] * _BLOCK  # row i of P0, then row i of P1
+    worst, worst_index, bad = -1.0, 0, []
     for s in _blocks(n):
         x = flat[s : s + _BLOCK]
         k = x.shape[0]
@@ -650,13 +657,29 @@ def _dq_kernel(flat: FloatArray, out: FloatArray, err: FloatArray, det: FloatArr
         g = np.take(zflat, (i * (4 * _BLOCK) + ar[:k]) + offsets)  # (8, k): P0_i, P1_i
         _dual_normalize_into(g, out[s : s + k])  # (63)-(64): r = P_i / |P_i| (dual)
         c = chk.fn(xt, cbuf[:, :k])
-        det[s : s + k] = c[6]
-        np.abs(c[:6], out=c[:6]).max(axis=0, out=err[s : s + k])  # max |R^T R - I|
-        np.abs(c[7:11], out=c[7:11]).max(axis=0, out=last[s : s + k])  # max |last row - (0, 0, 0, 1)|
+        e = np.abs(c[:6], out=c[:6]).max(axis=0, out=err[:k])  # max |R^T R - I|
+        lr = np.abs(c[7:11], out=c[7:11]).max(axis=0, out=last[:k])  # max |last row - (0, 0, 0, 1)|
+        if not (np.isfinite(g).all() and np.isfinite(e).all() and np.isfinite(lr).all()):
+            _refuse_nonfinite(x, batch, "homogeneous transform", offset=s)
+        if not (lr <= tol).all():
+            b = int(np.argmax(~(lr <= tol)))
+            raise ValueError(
+                "last row of a homogeneous transform must be (0, 0, 0, 1); at batch index "
+                f"{_index(s + b, batch)} it is {tuple(float(v) for v in x[b, 12:])}"
+            )
+        if not (c[6] > 0).all():
+            b = int(np.argmax(~(c[6] > 0)))
+            _refuse_reflection(float(c[6, b]), _index(s + b, batch), "det R", "homogeneous transform")
+        m = int(np.argmax(e))
+        if e[m] > worst:
+            worst, worst_index = float(e[m]), s + m
+        if worst > tol and e[m] > tol:
+            bad.append(s + np.flatnonzero(e > tol))
+    return _Drift(worst, worst_index, np.concatenate(bad) if bad else np.zeros(0, dtype=np.intp))
 
 
 def _check_unit(flat: FloatArray, batch: tuple[int, ...], tol: float, on_drift: str) -> FloatArray:
-    _refuse_nonfinite(flat, batch, "dual quaternion")
+    _check_finite(flat, batch, "dual quaternion")
     q, e = flat[:, :4], flat[:, 4:]
     err = np.maximum(np.abs(np.einsum("nk,nk->n", q, q) - 1.0), np.abs(np.einsum("nk,nk->n", q, e)))
     bad = err > tol

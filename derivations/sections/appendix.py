@@ -37,10 +37,9 @@ def _eq60() -> Outcome:
 
 
 def printed_61_entries() -> list[sp.Expr]:
-    """The 16 entries of the right-hand matrix of (61), in the extraction's order (8 rows of 2)."""
-    rhs = pmatrices(members("(61)")[1])[0]
-    m = read(rhs)
-    return [sp.expand(4 * e) for e in m]  # without the printed factor 1/4
+    """4 x the 16 entries of the right-hand side of (61) (its 1/4 included), in the extraction's order (8 x 2)."""
+    m = read(members("(61)")[1])  # (1/4) (8 x 2 matrix)
+    return [sp.expand(4 * e) for e in m]  # comparable with w = 4 l r^T
 
 
 @claim(
@@ -63,6 +62,11 @@ def _eq61() -> Outcome:
     holds = not unmatched_printed and not unmatched_derived
     cmp = prove_equal(len(unmatched_printed) + len(unmatched_derived), 0, "expand")
     places = {str(x): f"({k // 4 + 1},{k % 4 + 1})" for k, x in enumerate(derived)}
+
+    def diagnose(e: sp.Expr) -> str:
+        neg = [x for x in derived if sp.expand(e + x) == 0]
+        return f"{e} = -w{places[str(neg[0])]}" if neg else f"{e} (matches no derived entry of either sign)"
+
     return Outcome(
         w,
         support=[
@@ -71,19 +75,21 @@ def _eq61() -> Outcome:
         ],
         comparison=cmp,
         printed=printed,
-        note="derived by inverting the bilinear map (l, r) -> R^L R^R of (60); the extraction shows the 4x4 matrix "
-        "as 8 rows of 2, so printed and derived entries are compared as multisets (layout not reconstructed). "
+        note="w = 4 l r^T derived by inverting the bilinear map (l, r) -> R^L R^R of (60); the extraction shows the "
+        "4x4 matrix as 8 rows of 2, so printed and derived entries are compared as multisets (the layout is not "
+        f"reconstructed); {16 - len(unmatched_printed)} of 16 printed entries match."
         + (
             ""
             if holds
-            else "Printed entries matching no derived entry: "
-            + "; ".join(str(e) for e in unmatched_printed)
-            + ". Derived entries with no printed match: "
-            + "; ".join(f"{places[str(x)]} {x}" for x in unmatched_derived)
+            else " Derived entries with no printed match: "
+            + "; ".join(f"w{places[str(x)]} = {x}" for x in unmatched_derived)
             + "."
         ),
-        correction="the entries for l_i r_2 (third column) carry the opposite sign, and one entry has s_24 with the "
-        "wrong sign; the derived matrix is the one given (derived_latex)",
+        correction=""
+        if holds
+        else "printed entries that match no derived entry: "
+        + "; ".join(diagnose(e) for e in unmatched_printed)
+        + " (w(i,j) = 4 l_{i-1} r_{j-1}, as derived)",
     )
 
 
