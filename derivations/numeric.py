@@ -513,21 +513,10 @@ def cayley_factor_batch(
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(S, (4, 4), "4D rotation")
     n = flat.shape[0]
-    chk, wp = _rotation4d_check_program(), _w_program()
-    buf = np.empty((16, _BLOCK))
-    cbuf, wbuf = chk.buffer(_BLOCK), wp.buffer(_BLOCK)
     err, det = np.empty(n), np.empty(n)
     l_out, r_out = np.empty((n, 4)), np.empty((n, 4))
-    ar = np.arange(_BLOCK)
-    for s in _blocks(n):
-        x = flat[s : s + _BLOCK]
-        k = x.shape[0]
-        xt = _transpose_into(buf, x)
-        c = chk.fn(xt, cbuf[:, :k])
-        err[s : s + k] = np.abs(c[:10]).max(axis=0)
-        det[s : s + k] = c[10]
-        p = wp.fn(xt, wbuf[:, :k])  # (61): w_ij = 4 l_{i-1} r_{j-1}
-        l_out[s : s + k], r_out[s : s + k] = _factor_block(p, ar[:k])
+    with np.errstate(all="ignore"):  # NaN/inf/overflow are reported after the loop
+        _cayley_kernel(flat, err, det, l_out, r_out)
     if not (np.isfinite(err).all() and np.isfinite(det).all() and np.isfinite(l_out).all()):
         _refuse_nonfinite(flat, batch, "4D rotation")
     if not (det > 0).all():
@@ -537,9 +526,25 @@ def cayley_factor_batch(
     if bad.any():
         if on_drift == "raise":
             _raise_drift(err, batch, tol, "max |S^T S - I|")
-        fixed = _nearest_rotation(flat[bad].reshape(-1, 4, 4)).reshape(-1, 16)
+        fixed = _nearest_rotation(flat[bad].reshape(-1, 4, 4))
         l_out[bad], r_out[bad] = cayley_factor_batch(fixed, tol=np.inf)
     return l_out.reshape(batch + (4,)), r_out.reshape(batch + (4,))
+
+
+def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: FloatArray, r_out: FloatArray) -> None:
+    chk, wp = _rotation4d_check_program(), _w_program()
+    buf = np.empty((16, _BLOCK))
+    cbuf, wbuf = chk.buffer(_BLOCK), wp.buffer(_BLOCK)
+    ar = np.arange(_BLOCK)
+    for s in _blocks(flat.shape[0]):
+        x = flat[s : s + _BLOCK]
+        k = x.shape[0]
+        xt = _transpose_into(buf, x)
+        c = chk.fn(xt, cbuf[:, :k])
+        det[s : s + k] = c[10]
+        np.abs(c[:10], out=c[:10]).max(axis=0, out=err[s : s + k])  # max |S^T S - I|
+        p = wp.fn(xt, wbuf[:, :k])  # (61): w_ij = 4 l_{i-1} r_{j-1}
+        l_out[s : s + k], r_out[s : s + k] = _factor_block(p, ar[:k])
 
 
 def _factor_block(p: FloatArray, ar: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
@@ -614,7 +619,8 @@ def dual_quaternion_from_homogeneous(
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(T, (4, 4), "homogeneous transform")
     out = np.empty((flat.shape[0], 8))
-    drift = _dq_kernel(flat, out, batch, tol)
+    with np.errstate(all="ignore"):  # NaN/inf/overflow are detected and reported below, element by element
+        drift = _dq_kernel(flat, out, batch, tol)
     if drift.bad.size:
         if on_drift == "raise":
             _raise_drift_at(drift.worst, drift.worst_index, drift.bad.size, batch, tol, "max |R^T R - I|")
@@ -736,6 +742,10 @@ def homogeneous_from_dual_quaternion(
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(dq, (8,), "dual quaternion")
     flat = _check_unit(flat, batch, tol, on_drift)
+    return _back_kernel(flat).reshape(batch + (4, 4))
+
+
+def _back_kernel(flat: FloatArray) -> FloatArray:
     prog = _back_program()
     n = flat.shape[0]
     out = np.empty((n, 16))
@@ -743,7 +753,7 @@ def homogeneous_from_dual_quaternion(
     for s in _blocks(n):
         x = flat[s : s + _BLOCK]
         out[s : s + x.shape[0]] = prog.fn(_transpose_into(buf, x), o[:, : x.shape[0]]).T
-    return out.reshape(batch + (4, 4))
+    return out
 
 
 class ScrewParameters(NamedTuple):
@@ -810,7 +820,7 @@ def screw_parameters_from_dual_quaternion(
     flat = np.where(flat[:, :1] < 0, -flat, flat)  # q0 >= 0: theta in [0, pi]
     s = np.sqrt(np.einsum("nk,nk->n", flat[:, 1:4], flat[:, 1:4]))
     with np.errstate(divide="ignore", invalid="ignore"):
-        theta, d, *nm = (np.asarray(v, dtype=float) for v in _screw_map()(*flat.T, np.where(s == 0, 1.0, s)))
+        theta, d, *nm = (np.asarray(v, dtype=float) for v in _screw_map()(*flat.T, s))
     n = np.stack(np.broadcast_arrays(*nm[:3]), axis=-1)
     m = np.stack(np.broadcast_arrays(*nm[3:]), axis=-1)
     q = np.cross(n, m)
