@@ -25,6 +25,9 @@ data, tables) changes a status and fails CI.
 from __future__ import annotations
 
 import importlib
+import multiprocessing
+import os
+import sys
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
@@ -103,13 +106,23 @@ class Record:
     method: str
     seconds: float
     printed_latex: str | None
-    derived_latex: str
     note: str
     correction: str
     expect: str
     derived: Any = field(default=None, repr=False)
     printed: Any = field(default=None, repr=False)
     residual: str = ""
+    _derived_latex: str | None = field(default=None, repr=False)
+
+    @property
+    def derived_latex(self) -> str:
+        """LaTeX of the derived object, typeset on first use (verify_all alone does not pay for it)."""
+        if self._derived_latex is None:
+            try:
+                self._derived_latex = _latex(self.derived) if self.derived is not None else ""
+            except Exception as exc:  # pragma: no cover - printing must not hide a result
+                self._derived_latex = f"\\text{{unprintable: {type(exc).__name__}}}"
+        return self._derived_latex
 
     def as_json(self) -> dict[str, Any]:
         return {
@@ -235,10 +248,6 @@ def run_claim(c: Claim) -> Record:
     seconds = time.perf_counter() - start
     if residual and status in ("erratum", "failed"):
         note = (note + " " if note else "") + f"[{residual}]"
-    try:
-        derived_tex = _latex(derived) if derived is not None else ""
-    except Exception as exc:  # pragma: no cover - printing must not hide a result
-        derived_tex = f"\\text{{unprintable: {type(exc).__name__}}}"
     return Record(
         id=c.id,
         label=c.label,
@@ -248,7 +257,6 @@ def run_claim(c: Claim) -> Record:
         method=method,
         seconds=seconds,
         printed_latex=printed_latex(c.printed_key),
-        derived_latex=derived_tex,
         note=note,
         correction=correction,
         expect=c.expect,
@@ -283,14 +291,51 @@ def verify(label: str) -> list[Record]:
     return [run_claim(c) for c in select([label])]
 
 
-def verify_all(labels: Iterable[str] | None = None, progress: Callable[[Record], None] | None = None) -> list[Record]:
-    """Prove every claim (or those labelled), calling ``progress(record)`` after each."""
-    out = []
-    for c in select(labels):
-        rec = run_claim(c)
-        if progress is not None:
-            progress(rec)
-        out.append(rec)
+def _run_by_id(claim_id: str) -> Record:
+    return run_claim(_REGISTRY[claim_id])
+
+
+def default_jobs(n_claims: int) -> int:
+    """Worker processes for verify_all: $DERIVATIONS_JOBS, else up to 2 on Linux (fork), 1 for few claims."""
+    env = os.environ.get("DERIVATIONS_JOBS")
+    if env:
+        try:
+            jobs = int(env)
+        except ValueError:
+            raise ValueError(f"DERIVATIONS_JOBS must be an integer, got {env!r}") from None
+        return max(1, jobs)
+    if sys.platform != "linux" or n_claims < 20:
+        return 1
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+def verify_all(
+    labels: Iterable[str] | None = None,
+    progress: Callable[[Record], None] | None = None,
+    jobs: int | None = None,
+) -> list[Record]:
+    """Prove every claim (or those labelled), in the paper's order, calling ``progress(record)`` after each.
+
+    ``jobs`` worker processes share the claims (default :func:`default_jobs`); the records, their
+    order and everything derived are the same for any ``jobs``.
+    """
+    claims = select(labels)
+    jobs = default_jobs(len(claims)) if jobs is None else max(1, int(jobs))
+    out: list[Record] = []
+    if jobs == 1:
+        results: Iterable[Record] = (run_claim(c) for c in claims)
+    else:
+        pool = multiprocessing.get_context("fork").Pool(jobs)
+        results = pool.imap(_run_by_id, [c.id for c in claims], chunksize=1)
+    try:
+        for rec in results:
+            if progress is not None:
+                progress(rec)
+            out.append(rec)
+    finally:
+        if jobs != 1:
+            pool.close()
+            pool.join()
     return out
 
 

@@ -65,9 +65,10 @@ def split_dual(expr: object) -> tuple[sp.Expr, sp.Expr]:
     ...
     ValueError: eps**2 term in varepsilon**2: dual entries are linear in eps; reduce with derivations.dual.truncate
     """
-    e = sp.expand(sp.sympify(expr))
+    e = sp.sympify(expr)
     if eps not in e.free_symbols:
         return e, sp.Integer(0)
+    e = sp.expand(e)
     try:
         poly = sp.Poly(e, eps)
     except sp.PolynomialError as exc:
