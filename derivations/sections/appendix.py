@@ -74,7 +74,7 @@ def _eq61() -> Outcome:
             prove_equal(cayley_w(S_GENERIC), 4 * ImmutableMatrix(4, 4, lambda i, j: l[i] * r[j]), "expand"),
         ],
         comparison=cmp,
-        printed=printed,
+        printed=ImmutableMatrix(8, 2, printed),
         note="w = 4 l r^T derived by inverting the bilinear map (l, r) -> R^L R^R of (60); the extraction shows the "
         "4x4 matrix as 8 rows of 2, so printed and derived entries are compared as multisets (the layout is not "
         f"reconstructed); {16 - len(unmatched_printed)} of 16 printed entries match."

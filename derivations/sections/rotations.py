@@ -235,12 +235,14 @@ def _eq28() -> Outcome:
 )
 def _eq29() -> Outcome:
     unit = sum(x**2 for x in p) - 1
-    derived = ImmutableMatrix((left_isoclinic(p) * right_isoclinic(p)).expand())
+    product = ImmutableMatrix((left_isoclinic(p) * right_isoclinic(p)).expand())
+    # shown in the printed shape: the product reduced with p0^2 + p1^2 + p2^2 + p3^2 = 1
+    derived = ImmutableMatrix(rotation3_from_unit_quaternion(p)).applyfunc(sp.expand)
     ms = members("(29)")
     printed = [evaluate_units(read(m)) for m in ms]
     return Outcome(
         derived,
-        support=[prove_equal(derived, rotation3_from_unit_quaternion(p), "reduce", constraints=[unit])],
+        support=[prove_equal(product, derived, "reduce", constraints=[unit])],
         comparison=prove_equal(printed, [derived] * len(printed), "reduce", constraints=[unit]),
         printed=printed[-1],
         note="the units and the two printed isoclinic matrices multiply to the textbook formula [7, p. 85] "
