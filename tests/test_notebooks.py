@@ -1,0 +1,110 @@
+"""The teaching notebooks (issue 4): committed without outputs, and each one runs top to bottom.
+
+Each notebook is executed in a fresh ``python3`` kernel with nbclient, from the ``notebooks`` folder, with the
+repository root first on ``PYTHONPATH`` so that the checked-out ``derivations`` is the one imported.  Any cell
+that raises fails the test (nbclient's CellExecutionError names the cell).  Per-cell timeout: 120 s.  The
+notebooks run two at a time (``NOTEBOOK_WORKERS`` to change it): each kernel is a separate process.
+
+Skipped, with the reason, when nbclient or the ``python3`` kernel is not installed.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import time
+from collections.abc import Iterator
+from concurrent.futures import Future, ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[1]
+NOTEBOOK_DIR = ROOT / "notebooks"
+NOTEBOOKS = sorted(NOTEBOOK_DIR.glob("*.ipynb"))
+EXPECTED = [
+    "00_index",
+    "01_isoclinic_II",
+    "02_digression_III",
+    "03_rotations_IV",
+    "04_translations_V",
+    "05_kinematics_VI",
+    "06_examples_VII",
+    "07_appendix_cayley",
+]
+CELL_TIMEOUT = 120
+#: notebooks executed at the same time (one kernel process each); NOTEBOOK_WORKERS overrides
+WORKERS = int(os.environ.get("NOTEBOOK_WORKERS", min(2, os.cpu_count() or 1)))
+
+
+def test_one_notebook_per_part_of_the_paper() -> None:
+    assert [p.stem for p in NOTEBOOKS] == EXPECTED
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_committed_without_outputs(path: Path) -> None:
+    nb = json.loads(path.read_text(encoding="utf-8"))
+    assert nb["metadata"]["kernelspec"]["name"] == "python3"
+    dirty = [
+        i
+        for i, cell in enumerate(nb["cells"])
+        if cell["cell_type"] == "code" and (cell.get("outputs") or cell.get("execution_count") is not None)
+    ]
+    assert not dirty, f"{path.name}: cells {dirty} have outputs or execution counts; clear them before committing"
+
+
+def _kernel_or_skip() -> None:
+    pytest.importorskip("nbclient")
+    pytest.importorskip("nbformat")
+    pytest.importorskip("ipykernel")
+    from jupyter_client.kernelspec import KernelSpecManager, NoSuchKernel
+
+    try:
+        KernelSpecManager().get_kernel_spec("python3")
+    except NoSuchKernel:
+        pytest.skip("no python3 Jupyter kernel installed")
+
+
+def _execute(path: Path) -> float:
+    """Run one notebook in a fresh kernel from the notebooks folder; its wall time in seconds."""
+    import nbformat
+    from nbclient import NotebookClient
+
+    nb = nbformat.read(path, as_version=4)
+    client = NotebookClient(
+        nb,
+        timeout=CELL_TIMEOUT,
+        kernel_name="python3",
+        allow_errors=False,
+        resources={"metadata": {"path": str(NOTEBOOK_DIR)}},
+    )
+    start = time.perf_counter()
+    client.execute()  # raises CellExecutionError, naming the cell and the error, on any error
+    seconds = time.perf_counter() - start
+    errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
+    assert not errors, f"{path.name}: error outputs {errors}"
+    return seconds
+
+
+@pytest.fixture(scope="module")
+def executions() -> Iterator[dict[Path, Future[float]]]:
+    """Start every notebook at once, WORKERS kernels at a time (each kernel is its own process)."""
+    _kernel_or_skip()
+    saved = {k: os.environ.get(k) for k in ("PYTHONPATH", "MPLBACKEND")}
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([saved["PYTHONPATH"]] if saved["PYTHONPATH"] else []))
+    os.environ["MPLBACKEND"] = "Agg"
+    try:
+        with ThreadPoolExecutor(max_workers=WORKERS) as pool:
+            yield {path: pool.submit(_execute, path) for path in NOTEBOOKS}
+    finally:
+        for k, v in saved.items():
+            if v is None:
+                os.environ.pop(k, None)
+            else:
+                os.environ[k] = v
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_notebook_executes(path: Path, executions: dict[Path, Future[float]]) -> None:
+    seconds = executions[path].result()  # re-raises the notebook's CellExecutionError here
+    print(f"{path.name}: executed in {seconds:.1f} s")
