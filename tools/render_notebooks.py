@@ -14,7 +14,8 @@ Options (all optional)::
 Every notebook under ``notebooks/`` is executed in a fresh ``python3`` kernel, from the notebooks folder, with
 the repository root first on ``PYTHONPATH`` (so the checked-out ``derivations`` is the one imported), and
 written to ``<out>/<name>.html`` with nbconvert's ``HTMLExporter``.  Links from one notebook to another
-(``02_digression_III.ipynb``) are rewritten to the rendered pages (``02_digression_III.html``).  The committed
+(``02_digression_III.ipynb``) are rewritten to the rendered pages (``02_digression_III.html``), and the input
+of cells tagged ``hide-input`` (the helper cell of each notebook) is left out of the pages.  The committed
 notebooks are not modified.
 
 Prints each notebook's execution time.  If a notebook fails, says which notebook and which cell, with the
@@ -77,14 +78,20 @@ def execute(path: Path, timeout: int = 120):  # noqa: ANN201 - returns an nbform
     return nb
 
 
+#: cells tagged so (each notebook's helper cell) show their outputs only in the pages
+HIDE_INPUT_TAG = "hide-input"
 _LINK = re.compile(r'href="(\d\d_[A-Za-z0-9_]+)\.ipynb(#[^"]*)?"')
 
 
 def to_html(nb, mathjax_url: str | None = None) -> str:  # noqa: ANN001 - an nbformat NotebookNode
-    """The notebook as one HTML page; links to sibling notebooks point at their pages."""
+    """The notebook as one HTML page; links to sibling notebooks point at their pages, hide-input cells show no code."""
     from nbconvert import HTMLExporter
+    from traitlets.config import Config
 
-    exporter = HTMLExporter()
+    config = Config()
+    config.TagRemovePreprocessor.enabled = True
+    config.TagRemovePreprocessor.remove_input_tags = {HIDE_INPUT_TAG}
+    exporter = HTMLExporter(config=config)
     if mathjax_url:
         exporter.mathjax_url = mathjax_url
     body, _ = exporter.from_notebook_node(nb)
