@@ -33,6 +33,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from derivations import numeric as nm  # noqa: E402
 from derivations.algebra import quaternion_product  # noqa: E402
 from derivations.dual import eps, split_dual, truncate  # noqa: E402
 from derivations.motions import rotation_about_axis  # noqa: E402
@@ -201,22 +202,37 @@ def drift(steps: int, seed: int = 1) -> dict[str, object]:
     return result
 
 
-def batch_composition_times(n: int = 10**6, repeat: int = 3) -> tuple[float, float]:
-    """10^6 independent compositions in numpy: matmul of (n, 3, 3) versus the generated quaternion product."""
+def batch_composition_times(n: int = 10**6, repeat: int = 3) -> dict[str, float]:
+    """10^6 independent compositions in numpy: matmul of (n, 3, 3) versus quaternion products.
+
+    The quaternion product is timed twice: lambdified (28 whole-array operations) and compiled the way
+    derivations.numeric compiles its kernels (generated in-place code run on cache-sized blocks).
+    """
     rng = np.random.default_rng(0)
     a, b = rng.normal(size=(n, 3, 3)), rng.normal(size=(n, 3, 3))
-    p, q = rng.normal(size=(4, n)), rng.normal(size=(4, n))
+    pq = rng.normal(size=(8, n))
     qmul = float_kernels()["quat_mul_np"]
+    syms = sp.symbols("p0:4 q0:4")
+    prog = nm._compile(quaternion_product(syms[:4], syms[4:]), syms, "quat_mul")
+    block = nm._BLOCK
 
-    def best(f) -> float:  # noqa: ANN001
-        times = []
-        for _ in range(repeat):
+    def blocked() -> np.ndarray:
+        out = np.empty((4, n))
+        buf = prog.buffer(block)
+        for s in range(0, n, block):
+            k = min(block, n - s)
+            out[:, s : s + k] = prog.fn(pq[:, s : s + k], buf[:, :k])
+        return out
+
+    np.testing.assert_allclose(blocked(), np.array(qmul(*pq)), atol=1e-12)
+    fns = {"matmul": lambda: np.matmul(a, b), "quaternion": lambda: qmul(*pq), "quaternion_blocked": blocked}
+    best = dict.fromkeys(fns, np.inf)
+    for _ in range(repeat):
+        for name, f in fns.items():
             t0 = time.perf_counter()
             f()
-            times.append(time.perf_counter() - t0)
-        return min(times)
-
-    return best(lambda: np.matmul(a, b)), best(lambda: qmul(*p, *q))
+            best[name] = min(best[name], time.perf_counter() - t0)
+    return best
 
 
 # --------------------------------------------------------------------------- (3) interpolation
@@ -291,10 +307,10 @@ def main() -> None:
             f"  {n:>2} | {cell('axis_m', i):>24} | {cell('axis_q', i):>14} | "
             f"{cell('gen_m', i):>22} | {cell('gen_q', i):>14}"
         )
-    t_mat, t_quat = batch_composition_times()
+    bt = batch_composition_times()
     print(
-        f"\n10^6 independent compositions in numpy: 3x3 matmul {t_mat:.3f} s, quaternion product {t_quat:.3f} s "
-        f"(ratio {t_mat / t_quat:.1f}x)"
+        f"\n10^6 independent compositions in numpy (best of 3): 3x3 matmul {bt['matmul']:.3f} s; quaternion product "
+        f"{bt['quaternion']:.3f} s as 28 whole-array operations, {bt['quaternion_blocked']:.3f} s generated and blocked"
     )
 
     print(f"\n(2) drift after {args.steps:,} composed small rotations (float64, |angle| <= 0.01 rad)\n")
@@ -338,15 +354,15 @@ def main() -> None:
 
     # ---------------------------------------------------------------- figures
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
-    n = chains["n"]
-    ax[0].semilogy(n, chains["axis_m_ops"], "o-", label="3x3 matrices")
-    ax[0].semilogy(n, chains["axis_q_ops"], "s-", label="quaternions")
-    ax[0].set(title="chain of rotations about x, y, z, x, ...", xlabel="n rotations", ylabel="count_ops (expanded)")
-    for key, mark, label in (("gen_m_ops", "o-", "3x3 matrices"), ("gen_q_ops", "s-", "quaternions")):
-        pts = [(k, v) for k, v in zip(n, chains[key]) if v is not None]
-        ax[1].semilogy([p[0] for p in pts], [p[1] for p in pts], mark, label=label)
-    ax[1].set(title="chain of rotations about generic axes", xlabel="n rotations", ylabel="count_ops (expanded)")
-    for a_ in ax:
+    panels = (
+        (ax[0], ("axis_m_ops", "axis_q_ops"), "chain of rotations about x, y, z, x, ..."),
+        (ax[1], ("gen_m_ops", "gen_q_ops"), "chain of rotations about generic axes"),
+    )
+    for a_, keys, title in panels:
+        for key, mark, label in zip(keys, ("o-", "s-"), ("3x3 matrices", "quaternions")):
+            pts = [(k, v) for k, v in zip(chains["n"], chains[key]) if v]  # count_ops 0 (n = 1) has no log
+            a_.semilogy([p[0] for p in pts], [p[1] for p in pts], mark, label=label)
+        a_.set(title=title, xlabel="n rotations", ylabel="count_ops of the expanded product", xticks=chains["n"])
         a_.legend()
         a_.grid(True, which="both", alpha=0.3)
     fig.tight_layout()

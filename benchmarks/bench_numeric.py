@@ -3,8 +3,8 @@
 Ours: :func:`derivations.numeric.dual_quaternion_from_homogeneous` (generated from (33) and (61), with its
 input checks: orthogonality, det, last row, NaN).  Peers: pytransform3d's ``dual_quaternions_from_transforms``
 (no checks) and, for the rotation part only, scipy's ``Rotation.from_matrix`` (default: orthogonalizes its
-input; ``assume_valid=True``: no check, no orthogonalization).  Best of 3 wall-clock times; ratios are
-peer time / our time (> 1: we are faster).
+input; ``assume_valid=True``: no check, no orthogonalization).  Best of 3 wall-clock times, the four
+contenders taking turns; ratios are peer time / our time (> 1: we are faster).
 
 Accuracy: every output is mapped back to matrices by an independent route (pytransform3d's
 ``transforms_from_dual_quaternions``, scipy's ``as_matrix``) and compared with the input; our dual
@@ -35,12 +35,14 @@ from scipy.spatial.transform import Rotation  # noqa: E402
 from derivations.numeric import dual_quaternion_from_homogeneous  # noqa: E402
 
 
-def best_of(f: Callable[[], object], repeat: int) -> float:
-    best = np.inf
+def best_of_interleaved(fns: dict[str, Callable[[], object]], repeat: int) -> dict[str, float]:
+    """Best wall-clock time of each function, the functions taking turns (a passing load hits all of them)."""
+    best = dict.fromkeys(fns, np.inf)
     for _ in range(repeat):
-        t0 = time.perf_counter()
-        f()
-        best = min(best, time.perf_counter() - t0)
+        for name, f in fns.items():
+            t0 = time.perf_counter()
+            f()
+            best[name] = min(best[name], time.perf_counter() - t0)
     return best
 
 
@@ -70,7 +72,7 @@ def main() -> None:
     t0 = time.perf_counter()
     dual_quaternion_from_homogeneous(np.eye(4))  # generates the kernels from the symbolic core (once per process)
     print(f"kernel generation (sympy -> numpy, once per process): {time.perf_counter() - t0:.2f} s")
-    print(f"best of {args.repeat}; ratio = peer time / our time\n")
+    print(f"best of {args.repeat} (interleaved); ratio = peer time / our time\n")
 
     head = (
         f"{'n':>9} | {'ours':>8} | {'pytransform3d':>13} {'ratio':>6} | {'scipy':>8} {'ratio':>6} | "
@@ -83,12 +85,15 @@ def main() -> None:
         ours = dual_quaternion_from_homogeneous(t)
         ref = ptr.dual_quaternions_from_transforms(t)
         sc = Rotation.from_matrix(r)
-        times = {
-            "ours": best_of(lambda t=t: dual_quaternion_from_homogeneous(t), args.repeat),
-            "pt": best_of(lambda t=t: ptr.dual_quaternions_from_transforms(t), args.repeat),
-            "scipy": best_of(lambda r=r: Rotation.from_matrix(r), args.repeat),
-            "scipy_av": best_of(lambda r=r: Rotation.from_matrix(r, assume_valid=True), args.repeat),
-        }
+        times = best_of_interleaved(
+            {
+                "ours": lambda t=t: dual_quaternion_from_homogeneous(t),
+                "pt": lambda t=t: ptr.dual_quaternions_from_transforms(t),
+                "scipy": lambda r=r: Rotation.from_matrix(r),
+                "scipy_av": lambda r=r: Rotation.from_matrix(r, assume_valid=True),
+            },
+            args.repeat,
+        )
         rows.append(
             f"{n:>9} | {times['ours']:>7.3f}s | {times['pt']:>12.3f}s {times['pt'] / times['ours']:>5.1f}x | "
             f"{times['scipy']:>7.3f}s {times['scipy'] / times['ours']:>5.1f}x | "
