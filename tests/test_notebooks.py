@@ -10,12 +10,15 @@ Skipped, with the reason, when nbclient or the ``python3`` kernel is not install
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import os
+import re
 import time
 from collections.abc import Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -65,8 +68,8 @@ def _kernel_or_skip() -> None:
         pytest.skip("no python3 Jupyter kernel installed")
 
 
-def _execute(path: Path) -> float:
-    """Run one notebook in a fresh kernel from the notebooks folder; its wall time in seconds."""
+def _execute(path: Path) -> tuple[float, Any]:
+    """Run one notebook in a fresh kernel from the notebooks folder; (wall time in seconds, executed notebook)."""
     import nbformat
     from nbclient import NotebookClient
 
@@ -83,11 +86,11 @@ def _execute(path: Path) -> float:
     seconds = time.perf_counter() - start
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert not errors, f"{path.name}: error outputs {errors}"
-    return seconds
+    return seconds, nb
 
 
 @pytest.fixture(scope="module")
-def executions() -> Iterator[dict[Path, Future[float]]]:
+def executions() -> Iterator[dict[Path, Future[tuple[float, Any]]]]:
     """Start every notebook at once, WORKERS kernels at a time (each kernel is its own process)."""
     _kernel_or_skip()
     saved = {k: os.environ.get(k) for k in ("PYTHONPATH", "MPLBACKEND")}
@@ -105,6 +108,26 @@ def executions() -> Iterator[dict[Path, Future[float]]]:
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
-def test_notebook_executes(path: Path, executions: dict[Path, Future[float]]) -> None:
-    seconds = executions[path].result()  # re-raises the notebook's CellExecutionError here
+def test_notebook_executes(path: Path, executions: dict[Path, Future[tuple[float, Any]]]) -> None:
+    seconds, _ = executions[path].result()  # re-raises the notebook's CellExecutionError here
     print(f"{path.name}: executed in {seconds:.1f} s")
+
+
+def _render_tool() -> Any:
+    spec = importlib.util.spec_from_file_location("render_notebooks", ROOT / "tools" / "render_notebooks.py")
+    module = importlib.util.module_from_spec(spec)
+    spec.loader.exec_module(module)
+    return module
+
+
+@pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
+def test_rendered_page(path: Path, executions: dict[Path, Future[tuple[float, Any]]]) -> None:
+    """tools/render_notebooks.py's page: figures embedded, links to the sibling pages, no helper code shown."""
+    pytest.importorskip("nbconvert")
+    _, nb = executions[path].result()
+    html = _render_tool().to_html(nb)
+    assert html.lstrip().lower().startswith("<!doctype html")
+    assert not re.search(r'href="\d\d_\w+\.ipynb', html), "a link still points at a notebook, not its page"
+    assert "def paper_tex" not in html, "the hide-input helper cell is shown"
+    has_figure = any("image/png" in o.get("data", {}) for c in nb.cells if c.cell_type == "code" for o in c.outputs)
+    assert not has_figure or "data:image/png;base64," in html
