@@ -80,6 +80,7 @@ def execute(path: Path, timeout: int = 120):  # noqa: ANN201 - returns an nbform
 
 #: cells tagged so (each notebook's helper cell) show their outputs only in the pages
 HIDE_INPUT_TAG = "hide-input"
+_ANSI = re.compile(r"\x1b\[[0-9;]*m")  # the colours of IPython's tracebacks
 _LINK = re.compile(r'href="(\d\d_[A-Za-z0-9_]+)\.ipynb(#[^"]*)?"')
 
 
@@ -129,7 +130,7 @@ def main(argv: list[str] | None = None) -> int:
             seconds = time.perf_counter() - start
             failed.append(path.name)
             print(f"FAILED  {path.name}  after {seconds:5.1f} s", flush=True)
-            print(f"{type(exc).__name__}: {exc}", file=sys.stderr, flush=True)
+            print(f"{type(exc).__name__}: {_ANSI.sub('', str(exc))}", file=sys.stderr, flush=True)
             continue
         seconds = time.perf_counter() - start
         total += seconds
