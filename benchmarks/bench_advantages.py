@@ -281,7 +281,7 @@ def main() -> None:
         "--generic-matrix-max", type=int, default=4, help="largest n for the expanded generic-axis matrix chain"
     )
     ap.add_argument(
-        "--generic-quat-max", type=int, default=6, help="largest n for the expanded generic-axis quaternion chain"
+        "--generic-quat-max", type=int, default=8, help="largest n for the expanded generic-axis quaternion chain"
     )
     args = ap.parse_args()
     FIGURES.mkdir(exist_ok=True)
@@ -377,7 +377,11 @@ def main() -> None:
         ("quaternion_renorm", "quaternions + q/|q|"),
     ):
         ax.loglog(steps, np.maximum(d[name]["trace"], 1e-17), label=label)
-    ax.set(xlabel="composed rotations", ylabel="rigidity / norm error", title="float64 drift of long products")
+    ax.set(
+        xlabel="composed rotations",
+        ylabel="rigidity / norm error (0 drawn at 1e-17)",
+        title="float64 drift of long products",
+    )
     ax.legend()
     ax.grid(True, which="both", alpha=0.3)
     fig.tight_layout()
@@ -387,7 +391,7 @@ def main() -> None:
     for key, label in (("matrix_lerp", "matrix lerp"), ("dq_nlerp", "dual quaternion nlerp"), ("dq_sclerp", "ScLERP")):
         ax[0].semilogy(path["s"], np.maximum(path[key + "_err"], 1e-17), label=label)
         ax[1].semilogy(np.degrees(angles), np.maximum(worst[key], 1e-17), label=label)
-    ax[0].set(title="along the path, alpha = 150°", xlabel="s", ylabel="max|R^T R - I|")
+    ax[0].set(title="along the path, alpha = 150°", xlabel="s", ylabel="max|R^T R - I| (0 drawn at 1e-17)")
     ax[1].set(title="worst along the path", xlabel="alpha (degrees)", ylabel="max|R^T R - I|")
     for a_ in ax:
         a_.legend()
