@@ -209,6 +209,8 @@ def test_paper_screw_parameters_56_59() -> None:
     np.testing.assert_allclose(p.s_axis, np.ones(3) / np.sqrt(3), atol=1e-15)
     # the moment m = (q p) x n is orthogonal to n, and a point of the axis is mapped onto the axis by M
     assert abs(np.dot(p.moment, p.s_axis)) < 1e-14
+    # the moment derived in Section VII's claims (the printed one is an erratum): (-13, -4, 17) / (3 sqrt(3))
+    np.testing.assert_allclose(p.moment, np.array([-13.0, -4.0, 17.0]) / (3 * np.sqrt(3)), atol=1e-14)
     c = p.q
     moved = PAPER_M[:3, :3] @ c + PAPER_M[:3, 3]
     np.testing.assert_allclose(np.cross(moved - c, p.s_axis), 0, atol=1e-13)
