@@ -142,14 +142,14 @@ def _to_python(latex: str) -> str:
 
 
 def read(latex: str) -> Any:
-    """Read one printed expression (no top-level '='): scalar, unit expression or Matrix.
+    r"""Read one printed expression (no top-level '='): scalar, unit expression or Matrix.
 
-    >>> read(r"\\frac{1}{\\sqrt{t^2 + 1}} \\begin{pmatrix} 1 & -t \\\\ t & 1 \\end{pmatrix}")[0, 1]
+    >>> read(r"\frac{1}{\sqrt{t^2 + 1}} \begin{pmatrix} 1 & -t \\ t & 1 \end{pmatrix}")[0, 1]
     -t/sqrt(t**2 + 1)
-    >>> read(r"\\unknown{x}")
+    >>> read(r"\unknown{x}")
     Traceback (most recent call last):
     ...
-    ValueError: cannot read printed LaTeX: unknown command \\unknown in '\\\\unknown{x}'
+    ValueError: cannot read printed LaTeX: unknown command '\\unknown' in '\\unknown{x}'
     """
     py = _to_python(latex)
     local: dict[str, Any] = {"Matrix": sp.Matrix, "sqrt": sp.sqrt, "cos": sp.cos, "sin": sp.sin, "pi": sp.pi}
@@ -201,9 +201,9 @@ def _outside_matrices(s: str, old: str, new: str) -> str:
 
 
 def pieces(latex: str) -> list[str]:
-    """The '='-separated members of a printed display, equation tag, aligned layout and line breaks removed.
+    r"""The '='-separated members of a printed display, equation tag, aligned layout and line breaks removed.
 
-    >>> pieces(r"\\mathbf{R}^L = l_0 \\mathbf{I} + l_1 \\mathbf{A}_1 \\quad (7)")
+    >>> pieces(r"\mathbf{R}^L = l_0 \mathbf{I} + l_1 \mathbf{A}_1 \quad (7)")
     ['\\mathbf{R}^L', 'l_0 \\mathbf{I} + l_1 \\mathbf{A}_1']
     """
     s = re.sub(r"\\quad \(\d+\)", "", latex.strip())
@@ -214,9 +214,9 @@ def pieces(latex: str) -> list[str]:
 
 
 def statements(latex: str) -> list[list[str]]:
-    """A display of several comma-separated statements (a = b, c = d, ...) as lists of '='-members.
+    r"""A display of several comma-separated statements (a = b, c = d, ...) as lists of '='-members.
 
-    >>> statements(r"\\mathbf{B}_1 = \\mathbf{D}_1 \\mathbf{A}_1, \\quad \text{and} \\quad \\mathbf{B}_3 = x.")
+    >>> statements(r"\mathbf{B}_1 = \mathbf{D}_1 \mathbf{A}_1, \quad \text{and} \quad \mathbf{B}_3 = x.")
     [['\\mathbf{B}_1', '\\mathbf{D}_1 \\mathbf{A}_1'], ['\\mathbf{B}_3', 'x']]
     """
     s = re.sub(r"\\quad \(\d+\)", "", latex.strip())
