@@ -1275,7 +1275,12 @@ def run_one(base: Path, mutant: Mutant | None, *, timeout: float, paper: bool) -
         if proc.returncode == 0:
             return Result(mutant, "survived", seconds)
         m = _FAILED.search(proc.stdout)
-        by = m.group(2) if m else f"exit {proc.returncode}: " + " | ".join(proc.stdout.strip().splitlines()[-3:])
+        if m:
+            by = m.group(2)
+        else:  # nothing collected: the package or a conftest does not even import
+            tail = [ln.strip() for ln in (proc.stderr + proc.stdout).splitlines() if ln.strip()]
+            errs = [ln for ln in tail if re.match(r"^E?\s*\w*(Error|Exception)\b", ln)]
+            by = f"exit {proc.returncode} (import): " + (errs[-1] if errs else tail[-1] if tail else "no output")
         if mutant is None:
             by += "\n" + proc.stdout[-4000:] + proc.stderr[-2000:]
         return Result(mutant, "killed" if proc.returncode in (1, 2, 3, 4) else "error", seconds, by)
