@@ -40,3 +40,15 @@ def test_exact_pivot_row_must_be_provably_nonzero():
         cayley_factor(left_isoclinic(q))
     l, r = cayley_factor(left_isoclinic(q).subs(t, sp.Rational(1, 3)))  # any value decides it
     assert l == (sp.Rational(4, 5), sp.Rational(3, 5), 0, 0) and r == (1, 0, 0, 0)
+
+
+def test_dual_atan2_is_the_first_order_taylor_expansion():
+    """Kills dual/datan2/sign: the eps part of atan2(y0 + eps y1, x0 + eps x1) is its derivative at eps = 0."""
+    from derivations.dual import datan2
+
+    e = sp.Symbol("e")
+    for (y0, y1), (x0, x1) in (((1, 2), (1, 3)), ((3, -1), (-2, 5)), ((-1, 4), (0, 1))):
+        want = sp.diff(sp.atan2(y0 + e * y1, x0 + e * x1), e).subs(e, 0)
+        got = datan2(Dual(y0, y1), Dual(x0, x1))
+        assert got.real == sp.atan2(y0, x0)
+        assert sp.cancel(got.dual - want) == 0, (got, want)
