@@ -33,6 +33,8 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
+from _timing import best_of_interleaved  # noqa: E402
+
 from derivations import numeric as nm  # noqa: E402
 from derivations.algebra import quaternion_product  # noqa: E402
 from derivations.dual import eps, split_dual, truncate  # noqa: E402
@@ -226,13 +228,7 @@ def batch_composition_times(n: int = 10**6, repeat: int = 3) -> dict[str, float]
 
     np.testing.assert_allclose(blocked(), np.array(qmul(*pq)), atol=1e-12)
     fns = {"matmul": lambda: np.matmul(a, b), "quaternion": lambda: qmul(*pq), "quaternion_blocked": blocked}
-    best = dict.fromkeys(fns, np.inf)
-    for _ in range(repeat):
-        for name, f in fns.items():
-            t0 = time.perf_counter()
-            f()
-            best[name] = min(best[name], time.perf_counter() - t0)
-    return best
+    return best_of_interleaved(fns, repeat)
 
 
 # --------------------------------------------------------------------------- (3) interpolation

@@ -20,7 +20,6 @@ import os
 import platform
 import sys
 import time
-from collections.abc import Callable
 from pathlib import Path
 
 import numpy as np
@@ -30,29 +29,10 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 import pytransform3d  # noqa: E402
 import pytransform3d.trajectories as ptr  # noqa: E402
 import scipy  # noqa: E402
+from _timing import best_of_interleaved  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
-from derivations.numeric import dual_quaternion_from_homogeneous  # noqa: E402
-
-
-def best_of_interleaved(fns: dict[str, Callable[[], object]], repeat: int) -> dict[str, float]:
-    """Best wall-clock time of each function, the functions taking turns (a passing load hits all of them)."""
-    best = dict.fromkeys(fns, np.inf)
-    for _ in range(repeat):
-        for name, f in fns.items():
-            t0 = time.perf_counter()
-            f()
-            best[name] = min(best[name], time.perf_counter() - t0)
-    return best
-
-
-def random_transforms(n: int, seed: int = 0) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    t = np.zeros((n, 4, 4))
-    t[:, :3, :3] = Rotation.random(n, random_state=seed).as_matrix()
-    t[:, :3, 3] = rng.normal(scale=3.0, size=(n, 3))
-    t[:, 3, 3] = 1.0
-    return t
+from derivations.numeric import dual_quaternion_from_homogeneous, random_transforms  # noqa: E402
 
 
 def up_to_sign(a: np.ndarray, b: np.ndarray) -> float:

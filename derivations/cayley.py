@@ -345,6 +345,18 @@ def _factor_float(s: np.ndarray, how: tuple[int, int] | str) -> CayleyFactors:
     return CayleyFactors(ll, rr)
 
 
+def isoclinic_factors(s: Any, pivot: Pivot = None) -> tuple[ImmutableMatrix, ImmutableMatrix]:
+    """The two matrices of Cayley's factorization, (R^L, R^R) with S = R^L R^R (exact or dual input).
+
+    >>> import sympy as sp
+    >>> left, right = isoclinic_factors(sp.eye(4))
+    >>> left == right == sp.eye(4)
+    True
+    """
+    lq, rq = cayley_factor(s, pivot)
+    return left_isoclinic(lq), right_isoclinic(rq)
+
+
 def factors_equal_up_to_sign(a: Sequence[Any], b: Sequence[Any]) -> bool:
     """True if a == b or a == -b exactly (the double cover of the appendix's last paragraph).
 
@@ -356,4 +368,4 @@ def factors_equal_up_to_sign(a: Sequence[Any], b: Sequence[Any]) -> bool:
     return same or opposite
 
 
-__all__ += ["factors_equal_up_to_sign", "eps"]
+__all__ += ["isoclinic_factors", "factors_equal_up_to_sign", "eps"]

@@ -59,6 +59,7 @@ from .dual import Dual, DualMatrix, datan2, dsqrt, eps, truncate
 from .motions import rotation4d_from_homogeneous
 
 __all__ = [
+    "random_transforms",
     "DEFAULT_TOL",
     "ScrewParameters",
     "cayley_factor_batch",
@@ -834,3 +835,23 @@ def screw_parameters_from_dual_quaternion(
         axis = np.where(tiny[:, None], np.array([1.0, 0.0, 0.0]), t / np.where(tiny, 1.0, dist)[:, None])
         n[pure], q[pure], h[pure], theta[pure] = axis, 0.0, np.inf, dist
     return ScrewParameters(q.reshape(batch + (3,)), n.reshape(batch + (3,)), h.reshape(batch), theta.reshape(batch))
+
+
+def random_transforms(n: int, seed: int = 0, scale: float = 3.0) -> FloatArray:
+    """``n`` random rigid motions, (n, 4, 4): uniform rotations and Gaussian translations (for tests, benchmarks).
+
+    The rotation comes from a normalized Gaussian quaternion through :func:`homogeneous_from_dual_quaternion`
+    (so no rotation formula is typed here); the translation is N(0, scale^2) per coordinate.
+
+    >>> t = random_transforms(3, seed=1)
+    >>> t.shape, bool(np.allclose(t[:, 3], [0, 0, 0, 1]))
+    ((3, 4, 4), True)
+    """
+    if n < 0:
+        raise ValueError(f"n must be >= 0, got {n}")
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    out = homogeneous_from_dual_quaternion(np.concatenate([q, np.zeros((n, 4))], axis=1)).reshape(n, 4, 4)
+    out[:, :3, 3] = rng.normal(scale=scale, size=(n, 3))
+    return out

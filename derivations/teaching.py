@@ -1,4 +1,4 @@
-"""Display helpers for the teaching notebooks: a claim's printed form beside its derived form, with the verdict.
+r"""Display helpers for the teaching notebooks: a claim's printed form beside its derived form, with the verdict.
 
 Used by every notebook in ``notebooks/`` (one place, instead of a helper cell copied into each).
 Nothing here derives anything: it shows records of :mod:`derivations.claims`.

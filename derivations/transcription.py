@@ -76,23 +76,22 @@ _TRANSFORMS = standard_transformations + (implicit_multiplication, implicit_appl
 _GREEK = ("alpha", "theta", "phi", "delta", "pi")
 
 
-def _replace_frac(s: str) -> str:
-    # innermost-first: \frac{a}{b} with brace-free a, b
-    pat = re.compile(r"\\frac\{([^{}]*)\}\{([^{}]*)\}")
+def _innermost(pattern: str, repl: str, s: str) -> str:
+    """Apply a brace-free pattern until nothing changes (innermost \\frac, \\sqrt first)."""
+    pat = re.compile(pattern)
     while True:
-        new = pat.sub(r"((\1)/(\2))", s)
+        new = pat.sub(repl, s)
         if new == s:
             return s
         s = new
+
+
+def _replace_frac(s: str) -> str:
+    return _innermost(r"\\frac\{([^{}]*)\}\{([^{}]*)\}", r"((\1)/(\2))", s)
 
 
 def _replace_sqrt(s: str) -> str:
-    pat = re.compile(r"\\sqrt\{([^{}]*)\}")
-    while True:
-        new = pat.sub(r"sqrt(\1)", s)
-        if new == s:
-            return s
-        s = new
+    return _innermost(r"\\sqrt\{([^{}]*)\}", r"sqrt(\1)", s)
 
 
 def _matrix(body: str) -> str:

@@ -24,6 +24,7 @@ from derivations.numeric import (
     dual_quaternion_from_homogeneous,
     dual_quaternion_normalize,
     homogeneous_from_dual_quaternion,
+    random_transforms,  # noqa: F401
     screw_parameters_from_dual_quaternion,
 )
 
@@ -70,15 +71,6 @@ def equal_up_to_sign(a: np.ndarray, b: np.ndarray, tol: float) -> np.ndarray:
     same = np.abs(a - b).max(axis=-1)
     opposite = np.abs(a + b).max(axis=-1)
     return np.minimum(same, opposite) <= tol
-
-
-def random_transforms(n: int, seed: int) -> np.ndarray:
-    rng = np.random.default_rng(seed)
-    t = np.zeros((n, 4, 4))
-    t[:, :3, :3] = Rotation.random(n, random_state=seed).as_matrix()
-    t[:, :3, 3] = rng.normal(scale=3.0, size=(n, 3))
-    t[:, 3, 3] = 1.0
-    return t
 
 
 # --------------------------------------------------------------------------- (a) tie to the exact core

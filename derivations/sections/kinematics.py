@@ -9,7 +9,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from ..algebra import I4, B, left_isoclinic, right_isoclinic
-from ..cayley import cayley_factor
+from ..cayley import cayley_factor, isoclinic_factors
 from ..claims import claim
 from ..dual import Dual, dcos, dsin, dual_product, eps, split_dual, truncate
 from ..motions import homogeneous, rotation3_from_unit_quaternion, rotation_about_axis, translation, translation_along
@@ -40,8 +40,7 @@ def chain() -> tuple[ImmutableMatrix, ...]:
 
 @cache
 def dual_factors(m: ImmutableMatrix) -> tuple[ImmutableMatrix, ImmutableMatrix]:
-    lq, rq = cayley_factor(F(m))
-    return left_isoclinic(lq), right_isoclinic(rq)
+    return isoclinic_factors(F(m))
 
 
 @claim(

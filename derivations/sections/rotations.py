@@ -8,7 +8,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from ..algebra import I4, A, B, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
-from ..cayley import cayley_factor
+from ..cayley import cayley_factor, isoclinic_factors
 from ..claims import claim
 from ..motions import (
     half_angle,
@@ -41,8 +41,7 @@ def rotation_half_angle(axis: str) -> ImmutableMatrix:
 
 @cache
 def _factors(axis: str) -> tuple[ImmutableMatrix, ImmutableMatrix]:
-    lq, rq = cayley_factor(rotation_half_angle(axis))
-    return left_isoclinic(lq), right_isoclinic(rq)
+    return isoclinic_factors(rotation_half_angle(axis))
 
 
 @claim(
