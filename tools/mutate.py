@@ -113,9 +113,10 @@ EQUIVALENT: dict[str, str] = {
         "A1^-1 = -A1 and B1^-1 = -B1, so both products are -A1 B1 = -B1 A1, the same matrix entry for entry."
     ),
     "cayley/exact/(65)-at-pivot-row": (
-        "At the pivot row k = i, (65) gives w_ij / (4 r_{j-1}) with r_{j-1} = w_ij / (4 l_{i-1}) from (64), "
-        "i.e. l_{i-1} itself; the exact path cancels it to the same canonical expression, so using (65) for "
-        "every k instead of keeping the root of (63) at k = i changes nothing."
+        "At the pivot row k = i, (65) gives w_ij / (4 r_{j-1}) with r_{j-1} = w_ij / (4 l_{i-1}) from (64): "
+        "l_{i-1} itself, for every input.  The exact path tidies both with cancel, which returns the same "
+        "canonical expression (checked on rational and radical inputs, e.g. sqrt(sqrt(3) + 2)/2), so using "
+        "(65) for every k instead of keeping the root of (63) at k = i changes no output."
     ),
     "cayley/float/(65)-at-pivot-row": (
         "As for the exact path: ll[i] = p[i, j] / (p[i, j] / l_i) = l_i up to one rounding (|error| <= 2 ulp), "
