@@ -110,10 +110,32 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say) -> None
             if msg:
                 say(msg)
         out.mkdir(parents=True, exist_ok=True)
-        for item in sorted(tmp.iterdir()):
-            os.replace(item, out / item.name)
+        _move_into_place(tmp, out)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
+
+
+def _move_into_place(new: Path, out: Path) -> None:
+    """Replace out's files by new's; on any failure restore every file of out as it was, then re-raise."""
+    backup = Path(tempfile.mkdtemp(prefix=".previous-", dir=out.parent))
+    placed: list[str] = []  # names whose new file is in out
+    saved: list[str] = []  # names whose previous file is in backup
+    try:
+        for item in sorted(new.iterdir()):
+            target = out / item.name
+            if target.exists():
+                os.replace(target, backup / item.name)
+                saved.append(item.name)
+            os.replace(item, target)
+            placed.append(item.name)
+    except OSError:
+        for name in placed:
+            (out / name).unlink(missing_ok=True)
+        for name in saved:
+            os.replace(backup / name, out / name)
+        raise
+    finally:
+        shutil.rmtree(backup, ignore_errors=True)
 
 
 def _check(files: dict[str, bytes], out: Path) -> list[str]:
@@ -208,6 +230,8 @@ def _unwritable(out: Path) -> str | None:
     if out.exists() and not out.is_dir():
         return "exists and is not a folder"
     probe = out if out.exists() else next((p for p in out.parents if p.exists()), Path("."))
+    if not probe.is_dir():
+        return f"{probe} is not a folder"
     if not os.access(probe, os.W_OK | os.X_OK):
         return f"{probe} is not writable"
     return None

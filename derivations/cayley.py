@@ -185,6 +185,8 @@ def check_rotation4d(s: Any, *, tol: float = DEFAULT_FLOAT_TOL) -> None:
             raise ValueError("determinant is -1: a reflection, not a rotation (Cayley's factorization needs det +1)")
         return
     arr = np.asarray(s)
+    if np.iscomplexobj(arr):
+        raise TypeError("complex entries: a 4D rotation is a real matrix")
     if arr.dtype == object or not np.issubdtype(arr.dtype, np.number):
         raise TypeError(f"expected a sympy Matrix or a numeric array, got {type(s).__name__} of {arr.dtype}")
     _check_shape(arr)
@@ -239,6 +241,8 @@ def cayley_factor(s: Any, pivot: Pivot = None, *, check: bool = True, tol: float
     >>> r
     (1/2 - 2*varepsilon, 1/2 - 3*varepsilon/2, 1/2, 7*varepsilon/2 + 1/2)
     """
+    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not tol >= 0:
+        raise ValueError(f"tol must be a number >= 0, got {tol!r}")
     if check:
         check_rotation4d(s, tol=tol)
     else:

@@ -179,6 +179,10 @@ def check_homogeneous(m: sp.MatrixBase, constraints: Sequence[sp.Expr] = ()) -> 
             raise ValueError(
                 f"last row of a homogeneous transform must be (0, 0, 0, 1); entry (4, {j + 1}) is {m[3, j]}"
             )
+    for k, e in enumerate(m):
+        if sp.sympify(e).has(sp.nan, sp.oo, -sp.oo, sp.zoo):
+            i, j = divmod(k, 4)
+            raise ValueError(f"homogeneous transform has a NaN or infinite entry at ({i + 1}, {j + 1}): {e}")
     rot = ImmutableMatrix(m[:3, :3])
     gram = rot.T * rot - sp.eye(3)
     for k, e in enumerate(gram):

@@ -6,9 +6,9 @@ and the message on stderr.  Regenerate the table from the real behaviour with::
 
     python tests/test_bad_input.py > docs/bad_input.md
 
-Known package bugs are pinned as strict xfails (they start failing, loudly, when fixed): NaN / inf translations
-pass the map F, complex float arrays pass Cayley's factorization, and a write error while moving the outputs
-into place leaves a half-replaced output folder.
+Package bugs these tests found (NaN / inf translations passed the map F, complex float arrays passed
+Cayley's factorization, a write error while moving the outputs into place left a half-replaced output
+folder, a file as parent of --out, a negative tol) are fixed; their tests now pass like the others.
 """
 
 from __future__ import annotations
@@ -261,7 +261,7 @@ CASES: list[Case] = [
         "`cayley_factor(np.eye(4), tol=-1)`",
         lambda: cayley_factor(np.eye(4), tol=-1),
         ValueError,
-        r"not orthogonal: max \|S\^T S - I\| = 0 exceeds tol = -1",
+        r"tol must be a number >= 0, got -1",
     ),
     # --------------------------------------------------------------- determinant -1
     Case(
@@ -744,7 +744,6 @@ def test_well_formed_input_of_every_kind_is_accepted() -> None:
 # ----------------------------------------------------------------------------- package bugs, pinned
 
 
-@pytest.mark.xfail(strict=True, raises=pytest.fail.Exception, reason="package bug: check_homogeneous never looks at t")
 def test_f_refuses_a_nan_translation() -> None:
     for bad in (sp.nan, sp.oo):
         with pytest.raises(ValueError):
@@ -752,9 +751,6 @@ def test_f_refuses_a_nan_translation() -> None:
 
 
 @pytest.mark.filterwarnings("ignore:Casting complex values to real")
-@pytest.mark.xfail(
-    strict=True, raises=pytest.fail.Exception, reason="package bug: check_rotation4d lets complex dtypes through"
-)
 def test_cayley_refuses_complex_float_input() -> None:
     s = np.eye(4, dtype=complex)
     s[0, 1] = 1e-3j  # orthogonal real part; the imaginary part is silently dropped
@@ -871,11 +867,6 @@ def test_a_latex_error_leaves_every_output_as_it_was(previous, records, monkeypa
     _unchanged(out, snapshot)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    raises=AssertionError,
-    reason="package bug: write_outputs moves files one by one; a failure mid-way leaves a half-replaced folder",
-)
 def test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were(previous, records, monkeypatch) -> None:
     out, snapshot = previous
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
@@ -955,9 +946,9 @@ BUILD_ROWS = [
     ),
     (
         "an I/O error on the 3rd `os.replace` moving the outputs into place",
-        "exit 1 and the message says `outputs in DIR left as they were`, but two files were already replaced "
-        "(**package bug** 3 below)",
-        "test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were (strict xfail)",
+        "exit 1: `outputs in DIR left as they were`; the files already moved are put back, every earlier "
+        "output byte-identical",
+        "test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were",
     ),
 ]
 
@@ -974,26 +965,18 @@ arguments, 1 for a failed claim, a failed `--check` or a failed write, 0 otherwi
 
 
 FOOTER = """
-## Package bugs found (not fixed here: `derivations/` belongs to others)
+## Package bugs found by these tests (all fixed)
 
-1. `derivations/motions.py`, `check_homogeneous` (line 162 on): the translation column is never checked, so
-   `rotation4d_from_homogeneous(homogeneous(sp.eye(3), (sp.nan, 0, 0)))` returns a matrix full of `nan`
-   (and `oo` gives `oo*varepsilon` entries) instead of raising `ValueError` (expected: "translation entry
-   (1, 4) is nan, not finite").
-2. `derivations/cayley.py`, line 188: `np.issubdtype(arr.dtype, np.number)` admits complex dtypes;
-   `cayley_factor` of a complex 4x4 array whose real part is orthogonal returns the factors of the real part,
-   with only numpy's `ComplexWarning` (expected: `TypeError`, as `numeric.cayley_factor_batch` does:
-   "expected a real numeric array, got dtype complex128").
-3. `derivations/build.py`, lines 113-114: `write_outputs` moves the finished files into `DIR` one by one
-   with `os.replace`; an `OSError` on the k-th move leaves the first k-1 files replaced and the rest old, while
-   `main` prints "outputs in DIR left as they were" (expected: untouched outputs, or an honest message).
-4. `derivations/build.py`, lines 207-213, `_unwritable`: the probe is the first existing parent; when that
-   parent is a *regular file* with an execute bit (e.g. `chmod 755 afile`, `--out afile/sub`), `os.access`
-   passes, every claim is proved (seconds), and the build then fails in `write_outputs` with
-   `[Errno 17] File exists`, exit 1 instead of exit 2 up front.  Without the execute bit the refusal is
-   immediate (exit 2) but names the wrong reason ("afile is not writable"; it is not a folder).
-5. Minor: `cayley_factor(np.eye(4), tol=-1)` says "not orthogonal: max |S^T S - I| = 0 exceeds tol = -1" (the
-   identity refused as non-orthogonal) where `numeric` refuses the option itself ("tol must be a number >= 0").
+1. `check_homogeneous` did not look at the translation column: a NaN or infinite translation passed the map F.
+   Now: `ValueError: homogeneous transform has a NaN or infinite entry at (1, 4): nan`.
+2. `cayley_factor` admitted complex float arrays (the imaginary part was dropped with a warning). Now:
+   `TypeError: complex entries: a 4D rotation is a real matrix`.
+3. `write_outputs` moved the finished files into DIR one by one; an `OSError` mid-way left a half-replaced
+   folder. Now every replaced file is backed up first and put back on failure.
+4. `--out afile/sub` with `afile` a regular file (execute bit set) proved every claim before failing with
+   `[Errno 17]`; now refused up front, exit 2: `cannot write to afile/sub: afile is not a folder`.
+5. `cayley_factor(..., tol=-1)` refused the identity as "not orthogonal"; now `ValueError: tol must be a
+   number >= 0, got -1`.
 """
 
 
@@ -1022,10 +1005,10 @@ def markdown_table() -> str:
     out += ["", "## A failed build leaves earlier outputs as they were\n", "| what fails | what it gets | test |"]
     out.append("|---|---|---|")
     out += [f"| {_cell(a)} | {_cell(b)} | `{c}` |" for a, b, c in BUILD_ROWS]
-    out += ["", "## Accepted although it should not be (package bugs, pinned as strict xfails)\n"]
+    out += ["", "## Found by these tests, and fixed\n"]
     out += ["| input tried | what it gets | test |", "|---|---|---|"]
     for what, call, test in BUG_ROWS:
-        out.append(f"| {_cell(what)} | {_cell(_outcome(call))} | `{test}` (strict xfail) |")
+        out.append(f"| {_cell(what)} | {_cell(_outcome(call))} | `{test}` |")
     return "\n".join(out) + "\n" + FOOTER
 
 
