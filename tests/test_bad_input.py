@@ -8,7 +8,10 @@ and the message on stderr.  Regenerate the table from the real behaviour with::
 
 Package bugs these tests found (NaN / inf translations passed the map F, complex float arrays passed
 Cayley's factorization, a write error while moving the outputs into place left a half-replaced output
-folder, a file as parent of --out, a negative tol) are fixed; their tests now pass like the others.
+folder, an executable file as parent of --out was accepted, a negative tol was read as a tolerance) are
+fixed; their cases (``F-nan-translation``, ``F-oo-translation``, ``cayley-complex-float``,
+``cayley-negative-tol``, ``out-under-an-executable-file``,
+``test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were``) pass like the others.
 """
 
 from __future__ import annotations
@@ -327,6 +330,27 @@ CASES: list[Case] = [
         lambda: rotation4d_from_homogeneous(sp.Matrix(4, 4, [sp.nan] * 16)),
         ValueError,
         r"last row of a homogeneous transform must be \(0, 0, 0, 1\); entry \(4, 1\) is nan",
+    ),
+    Case(
+        "F-nan-translation",
+        "`rotation4d_from_homogeneous(homogeneous(eye(3), (nan, 0, 0)))`",
+        lambda: rotation4d_from_homogeneous(homogeneous(sp.eye(3), (sp.nan, 0, 0))),
+        ValueError,
+        r"homogeneous transform has a NaN or infinite entry at \(1, 4\): nan",
+    ),
+    Case(
+        "F-oo-translation",
+        "`rotation4d_from_homogeneous(homogeneous(eye(3), (0, oo, 0)))`",
+        lambda: rotation4d_from_homogeneous(homogeneous(sp.eye(3), (0, sp.oo, 0))),
+        ValueError,
+        r"homogeneous transform has a NaN or infinite entry at \(2, 4\): oo",
+    ),
+    Case(
+        "cayley-complex-float",
+        "`cayley_factor(S)`, S a complex array with an orthogonal real part (`s_12 = 1e-3j`)",
+        lambda: cayley_factor(_with(np.eye(4, dtype=complex), (0, 1), 1e-3j)),
+        TypeError,
+        r"complex entries: a 4D rotation is a real matrix",
     ),
     # --------------------------------------------------------------- undecidable symbolic input
     Case(
@@ -741,23 +765,6 @@ def test_well_formed_input_of_every_kind_is_accepted() -> None:
     assert homogeneous_from_rotation4d(rotation4d_from_homogeneous(rot)) == rot  # decidable by sin^2 + cos^2 = 1
 
 
-# ----------------------------------------------------------------------------- package bugs, pinned
-
-
-def test_f_refuses_a_nan_translation() -> None:
-    for bad in (sp.nan, sp.oo):
-        with pytest.raises(ValueError):
-            rotation4d_from_homogeneous(homogeneous(sp.eye(3), (bad, 0, 0)))
-
-
-@pytest.mark.filterwarnings("ignore:Casting complex values to real")
-def test_cayley_refuses_complex_float_input() -> None:
-    s = np.eye(4, dtype=complex)
-    s[0, 1] = 1e-3j  # orthogonal real part; the imaginary part is silently dropped
-    with pytest.raises(TypeError):
-        cayley_factor(s)
-
-
 # ----------------------------------------------------------------------------- the command line
 
 CLI_CASES = [
@@ -767,19 +774,41 @@ CLI_CASES = [
     ("only-without-label", ["--only"], 2, r"error: argument --only: expected at least one argument"),
     ("out-without-folder", ["--out"], 2, r"error: argument --out: expected one argument"),
     ("out-is-a-file", ["--out", "{file}", "--quiet"], 2, r"error: cannot write to .*afile: exists and is not a folder"),
-    ("out-under-a-file", ["--out", "{file}/sub", "--quiet"], 2, r"error: cannot write to .*afile/sub: .*afile is not"),
+    (
+        "out-under-a-file",
+        ["--out", "{file}/sub", "--quiet"],
+        2,
+        r"error: cannot write to .*afile/sub: .*afile is not a folder",
+    ),
+    (
+        "out-under-an-executable-file",
+        ["--out", "{xfile}/sub/deeper", "--quiet"],
+        2,
+        r"error: cannot write to .*xfile/sub/deeper: .*xfile is not a folder",
+    ),
 ]
+
+
+def _plain_files(folder: Path) -> tuple[Path, Path]:
+    """A regular file (0644) and an executable regular file (0755): neither may serve as an output folder."""
+    f, x = folder / "afile", folder / "xfile"
+    for path, mode in ((f, 0o644), (x, 0o755)):
+        path.write_text("x")
+        path.chmod(mode)
+    return f, x
+
+
+def _argv(argv: list[str], f: Path, x: Path) -> list[str]:
+    return [a.replace("{file}", str(f)).replace("{xfile}", str(x)) for a in argv]
 
 
 @pytest.mark.parametrize("argv,status,message", [c[1:] for c in CLI_CASES], ids=[c[0] for c in CLI_CASES])
 def test_cli_refuses(tmp_path, capsys, argv, status, message) -> None:
-    f = tmp_path / "afile"
-    f.write_text("x")
-    f.chmod(0o644)
-    assert main([a.replace("{file}", str(f)) for a in argv]) == status
+    f, x = _plain_files(tmp_path)
+    assert main(_argv(argv, f, x)) == status
     err = capsys.readouterr().err
     assert re.search(message, err), err
-    assert f.read_text() == "x"
+    assert f.read_text() == "x" and x.read_text() == "x"
 
 
 @pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root can write to a read-only folder")
@@ -906,19 +935,6 @@ def _cell(s: str) -> str:
     return s.replace("|", "\\|")
 
 
-BUG_ROWS = [
-    (
-        "`rotation4d_from_homogeneous(homogeneous(eye(3), (nan, 0, 0)))` (also `oo`)",
-        lambda: rotation4d_from_homogeneous(homogeneous(sp.eye(3), (sp.nan, 0, 0))),
-        "test_f_refuses_a_nan_translation",
-    ),
-    (
-        "`cayley_factor(S)`, S complex with an orthogonal real part (`s_12 = 1e-3j`)",
-        lambda: cayley_factor(_with(np.eye(4, dtype=complex), (0, 1), 1e-3j)),
-        "test_cayley_refuses_complex_float_input",
-    ),
-]
-
 BUILD_ROWS = [
     (
         "`--check` against a folder that does not exist",
@@ -968,15 +984,18 @@ FOOTER = """
 ## Package bugs found by these tests (all fixed)
 
 1. `check_homogeneous` did not look at the translation column: a NaN or infinite translation passed the map F.
-   Now: `ValueError: homogeneous transform has a NaN or infinite entry at (1, 4): nan`.
+   Now: `ValueError: homogeneous transform has a NaN or infinite entry at (1, 4): nan`
+   (`test_refused[F-nan-translation]`, `test_refused[F-oo-translation]`).
 2. `cayley_factor` admitted complex float arrays (the imaginary part was dropped with a warning). Now:
-   `TypeError: complex entries: a 4D rotation is a real matrix`.
+   `TypeError: complex entries: a 4D rotation is a real matrix` (`test_refused[cayley-complex-float]`).
 3. `write_outputs` moved the finished files into DIR one by one; an `OSError` mid-way left a half-replaced
-   folder. Now every replaced file is backed up first and put back on failure.
+   folder. Now every replaced file is backed up first and put back on failure
+   (`test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were`).
 4. `--out afile/sub` with `afile` a regular file (execute bit set) proved every claim before failing with
-   `[Errno 17]`; now refused up front, exit 2: `cannot write to afile/sub: afile is not a folder`.
+   `[Errno 17]`; now refused up front, exit 2: `cannot write to afile/sub: afile is not a folder`
+   (`test_cli_refuses[out-under-an-executable-file]`).
 5. `cayley_factor(..., tol=-1)` refused the identity as "not orthogonal"; now `ValueError: tol must be a
-   number >= 0, got -1`.
+   number >= 0, got -1` (`test_refused[cayley-negative-tol]`).
 """
 
 
@@ -991,10 +1010,9 @@ def markdown_table() -> str:
         out.append(f"| numeric: {_cell(c.what)} | {_cell(_outcome(c.call))} | `test_numeric_refused[{c.id}]` |")
     out += ["", "## Command line (`build_paper_tables.py`)\n", "| input tried | what it gets | test |", "|---|---|---|"]
     with tempfile.TemporaryDirectory() as tmp:
-        f = Path(tmp) / "afile"
-        f.write_text("x")
+        f, x = _plain_files(Path(tmp))
         for cid, argv, _, _ in CLI_CASES:
-            real = [a.replace("{file}", str(f)) for a in argv]
+            real = _argv(argv, f, x)
             shown = " ".join(a.replace(str(tmp), "TMP") for a in real)
             got = _cli_outcome(real).replace(str(tmp), "TMP")
             out.append(f"| `build_paper_tables.py {_cell(shown)}` | {_cell(got)} | `test_cli_refuses[{cid}]` |")
@@ -1005,10 +1023,6 @@ def markdown_table() -> str:
     out += ["", "## A failed build leaves earlier outputs as they were\n", "| what fails | what it gets | test |"]
     out.append("|---|---|---|")
     out += [f"| {_cell(a)} | {_cell(b)} | `{c}` |" for a, b, c in BUILD_ROWS]
-    out += ["", "## Found by these tests, and fixed\n"]
-    out += ["| input tried | what it gets | test |", "|---|---|---|"]
-    for what, call, test in BUG_ROWS:
-        out.append(f"| {_cell(what)} | {_cell(_outcome(call))} | `{test}` |")
     return "\n".join(out) + "\n" + FOOTER
 
 
