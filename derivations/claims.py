@@ -40,6 +40,7 @@ __all__ = [
     "Outcome",
     "Record",
     "STATUSES",
+    "REPORT_FIELDS",
     "claim",
     "registry",
     "verify",
@@ -49,6 +50,9 @@ __all__ = [
 ]
 
 STATUSES = ("verified", "erratum", "definition", "failed")
+
+#: The fields of each claim in report.json, as issue 3 specifies them.
+REPORT_FIELDS = ("label", "section", "title", "status", "method", "seconds", "printed_latex", "derived_latex", "note")
 
 #: The section modules, in the paper's order; importing one registers its claims.
 SECTION_MODULES = (

@@ -13,7 +13,7 @@ import pytest
 
 from derivations import build
 from derivations.build import main, render
-from derivations.claims import Record
+from derivations.claims import REPORT_FIELDS, Record
 from derivations.latex import FRAGMENT_ORDER
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -42,17 +42,7 @@ def test_report_has_the_promised_shape(files, records):
     assert set(report) == {"paper", "generated_by", "claims", "summary"}
     assert len(report["claims"]) == len(records)
     for c in report["claims"]:
-        assert {
-            "label",
-            "section",
-            "title",
-            "status",
-            "method",
-            "seconds",
-            "printed_latex",
-            "derived_latex",
-            "note",
-        } <= set(c)
+        assert set(REPORT_FIELDS) <= set(c)
         assert c["status"] in ("verified", "erratum", "definition", "failed")
     s = report["summary"]
     assert s["failed"] == 0 and s["verified"] + s["erratum"] + s["definition"] == len(records)

@@ -11,7 +11,7 @@ import re
 
 import pytest
 
-from derivations.claims import STATUSES, labels, registry, select, summary, verify
+from derivations.claims import REPORT_FIELDS, STATUSES, labels, registry, select, summary, verify
 
 CLAIMS = registry()
 
@@ -77,17 +77,7 @@ def test_records_carry_what_the_report_needs(records):
         assert rec.section in ("II", "III", "IV", "V", "VI", "VII", "Appendix")
         assert rec.method and rec.method != "error"
         assert rec.seconds >= 0
-        assert set(rec.as_json()) >= {
-            "label",
-            "section",
-            "title",
-            "status",
-            "method",
-            "seconds",
-            "printed_latex",
-            "derived_latex",
-            "note",
-        }
+        assert set(rec.as_json()) >= set(REPORT_FIELDS)
 
 
 def test_unknown_label_is_refused_with_the_label_named():
