@@ -36,8 +36,9 @@ Survivors are listed with their description; a survivor in ``EQUIVALENT`` is pri
 equivalent (a listed mutant that is killed is reported as a wrong explanation and fails the run).  Exit status
 0 when killed / total >= 95 % and every survivor is explained, 1 otherwise, 2 for bad arguments.
 
-Expected run time here (2 cores, 2 workers): about 12-25 s per mutant (the session fixture proves every claim
-once), so roughly 30-45 minutes for the ~270 mutants; ``--only`` runs a subset.  See docs/mutation.md.
+Expected run time here (2 cores, 2 workers): 316 mutants in about 27 minutes (median 9 s per mutant, up to
+~45 s for one that survives until the golden comparison; a mutant that stops the package from importing dies
+in ~1 s); the unmutated baseline takes ~16 s.  ``--only`` runs a subset.  Figures: docs/mutation.md.
 """
 
 from __future__ import annotations
