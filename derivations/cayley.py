@@ -274,7 +274,7 @@ def _factor_exact(s: ImmutableMatrix, how: tuple[int, int] | str) -> CayleyFacto
             break
         if isinstance(how, tuple):
             raise ValueError(f"pivot row i = {i + 1}: l_{i} is {'zero' if nz else 'not provably nonzero'}")
-    else:  # pragma: no cover - (4) guarantees a nonzero l_i for a rotation
+    else:  # no row provably nonzero: (4) forbids it for a numeric rotation, undecidable symbolic input lands here
         raise ValueError("no row with l_{i-1} provably nonzero")
     li = _tidy(sp.sqrt(sq))  # (63), positive root
     rr = [_tidy(p[i, j] / li) for j in range(4)]  # (64)
