@@ -2,15 +2,20 @@
 
 A claim is registered by a section module with :func:`claim`.  Its check
 function derives the claim from the definitions (using the core), reads the
-printed form (from :mod:`derivations.printed`), and returns an
-:class:`Outcome`: the derived object, the *support* proofs that the derivation
-itself holds, and the *comparison* of derived against printed.
+printed forms (resolved by the runner from the manuscript and passed in as a
+:class:`~derivations.paper.forms.PrintedForms`), and returns an :class:`Outcome`:
+the derived object, the ``checks`` that the derivation itself holds, and the
+``against_print`` comparisons of derived against printed.
 
 Status, decided here and nowhere else:
 
-``failed``      a support proof does not hold, or the check raised: the toolkit's bug;
-``definition``  a definition (its ``kind``), whose stated checks all hold;
-``erratum``     the derivation holds and the printed form differs (both kept, with the correction);
+``failed``      a check of the derivation does not hold, the check raised, a comparison was made for a
+                claim with no printed form, or printed and derived were neither proved equal nor
+                shown different (undecided): the toolkit's problem, never the paper's;
+``unread``      a printed form is missing from the manuscript or cannot be read (the reason is kept);
+``definition``  a definition (its ``kind``): its checks hold and its printed form reads as derived;
+``erratum``     the derivation holds and the printed form differs, shown by an exact counterexample
+                (both forms kept, with the correction);
 ``verified``    the derivation holds and equals the printed form.
 
 Each claim also declares the status it is expected to reach (``expect``); the
@@ -31,13 +36,21 @@ import sys
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import dataclass, field
+from pathlib import Path
 from typing import Any
 
-from .proof import Proof
+from .counterexample import find_counterexample
+from .paper import Item, Manuscript, UnreadError, read_manuscript, shipped
+from .paper.forms import PrintedForms
+from .proof import Proof, prove_equal
 
 __all__ = [
     "Claim",
+    "Comparison",
     "Outcome",
+    "all_of",
+    "compare",
+    "up_to_sign",
     "Record",
     "STATUSES",
     "REPORT_FIELDS",
@@ -49,10 +62,21 @@ __all__ = [
     "SECTION_MODULES",
 ]
 
-STATUSES = ("verified", "erratum", "definition", "failed")
+STATUSES = ("verified", "erratum", "definition", "unread", "failed")
 
-#: The fields of each claim in report.json, as issue 3 specifies them.
-REPORT_FIELDS = ("label", "section", "title", "status", "method", "seconds", "printed_latex", "derived_latex", "note")
+#: The fields of each claim in report.json.
+REPORT_FIELDS = (
+    "label",
+    "section",
+    "title",
+    "status",
+    "method",
+    "seconds",
+    "printed_latex",
+    "derived_latex",
+    "note",
+    "counterexample",
+)
 
 #: The section modules, in the paper's order; importing one registers its claims.
 SECTION_MODULES = (
@@ -67,35 +91,148 @@ SECTION_MODULES = (
 
 
 @dataclass
+class Comparison:
+    """Derived versus printed, decided exactly: the proof, and both sides kept for a counterexample.
+
+    Made by :func:`compare`; ``printed`` and ``derived`` are the objects compared, ``options`` the
+    keyword arguments of :func:`~derivations.proof.prove_equal` (constraints, angles, small).
+    """
+
+    proof: Proof
+    printed: Any
+    derived: Any
+    options: dict[str, Any] = field(default_factory=dict)
+    counterexample: dict[str, Any] | None = None
+
+    @property
+    def holds(self) -> bool:
+        return self.proof.holds
+
+    @property
+    def method(self) -> str:
+        return self.proof.method
+
+    @property
+    def where(self) -> Any:
+        return self.proof.where
+
+    @property
+    def residual(self) -> Any:
+        return self.proof.residual
+
+
+def compare(printed: Any, derived: Any, method: str, **options: Any) -> Comparison:
+    """The printed form against the derived one, by ``method`` (see :func:`~derivations.proof.prove_equal`).
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> compare(x**2 - 1, (x - 1) * (x + 1), "expand").holds
+    True
+    """
+    return Comparison(prove_equal(printed, derived, method, **options), printed, derived, options)
+
+
+def all_of(*proofs: Proof) -> Proof:
+    """One proof that holds when every one of ``proofs`` holds, reporting the first that does not.
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> p = all_of(prove_equal(x, x, "expand"), prove_equal(x, x + 1, "expand"), prove_equal(1, 1, "expand"))
+    >>> p.holds, p.detail
+    (False, 'part 2 of 3 does not hold')
+    """
+    if not proofs:
+        raise ValueError("all_of needs at least one proof")
+    for k, p in enumerate(proofs):
+        if not p.holds:
+            return Proof(
+                False,
+                p.method,
+                residual=p.residual,
+                where=p.where,
+                detail=f"part {k + 1} of {len(proofs)} does not hold",
+            )
+    methods = ", ".join(dict.fromkeys(p.method for p in proofs))
+    return Proof(
+        True,
+        proofs[0].method if len(set(p.method for p in proofs)) == 1 else proofs[0].method,
+        detail=f"all {len(proofs)} parts hold ({methods})",
+    )
+
+
+def up_to_sign(lhs: Any, rhs: Any, method: str, **options: Any) -> tuple[Proof, int]:
+    """lhs == rhs or lhs == -rhs (the double cover: Cayley's factors are unique up to (l, r) -> (-l, -r)).
+
+    Returns the proof and the sign that holds (+1 or -1; +1 with the failing proof when neither does).
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> up_to_sign([x, 1], [-x, -1], "expand")[1]
+    -1
+    """
+    same = prove_equal(lhs, rhs, method, **options)
+    if same.holds:
+        return same, 1
+    opposite = prove_equal(lhs, _negate(rhs), method, **options)
+    if opposite.holds:
+        return Proof(True, opposite.method, detail="equal with the opposite sign (the double cover)"), -1
+    return same, 1
+
+
+def _negate(x: Any) -> Any:
+    if isinstance(x, (list, tuple)):
+        return type(x)(_negate(v) for v in x)
+    return -x
+
+
+@dataclass
 class Outcome:
     """What a check returns.
 
-    ``support``: proofs that the derivation holds (each must hold).
-    ``comparison``: derived versus printed (None when nothing is printed to compare).
-    ``printed``: the printed form as read, for display.
-    ``correction``: for an erratum, what the printed form should read.
+    ``checks``: proofs that the derivation itself holds (any failure: status ``failed``).
+    ``against_print``: comparisons of derived with printed (any failure: ``erratum``, with a counterexample);
+    refused when the claim has no printed form.
+    ``printed``: the printed form as read, for display.  ``correction``: for an erratum, what it should read.
     """
 
     derived: Any
-    support: list[Proof] = field(default_factory=list)
-    comparison: Proof | None = None
+    checks: list[Proof] = field(default_factory=list)
+    against_print: list[Comparison] = field(default_factory=list)
     printed: Any = None
     note: str = ""
     correction: str = ""
 
+    def __post_init__(self) -> None:
+        if isinstance(self.checks, Proof):
+            self.checks = [self.checks]
+        if isinstance(self.against_print, Comparison):
+            self.against_print = [self.against_print]
+        for c in self.against_print:
+            if not isinstance(c, Comparison):
+                raise TypeError(f"against_print takes comparisons made by compare(), got {type(c).__name__}")
+        for p in self.checks:
+            if not isinstance(p, Proof):
+                raise TypeError(f"checks takes proofs, got {type(p).__name__}")
+
 
 @dataclass(frozen=True)
 class Claim:
-    """A registered claim of the paper."""
+    """A registered claim of the paper: its check receives the printed forms of ``printed_keys``."""
 
     id: str
     label: str
     section: str
     title: str
-    printed_key: str | None
-    check: Callable[[], Outcome]
+    printed_keys: tuple[str, ...]
+    check: Callable[[PrintedForms], Outcome]
     kind: str  # "identity" or "definition"
     expect: str
+    no_print: str = ""
+
+    @property
+    def printed_key(self) -> str | None:
+        """The first printed key (None for a claim with no printed form)."""
+        return self.printed_keys[0] if self.printed_keys else None
 
 
 @dataclass
@@ -116,6 +253,10 @@ class Record:
     derived: Any = field(default=None, repr=False)
     printed: Any = field(default=None, repr=False)
     residual: str = ""
+    counterexample: dict[str, Any] | None = None
+    printed_keys: tuple[str, ...] = ()
+    no_print: str = ""
+    comparisons: int = 0
     _derived_latex: str | None = field(default=None, repr=False)
 
     @property
@@ -141,6 +282,7 @@ class Record:
             "derived_latex": self.derived_latex,
             "note": self.note,
             "correction": self.correction,
+            "counterexample": self.counterexample,
         }
 
 
@@ -153,14 +295,16 @@ def claim(
     label: str,
     section: str,
     title: str,
-    printed: str | None = None,
+    printed: str | tuple[str, ...] | None = None,
     kind: str = "identity",
     expect: str | None = None,
-) -> Callable[[Callable[[], Outcome]], Callable[[], Outcome]]:
+    no_print: str = "",
+) -> Callable[[Callable[[PrintedForms], Outcome]], Callable[[PrintedForms], Outcome]]:
     """Register a check function as a claim of the paper.
 
-    ``printed`` names the key of the printed form: ``"DISPLAYS:(23)"``,
-    ``"TABLES:(12)"``, ``"TABLE_ROWS:Table I R_x"`` or ``"INLINE:det (50)"``.
+    ``printed`` names the printed form(s) the check receives: ``"(23)"`` (a numbered display or table) or
+    the name of an unnumbered form in :data:`derivations.paper.LOCATORS` (``"K1"``, ``"Table I R_x"``,
+    ``"det (50)"``), or a tuple of them.  A claim with no printed form says why in ``no_print``.
     """
     if kind not in ("identity", "definition"):
         raise ValueError(f"kind must be 'identity' or 'definition', got {kind!r}")
@@ -168,11 +312,14 @@ def claim(
         expect = "definition" if kind == "definition" else "verified"
     if expect not in STATUSES:
         raise ValueError(f"expect must be one of {STATUSES}, got {expect!r}")
+    keys = (printed,) if isinstance(printed, str) else tuple(printed or ())
+    if not keys and not no_print:
+        raise ValueError(f"claim {id!r} has no printed form: say why with no_print=")
 
-    def deco(fn: Callable[[], Outcome]) -> Callable[[], Outcome]:
+    def deco(fn: Callable[[PrintedForms], Outcome]) -> Callable[[PrintedForms], Outcome]:
         if id in _REGISTRY:
             raise ValueError(f"claim id {id!r} registered twice")
-        _REGISTRY[id] = Claim(id, label, section, title, printed, fn, kind, str(expect))
+        _REGISTRY[id] = Claim(id, label, section, title, keys, fn, kind, str(expect), no_print)
         return fn
 
     return deco
@@ -197,18 +344,14 @@ def labels() -> list[str]:
     return list(seen)
 
 
-def printed_latex(key: str | None) -> str | None:
-    """The verbatim printed string for a claim's printed key."""
-    if key is None:
+def _printed_latex(items: list[Item]) -> str | None:
+    """The verbatim printed text of a claim's first form (a table as its rows of cells), for the report."""
+    if not items:
         return None
-    from . import printed
-
-    where, _, name = key.partition(":")
-    data = getattr(printed, where)
-    value = data[name]
-    if isinstance(value, tuple):  # a table: rows of cells
-        return "\n".join("\t".join(row) for row in value)
-    return value
+    it = items[0]
+    if it.kind == "table":
+        return "\n".join("\t".join(row) for row in it.cells)
+    return it.text
 
 
 def _latex(obj: Any) -> str:
@@ -217,40 +360,63 @@ def _latex(obj: Any) -> str:
     return derived_latex(obj)
 
 
-def run_claim(c: Claim) -> Record:
-    """Prove one claim and make its record (never raises for a failing claim)."""
+def _status(c: Claim, out: Outcome) -> tuple[str, str, dict[str, Any] | None]:
+    """(status, residual, counterexample) from a check's outcome: the one status policy."""
+    bad = [p for p in out.checks if not p.holds]
+    if bad:
+        p = bad[0]
+        return "failed", f"a check of the derivation ({p.method}) fails at {p.where}: {p.residual}", None
+    if out.against_print and not c.printed_keys:
+        return "failed", "compared with the printed form, but the claim declares none (comparison refused)", None
+    if c.printed_keys and not out.against_print and c.kind != "definition":
+        return "failed", "reads a printed form but compares nothing with it", None
+    wrong = [cmp for cmp in out.against_print if not cmp.holds]
+    if not wrong:
+        return ("definition" if c.kind == "definition" else "verified"), "", None
+    cmp = wrong[0]
+    residual = f"differs at {cmp.where}: {cmp.residual}"
+    cex = cmp.counterexample or find_counterexample(cmp)
+    if cex is None:
+        return (
+            "failed",
+            f"printed and derived were not proved equal at {cmp.where}, and no point where they differ was "
+            "found: undecided, so neither verified nor erratum",
+            None,
+        )
+    return "erratum", residual, cex
+
+
+def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
+    """Prove one claim against the printed forms of ``manuscript`` (default: the shipped transcription).
+
+    Never raises for a failing claim: a missing or unreadable printed form gives ``unread``, a check
+    that raises gives ``failed``.
+    """
+    m = manuscript if manuscript is not None else shipped()
     start = time.perf_counter()
     note = correction = residual = ""
-    derived = printed_obj = None
+    derived = printed_obj = cex = None
+    method = "none"
+    compared = 0
+    items: list[Item] = []
     try:
-        out = c.check()
+        items = [m.resolve(k) for k in c.printed_keys]
+        out = c.check(PrintedForms(c.printed_keys, items))
         derived, printed_obj = out.derived, out.printed
         note, correction = out.note, out.correction
-        methods = [p.method for p in out.support] + ([out.comparison.method] if out.comparison is not None else [])
+        methods = [p.method for p in out.checks] + [cmp.method for cmp in out.against_print]
         method = ", ".join(dict.fromkeys(methods)) or "none"
-        bad = [p for p in out.support if not p.holds]
-        if bad:
-            status = "failed"
-            residual = f"support proof ({bad[0].method}) fails at {bad[0].where}: {bad[0].residual}"
-        elif c.kind == "definition":
-            status = "definition"
-            if out.comparison is not None and not out.comparison.holds:
-                status = "failed"
-                residual = f"definition differs from the printed form at {out.comparison.where}"
-        elif out.comparison is None:
-            status = "verified"
-        elif out.comparison.holds:
-            status = "verified"
-        else:
-            status = "erratum"
-            residual = f"differs at {out.comparison.where}: {out.comparison.residual}"
-            if not correction:
-                correction = "the printed form should read as derived"
+        compared = len(out.against_print)
+        status, residual, cex = _status(c, out)
+        if status == "erratum" and not correction:
+            correction = "the printed form should read as derived"
+    except UnreadError as exc:
+        status, residual = "unread", str(exc)
     except Exception as exc:  # a check that raises is a failed claim, reported, not a crash
         status, method = "failed", "error"
         residual = f"{type(exc).__name__}: {exc}"
     seconds = time.perf_counter() - start
-    if residual and status in ("erratum", "failed"):
+    if residual and status in ("erratum", "failed", "unread"):
         note = (note + " " if note else "") + f"[{residual}]"
     return Record(
         id=c.id,
@@ -260,22 +426,27 @@ def run_claim(c: Claim) -> Record:
         status=status,
         method=method,
         seconds=seconds,
-        printed_latex=printed_latex(c.printed_key),
+        printed_latex=_printed_latex(items),
         note=note,
         correction=correction,
         expect=c.expect,
         derived=derived,
         printed=printed_obj,
         residual=residual,
+        counterexample=cex,
+        printed_keys=c.printed_keys,
+        no_print=c.no_print,
+        comparisons=compared,
     )
 
 
-def select(wanted: Iterable[str] | None) -> list[Claim]:
-    """Claims whose label or id is in ``wanted`` (all if None); ValueError naming unknown labels."""
+def select(wanted: str | Iterable[str] | None) -> list[Claim]:
+    """Claims whose label or id is in ``wanted`` (one label, several, or all if None); ValueError naming
+    unknown labels."""
     claims = registry()
     if wanted is None:
         return claims
-    wanted = list(wanted)
+    wanted = [wanted] if isinstance(wanted, str) else list(wanted)
     known = {c.label for c in claims} | {c.id for c in claims}
     unknown = [w for w in wanted if w not in known]
     if unknown:
@@ -286,17 +457,36 @@ def select(wanted: Iterable[str] | None) -> list[Claim]:
     return [c for c in claims if c.label in wanted or c.id in wanted]
 
 
-def verify(label: str) -> list[Record]:
+def manuscript_of(paper: str | os.PathLike[str] | Manuscript | None) -> Manuscript:
+    """The manuscript a run checks: the shipped transcription (None), a path, a text, or a Manuscript."""
+    if paper is None:
+        return shipped()
+    if isinstance(paper, Manuscript):
+        return paper
+    if isinstance(paper, os.PathLike):
+        return read_manuscript(Path(paper))
+    if isinstance(paper, str):
+        if "\n" in paper or "$" in paper or "\\" in paper:
+            return read_manuscript(paper)
+        return read_manuscript(Path(paper))
+    raise TypeError(f"paper must be a path, the manuscript's text or a Manuscript, got {type(paper).__name__}")
+
+
+def verify(label: str, paper: str | os.PathLike[str] | Manuscript | None = None) -> list[Record]:
     """Prove the claims with this label (or id).
 
     >>> verify("(14)")[0].status
     'verified'
     """
-    return [run_claim(c) for c in select([label])]
+    m = manuscript_of(paper)
+    return [run_claim(c, m) for c in select([label])]
+
+
+_WORKER_MANUSCRIPT: Manuscript | None = None
 
 
 def _run_by_id(claim_id: str) -> Record:
-    return run_claim(_REGISTRY[claim_id])
+    return run_claim(_REGISTRY[claim_id], _WORKER_MANUSCRIPT)
 
 
 def default_jobs(n_claims: int) -> int:
@@ -314,21 +504,30 @@ def default_jobs(n_claims: int) -> int:
 
 
 def verify_all(
-    labels: Iterable[str] | None = None,
+    labels: str | Iterable[str] | None = None,
     progress: Callable[[Record], None] | None = None,
     jobs: int | None = None,
+    paper: str | os.PathLike[str] | Manuscript | None = None,
 ) -> list[Record]:
     """Prove every claim (or those labelled), in the paper's order, calling ``progress(record)`` after each.
 
+    ``paper`` is the manuscript checked: None for the shipped transcription, a path (Markdown as
+    extracted, or LaTeX), the manuscript's text, or a :class:`~derivations.paper.Manuscript`.
     ``jobs`` worker processes share the claims (default :func:`default_jobs`); the records, their
     order and everything derived are the same for any ``jobs``.
+
+    >>> [r.status for r in verify_all("(23)")]
+    ['verified']
     """
+    global _WORKER_MANUSCRIPT
     claims = select(labels)
+    m = manuscript_of(paper)
     jobs = default_jobs(len(claims)) if jobs is None else max(1, int(jobs))
     out: list[Record] = []
     if jobs == 1:
-        results: Iterable[Record] = (run_claim(c) for c in claims)
+        results: Iterable[Record] = (run_claim(c, m) for c in claims)
     else:
+        _WORKER_MANUSCRIPT = m  # inherited by the forked workers
         pool = multiprocessing.get_context("fork").Pool(jobs)
         results = pool.imap(_run_by_id, [c.id for c in claims], chunksize=1)
     try:

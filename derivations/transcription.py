@@ -1,4 +1,4 @@
-"""Reading the printed forms of :mod:`derivations.printed` as sympy objects.
+"""Reading the printed forms of a manuscript (:mod:`derivations.paper`) as sympy objects.
 
 The paper's LaTeX is read by a small, strict reader for the subset it uses:
 bold units (``\\mathbf{A}_1`` -> the noncommutative unit A1), pmatrix/bmatrix,
@@ -41,7 +41,7 @@ from sympy.parsing.sympy_parser import (
 from .algebra import basis_by_name
 from .algebra import l as L_SYMS
 from .algebra import r as R_SYMS
-from .dual import eps
+from .dual import eps, truncate
 
 __all__ = [
     "real_symbol",
@@ -140,7 +140,7 @@ def _to_python(latex: str) -> str:
     return s
 
 
-def read(latex: str) -> Any:
+def read(latex: str, _placeholders: dict[str, sp.Symbol] | None = None) -> Any:
     r"""Read one printed expression (no top-level '='): scalar, unit expression or Matrix.
 
     >>> read(r"\frac{1}{\sqrt{t^2 + 1}} \begin{pmatrix} 1 & -t \\ t & 1 \end{pmatrix}")[0, 1]
@@ -156,11 +156,41 @@ def read(latex: str) -> Any:
     local.update(PLACEHOLDERS)
     local.update(SYMBOLS)
     local["varepsilon"] = eps
+    local.update(_placeholders or {})
     try:
         value = parse_expr(py, local_dict=local, transformations=_TRANSFORMS)
     except (SyntaxError, TypeError, sp.SympifyError, TokenError) as exc:
         raise ValueError(f"cannot read printed LaTeX {latex!r} (as {py!r}): {exc}") from None
     return _realify(value)
+
+
+def read_with(latex: str, names: dict[str, Any], *, dual: bool = False) -> Any:
+    r"""Read a printed expression in which the LaTeX tokens ``names`` stand for given values (kept in order).
+
+    Each token (matched literally, longest first) becomes a noncommutative placeholder, so the printed
+    order of a product is kept; the placeholders and the units are then replaced by their values.  A
+    token mapped to ``""`` is dropped (e.g. the ellipsis of a product once its last factor is named).
+    With ``dual=True`` every product is reduced modulo eps**2 as it is formed (dual matrices).
+
+    >>> import sympy as sp
+    >>> X = sp.Matrix([[0, 1], [1, 0]])
+    >>> read_with(r"\mathbf{R}^L \mathbf{R}^L", {r"\mathbf{R}^L": X})
+    Matrix([
+    [1, 0],
+    [0, 1]])
+    """
+    text = latex
+    values: dict[sp.Symbol, Any] = {}
+    for k, token in enumerate(sorted(names, key=len, reverse=True)):
+        if names[token] == "":
+            text = text.replace(token, " ")
+            continue
+        ph = sp.Symbol(f"Placeholder{chr(65 + k // 26)}{chr(65 + k % 26)}", commutative=False)
+        if token in text:
+            text = text.replace(token, f" {ph.name} ")
+            values[ph] = names[token]
+    value = read(text, _placeholders={ph.name: ph for ph in values})
+    return evaluate_units(value, symbols=values, dual=dual)
 
 
 def _realify(value: Any) -> Any:
@@ -258,7 +288,9 @@ def split_top(latex: str, sep: str = "=") -> list[str]:
     return parts
 
 
-def evaluate_units(expr: Any, extra: dict[str, Any] | None = None) -> Any:
+def evaluate_units(
+    expr: Any, extra: dict[str, Any] | None = None, symbols: dict[sp.Symbol, Any] | None = None, dual: bool = False
+) -> Any:
     """Replace the noncommutative units by their matrices, keeping the printed order of products.
 
     >>> evaluate_units(read(r"\\mathbf{A}_1^2")) == -evaluate_units(read(r"\\mathbf{I}"))
@@ -268,10 +300,21 @@ def evaluate_units(expr: Any, extra: dict[str, Any] | None = None) -> Any:
     table = {UNITS[k if k != "0" else "Zero"]: v for k, v in mats.items()}
     for name, value in (extra or {}).items():
         table[PLACEHOLDERS[name]] = value
+    table.update(symbols or {})
 
     def ev(e: Any) -> Any:
         if isinstance(e, sp.MatrixBase):
-            return sp.ImmutableMatrix(e)
+            if not any(x.free_symbols & set(table) for x in e if isinstance(x, sp.Basic)):
+                return sp.ImmutableMatrix(e)
+            cells = [[ev(e[i, j]) for j in range(e.shape[1])] for i in range(e.shape[0])]
+            if not any(isinstance(c, sp.MatrixBase) for row in cells for c in row):
+                return sp.ImmutableMatrix(cells)
+            # a block matrix such as (R t; 0^T 1): scalars are 1 x 1 blocks
+            blocks = [[c if isinstance(c, sp.MatrixBase) else sp.Matrix([[c]]) for c in row] for row in cells]
+            try:
+                return sp.ImmutableMatrix(sp.BlockMatrix(blocks).as_explicit())
+            except ValueError as exc:
+                raise ValueError(f"the blocks of {e} do not fit together: {exc}") from None
         if e in table:
             return table[e]
         if not isinstance(e, sp.Basic) or not (e.free_symbols & set(table)):
@@ -286,11 +329,16 @@ def evaluate_units(expr: Any, extra: dict[str, Any] | None = None) -> Any:
             out = sp.Integer(1)
             for a in e.args:  # nc args keep their printed order
                 out = out * ev(a)
+                if dual:
+                    out = truncate(out)
             return out
         if isinstance(e, sp.Pow):
             base = ev(e.base)
-            n = int(e.exp)
-            return base**n
+            if isinstance(base, sp.MatrixBase):
+                if not e.exp.is_Integer:
+                    raise ValueError(f"cannot raise a matrix to the power {e.exp} in {e}")
+                return base ** int(e.exp)
+            return base**e.exp
         raise ValueError(f"cannot evaluate units in {e}")
 
     v = ev(expr)
@@ -311,8 +359,8 @@ def pmatrices(latex: str) -> list[str]:
 def read_table(rows: tuple[tuple[str, ...], ...]) -> dict[tuple[str, str], Any]:
     """A product table as {(row unit, column unit): printed entry}, entries as unit expressions.
 
-    >>> from derivations.printed import TABLES
-    >>> read_table(TABLES["(12)"])[("A1", "A2")]
+    >>> from derivations.paper import shipped
+    >>> read_table(shipped().resolve("(12)").cells)[("A1", "A2")]
     A3
     """
     header = [str(read(c)) for c in rows[0][1:]]

@@ -1,4 +1,4 @@
-"""Small helpers shared by the section modules: reading printed forms and comparing."""
+"""Small helpers shared by the section modules."""
 
 from __future__ import annotations
 
@@ -7,21 +7,21 @@ from typing import Any
 import sympy as sp
 from sympy import ImmutableMatrix
 
-from .. import printed
 from ..algebra import l, r
-from ..claims import Outcome
+from ..claims import Comparison, Outcome, all_of, compare, up_to_sign
+from ..paper.forms import PrintedForms
 from ..proof import Proof, prove_equal
-from ..transcription import evaluate_units, pieces, pmatrices, read
+from ..transcription import evaluate_units
 
 __all__ = [
-    "display",
-    "member",
-    "members",
-    "matrices_of",
-    "units",
+    "Comparison",
     "Outcome",
+    "PrintedForms",
     "Proof",
+    "all_of",
+    "compare",
     "prove_equal",
+    "up_to_sign",
     "l",
     "r",
     "unit_norm_l",
@@ -29,6 +29,7 @@ __all__ = [
     "sym",
     "syms",
     "mat",
+    "units",
 ]
 
 unit_norm_l = sum(x**2 for x in l) - 1  # (4)
@@ -44,26 +45,6 @@ def sym(name: str) -> sp.Symbol:
 
 def syms(*names: str) -> tuple[sp.Symbol, ...]:
     return tuple(sym(x) for x in names)
-
-
-def display(key: str) -> str:
-    return printed.DISPLAYS[key]
-
-
-def members(key: str) -> list[str]:
-    """The '='-separated members of the printed display ``key``."""
-    return pieces(display(key))
-
-
-def member(key: str, index: int, *, evaluate: bool = True) -> Any:
-    """Member ``index`` of display ``key``, read (and its units evaluated to matrices)."""
-    value = read(members(key)[index])
-    return evaluate_units(value) if evaluate else value
-
-
-def matrices_of(text: str) -> list[ImmutableMatrix]:
-    """Every pmatrix of a printed string, read."""
-    return [ImmutableMatrix(read(m)) for m in pmatrices(text)]
 
 
 def units(value: Any) -> Any:

@@ -23,9 +23,9 @@ from ..motions import (
     translation_along,
 )
 from ..motions import rotation4d_from_homogeneous as F
-from ..printed import INLINE
-from ..transcription import evaluate_units, pieces, read
-from ._common import Outcome, member, members, prove_equal, sym, syms
+from ..paper import UnreadError
+from ..transcription import evaluate_units
+from ._common import Outcome, PrintedForms, compare, prove_equal, sym, syms
 
 SEC = "VII"
 theta, d, q, delta = sym("theta"), sym("d"), sym("q"), sym("delta")
@@ -43,38 +43,49 @@ def _rodrigues(axis: tuple, cos_: sp.Expr, sin_: sp.Expr) -> ImmutableMatrix:
     return ImmutableMatrix(rotation_about_axis(axis, theta).subs({sp.cos(theta): cos_, sp.sin(theta): sin_}))
 
 
-@claim("(43)", label="(43)", section=SEC, title="R_q(theta) = C R_p(theta) C^T for q = C p", printed="DISPLAYS:(43)")
-def _eq43() -> Outcome:
+@claim("(43)", label="(43)", section=SEC, title="R_q(theta) = C R_p(theta) C^T for q = C p", printed="(43)")
+def _eq43(p: PrintedForms) -> Outcome:
     cmat = rotation3_from_unit_quaternion(cq)
     qv = tuple(sp.expand(x) for x in (ImmutableMatrix(cmat[:3, :3]) * sp.Matrix(pv)))
-    lhs = _rodrigues(qv, C_, S_)
-    rhs = ImmutableMatrix(cmat * _rodrigues(pv, C_, S_) * cmat.T)
+    rq, rp = _rodrigues(qv, C_, S_), _rodrigues(pv, C_, S_)
+    names = {
+        r"\mathbf{R}_{\mathbf{q}}(\theta)": rq,
+        r"\mathbf{R}_{\mathbf{p}}(\theta)": rp,
+        r"\mathbf{C}^T": ImmutableMatrix(cmat.T),
+        r"\mathbf{C}": cmat,
+    }
+    printed = [p.read_with(k, names) for k in range(2)]
+    cons = [UNIT_C, UNIT_P, C_**2 + S_**2 - 1]
     return Outcome(
-        lhs,
-        comparison=prove_equal(lhs, rhs, "reduce", constraints=[UNIT_C, UNIT_P, C_**2 + S_**2 - 1]),
+        rq,
+        checks=[prove_equal(rq, ImmutableMatrix(cmat * rp * cmat.T), "reduce", constraints=cons)],
+        against_print=compare(printed, [rq, rq], "reduce", constraints=cons),
+        printed=printed,
         note="C from a generic unit quaternion c, p a generic unit vector; Rodrigues' formula both sides",
     )
 
 
-def _sandwich(key: str, left: bool) -> Outcome:
+def _sandwich(p: PrintedForms, left: bool) -> Outcome:
     lq = left_isoclinic(cq) if left else right_isoclinic(cq)
     cmat = rotation3_from_unit_quaternion(cq)
     qv = [sp.expand(x) for x in (ImmutableMatrix(cmat[:3, :3]) * sp.Matrix(pv))]
     units = A if left else B
-    ms = members(key)
-    printed_lhs = evaluate_units(read(ms[0]))
+    ms = p.members()
+    if len(ms) != 2 or "(" not in ms[1]:
+        raise UnreadError(f"{p[0].key}: expected (q.X) = C (p.X) C^T")
+    printed_lhs = evaluate_units(p.parse(ms[0]))
     # the right-hand side: C^L (p.A) (C^L)^T, the middle factor read from the print
-    middle = evaluate_units(read(ms[1].split(")", 1)[0].split("(", 1)[1].join("()")))
+    middle = evaluate_units(p.parse(ms[1].split(")", 1)[0].split("(", 1)[1].join("()")))
     derived = ImmutableMatrix(lq * middle * lq.T)
     qa = sum((x * u for x, u in zip(qv, units)), sp.zeros(4, 4))
     return Outcome(
         derived,
-        support=[
+        checks=[
             prove_equal(
                 lq * right_isoclinic(cq) if left else left_isoclinic(cq) * lq, cmat, "reduce", constraints=[UNIT_C]
             )
         ],
-        comparison=prove_equal(
+        against_print=compare(
             printed_lhs.subs(dict(zip(syms("q_x", "q_y", "q_z"), qv))), derived, "reduce", constraints=[UNIT_C]
         ),
         printed=printed_lhs,
@@ -83,16 +94,14 @@ def _sandwich(key: str, left: bool) -> Outcome:
     )
 
 
-@claim(
-    "(44)", label="(44)", section=SEC, title="q.A = C^L (p.A) (C^L)^T: the sandwich formula", printed="DISPLAYS:(44)"
-)
-def _eq44() -> Outcome:
-    return _sandwich("(44)", True)
+@claim("(44)", label="(44)", section=SEC, title="q.A = C^L (p.A) (C^L)^T: the sandwich formula", printed="(44)")
+def _eq44(p: PrintedForms) -> Outcome:
+    return _sandwich(p, True)
 
 
-@claim("(45)", label="(45)", section=SEC, title="q.B = C^R (p.B) (C^R)^T", printed="DISPLAYS:(45)")
-def _eq45() -> Outcome:
-    return _sandwich("(45)", False)
+@claim("(45)", label="(45)", section=SEC, title="q.B = C^R (p.B) (C^R)^T", printed="(45)")
+def _eq45(p: PrintedForms) -> Outcome:
+    return _sandwich(p, False)
 
 
 @cache
@@ -101,24 +110,22 @@ def example_m() -> ImmutableMatrix:
     return ImmutableMatrix(translation((4, -3, 7)) * rotation_y(sp.pi / 2) * rotation_z(sp.pi / 2))
 
 
-@claim(
-    "(46)", label="(46)", section=SEC, title="M = T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)", printed="DISPLAYS:(46)"
-)
-def _eq46() -> Outcome:
-    printed = ImmutableMatrix(member("(46)", 2))
+@claim("(46)", label="(46)", section=SEC, title="M = T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)", printed="(46)")
+def _eq46(p: PrintedForms) -> Outcome:
+    printed = ImmutableMatrix(p.read(2))
     return Outcome(
         example_m(),
-        comparison=prove_equal(example_m(), printed, "expand"),
+        against_print=compare(printed, example_m(), "expand"),
         printed=printed,
         note="with the right-handed R_y (+sin at (1,3)); Table I's printed R_y would give another matrix",
     )
 
 
-@claim("(47)", label="(47)", section=SEC, title="F(M), the 4D rotation of (46)", printed="DISPLAYS:(47)")
-def _eq47() -> Outcome:
-    printed = ImmutableMatrix(member("(47)", 1))
+@claim("(47)", label="(47)", section=SEC, title="F(M), the 4D rotation of (46)", printed="(47)")
+def _eq47(p: PrintedForms) -> Outcome:
+    printed = ImmutableMatrix(p.read(1))
     derived = F(example_m())
-    return Outcome(derived, comparison=prove_equal(derived, printed, "expand"), printed=printed)
+    return Outcome(derived, against_print=compare(printed, derived, "expand"), printed=printed)
 
 
 @cache
@@ -127,26 +134,24 @@ def example_factors() -> tuple[tuple, tuple]:
     return tuple(lq), tuple(rq)
 
 
-def _dual_factor_claim(key: str, left: bool) -> Outcome:
+def _dual_factor_claim(p: PrintedForms, left: bool) -> Outcome:
     lq, rq = example_factors()
     coeffs = lq if left else rq
     derived = (left_isoclinic if left else right_isoclinic)(coeffs)
-    printed_matrix = ImmutableMatrix(member(key, 1))
-    printed_quat = member(key, 2)
+    printed_matrix = ImmutableMatrix(p.read(1))
+    printed_quat = p.read(2)
     return Outcome(
         derived,
-        comparison=prove_equal([printed_matrix, printed_quat], [derived, derived], "dual"),
+        against_print=compare([printed_matrix, printed_quat], [derived, derived], "dual"),
         printed=printed_matrix,
         note=f"Cayley's factorization (appendix, pivot i = 1, j = 1) of (47) in dual arithmetic: "
         f"{'l' if left else 'r'} = ({', '.join(str(x) for x in coeffs)})",
     )
 
 
-@claim(
-    "(48)", label="(48)", section=SEC, title="Left-isoclinic factor of (47), a dual quaternion", printed="DISPLAYS:(48)"
-)
-def _eq48() -> Outcome:
-    return _dual_factor_claim("(48)", True)
+@claim("(48)", label="(48)", section=SEC, title="Left-isoclinic factor of (47), a dual quaternion", printed="(48)")
+def _eq48(p: PrintedForms) -> Outcome:
+    return _dual_factor_claim(p, True)
 
 
 @claim(
@@ -154,10 +159,10 @@ def _eq48() -> Outcome:
     label="(49)",
     section=SEC,
     title="Right-isoclinic factor of (47), a dual quaternion",
-    printed="DISPLAYS:(49)",
+    printed="(49)",
 )
-def _eq49() -> Outcome:
-    return _dual_factor_claim("(49)", False)
+def _eq49(p: PrintedForms) -> Outcome:
+    return _dual_factor_claim(p, False)
 
 
 @claim(
@@ -165,22 +170,27 @@ def _eq49() -> Outcome:
     label="(49)",
     section=SEC,
     title="M~ = M~^L M~^R with the printed quaternions",
-    printed="DISPLAYS:M tilde product",
+    printed="M tilde product",
 )
-def _m_product() -> Outcome:
-    ms = members("M tilde product")
-    printed = evaluate_units(read(ms[2]))
+def _m_product(p: PrintedForms) -> Outcome:
+    printed = p.read(2)
     return Outcome(
         printed,
-        comparison=prove_equal(truncate(printed), F(example_m()), "dual"),
+        against_print=compare(truncate(printed), F(example_m()), "dual"),
         note="the printed product, expanded modulo eps^2, is (47)",
     )
 
 
-@claim("(48)-(49) redundancy", label="(49)", section=SEC, title="(48) follows from (49) by A_i <-> B_i and eps -> -eps")
-def _redundancy() -> Outcome:
+@claim(
+    "(48)-(49) redundancy",
+    label="(49)",
+    section=SEC,
+    title="(48) follows from (49) by A_i <-> B_i and eps -> -eps",
+    no_print="a statement of the text about (48) and (49), whose displays are compared by their own claims",
+)
+def _redundancy(p: PrintedForms) -> Outcome:
     lq, rq = example_factors()
-    return Outcome(lq, comparison=prove_equal(list(lq), [sp.sympify(x).subs(eps, -eps) for x in rq], "dual"))
+    return Outcome(lq, checks=prove_equal(list(lq), [sp.sympify(x).subs(eps, -eps) for x in rq], "dual"))
 
 
 @claim(
@@ -188,29 +198,29 @@ def _redundancy() -> Outcome:
     label="(50)",
     section=SEC,
     title="The approximation of M by a near-rotation with 1/delta",
-    printed="DISPLAYS:(50)",
+    printed="(50)",
 )
-def _eq50() -> Outcome:
-    printed = ImmutableMatrix(member("(50)", 1))
+def _eq50(p: PrintedForms) -> Outcome:
+    printed = ImmutableMatrix(p.read(1))
     derived = rotation4d_approximation(example_m(), delta)
     x = sp.Symbol("x", positive=True)
     gram = (derived.T * derived).subs(delta, 1 / x)
     return Outcome(
         derived,
-        support=[prove_equal(gram, I4, "series", small=x)],
-        comparison=prove_equal(derived, printed, "expand"),
+        checks=[prove_equal(gram, I4, "series", small=x)],
+        against_print=compare(printed, derived, "expand"),
         printed=printed,
         note="(33) with eps replaced by 1/delta; orthogonal to first order in 1/delta",
     )
 
 
-@claim("det (50)", label="(50)", section=SEC, title="det of (50)", printed="INLINE:det (50)", expect="erratum")
-def _det50() -> Outcome:
+@claim("det (50)", label="(50)", section=SEC, title="det of (50)", printed="det (50)", expect="erratum")
+def _det50(p: PrintedForms) -> Outcome:
     derived = sp.expand(rotation4d_approximation(example_m(), delta).det())
-    printed = read(pieces(INLINE["det (50)"])[1])
+    printed = p.read(1)
     return Outcome(
         derived,
-        comparison=prove_equal(derived, printed, "cancel"),
+        against_print=compare(printed, derived, "cancel"),
         printed=printed,
         correction="det = 1 + 74/delta^2 (the printed 1 - 5/delta^2 is not what (50) gives; "
         "at delta = 100 the determinant is 1.0074)",
@@ -224,10 +234,9 @@ def _float_factors(pivot: tuple[int, int]) -> tuple[np.ndarray, np.ndarray]:
     return lq, rq
 
 
-@cache
-def _reproducing_pivots() -> list[tuple[int, int]]:
-    want_l = [float(x) for x in left_coefficients(member("(51)", 2))]
-    want_r = [float(x) for x in right_coefficients(member("(52)", 2))]
+def _reproducing_pivots(printed_l: object, printed_r: object) -> list[tuple[int, int]]:
+    want_l = [float(x) for x in left_coefficients(printed_l)]
+    want_r = [float(x) for x in right_coefficients(printed_r)]
     hits = []
     for i in range(1, 5):
         for j in range(1, 5):
@@ -237,30 +246,31 @@ def _reproducing_pivots() -> list[tuple[int, int]]:
     return hits
 
 
-def _delta_claim(key: str, left: bool) -> Outcome:
+def _delta_claim(p: PrintedForms, left: bool) -> Outcome:
     lq, rq = _float_factors((1, 1))
     coeffs = lq if left else rq
     mat = (left_isoclinic if left else right_isoclinic)([sp.Float(float(x)) for x in coeffs])
-    printed_matrix = ImmutableMatrix(member(key, 1))
-    printed_coeffs = (left_coefficients if left else right_coefficients)(member(key, 2))
-    hits = _reproducing_pivots()
+    printed_matrix = ImmutableMatrix(p.read(1))
+    printed_coeffs = (left_coefficients if left else right_coefficients)(p.read(2))
+    mine, other = p[0].read(2), p[1].read(2)
+    hits = _reproducing_pivots(*((mine, other) if left else (other, mine)))
     return Outcome(
         tuple(float(x) for x in coeffs),
-        comparison=prove_equal([mat, list(coeffs)], [printed_matrix, list(printed_coeffs)], "decimal", decimals=4),
+        against_print=compare([printed_matrix, list(printed_coeffs)], [mat, list(coeffs)], "decimal", decimals=4),
         printed=printed_coeffs,
         note="floats, as in the paper (delta = 100, (50) is not exactly orthogonal); pivots (i, j) of (63)-(65) that "
         f"reproduce the printed 4 decimals of both (51) and (52): {hits} (the appendix's procedure is (1, 1))",
     )
 
 
-@claim("(51)", label="(51)", section=SEC, title="Left factor of (50) at delta = 100", printed="DISPLAYS:(51)")
-def _eq51() -> Outcome:
-    return _delta_claim("(51)", True)
+@claim("(51)", label="(51)", section=SEC, title="Left factor of (50) at delta = 100", printed=("(51)", "(52)"))
+def _eq51(p: PrintedForms) -> Outcome:
+    return _delta_claim(p, True)
 
 
-@claim("(52)", label="(52)", section=SEC, title="Right factor of (50) at delta = 100", printed="DISPLAYS:(52)")
-def _eq52() -> Outcome:
-    return _delta_claim("(52)", False)
+@claim("(52)", label="(52)", section=SEC, title="Right factor of (50) at delta = 100", printed=("(52)", "(51)"))
+def _eq52(p: PrintedForms) -> Outcome:
+    return _delta_claim(p, False)
 
 
 @claim(
@@ -268,17 +278,28 @@ def _eq52() -> Outcome:
     label="(53)",
     section=SEC,
     title="The general screw S = T_p(q) R_n(theta) T_n(d) T_p(-q)",
-    printed="DISPLAYS:(53)",
+    printed="(53)",
     kind="definition",
 )
-def _eq53() -> Outcome:
+def _eq53(p: PrintedForms) -> Outcome:
     s_ = general_screw(nv, pv, q, theta, d).subs({sp.cos(theta): C_, sp.sin(theta): S_})
     point = sp.Matrix([q * pv[0], q * pv[1], q * pv[2], 1])
     moved = s_ * point
     want = point + sp.Matrix([d * nv[0], d * nv[1], d * nv[2], 0])
+    cs = {sp.cos(theta): C_, sp.sin(theta): S_}
+    names = {
+        r"\mathbf{S}": ImmutableMatrix(s_),
+        r"\mathbf{T}_p(q)": translation_along(pv, q),
+        r"\mathbf{R}_n(\theta)": ImmutableMatrix(rotation_about_axis(nv, theta).subs(cs)),
+        r"\mathbf{T}_n(d)": translation_along(nv, d),
+        r"\mathbf{T}_p(-q)": translation_along(pv, -q),
+    }
+    printed = [p.read_with(k, names) for k in range(2)]
     return Outcome(
         ImmutableMatrix(s_),
-        support=[prove_equal(moved, want, "reduce", constraints=[UNIT_N, C_**2 + S_**2 - 1])],
+        checks=[prove_equal(moved, want, "reduce", constraints=[UNIT_N, C_**2 + S_**2 - 1])],
+        against_print=compare(printed, [ImmutableMatrix(s_)] * 2, "expand"),
+        printed=printed,
         note="checked: the point q p of the axis slides by d along n (Chasles)",
     )
 
@@ -299,14 +320,27 @@ def _half(e: object) -> object:
     return sp.expand(sp.sympify(e).subs({sp.cos(theta / 2): ch, sp.sin(theta / 2): sh}))
 
 
-@claim("(54)", label="(54)", section=SEC, title="S^R as the product of three right factors", printed="DISPLAYS:(54)")
-def _eq54() -> Outcome:
+def dual_angle(p: PrintedForms, k: int) -> dict[sp.Expr, sp.Expr]:
+    """cos and sin of theta_hat/2 as dual numbers, with theta_hat read from the printed definition
+    theta_hat = theta + eps d (form ``k`` of the claim), by f(a + eps b) = f(a) + eps b f'(a)."""
+    if str(p[k].parse(p[k].member_text(0))) != "thetahat":
+        raise UnreadError(f"{p[k].key}: expected a definition of theta_hat")
+    value = sp.expand(p[k].read(1))
+    half = Dual(*(sp.expand(v / 2) for v in split_dual(value)))
     thetahat = sym("thetahat")
-    half = Dual(theta / 2, d / 2)
-    raw = evaluate_units(read(members("(54)")[1]))
-    printed = truncate(
-        ImmutableMatrix(raw).subs({sp.cos(thetahat / 2): dcos(half).expr, sp.sin(thetahat / 2): dsin(half).expr})
-    )
+    return {sp.cos(thetahat / 2): dcos(half).expr, sp.sin(thetahat / 2): dsin(half).expr}
+
+
+@claim(
+    "(54)",
+    label="(54)",
+    section=SEC,
+    title="S^R as the product of three right factors",
+    printed=("(54)", "theta hat (54)"),
+)
+def _eq54(p: PrintedForms) -> Outcome:
+    raw = p.read(1)
+    printed = truncate(ImmutableMatrix(raw).subs(dual_angle(p, 1)))
     derived = screw_right_factor()
     rq = right_coefficients(derived)
     lq = [sp.expand(x).subs(eps, -eps) for x in rq]
@@ -317,8 +351,8 @@ def _eq54() -> Outcome:
     cons = [UNIT_N, ch**2 + sh**2 - 1]
     return Outcome(
         derived,
-        support=[prove_equal(rebuilt, target, "dual", constraints=cons)],
-        comparison=prove_equal(printed, derived, "dual"),
+        checks=[prove_equal(rebuilt, target, "dual", constraints=cons)],
+        against_print=compare(printed, derived, "dual"),
         printed=printed,
         note="T_p(q) and T_p(-q) by (34), the screw of (40) by (42), multiplied in the order of (53) by (39)",
     )
@@ -329,22 +363,23 @@ def _eq54() -> Outcome:
     label="(55)",
     section=SEC,
     title="S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat.B), n_hat = n + eps q p x n",
-    printed="DISPLAYS:(55)",
+    printed=("(55)", "n hat (55)", "theta hat (54)"),
 )
-def _eq55() -> Outcome:
-    half = Dual(theta / 2, d / 2)
-    cross = sp.Matrix(pv).cross(sp.Matrix(nv))
-    # n_hat as the text defines it after (55) (vector notation, set up here component by component)
-    nhat = {sym(f"nhat_{a}"): nv[k] + eps * q * cross[k] for k, a in enumerate("xyz")}
-    thetahat = sym("thetahat")
-    raw = ImmutableMatrix(evaluate_units(read(members("(55)")[1])))
-    printed = truncate(
-        raw.subs(nhat).subs({sp.cos(thetahat / 2): dcos(half).expr, sp.sin(thetahat / 2): dsin(half).expr})
-    )
+def _eq55(p: PrintedForms) -> Outcome:
+    cross = ImmutableMatrix(sp.Matrix(pv).cross(sp.Matrix(nv)))
+    # n_hat as the text defines it after (55): its components named, then their value in vector notation
+    names_of = p[1].member_text(1)
+    components = [str(x) for x in p[1].parse(names_of.replace(")^T", ")"))] if ")^T" in names_of else []
+    if components != ["nhat_x", "nhat_y", "nhat_z"]:
+        raise UnreadError("n hat (55): expected (n_x hat, n_y hat, n_z hat)^T = ...")
+    value = p[1].read_with(2, {r"\mathbf{p} \times \mathbf{n}": cross, r"\mathbf{n}": ImmutableMatrix(nv)})
+    nhat = {sym(c): value[k] for k, c in enumerate(components)}
+    raw = ImmutableMatrix(p.read(1))
+    printed = truncate(raw.subs(nhat).subs(dual_angle(p, 2)))
     derived = screw_right_factor()
     return Outcome(
         derived,
-        comparison=prove_equal(
+        against_print=compare(
             printed.applyfunc(_half), derived.applyfunc(_half), "dual", constraints=[UNIT_N, ch**2 + sh**2 - 1]
         ),
         printed=printed,
@@ -368,13 +403,12 @@ def screw_parameters() -> dict[str, object]:
     return {"theta_hat": thetahat, "n": n_dir, "moment": moment, "theta": thetahat.real, "d": thetahat.dual}
 
 
-def _identification(k: int) -> Outcome:
-    key = f"({56 + k})"
+def _identification(p: PrintedForms, k: int) -> Outcome:
     _, rq = example_factors()
-    printed = member(key, 1)
+    printed = p.read(1)
     return Outcome(
         rq[k],
-        comparison=prove_equal(rq[k], printed, "dual"),
+        against_print=compare(printed, rq[k], "dual"),
         printed=printed,
         note="the coefficient of " + ("I" if k == 0 else f"B_{k}") + " in (49), identified with (55)",
     )
@@ -386,12 +420,15 @@ for _k in range(4):
         label=f"({56 + _k})",
         section=SEC,
         title=f"Identification of (49) with (55), coefficient {_k}",
-        printed=f"DISPLAYS:({56 + _k})",
-    )((lambda k: lambda: _identification(k))(_k))
+        printed=f"({56 + _k})",
+    )((lambda k: lambda p: _identification(p, k))(_k))
 
 
-def _vector(latex: str) -> list:
-    return list(read(latex.replace(r"\right)^T", r"\right)")))
+def _vector(p: PrintedForms, index: int) -> list:
+    latex = p.members()[index] if index < len(p.members()) else ""
+    if r"\right)^T" not in latex:
+        raise UnreadError(f"{p[0].key}: expected a column vector (...)^T as member {index}")
+    return list(p.parse(latex.replace(r"\right)^T", r"\right)")))
 
 
 @claim(
@@ -399,15 +436,15 @@ def _vector(latex: str) -> list:
     label="(56)",
     section=SEC,
     title="theta_hat = 2 pi/3 + eps 8/sqrt(3) from (56)",
-    printed="INLINE:screw theta (56)",
+    printed="screw theta (56)",
 )
-def _screw_theta() -> Outcome:
+def _screw_theta(p: PrintedForms) -> Outcome:
     par = screw_parameters()
-    printed = read(pieces(INLINE["screw theta (56)"])[2])
+    printed = p.read(2)
     derived = par["theta_hat"].expr
     return Outcome(
         derived,
-        comparison=prove_equal(derived, printed, "dual"),
+        against_print=compare(printed, derived, "dual"),
         printed=printed,
         note="theta_hat / 2 = acos(1/2 - 2 eps) in dual arithmetic",
     )
@@ -418,12 +455,12 @@ def _screw_theta() -> Outcome:
     label="(57)-(59)",
     section=SEC,
     title="n = (1, 1, 1)/sqrt(3) from (57)-(59)",
-    printed="INLINE:screw n (57)-(59)",
+    printed="screw n (57)-(59)",
 )
-def _screw_n() -> Outcome:
+def _screw_n(p: PrintedForms) -> Outcome:
     par = screw_parameters()
-    printed = _vector(pieces(INLINE["screw n (57)-(59)"])[1])
-    return Outcome(par["n"], comparison=prove_equal(par["n"], printed, "cancel"), printed=printed)
+    printed = _vector(p, 1)
+    return Outcome(par["n"], against_print=compare(printed, par["n"], "cancel"), printed=printed)
 
 
 @claim(
@@ -431,14 +468,14 @@ def _screw_n() -> Outcome:
     label="(57)-(59)",
     section=SEC,
     title="The moment q p x n of the screw axis of (46)",
-    printed="INLINE:screw moment (57)-(59)",
+    printed="screw moment (57)-(59)",
     expect="erratum",
 )
-def _screw_moment() -> Outcome:
+def _screw_moment(p: PrintedForms) -> Outcome:
     par = screw_parameters()
     m = par["moment"]
     n_ = par["n"]
-    printed = _vector(pieces(INLINE["screw moment (57)-(59)"])[1])
+    printed = _vector(p, 1)
     # independent check: the screw with this axis (point n x m, closest to the origin) rebuilds M exactly
     foot = sp.Matrix(n_).cross(sp.Matrix(m))
     qq = sp.sqrt(sum(x**2 for x in foot))
@@ -448,8 +485,8 @@ def _screw_moment() -> Outcome:
     printed_orth = sp.radsimp(sp.expand(sum(a * b for a, b in zip(printed, n_))))
     return Outcome(
         m,
-        support=[prove_equal(rebuilt, example_m(), "cancel"), prove_equal(orth, 0, "cancel")],
-        comparison=prove_equal(m, printed, "cancel"),
+        checks=[prove_equal(rebuilt, example_m(), "cancel"), prove_equal(orth, 0, "cancel")],
+        against_print=compare(printed, m, "cancel"),
         printed=printed,
         note="the derived moment is orthogonal to n and the screw through the point n x m = (7/3, -10/3, 1) with "
         f"theta = 2 pi/3, d = 8/sqrt(3) rebuilds (46) exactly; the printed moment has m.n = {printed_orth} != 0",

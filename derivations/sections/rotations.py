@@ -18,15 +18,15 @@ from ..motions import (
     rotation_y,
     rotation_z,
 )
-from ..printed import DISPLAYS, TABLE_ROWS
-from ..transcription import evaluate_units, pieces, read, split_top, statements
-from ._common import Outcome, member, members, prove_equal, sym, syms
+from ..paper import UnreadError
+from ..transcription import evaluate_units, split_top
+from ._common import Outcome, PrintedForms, compare, prove_equal, sym, syms
 
 SEC = "IV"
 t, phi, theta = sym("t"), sym("phi"), sym("theta")
 t1, t2, t3 = syms("t_1", "t_2", "t_3")
 phi1, phi2, phi3 = syms("phi_1", "phi_2", "phi_3")
-p = syms("p_0", "p_1", "p_2", "p_3")
+pq = syms("p_0", "p_1", "p_2", "p_3")
 n = syms("n_x", "n_y", "n_z")
 c, s = sp.symbols("c s", real=True)  # cos(theta/2), sin(theta/2)
 HALF = {phi: t}
@@ -49,71 +49,74 @@ def _factors(axis: str) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     label="(24)",
     section=SEC,
     title="R_x(phi) in homogeneous coordinates",
-    printed="DISPLAYS:(24)",
+    printed="(24)",
     kind="definition",
 )
-def _eq24() -> Outcome:
-    printed = ImmutableMatrix(member("(24)", 1))
+def _eq24(p: PrintedForms) -> Outcome:
+    printed = ImmutableMatrix(p.read(1))
     m = rotation_x(phi)
     return Outcome(
         m,
-        support=[prove_equal(m.T * m, I4, "trig-expand"), prove_equal(m.det(), 1, "trig-expand")],
-        comparison=prove_equal(m, printed, "expand"),
+        checks=[prove_equal(m.T * m, I4, "trig-expand"), prove_equal(m.det(), 1, "trig-expand")],
+        against_print=compare(printed, m, "expand"),
         printed=printed,
         note="checked: a rotation of R^4 (orthogonal, det +1), equal to the core's R_x",
     )
 
 
-def _factor_claim(key: str, which: int) -> Outcome:
-    printed = ImmutableMatrix(member(key, 1))
+def _factor_claim(p: PrintedForms, which: int) -> Outcome:
+    printed = ImmutableMatrix(p.read(1))
     derived = _factors("x")[which]
     return Outcome(
         derived,
-        comparison=prove_equal(derived, printed, "cancel"),
+        against_print=compare(printed, derived, "cancel"),
         printed=printed,
         note="Cayley's factorization of R_x(phi) by the appendix's procedure (pivot i = 1, j = 1), t = tan(phi/2)",
     )
 
 
-@claim("(25)", label="(25)", section=SEC, title="Left-isoclinic factor of R_x(phi)", printed="DISPLAYS:(25)")
-def _eq25() -> Outcome:
-    return _factor_claim("(25)", 0)
+@claim("(25)", label="(25)", section=SEC, title="Left-isoclinic factor of R_x(phi)", printed="(25)")
+def _eq25(p: PrintedForms) -> Outcome:
+    return _factor_claim(p, 0)
 
 
-@claim("(26)", label="(26)", section=SEC, title="Right-isoclinic factor of R_x(phi)", printed="DISPLAYS:(26)")
-def _eq26() -> Outcome:
-    return _factor_claim("(26)", 1)
+@claim("(26)", label="(26)", section=SEC, title="Right-isoclinic factor of R_x(phi)", printed="(26)")
+def _eq26(p: PrintedForms) -> Outcome:
+    return _factor_claim(p, 1)
 
 
-@claim("(27)", label="(27)", section=SEC, title="R_x(phi) = (I + t A1)(I + t B1)/(t^2 + 1)", printed="DISPLAYS:(27)")
-def _eq27() -> Outcome:
-    printed = member("(27)", 1)
+@claim("(27)", label="(27)", section=SEC, title="R_x(phi) = (I + t A1)(I + t B1)/(t^2 + 1)", printed="(27)")
+def _eq27(p: PrintedForms) -> Outcome:
+    printed = p.read(1)
     derived = rotation_half_angle("x")
     left, right = _factors("x")
     return Outcome(
         derived,
-        support=[prove_equal(left * right, derived, "cancel")],
-        comparison=prove_equal(printed, derived, "cancel"),
+        checks=[prove_equal(left * right, derived, "cancel")],
+        against_print=compare(printed, derived, "cancel"),
         printed=printed,
     )
 
 
-def _table_i_parts(axis: str) -> dict[str, object]:
-    row = TABLE_ROWS[f"Table I R_{axis}"]
-    ps = pieces(row)
+def _table_i_parts(p: PrintedForms) -> dict[str, object]:
+    ps = p.members()
+    if len(ps) != 4:
+        raise UnreadError(f"{p[0].key}: expected 4 members (R = matrix = L . R = quaternions), found {len(ps)}")
     lr = split_top(ps[2], r"\cdot")
     dq = split_top(ps[3], r"\cdot")
+    if len(lr) != 2 or len(dq) != 2:
+        raise UnreadError(f"{p[0].key}: expected two factors separated by \\cdot in the last two members")
     return {
-        "transformation": ImmutableMatrix(read(ps[1])),
-        "left": ImmutableMatrix(read(lr[0])),
-        "right": ImmutableMatrix(read(lr[1])),
-        "dq_left": evaluate_units(read(dq[0])),
-        "dq_right": evaluate_units(read(dq[1])),
+        "transformation": ImmutableMatrix(p.parse(ps[1])),
+        "left": ImmutableMatrix(p.parse(lr[0])),
+        "right": ImmutableMatrix(p.parse(lr[1])),
+        "dq_left": evaluate_units(p.parse(dq[0])),
+        "dq_right": evaluate_units(p.parse(dq[1])),
     }
 
 
-def _table_i(axis: str, column: str) -> Outcome:
-    parts = _table_i_parts(axis)
+def _table_i(p: PrintedForms, axis: str, column: str) -> Outcome:
+    parts = _table_i_parts(p)
     derived_t = rotation_half_angle(axis)
     left, right = _factors(axis)
     k = AXES[axis][1]
@@ -121,8 +124,8 @@ def _table_i(axis: str, column: str) -> Outcome:
         std = AXES[axis][0](phi)
         return Outcome(
             derived_t,
-            support=[prove_equal(derived_t, std, "half-angle", angles=HALF)],
-            comparison=prove_equal(derived_t, parts["transformation"], "cancel"),
+            checks=[prove_equal(derived_t, std, "half-angle", angles=HALF)],
+            against_print=compare(parts["transformation"], derived_t, "cancel"),
             printed=parts["transformation"],
             note=f"R_{axis}(phi) with cos(phi) = (1-t^2)/(1+t^2), sin(phi) = 2t/(1+t^2)",
             correction=f"the (1,3) entry of R_{axis}(phi) is +2t/(t^2+1): R_y maps z to x under the right-hand rule"
@@ -134,8 +137,8 @@ def _table_i(axis: str, column: str) -> Outcome:
         unit = (A if column == "left" else B)[k]
         return Outcome(
             derived,
-            support=[prove_equal(derived, (I4 + t * unit) / sp.sqrt(t**2 + 1), "cancel")],
-            comparison=prove_equal(derived, parts[column], "cancel"),
+            checks=[prove_equal(derived, (I4 + t * unit) / sp.sqrt(t**2 + 1), "cancel")],
+            against_print=compare(parts[column], derived, "cancel"),
             printed=parts[column],
             note=f"Cayley's factorization (appendix) of the derived R_{axis}(phi)",
         )
@@ -143,8 +146,8 @@ def _table_i(axis: str, column: str) -> Outcome:
     dq = (parts["dq_left"], parts["dq_right"])
     return Outcome(
         (left, right),
-        support=[prove_equal(left * right, derived_t, "cancel")],
-        comparison=prove_equal([dq[0], dq[1]], [left, right], "cancel"),
+        checks=[prove_equal(left * right, derived_t, "cancel")],
+        against_print=compare([dq[0], dq[1]], [left, right], "cancel"),
         printed=dq,
         note=f"the quaternion forms equal the factors; their product is R_{axis}(phi)",
     )
@@ -164,9 +167,9 @@ for _axis in ("x", "y", "z"):
             label="Table I",
             section=SEC,
             title=f"Table I, R_{_axis}(phi): {_col} column",
-            printed=f"TABLE_ROWS:Table I R_{_axis}",
+            printed=f"Table I R_{_axis}",
             expect=_expect,
-        )((lambda a, col: lambda: _table_i(a, col))(_axis, _col))
+        )((lambda a, col: lambda p: _table_i(p, a, col))(_axis, _col))
 
 
 @claim(
@@ -174,17 +177,19 @@ for _axis in ("x", "y", "z"):
     label="(28)",
     section=SEC,
     title="R_x(phi1) R_y(phi2) R_z(phi3) as the product of the three factorizations of Table I",
-    printed="DISPLAYS:Cardan product",
+    printed="Cardan product",
 )
-def _cardan() -> Outcome:
-    ms = members("Cardan product")[1:]  # the extraction writes '=' between the three factor lines
-    lines = [evaluate_units(read(m)) for m in ms]
+def _cardan(p: PrintedForms) -> Outcome:
+    ms = p.members()[1:]  # the extraction writes '=' between the three factor lines
+    if len(ms) != 3:
+        raise UnreadError(f"Cardan product: expected three factor lines, found {len(ms)}")
+    lines = [evaluate_units(p.parse(m)) for m in ms]
     subs = [{t: t1}, {t: t2}, {t: t3}]
     derived = [rotation_half_angle(a).subs(sb) for a, sb in zip("xyz", subs)]
     product = derived[0] * derived[1] * derived[2]
     return Outcome(
         product,
-        comparison=prove_equal(lines[0] * lines[1] * lines[2], product, "cancel"),
+        against_print=compare(lines[0] * lines[1] * lines[2], product, "cancel"),
         printed=lines,
         note="reconstructed: the three printed lines are multiplied (the extraction shows '=' between them, "
         "which cannot be meant literally: each line is a different rotation)",
@@ -204,21 +209,24 @@ def _cardan_quaternions() -> tuple[ImmutableMatrix, ImmutableMatrix]:
     label="(28)",
     section=SEC,
     title="R_x R_y R_z = Q1 Q2 = Q2 Q1 with the printed Q1, Q2",
-    printed="DISPLAYS:Q1 of (28)",
+    printed=("(28)", "Q1 of (28)", "Q2 of (28)"),
 )
-def _eq28() -> Outcome:
+def _eq28(p: PrintedForms) -> Outcome:
     q1, q2 = _cardan_quaternions()
-    pq1 = evaluate_units(read(members("Q1 of (28)")[1]))
-    pq2 = evaluate_units(read(members("Q2 of (28)")[1]))
-    rxyz = (
-        rotation_half_angle("x").subs(t, t1)
-        * rotation_half_angle("y").subs(t, t2)
-        * rotation_half_angle("z").subs(t, t3)
-    )
+    pq1 = p[1].read(1)
+    pq2 = p[2].read(1)
+    rx, ry, rz = (rotation_half_angle(a).subs(t, ti) for a, ti in zip("xyz", (t1, t2, t3)))
+    rxyz = rx * ry * rz
+    names = {r"\mathbf{R}_x(\phi_1)": rx, r"\mathbf{R}_y(\phi_2)": ry, r"\mathbf{R}_z(\phi_3)": rz}
+    chain = [p.read_with(k, names) for k in range(3)] if len(p.members()) == 3 else None
+    if chain is None:
+        raise UnreadError(f"(28): expected R_x R_y R_z = Q1 Q2 = Q2 Q1, found {len(p.members())} members")
+    # the chain's Q1, Q2 are the printed ones
+    chain = [p.read(k, extra={"Q1": pq1, "Q2": pq2}) if k else chain[0] for k in range(3)]
     return Outcome(
         {"Q1": left_coefficients(q1), "Q2": right_coefficients(q2)},
-        support=[prove_equal(q1 * q2, rxyz, "cancel"), prove_equal(q2 * q1, rxyz, "cancel")],
-        comparison=prove_equal([q1, q2], [pq1, pq2], "cancel"),
+        checks=[prove_equal(q1 * q2, rxyz, "cancel"), prove_equal(q2 * q1, rxyz, "cancel")],
+        against_print=[compare([pq1, pq2], [q1, q2], "cancel"), compare(chain, [rxyz] * 3, "cancel")],
         printed=(pq1, pq2),
         note="Q1 = prod (I + t_i A_i)/sqrt(t_i^2+1) by the table (12), Q2 likewise with B_i (13)",
     )
@@ -229,20 +237,19 @@ def _eq28() -> Outcome:
     label="(29)",
     section=SEC,
     title="(p0 I + p.A)(p0 I + p.B) is the quaternion-to-matrix formula",
-    printed="DISPLAYS:(29)",
+    printed="(29)",
     expect="erratum",
 )
-def _eq29() -> Outcome:
-    unit = sum(x**2 for x in p) - 1
-    product = ImmutableMatrix((left_isoclinic(p) * right_isoclinic(p)).expand())
+def _eq29(p: PrintedForms) -> Outcome:
+    unit = sum(x**2 for x in pq) - 1
+    product = ImmutableMatrix((left_isoclinic(pq) * right_isoclinic(pq)).expand())
     # shown in the printed shape: the product reduced with p0^2 + p1^2 + p2^2 + p3^2 = 1
-    derived = ImmutableMatrix(rotation3_from_unit_quaternion(p)).applyfunc(sp.expand)
-    ms = members("(29)")
-    printed = [evaluate_units(read(m)) for m in ms]
+    derived = ImmutableMatrix(rotation3_from_unit_quaternion(pq)).applyfunc(sp.expand)
+    printed = [p.read(k) for k in range(len(p.members()))]
     return Outcome(
         derived,
-        support=[prove_equal(product, derived, "reduce", constraints=[unit])],
-        comparison=prove_equal(printed, [derived] * len(printed), "reduce", constraints=[unit]),
+        checks=[prove_equal(product, derived, "reduce", constraints=[unit])],
+        against_print=compare(printed, [derived] * len(printed), "reduce", constraints=[unit]),
         printed=printed[-1],
         note="the units and the two printed isoclinic matrices multiply to the textbook formula [7, p. 85] "
         "(with p0^2 + p1^2 + p2^2 + p3^2 = 1)",
@@ -259,20 +266,24 @@ def _axis_angle_subs(e: object) -> object:
     label="(30)",
     section=SEC,
     title="R_n(theta) = [cos(theta/2) I + sin(theta/2) n.A][... n.B]",
-    printed="DISPLAYS:(30)",
+    printed=("(30)", "p of (30)"),
 )
-def _eq30() -> Outcome:
-    sts = statements(DISPLAYS["p of (30)"])
-    pvals = [read(st[1]) for st in sts]
+def _eq30(p: PrintedForms) -> Outcome:
+    sts = p[1].statements()
+    if [str(p[1].parse(st[0])) for st in sts] != ["p_0", "p_1", "p_2", "p_3"]:
+        raise UnreadError("p of (30): expected the values of p_0, p_1, p_2, p_3")
+    pvals = [p[1].parse(st[1]) for st in sts]
     ref = rotation_about_axis(n, theta).subs({sp.cos(theta): c**2 - s**2, sp.sin(theta): 2 * s * c})
     quat = [_axis_angle_subs(x) for x in pvals]
     derived = ImmutableMatrix((left_isoclinic(quat) * right_isoclinic(quat)).expand())
-    printed = ImmutableMatrix(evaluate_units(read(members("(30)")[1]))).applyfunc(_axis_angle_subs)
+    printed = ImmutableMatrix(p.read(1)).applyfunc(_axis_angle_subs)
     cons = [c**2 + s**2 - 1, sum(x**2 for x in n) - 1]
     return Outcome(
         derived,
-        support=[prove_equal(derived, ref, "reduce", constraints=cons)],
-        comparison=prove_equal(printed, ref, "reduce", constraints=cons),
+        against_print=[
+            compare(derived, ref, "reduce", constraints=cons),
+            compare(printed, ref, "reduce", constraints=cons),
+        ],
         printed=printed,
         note="Rodrigues' formula [36, p. 47] as reference; c = cos(theta/2), s = sin(theta/2), "
         "reduced modulo c^2 + s^2 = 1 and |n| = 1",
@@ -284,15 +295,16 @@ def _eq30() -> Outcome:
     label="(30)",
     section=SEC,
     title="Cayley's factorization of a rotation gives its axis and angle (exact example)",
+    no_print="a statement of the text, checked on an exact example",
 )
-def _eq30_cayley() -> Outcome:
+def _eq30_cayley(p: PrintedForms) -> Outcome:
     # the rotation by 2 pi / 3 about (1, 1, 1)/sqrt(3): p = (1/2, 1/2, 1/2, 1/2)
     m = rotation_about_axis([1 / sp.sqrt(3)] * 3, 2 * sp.pi / 3)
     lq, rq = cayley_factor(m)
     want = (sp.Rational(1, 2),) * 4
     return Outcome(
         (lq, rq),
-        comparison=prove_equal([lq, rq], [want, want], "cancel"),
+        checks=prove_equal([lq, rq], [want, want], "cancel"),
         note="l = r = (cos(theta/2), n sin(theta/2)) for theta = 2 pi/3, n = (1, 1, 1)/sqrt(3)",
     )
 

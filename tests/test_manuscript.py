@@ -1,0 +1,216 @@
+"""The manuscript is the input: every claim reads its printed form from the manuscript it is given.
+
+The shipped transcription is checked against itself always, and against the extracted paper when it is found
+(``$DERIVATIONS_PAPER`` or ``../shared/paper/``); a LaTeX manuscript written from it checks the same; a
+missing display makes its claim ``unread``; one changed character in any compared display changes its claim's
+status.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+from pathlib import Path
+
+import pytest
+
+from derivations.claims import registry, run_claim, summary, verify_all
+from derivations.paper import LOCATORS, SHIPPED, read_manuscript, shipped, to_latex
+
+ROOT = Path(__file__).resolve().parents[1]
+CLAIMS = registry()
+
+
+def _paper_path() -> Path | None:
+    candidates = []
+    if os.environ.get("DERIVATIONS_PAPER"):
+        candidates.append(Path(os.environ["DERIVATIONS_PAPER"]))
+    candidates.append(ROOT.parent / "shared" / "paper" / "000_a42d5af4fc59ebc4.txt")
+    return next((c for c in candidates if c.is_file()), None)
+
+
+PAPER = _paper_path()
+needs_paper = pytest.mark.skipif(
+    PAPER is None,
+    reason="the extracted paper is not here (set DERIVATIONS_PAPER or provide ../shared/paper/): "
+    "the shipped transcription is still checked against itself",
+)
+KEYS = sorted({k for c in CLAIMS for k in c.printed_keys})
+
+
+def test_shipped_transcription_resolves_every_printed_key():
+    m = shipped()
+    assert m.format == "markdown"
+    for key in KEYS:
+        item = m.resolve(key)
+        assert item.text.strip(), key
+        assert m.source[item.span[0] : item.span[1]] == item.text or item.kind == "table", key
+
+
+def test_every_locator_is_used_and_every_named_key_has_one():
+    named = {k for k in KEYS if not re.fullmatch(r"\(\d+\)", k)}
+    assert set(LOCATORS) == named
+
+
+@needs_paper
+def test_shipped_transcription_is_verbatim():
+    paper = PAPER.read_text(encoding="utf-8")
+    for item in shipped().items:
+        for line in item.text.split("\n"):
+            assert line in paper, f"line {item.line} of the shipped transcription is not in the paper: {line[:80]!r}"
+
+
+@needs_paper
+def test_full_paper_resolves_as_the_shipped_transcription():
+    full = read_manuscript(PAPER)
+    for key in KEYS:
+        a, b = shipped().resolve(key), full.resolve(key)
+        assert (a.text, a.cells, a.number) == (b.text, b.cells, b.number), key
+
+
+def _statuses(records) -> dict[str, str]:
+    return {r.id: r.status for r in records}
+
+
+@pytest.mark.slow
+@needs_paper
+def test_full_paper_checks_exactly_as_shipped(records):
+    assert _statuses(verify_all(paper=PAPER)) == {k: r.status for k, r in records.items()}
+
+
+@pytest.mark.slow
+def test_latex_manuscript_checks_exactly_as_shipped(records, tmp_path):
+    tex = tmp_path / "paper.tex"
+    tex.write_text(to_latex(shipped()), encoding="utf-8")
+    m = read_manuscript(tex)
+    assert m.format == "latex"
+    for key in KEYS:
+        m.resolve(key)
+    assert _statuses(verify_all(paper=tex)) == {k: r.status for k, r in records.items()}
+
+
+def test_latex_numbering_by_tag_and_by_counter():
+    src = r"""
+    \begin{equation} a = 1 \end{equation}
+    \begin{equation*} b = 2 \end{equation*}
+    \begin{align} c = 3 \tag{7} \end{align}
+    \[ e = 5 \]
+    \begin{equation} f = 6 \end{equation}
+    % \begin{equation} commented = 0 \end{equation}
+    """
+    m = read_manuscript(src, format="latex")
+    assert [(it.number, it.text) for it in m.items if it.kind == "display"] == [
+        ("(1)", "a = 1"),
+        (None, "b = 2"),
+        ("(7)", "c = 3"),
+        (None, "e = 5"),
+        ("(2)", "f = 6"),
+    ]
+
+
+def _without(text: str, start: int, end: int) -> str:
+    return text[:start] + text[end:]
+
+
+def test_a_missing_display_makes_its_claims_unread():
+    m = shipped()
+    item = m.resolve("(38)")
+    cut = read_manuscript(_without(m.source, item.span[0] - 2, item.span[1] + 2))
+    (c,) = [c for c in CLAIMS if c.id == "(38)"]
+    rec = run_claim(c, cut)
+    assert rec.status == "unread"
+    assert "(38) not found" in rec.residual
+    assert summary([rec])["counts"]["unread"] == 1
+
+
+def test_an_unreadable_display_is_unread_not_failed():
+    m = shipped()
+    item = m.resolve("(9)")
+    broken = m.source[: item.span[0]] + item.text.replace(r"-\mathbf{I}", r"-\unknown{I}") + m.source[item.span[1] :]
+    (c,) = [c for c in CLAIMS if c.id == "(9)"]
+    rec = run_claim(c, read_manuscript(broken))
+    assert rec.status == "unread" and "unknown command" in rec.residual
+
+
+def _one_character_changes(text: str):
+    """Candidate one-character edits of a printed form, outside its equation tag: a minus dropped, a plus made a
+    minus, a digit changed."""
+    body_end = len(text)
+    tag = re.search(r"\\quad\s*\(\d+\)", text)
+    if tag:
+        body_end = tag.start()
+    for k in range(body_end):
+        if text[k] == "-":
+            yield k, text[:k] + text[k + 1 :]
+    for k in range(body_end):
+        if text[k] == "+":
+            yield k, text[:k] + "-" + text[k + 1 :]
+    for k in range(body_end):
+        if text[k].isdigit() and text[k - 1 : k] not in ("_", "{") and text[k - 2 : k] != "^{":
+            yield k, text[:k] + str((int(text[k]) + 1) % 10) + text[k + 1 :]
+    for k in range(body_end):
+        if text[k].isdigit():
+            yield k, text[:k] + str((int(text[k]) + 1) % 10) + text[k + 1 :]
+
+
+COMPARED = [c for c in CLAIMS if c.printed_keys]
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("claim", COMPARED, ids=[c.id for c in COMPARED])
+def test_a_one_character_change_in_its_display_changes_the_status(claim, records):
+    base = records[claim.id]
+    assert base.comparisons > 0, f"{claim.id} reads {claim.printed_keys} but compares nothing with them"
+    m = shipped()
+    item = m.resolve(claim.printed_keys[0])
+    start, end = item.span
+    tried = 0
+    for _pos, changed in _one_character_changes(m.source[start:end]):
+        tried += 1
+        if tried > 60:
+            break
+        copy = read_manuscript(m.source[:start] + changed + m.source[end:])
+        if run_claim(claim, copy).status != base.status:
+            return
+    pytest.fail(f"{claim.id}: none of {tried} one-character changes of {claim.printed_keys[0]} changed its status")
+
+
+@pytest.mark.slow
+def test_a_planted_sign_error_flags_exactly_that_claim(records):
+    m = shipped()
+    item = m.resolve("(25)")
+    planted = item.text.replace(r"0 & t & 1 & 0", r"0 & -t & 1 & 0", 1)
+    assert planted != item.text
+    copy = m.source[: item.span[0]] + planted + m.source[item.span[1] :]
+    changed = {r.id for r in verify_all(paper=copy) if r.status != records[r.id].status}
+    assert changed == {"(25)"}
+
+
+def test_a_corrected_erratum_verifies():
+    m = shipped()
+    item = m.resolve("(29)")
+    fixed = item.text.replace(r"1 - p_1^2 - p_2^2 & 0", r"1 - 2p_1^2 - 2p_2^2 & 0")
+    assert fixed != item.text
+    (c,) = [c for c in CLAIMS if c.id == "(29)"]
+    assert run_claim(c).status == "erratum"
+    assert run_claim(c, read_manuscript(m.source[: item.span[0]] + fixed + m.source[item.span[1] :])).status == (
+        "verified"
+    )
+
+
+def test_every_erratum_carries_an_exact_counterexample(records):
+    for rec in records.values():
+        if rec.status == "erratum":
+            cex = rec.counterexample
+            assert cex and cex["printed"] != cex["derived"], rec.id
+            assert cex["decided"] == "exactly", rec.id
+
+
+def test_table_i_ry_counterexample_is_checkable_by_hand(records):
+    cex = records["Table I R_y transformation"].counterexample
+    assert cex["point"] == {"t": "3/4"}
+    assert (cex["printed"], cex["derived"]) == ("-24/25", "24/25")  # -2t/(t^2+1) and 2t/(t^2+1) at t = 3/4
+
+
+def test_shipped_file_is_the_one_read():
+    assert shipped().name == str(SHIPPED)
