@@ -2,11 +2,17 @@
 
 Usage::
 
-    python build_paper_tables.py [--out DIR] [--only LABEL ...] [--check] [--quiet] [--no-pdf]
+    python build_paper_tables.py [--paper FILE] [--out DIR] [--only LABEL ...] [--check] [--quiet] [--no-pdf]
+                                 [--fail-on-errata]
+
+``--paper FILE`` checks that manuscript (Markdown as extracted, or LaTeX) instead of the shipped
+transcription; the build then also writes ``paper_corrected.md`` (or ``.tex``), the manuscript with every
+erratum's display replaced by the derived form, and ``paper_corrected.diff`` against the input.
 
 Exit status: 0 when no claim failed (errata are findings, not failures), 1 when
-a claim failed or ``--check`` found a difference, 2 for bad arguments (unknown
-label, unwritable DIR).  Outputs are written to a temporary folder and moved
+a claim failed, ``--check`` found a difference, or ``--fail-on-errata`` found an
+erratum or an unread display, 2 for bad arguments (unknown label, unwritable
+DIR, unreadable manuscript).  Outputs are written to a temporary folder and moved
 into place only when everything succeeded, so a failed run leaves the previous
 outputs as they were.  The ``.tex`` files are byte-identical from run to run;
 times appear only in ``report.json``.
@@ -29,8 +35,10 @@ from collections.abc import Sequence
 from pathlib import Path
 
 from . import __version__
-from .claims import Record, labels, select, summary, verify_all
+from .claims import STATUSES, Record, labels, select, summary, verify_all
+from .correct import corrected_manuscript, unified_diff
 from .latex import FRAGMENT_ORDER, document, fragments
+from .paper import Manuscript, read_manuscript, shipped
 
 __all__ = ["main", "render", "PAPER", "write_outputs"]
 
@@ -50,6 +58,11 @@ class _UsageError(Exception):
 
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="build_paper_tables.py", description=__doc__.split("\n\n")[0])
+    p.add_argument(
+        "--paper",
+        metavar="FILE",
+        help="the manuscript to check: Markdown as extracted, or LaTeX (default: the shipped transcription)",
+    )
     p.add_argument("--out", default="build", help="output folder (default: build/)")
     p.add_argument(
         "--only", nargs="+", metavar="LABEL", help="prove only these labels or claim ids, e.g. '(23)' 'Table I'"
@@ -59,15 +72,29 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--quiet", action="store_true", help="no per-claim lines")
     p.add_argument("--no-pdf", action="store_true", help="do not run pdflatex even if it is available")
+    p.add_argument(
+        "--fail-on-errata",
+        action="store_true",
+        help="exit 1 when any claim is an erratum, unread or failed (for an author's CI), naming them on stderr",
+    )
     return p
 
 
-def render(records: Sequence[Record], *, total_seconds: float) -> dict[str, bytes]:
-    """Every output file (name -> bytes) except the PDF."""
+def render(
+    records: Sequence[Record], *, total_seconds: float, manuscript: Manuscript | None = None
+) -> dict[str, bytes]:
+    """Every output file (name -> bytes) except the PDF: LaTeX, report.json and the corrected manuscript."""
+    m = manuscript if manuscript is not None else shipped()
     files = {name: text.encode("utf-8") for name, text in fragments(records).items()}
     files["paper_tables.tex"] = document(PAPER).encode("utf-8")
+    corrected, uncorrected = corrected_manuscript(m, records)
+    ext = ".tex" if m.format == "latex" else ".md"
+    files[f"paper_corrected{ext}"] = corrected.encode("utf-8")
+    header = "".join(f"# not corrected: {u}\n" for u in uncorrected)
+    files["paper_corrected.diff"] = (header + unified_diff(m.source, corrected, f"paper{ext}")).encode("utf-8")
     report = {
         "paper": PAPER,
+        "manuscript": {"name": "shipped transcription" if m is shipped() else Path(m.name).name, "format": m.format},
         "generated_by": f"derivations {__version__} (build_paper_tables.py)",
         "claims": [r.as_json() for r in records],
         "summary": {**summary(records)["counts"], "claims": len(records), "total_seconds": round(total_seconds, 3)},
@@ -167,6 +194,11 @@ def main(argv: Sequence[str] | None = None) -> int:
         if problem:
             print(f"build_paper_tables.py: error: cannot write to {out}: {problem}", file=sys.stderr)
             return EXIT_USAGE
+    try:
+        manuscript = read_manuscript(Path(args.paper)) if args.paper else shipped()
+    except (OSError, ValueError) as exc:
+        print(f"build_paper_tables.py: error: cannot read the manuscript --paper {args.paper}: {exc}", file=sys.stderr)
+        return EXIT_USAGE
 
     def say(msg: str) -> None:
         if not args.quiet:
@@ -177,17 +209,25 @@ def main(argv: Sequence[str] | None = None) -> int:
 
     start = time.perf_counter()
     if args.only:
-        records = verify_all(args.only, progress=progress)
+        records = verify_all(args.only, progress=progress, paper=manuscript)
         all_records = None
     else:
-        records = verify_all(progress=progress)
+        records = verify_all(progress=progress, paper=manuscript)
         all_records = records
     total = time.perf_counter() - start
     counts = summary(records)["counts"]
-    say(
-        f"\n{len(records)} claims in {total:.2f} s: "
-        + ", ".join(f"{counts[k]} {k}" for k in ("verified", "erratum", "definition", "failed"))
-    )
+    say(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES))
+    for r in records:
+        if r.status == "unread":
+            print(f"UNREAD {r.label} ({r.id}): {r.residual}", file=sys.stderr)
+    findings = [r for r in records if r.status in ("erratum", "unread", "failed")]
+    errata_exit = EXIT_FAILED if args.fail_on_errata and findings else EXIT_OK
+    if args.fail_on_errata and findings:
+        print(
+            f"--fail-on-errata: {len(findings)} claim(s) not verified: "
+            + "; ".join(f"{r.status} {r.id}" for r in findings),
+            file=sys.stderr,
+        )
     failed = counts["failed"] > 0
     if failed:
         for r in records:
@@ -195,8 +235,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 print(f"FAILED {r.label} ({r.id}): {r.residual}", file=sys.stderr)
     if all_records is None:
         say("(--only: proofs run; tables need every claim, so nothing is written)")
-        return EXIT_FAILED if failed else EXIT_OK
-    files = render(all_records, total_seconds=total)
+        return EXIT_FAILED if failed else errata_exit
+    files = render(all_records, total_seconds=total, manuscript=manuscript)
     if args.check:
         differ = _check(files, out)
         for name in differ:
@@ -208,8 +248,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return EXIT_FAILED
-        say(f"--check: all {len(files) - 1} .tex files in {out} are up to date")
-        return EXIT_FAILED if failed else EXIT_OK
+        say(f"--check: all {len(files) - 1} files in {out} (all but report.json) are up to date")
+        return EXIT_FAILED if failed else errata_exit
     if failed:
         print("claims failed: outputs left as they were", file=sys.stderr)
         return EXIT_FAILED
@@ -223,7 +263,7 @@ def main(argv: Sequence[str] | None = None) -> int:
         + ("" if args.no_pdf or not shutil.which("pdflatex") else " and paper_tables.pdf")
         + f" to {out}/ in {time.perf_counter() - start:.2f} s"
     )
-    return EXIT_OK
+    return errata_exit
 
 
 def _unwritable(out: Path) -> str | None:

@@ -47,6 +47,7 @@ from .proof import Proof, prove_equal
 __all__ = [
     "Claim",
     "Comparison",
+    "Fix",
     "Outcome",
     "all_of",
     "compare",
@@ -179,6 +180,22 @@ def up_to_sign(lhs: Any, rhs: Any, method: str, **options: Any) -> tuple[Proof, 
     return same, 1
 
 
+@dataclass(frozen=True)
+class Fix:
+    """How an erratum's printed form is corrected in the manuscript (see :mod:`derivations.correct`).
+
+    In the claim's printed form number ``form``: either the ``matrix``-th pmatrix takes the entries of
+    ``derived`` where they differ from the printed ones (the other cells keep their printed text), or the
+    text ``old`` is replaced by ``new``.
+    """
+
+    form: int = 0
+    matrix: int | None = None
+    derived: Any = None
+    old: str = ""
+    new: str = ""
+
+
 def _negate(x: Any) -> Any:
     if isinstance(x, (list, tuple)):
         return type(x)(_negate(v) for v in x)
@@ -201,6 +218,7 @@ class Outcome:
     printed: Any = None
     note: str = ""
     correction: str = ""
+    fixes: list[Fix] = field(default_factory=list)
 
     def __post_init__(self) -> None:
         if isinstance(self.checks, Proof):
@@ -257,6 +275,7 @@ class Record:
     printed_keys: tuple[str, ...] = ()
     no_print: str = ""
     comparisons: int = 0
+    fixes: list[Fix] = field(default_factory=list, repr=False)
     _derived_latex: str | None = field(default=None, repr=False)
 
     @property
@@ -398,6 +417,7 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     derived = printed_obj = cex = None
     method = "none"
     compared = 0
+    fixes: list[Fix] = []
     items: list[Item] = []
     try:
         items = [m.resolve(k) for k in c.printed_keys]
@@ -407,6 +427,7 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         methods = [p.method for p in out.checks] + [cmp.method for cmp in out.against_print]
         method = ", ".join(dict.fromkeys(methods)) or "none"
         compared = len(out.against_print)
+        fixes = list(out.fixes)
         status, residual, cex = _status(c, out)
         if status == "erratum" and not correction:
             correction = "the printed form should read as derived"
@@ -437,6 +458,7 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         printed_keys=c.printed_keys,
         no_print=c.no_print,
         comparisons=compared,
+        fixes=fixes if status == "erratum" else [],
     )
 
 

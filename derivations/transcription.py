@@ -114,12 +114,14 @@ def _to_python(latex: str) -> str:
     for g in _GREEK:
         s = re.sub(rf"\\{g}(?![a-zA-Z])", f" {g}", s)
     s = re.sub(r"\\(cos|sin)\b", r" \1", s)
+    # subscripts: x_0, x_{11}, alpha_1 -> identifiers, spaced for implicit multiplication; braced powers
+    # x^{2} -> x**(2) (before fractions, so that \frac{2 t}{t^{2} + 1} is brace-free inside)
+    s = re.sub(r"([a-zA-Z]+)_\{([0-9a-z]+)\}", r" \1__\2 ", s)
+    s = re.sub(r"([a-zA-Z]+)_([0-9a-z])", r" \1_\2 ", s).replace("__", "_")
+    s = re.sub(r"\^\{([^{}]*)\}", r"**(\1)", s)
     s = _replace_sqrt(s)
     s = _replace_frac(s)
     s = _replace_sqrt(s)
-    # subscripts: x_0, x_{11}, alpha_1 -> identifiers, spaced for implicit multiplication
-    s = re.sub(r"([a-zA-Z]+)_\{([0-9a-z]+)\}", r" \1__\2 ", s)
-    s = re.sub(r"([a-zA-Z]+)_([0-9a-z])", r" \1_\2 ", s).replace("__", "_")
     s = re.sub(r"\^\{([^{}]*)\}", r"**(\1)", s)
     s = re.sub(r"\^(\w)", r"**\1", s)
     s = s.replace(r"\cdot", "*").replace(r"\quad", " ")

@@ -853,7 +853,7 @@ def test_check_against_a_missing_folder_exits_1(tmp_path, records, monkeypatch, 
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
     assert main(["--out", str(tmp_path / "nothing"), "--quiet", "--check"]) == 1
     err = capsys.readouterr().err
-    assert "differs: " in err and "--check: 23 file(s) differ from" in err
+    assert "differs: " in err and "--check: 25 file(s) differ from" in err
     assert not (tmp_path / "nothing").exists()
 
 
@@ -938,7 +938,7 @@ def _cell(s: str) -> str:
 BUILD_ROWS = [
     (
         "`--check` against a folder that does not exist",
-        "exit 1: `differs: DIR/table_I.tex` ... `--check: 23 file(s) differ from DIR; regenerate with ...`; "
+        "exit 1: `differs: DIR/table_I.tex` ... `--check: 25 file(s) differ from DIR; regenerate with ...`; "
         "nothing written",
         "test_check_against_a_missing_folder_exits_1",
     ),

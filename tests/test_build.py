@@ -39,7 +39,7 @@ def test_report_has_the_promised_shape(files, records):
     import json
 
     report = json.loads(files["report.json"])
-    assert set(report) == {"paper", "generated_by", "claims", "summary"}
+    assert set(report) == {"paper", "manuscript", "generated_by", "claims", "summary"}
     assert len(report["claims"]) == len(records)
     for c in report["claims"]:
         assert set(REPORT_FIELDS) <= set(c)

@@ -134,7 +134,7 @@ def test_an_unreadable_display_is_unread_not_failed():
 
 def _one_character_changes(text: str):
     """Candidate one-character edits of a printed form, outside its equation tag: a minus dropped, a plus made a
-    minus, a digit changed."""
+    minus, a digit changed, a sub- or superscript letter changed (R^L to R^R, n_x to n_y)."""
     body_end = len(text)
     tag = re.search(r"\\quad\s*\(\d+\)", text)
     if tag:
@@ -151,6 +151,10 @@ def _one_character_changes(text: str):
     for k in range(body_end):
         if text[k].isdigit():
             yield k, text[:k] + str((int(text[k]) + 1) % 10) + text[k + 1 :]
+    swap = {"L": "R", "R": "L", "x": "y", "y": "z", "z": "x", "i": "j", "j": "i", "k": "j", "n": "p", "p": "n"}
+    for k in range(1, body_end):
+        if text[k - 1] in "^_" and text[k] in swap:
+            yield k, text[:k] + swap[text[k]] + text[k + 1 :]
 
 
 COMPARED = [c for c in CLAIMS if c.printed_keys]

@@ -376,7 +376,8 @@ class Manuscript:
                 continue
             if it.kind != loc.kind:
                 continue
-            if pattern.match(_flat(it.text)):
+            flat = _flat("".join("".join(row) for row in it.cells) if it.kind == "table" else it.text)
+            if pattern.match(flat):
                 if seen == loc.nth:
                     return it
                 seen += 1

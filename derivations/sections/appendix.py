@@ -9,7 +9,7 @@ from sympy import ImmutableMatrix
 
 from ..algebra import left_isoclinic, right_isoclinic
 from ..cayley import S_SYMS, _bilinear_inverse, cayley_factor, cayley_w, cayley_w_matrix
-from ..claims import Comparison, claim
+from ..claims import Comparison, Fix, claim
 from ..paper import UnreadError
 from ..transcription import pmatrices
 from ._common import Outcome, PrintedForms, compare, l, prove_equal, r, unit_norm_r, up_to_sign
@@ -121,7 +121,24 @@ def _eq61(p: PrintedForms) -> Outcome:
         else "printed entries that match no derived entry: "
         + "; ".join(diagnose(e) for e in unmatched_printed)
         + " (w(i,j) = 4 l_{i-1} r_{j-1}, as derived)",
+        fixes=[Fix(matrix=1, derived=ImmutableMatrix(8, 2, _corrected_61(printed, derived)))],
     )
+
+
+def _corrected_61(printed: list[sp.Expr], derived: list[sp.Expr]) -> list[sp.Expr]:
+    """The printed (61) entries (its 8 x 2 layout kept) with each one that matches no derived entry replaced:
+    by the derived entry it negates, else by the derived entry no printed one matches."""
+    free = [x for x in derived if all(sp.expand(e - x) != 0 for e in printed)]
+    out = []
+    for e in printed:
+        if any(sp.expand(e - x) == 0 for x in derived):
+            out.append(e)
+            continue
+        neg = [x for x in free if sp.expand(e + x) == 0]
+        pick = neg[0] if neg else next((x for x in free if all(sp.expand(y + x) != 0 for y in printed)), free[0])
+        free.remove(pick)
+        out.append(pick)
+    return out
 
 
 def _instantiate(latex: str, values: dict[str, int]) -> str:
@@ -258,13 +275,19 @@ def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
     derived = (
         [W_OF_LR[0, j] / (4 * l[0]) for j in range(4)] if solve_r else [W_OF_LR[k, 0] / (4 * r[0]) for k in range(4)]
     )
+    old = p.members()[1].rstrip(". ")
+    denominator = r"l_{i-1}" if solve_r else r"r_{j-1}"
+    new = old.replace("}{" + denominator + "}", "}{4 " + denominator + "}")
     return Outcome(
         derived,
         checks=[prove_equal(derived, list(r) if solve_r else list(l), "cancel")],
         against_print=compare(printed, targets, "cancel"),
-        printed=printed,
+        fixes=[Fix(old=old, new=new)] if new != old else [],
+        printed=[rhs for _, rhs in (printed[:4] if solve_r else printed[0::4])],
         note="w_ij as in (62) (the entries of the matrix in parentheses of (61), without its factor 1/4); "
-        "read at every " + ("i, j" if solve_r else "k, j") + " = 1..4",
+        "read at every " + ("i, j" if solve_r else "k, j") + " = 1..4 (shown: the printed right-hand sides at "
+        + ("i = 1" if solve_r else "j = 1")
+        + ")",
         correction=("r_{j-1} = w_{i,j} / (4 l_{i-1})" if solve_r else "l_{k-1} = w_{k,j} / (4 r_{j-1})")
         + ": with w as used in (62) the printed formula is off by a factor 4 (it holds only if w includes the 1/4, "
         "and then (62) would lose its 1/16)",

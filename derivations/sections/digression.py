@@ -6,7 +6,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from ..algebra import E_SIGNS, I4, Z4, A, B, D, E, d_in_e_basis, k_terms, left_isoclinic, q_terms, right_isoclinic
-from ..claims import claim
+from ..claims import Fix, claim
 from ..paper import UnreadError
 from ..transcription import evaluate_units
 from ._common import Outcome, PrintedForms, compare, prove_equal
@@ -43,6 +43,7 @@ def _d_matrices(p: PrintedForms) -> Outcome:
         "D2 = diag(-1,1,-1,1), D3 = diag(1,1,-1,-1); the printed D2 and D3 matrices are their negatives",
         correction="D2 = diag(-1, 1, -1, 1) and D3 = diag(1, 1, -1, -1) (the printed matrices carry the wrong sign; "
         "the printed formulas, (16), (17) and (18) hold for the derived ones)",
+        fixes=[Fix(matrix=k, derived=derived[k]) for k in range(3)],
     )
 
 
@@ -134,6 +135,7 @@ def _e_claim(p: PrintedForms, k: int) -> Outcome:
         f"{'+-'[E_SIGNS[k][3] < 0]} D3) with the derived D_i",
         correction=f"E_{k + 1} is the projector onto coordinate {4 - k} (the printed matrix is that of E_{4 - k}); "
         "the E basis table, the inversion and (23) hold for the derived E_i",
+        fixes=[Fix(matrix=0, derived=E[k])],
     )
 
 

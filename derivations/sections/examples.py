@@ -10,7 +10,7 @@ from sympy import ImmutableMatrix
 
 from ..algebra import I4, A, B, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from ..cayley import cayley_factor
-from ..claims import claim
+from ..claims import Fix, claim
 from ..dual import Dual, dacos, dcos, dsin, dual_product, eps, split_dual, truncate
 from ..motions import (
     general_screw,
@@ -221,6 +221,7 @@ def _det50(p: PrintedForms) -> Outcome:
     return Outcome(
         derived,
         against_print=compare(printed, derived, "cancel"),
+        fixes=[Fix(old=p.members()[1].rstrip("$").strip(), new=sp.latex(derived))],
         printed=printed,
         correction="det = 1 + 74/delta^2 (the printed 1 - 5/delta^2 is not what (50) gives; "
         "at delta = 100 the determinant is 1.0074)",
@@ -491,6 +492,12 @@ def _screw_moment(p: PrintedForms) -> Outcome:
         note="the derived moment is orthogonal to n and the screw through the point n x m = (7/3, -10/3, 1) with "
         f"theta = 2 pi/3, d = 8/sqrt(3) rebuilds (46) exactly; the printed moment has m.n = {printed_orth} != 0",
         correction="q p x n = (-13 sqrt(3)/9, -4 sqrt(3)/9, 17 sqrt(3)/9) = (-13, -4, 17)/(3 sqrt(3))",
+        fixes=[
+            Fix(
+                old=p.members()[1].rstrip("$").strip(),
+                new=r"\left(" + ", ".join(sp.latex(x) for x in m) + r"\right)^T",
+            )
+        ],
     )
 
 

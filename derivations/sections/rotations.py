@@ -9,7 +9,7 @@ from sympy import ImmutableMatrix
 
 from ..algebra import I4, A, B, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from ..cayley import cayley_factor, isoclinic_factors
-from ..claims import claim
+from ..claims import Fix, claim
 from ..motions import (
     half_angle,
     rotation3_from_unit_quaternion,
@@ -131,6 +131,7 @@ def _table_i(p: PrintedForms, axis: str, column: str) -> Outcome:
             correction=f"the (1,3) entry of R_{axis}(phi) is +2t/(t^2+1): R_y maps z to x under the right-hand rule"
             if axis == "y"
             else "",
+            fixes=[Fix(matrix=0, derived=derived_t)],
         )
     if column in ("left", "right"):
         derived = left if column == "left" else right
@@ -254,6 +255,7 @@ def _eq29(p: PrintedForms) -> Outcome:
         note="the units and the two printed isoclinic matrices multiply to the textbook formula [7, p. 85] "
         "(with p0^2 + p1^2 + p2^2 + p3^2 = 1)",
         correction="entry (3,3) of the final matrix is 1 - 2p_1^2 - 2p_2^2 (printed 1 - p_1^2 - p_2^2)",
+        fixes=[Fix(matrix=2, derived=derived)],
     )
 
 

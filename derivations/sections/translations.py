@@ -14,7 +14,7 @@ from sympy import ImmutableMatrix
 
 from ..algebra import I4, A, B, left_isoclinic, right_isoclinic
 from ..cayley import cayley_factor
-from ..claims import claim
+from ..claims import Fix, claim
 from ..dual import DualMatrix, dual_product, eps, truncate
 from ..motions import homogeneous, homogeneous_from_rotation4d, rotation3_from_unit_quaternion, translation
 from ..motions import rotation4d_from_homogeneous as F
@@ -84,6 +84,7 @@ def _svd(p: PrintedForms) -> Outcome:
         "only with Sigma = diag(1 + d/2delta, 1, 1, 1 - d/2delta)",
         correction="Sigma = diag(1 + d/(2 delta), 1, 1, 1 - d/(2 delta)): the printed diagonal is in the wrong order "
         "(with it, U Sigma V^T has (1,4) entry 0 and (4,1) entry -d/delta)",
+        fixes=[Fix(matrix=2, derived=sigma_ok)],
     )
 
 
