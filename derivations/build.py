@@ -278,3 +278,7 @@ def _unwritable(out: Path) -> str | None:
 
 
 __all__ += ["FRAGMENT_ORDER", "labels"]
+
+
+if __name__ == "__main__":  # python -m derivations.build
+    sys.exit(main())

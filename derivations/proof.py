@@ -238,7 +238,7 @@ def is_provably_zero(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | 
     if constraints and _zero_reduce(c, constraints, sorted(c.free_symbols, key=str)):
         return True
     if c.is_number:
-        return bool(c.is_zero)
+        return c.is_zero  # True, False, or None when even evaluation cannot tell (never read as "nonzero")
     nz = c.is_zero
     if nz is False:
         return False

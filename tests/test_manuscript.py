@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from derivations.claims import registry, run_claim, summary, verify_all
-from derivations.paper import LOCATORS, SHIPPED, read_manuscript, shipped, to_latex
+from derivations.paper import LOCATORS, SHIPPED, one_character_changes, read_manuscript, shipped, to_latex
 
 ROOT = Path(__file__).resolve().parents[1]
 CLAIMS = registry()
@@ -132,31 +132,6 @@ def test_an_unreadable_display_is_unread_not_failed():
     assert rec.status == "unread" and "unknown command" in rec.residual
 
 
-def _one_character_changes(text: str):
-    """Candidate one-character edits of a printed form, outside its equation tag: a minus dropped, a plus made a
-    minus, a digit changed, a sub- or superscript letter changed (R^L to R^R, n_x to n_y)."""
-    body_end = len(text)
-    tag = re.search(r"\\quad\s*\(\d+\)", text)
-    if tag:
-        body_end = tag.start()
-    for k in range(body_end):
-        if text[k] == "-":
-            yield k, text[:k] + text[k + 1 :]
-    for k in range(body_end):
-        if text[k] == "+":
-            yield k, text[:k] + "-" + text[k + 1 :]
-    for k in range(body_end):
-        if text[k].isdigit() and text[k - 1 : k] not in ("_", "{") and text[k - 2 : k] != "^{":
-            yield k, text[:k] + str((int(text[k]) + 1) % 10) + text[k + 1 :]
-    for k in range(body_end):
-        if text[k].isdigit():
-            yield k, text[:k] + str((int(text[k]) + 1) % 10) + text[k + 1 :]
-    swap = {"L": "R", "R": "L", "x": "y", "y": "z", "z": "x", "i": "j", "j": "i", "k": "j", "n": "p", "p": "n"}
-    for k in range(1, body_end):
-        if text[k - 1] in "^_" and text[k] in swap:
-            yield k, text[:k] + swap[text[k]] + text[k + 1 :]
-
-
 COMPARED = [c for c in CLAIMS if c.printed_keys]
 
 
@@ -169,11 +144,12 @@ def test_a_one_character_change_in_its_display_changes_the_status(claim, records
     item = m.resolve(claim.printed_keys[0])
     start, end = item.span
     tried = 0
-    for _pos, changed in _one_character_changes(m.source[start:end]):
+    text = m.source[start:end]
+    for pos, new in one_character_changes(text):
         tried += 1
         if tried > 60:
             break
-        copy = read_manuscript(m.source[:start] + changed + m.source[end:])
+        copy = read_manuscript(m.source[: start + pos] + new + m.source[start + pos + 1 :])
         if run_claim(claim, copy).status != base.status:
             return
     pytest.fail(f"{claim.id}: none of {tried} one-character changes of {claim.printed_keys[0]} changed its status")

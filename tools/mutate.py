@@ -135,7 +135,7 @@ class _Source:
     def __init__(self, base: Path, rel: str) -> None:
         self.rel = rel
         self.text = (base / rel).read_text(encoding="utf-8")
-        self.tree = ast.parse(self.text)
+        self.tree = ast.parse(self.text) if rel.endswith(".py") else ast.Module(body=[], type_ignores=[])
         self._starts = [0]
         for line in self.text.splitlines(keepends=True):
             self._starts.append(self._starts[-1] + len(line))
@@ -194,7 +194,10 @@ class _Source:
         if replacement == original:
             raise ValueError(f"{mid}: the edit changes nothing")
         m = Mutant(mid, self.rel, original, replacement, description)
-        compile(m.apply(self.text), self.rel, "exec")  # a harness bug must not pass for a killed mutant
+        if self.rel.endswith(".py"):
+            compile(m.apply(self.text), self.rel, "exec")  # a harness bug must not pass for a killed mutant
+        else:
+            m.apply(self.text)
         return m
 
     def text_mutant(self, mid: str, fragment: str, new: str, description: str, occurrence: int = 0) -> Mutant:
@@ -906,281 +909,33 @@ def _motions(src: _Source) -> Iterator[Mutant]:
     )
 
 
-# ----------------------------------------------------------------------------- printed.py
+# ----------------------------------------------------------------------------- the manuscript
 
 
-def _raw(value: str) -> str:
-    lit = 'r"""' + value + '"""'
-    if ast.literal_eval(lit) != value:  # pragma: no cover - the transcriptions are raw-safe
-        raise ValueError(f"cannot write {value[:40]!r} as a raw literal")
-    return lit
+def _manuscript(src: _Source) -> Iterator[Mutant]:
+    """The first three one-character changes of every printed form a claim reads (see
+    derivations.paper.one_character_changes): each must change that claim's status."""
+    from derivations.claims import registry
+    from derivations.paper import one_character_changes, read_manuscript
 
-
-def _toggle_minus(cell: str) -> str:
-    m = re.fullmatch(r"\$-(.*)\$", cell)
-    return m.group(1) if m else f"$-{cell.strip('$')}$"
-
-
-def _dict_items(tree: ast.AST, name: str) -> dict[str, ast.expr]:
-    value = _assigned(tree, name)
-    return {ast.literal_eval(k): v for k, v in zip(value.keys, value.values)}  # type: ignore[attr-defined]
-
-
-_PMATRIX = re.compile(r"\\begin\{pmatrix\}(.*?)\\end\{pmatrix\}", re.S)
-
-
-def _pmatrix_entries(s: str) -> list[list[tuple[int, int]]]:
-    """[(start, end)] of each matrix entry (stripped), per pmatrix of s."""
-    out = []
-    for m in _PMATRIX.finditer(s):
-        body_start, spans = m.start(1), []
-        # split the body at row separators "\\" and cell separators "&", keeping offsets
-        pos = 0
-        body = m.group(1)
-        for row in re.split(r"(\\\\)", body):
-            if row == "\\\\":
-                pos += 2
-                continue
-            cpos = 0
-            for cell in row.split("&"):
-                lead = len(cell) - len(cell.lstrip())
-                core = cell.strip()
-                if core:
-                    a = body_start + pos + cpos + lead
-                    spans.append((a, a + len(core)))
-                cpos += len(cell) + 1
-            pos += len(row)
-        out.append(spans)
-    return out
-
-
-def _flip_entry(s: str, span: tuple[int, int]) -> str:
-    a, b = span
-    cell = s[a:b]
-    if cell.startswith("-"):
-        new = cell[1:]
-    elif cell.startswith("+"):
-        new = "-" + cell[1:]
-    else:
-        new = "-" + cell
-    return s[:a] + new + s[b:]
-
-
-def _swap(s: str, x: tuple[int, int], y: tuple[int, int]) -> str:
-    (a1, b1), (a2, b2) = sorted([x, y])
-    return s[:a1] + s[a2:b2] + s[b1:a2] + s[a1:b1] + s[b2:]
-
-
-def _printed(src: _Source) -> Iterator[Mutant]:
-    tables = _dict_items(src.tree, "TABLES")
-    for key, node in tables.items():
-        rows = node.elts  # type: ignore[attr-defined]
-        for r in range(1, len(rows)):
-            cells = rows[r].elts
-            for c in range(1, len(cells)):
-                text = ast.literal_eval(cells[c])
-                if key == "E table" and "mathbf{0}" in text:
-                    continue  # -0 = 0: an equivalent mutant; the zero cells are swapped below instead
-                a, b = src.span(cells[c])
-                yield src.mutant(
-                    f"printed/TABLES[{key}][{r},{c}]/minus",
-                    [(a, b, _raw(_toggle_minus(text)))],
-                    f"table {key}: toggle the minus of cell ({r}, {c}) = {text}",
-                )
-            c1, c2 = r, r % (len(cells) - 1) + 1  # swap two entries of each row
-            (a1, b1), (a2, b2) = src.span(cells[c1]), src.span(cells[c2])
-            t1, t2 = ast.literal_eval(cells[c1]), ast.literal_eval(cells[c2])
+    m = read_manuscript(src.text, format="markdown")
+    keys = dict.fromkeys(k for c in registry() for k in c.printed_keys)
+    spans: set[tuple[int, int]] = set()
+    for key in keys:
+        item = m.resolve(key)
+        if item.span in spans:
+            continue
+        spans.add(item.span)
+        text = src.text[item.span[0] : item.span[1]]
+        for n, (pos, new) in enumerate(one_character_changes(text)):
+            if n == 3:
+                break
+            at = item.span[0] + pos
             yield src.mutant(
-                f"printed/TABLES[{key}][{r}]/swap{c1}{c2}",
-                [(a1, b1, _raw(t2)), (a2, b2, _raw(t1))],
-                f"table {key}: swap cells ({r}, {c1}) = {t1} and ({r}, {c2}) = {t2}",
+                f"manuscript/{key}/{pos}",
+                [(at, at + 1, new)],
+                f"{key}: {text[pos]!r} -> {new!r} at offset {pos}",
             )
-
-    displays = _dict_items(src.tree, "DISPLAYS")
-
-    def entries_mutant(
-        key: str, mid: str, desc: str, change: Callable[[str, list[list[tuple[int, int]]]], str]
-    ) -> Mutant:
-        node = displays[key]
-        text = ast.literal_eval(node)
-        a, b = src.span(node)
-        return src.mutant(
-            f"printed/DISPLAYS[{key}]/{mid}",
-            [(a, b, _raw(change(text, _pmatrix_entries(text))))],
-            f"display {key}: {desc}",
-        )
-
-    def text_flip(key: str, mid: str, old: str, new: str, desc: str) -> Mutant:
-        node = displays[key]
-        text = ast.literal_eval(node)
-        if text.count(old) < 1:
-            raise LookupError(f"{old!r} not in display {key}")
-        a, b = src.span(node)
-        return src.mutant(
-            f"printed/DISPLAYS[{key}]/{mid}", [(a, b, _raw(text.replace(old, new, 1)))], f"display {key}: {desc}"
-        )
-
-    for key in ("(2)", "(3)"):
-        for i in range(4):
-            j = (i + 1) % 4
-            yield entries_mutant(
-                key,
-                f"flip{i + 1}{j + 1}",
-                f"flip the sign of matrix entry ({i + 1}, {j + 1})",
-                lambda s, e, k=4 * i + j: _flip_entry(s, e[0][k]),
-            )
-        yield entries_mutant(
-            key, "swap12-21", "swap matrix entries (1, 2) and (2, 1)", lambda s, e: _swap(s, e[0][1], e[0][4])
-        )
-    for m, name in enumerate(("A1", "A2", "A3", "B1", "B2", "B3")):
-
-        def first_nonzero(s: str, e: list[list[tuple[int, int]]], m: int = m) -> str:
-            k = next(k for k, (a, b) in enumerate(e[m]) if s[a:b] != "0")
-            return _flip_entry(s, e[m][k])
-
-        yield entries_mutant(
-            "A, B matrices", f"{name}/flip", f"flip the sign of the first nonzero entry of {name}", first_nonzero
-        )
-    for m, name in ((0, "A1"), (3, "B1")):
-        yield entries_mutant(
-            "A, B matrices",
-            f"{name}/swap",
-            f"swap entries (1, 4) and (4, 1) of {name}",
-            lambda s, e, m=m: _swap(s, e[m][3], e[m][12]),
-        )
-    for m in range(3):
-        yield entries_mutant(
-            "D matrices",
-            f"D{m + 1}/flip11",
-            f"flip the sign of entry (1, 1) of D{m + 1}",
-            lambda s, e, m=m: _flip_entry(s, e[m][0]),
-        )
-    yield entries_mutant(
-        "(24)", "flip23", "flip the sign of entry (2, 3) = -sin(phi)", lambda s, e: _flip_entry(s, e[0][6])
-    )
-    yield entries_mutant(
-        "(24)", "flip32", "flip the sign of entry (3, 2) = sin(phi)", lambda s, e: _flip_entry(s, e[0][9])
-    )
-    yield entries_mutant("(25)", "flip14", "flip the sign of entry (1, 4) = -t", lambda s, e: _flip_entry(s, e[0][3]))
-    yield entries_mutant("(25)", "flip41", "flip the sign of entry (4, 1) = t", lambda s, e: _flip_entry(s, e[0][12]))
-    yield entries_mutant("(26)", "flip14", "flip the sign of entry (1, 4) = t", lambda s, e: _flip_entry(s, e[0][3]))
-    yield entries_mutant(
-        "(47)", "flip14", "flip the sign of entry (1, 4) = 4 eps", lambda s, e: _flip_entry(s, e[0][3])
-    )
-    yield entries_mutant(
-        "(47)", "flip41", "flip the sign of entry (4, 1) = 3 eps", lambda s, e: _flip_entry(s, e[0][12])
-    )
-    yield entries_mutant(
-        "(48)", "flip12", "flip the sign of matrix entry (1, 2) = -0.5 + 3.5 eps", lambda s, e: _flip_entry(s, e[0][1])
-    )
-    yield text_flip(
-        "(48)",
-        "coeff-A1",
-        r"(0.5 + 1.5\varepsilon)\mathbf{A}_1",
-        r"(0.5 - 1.5\varepsilon)\mathbf{A}_1",
-        "coefficient of A1: 0.5 - 1.5 eps",
-    )
-    yield entries_mutant(
-        "(49)", "flip12", "flip the sign of matrix entry (1, 2) = -0.5 - 3.5 eps", lambda s, e: _flip_entry(s, e[0][1])
-    )
-    yield text_flip(
-        "(49)",
-        "coeff-B3",
-        r"(0.5 + 3.5\varepsilon)\mathbf{B}_3",
-        r"(0.5 - 3.5\varepsilon)\mathbf{B}_3",
-        "coefficient of B3: 0.5 - 3.5 eps",
-    )
-    yield text_flip(
-        "(11)",
-        "A2A1",
-        r"\mathbf{A}_2 \mathbf{A}_1 &= -\mathbf{A}_3",
-        r"\mathbf{A}_2 \mathbf{A}_1 &= \mathbf{A}_3",
-        "A2 A1 = +A3",
-    )
-    yield text_flip(
-        "(19)",
-        "D1-sign",
-        r"(\mathbf{I} - \mathbf{D}_1 + \mathbf{D}_2",
-        r"(\mathbf{I} + \mathbf{D}_1 + \mathbf{D}_2",
-        "E1 = (1/4)(I + D1 + D2 - D3)",
-    )
-    yield text_flip(
-        "(29)", "entry12", r"2p_1p_2 - 2p_0p_3", r"2p_1p_2 + 2p_0p_3", "entry (1, 2) of the product: 2 p1 p2 + 2 p0 p3"
-    )
-    yield text_flip(
-        "(31)",
-        "last-row",
-        r"-\varepsilon t_x/2 & -\varepsilon",
-        r"\varepsilon t_x/2 & -\varepsilon",
-        "entry (4, 1): +eps t_x / 2",
-    )
-    yield text_flip(
-        "(61)",
-        "w11",
-        r"s_{11} + s_{22} + s_{33} + s_{44}",
-        r"s_{11} - s_{22} + s_{33} + s_{44}",
-        "w_11 = s11 - s22 + s33 + s44",
-    )
-    yield text_flip("(23)", "E2K2", r"\mathbf{E}_2 \mathbf{K}_2", r"\mathbf{E}_2 \mathbf{K}_3", "R = ... + E2 K3 + ...")
-
-    rows_ = _dict_items(src.tree, "TABLE_ROWS")
-
-    def row_flip(key: str, mid: str, old: str, new: str, desc: str, occurrence: int = 0) -> Mutant:
-        node = rows_[key]
-        text = ast.literal_eval(node)
-        at = -1
-        for _ in range(occurrence + 1):
-            at = text.find(old, at + 1)
-            if at < 0:
-                raise LookupError(f"{old!r} (occurrence {occurrence}) not in {key}")
-        a, b = src.span(node)
-        return src.mutant(
-            f"printed/TABLE_ROWS[{key}]/{mid}",
-            [(a, b, _raw(text[:at] + new + text[at + len(old) :]))],
-            f"{key}: {desc}",
-        )
-
-    yield row_flip("Table I R_x", "flip-2t", r"\frac{-2t}{t^2+1}", r"\frac{2t}{t^2+1}", "entry (2, 3) = +2t/(t^2+1)")
-    yield row_flip(
-        "Table I R_x", "left-flip-t", r"1 & 0 & 0 & -t \\", r"1 & 0 & 0 & t \\", "left factor, entry (1, 4) = +t"
-    )
-    yield row_flip("Table I R_y", "flip-2t-13", r"\frac{-2t}{t^2+1}", r"\frac{2t}{t^2+1}", "entry (1, 3) = +2t/(t^2+1)")
-    yield row_flip(
-        "Table I R_y",
-        "flip-2t-31",
-        r"\frac{-2t}{t^2+1}",
-        r"\frac{2t}{t^2+1}",
-        "entry (3, 1) = +2t/(t^2+1)",
-        occurrence=1,
-    )
-    yield row_flip(
-        "Table I R_z",
-        "right-B3",
-        r"(\mathbf{I} + t\mathbf{B}_3)",
-        r"(\mathbf{I} - t\mathbf{B}_3)",
-        "right factor (I - t B3)",
-    )
-    yield row_flip(
-        "Table II T_x",
-        "left-A1",
-        r"\left(\mathbf{I} - \frac{d}{4\delta}\mathbf{A}_1\right)",
-        r"\left(\mathbf{I} + \frac{d}{4\delta}\mathbf{A}_1\right)",
-        "left factor (I + d/(4 delta) A1)",
-    )
-    yield row_flip(
-        "Table II T_y",
-        "approx-24",
-        r"0 & 1 & 0 & \frac{d}{2\delta}",
-        r"0 & 1 & 0 & -\frac{d}{2\delta}",
-        "approximation, entry (2, 4) = -d/(2 delta)",
-    )
-    yield row_flip(
-        "Table II T_z",
-        "left-43",
-        r"0 & 0 & -\frac{d}{4\delta} & 1 \end{pmatrix} \cdot",
-        r"0 & 0 & \frac{d}{4\delta} & 1 \end{pmatrix} \cdot",
-        "left factor, entry (4, 3) = +d/(4 delta)",
-    )
 
 
 GENERATORS: tuple[tuple[str, Callable[[_Source], Iterator[Mutant]]], ...] = (
@@ -1188,7 +943,7 @@ GENERATORS: tuple[tuple[str, Callable[[_Source], Iterator[Mutant]]], ...] = (
     ("derivations/dual.py", _dual),
     ("derivations/cayley.py", _cayley),
     ("derivations/motions.py", _motions),
-    ("derivations/printed.py", _printed),
+    ("derivations/paper/transcription.md", _manuscript),
 )
 
 

@@ -34,6 +34,7 @@ derivations.paper.UnreadError: (2) not found in the manuscript
 from __future__ import annotations
 
 import re
+from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -47,6 +48,7 @@ __all__ = [
     "shipped",
     "SHIPPED",
     "to_latex",
+    "one_character_changes",
 ]
 
 #: The shipped transcription of the paper (displays, tables, asserted inline formulas; verbatim).
@@ -475,3 +477,31 @@ def to_latex(m: Manuscript) -> str:
         out.append("")
     out.append(r"\end{document}")
     return "\n".join(out) + "\n"
+
+
+_SWAP = {"L": "R", "R": "L", "x": "y", "y": "z", "z": "x", "i": "j", "j": "i", "k": "j", "n": "p", "p": "n"}
+
+
+def one_character_changes(text: str) -> Iterator[tuple[int, str]]:
+    r"""One-character edits of a printed form, outside its equation tag, as (offset, new character):
+    a minus dropped (new character ``""``), a plus made a minus, a digit changed, a sub- or superscript letter
+    changed (``R^L`` to ``R^R``, ``n_x`` to ``n_y``).  The edits a claim must notice: they show that it reads
+    its display (tests, and the mutation harness).
+
+    >>> list(one_character_changes(r"a - 1 + R^L \quad (7)"))
+    [(2, ''), (6, '-'), (4, '2'), (10, 'R')]
+    """
+    tag = re.search(r"\\quad\s*\(\d+\)", text)
+    body_end = tag.start() if tag else len(text)
+    for k in range(body_end):
+        if text[k] == "-":
+            yield k, ""
+    for k in range(body_end):
+        if text[k] == "+":
+            yield k, "-"
+    for k in range(body_end):
+        if text[k].isdigit():
+            yield k, str((int(text[k]) + 1) % 10)
+    for k in range(1, body_end):
+        if text[k - 1] in "^_" and text[k] in _SWAP:
+            yield k, _SWAP[text[k]]

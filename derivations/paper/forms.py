@@ -9,7 +9,7 @@ read raises :class:`derivations.paper.UnreadError`, which the runner records as 
 >>> p = PrintedForms(("(9)",), (shipped().resolve("(9)"),))
 >>> p.members()[-1]
 '-\\mathbf{I},'
->>> p.read(-1)
+>>> p.read(-1, evaluate=False)
 -I
 """
 

@@ -285,7 +285,9 @@ def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
         fixes=[Fix(old=old, new=new)] if new != old else [],
         printed=[rhs for _, rhs in (printed[:4] if solve_r else printed[0::4])],
         note="w_ij as in (62) (the entries of the matrix in parentheses of (61), without its factor 1/4); "
-        "read at every " + ("i, j" if solve_r else "k, j") + " = 1..4 (shown: the printed right-hand sides at "
+        "read at every "
+        + ("i, j" if solve_r else "k, j")
+        + " = 1..4 (shown: the printed right-hand sides at "
         + ("i = 1" if solve_r else "j = 1")
         + ")",
         correction=("r_{j-1} = w_{i,j} / (4 l_{i-1})" if solve_r else "l_{k-1} = w_{k,j} / (4 r_{j-1})")
