@@ -41,7 +41,7 @@ from sympy.parsing.sympy_parser import (
 from .algebra import basis_by_name
 from .algebra import l as L_SYMS
 from .algebra import r as R_SYMS
-from .dual import eps, truncate
+from .dual import dual_product, eps, truncate
 
 __all__ = [
     "real_symbol",
@@ -330,9 +330,11 @@ def evaluate_units(
         if isinstance(e, sp.Mul):
             out = sp.Integer(1)
             for a in e.args:  # nc args keep their printed order
-                out = out * ev(a)
-                if dual:
-                    out = truncate(out)
+                v = ev(a)
+                if dual and isinstance(out, sp.MatrixBase) and isinstance(v, sp.MatrixBase):
+                    out = dual_product(out, v)  # (real, dual) pairs: every intermediate stays linear in eps
+                else:
+                    out = truncate(out * v) if dual else out * v
             return out
         if isinstance(e, sp.Pow):
             base = ev(e.base)

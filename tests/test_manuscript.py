@@ -3,7 +3,7 @@
 The shipped transcription is checked against itself always, and against the extracted paper when it is found
 (``$DERIVATIONS_PAPER`` or ``../shared/paper/``); a LaTeX manuscript written from it checks the same; a
 missing display makes its claim ``unread``; one changed character in any compared display changes its claim's
-status.
+verdict (its status; for an erratum, its counterexample).
 """
 
 from __future__ import annotations
@@ -135,9 +135,17 @@ def test_an_unreadable_display_is_unread_not_failed():
 COMPARED = [c for c in CLAIMS if c.printed_keys]
 
 
+def _verdict(rec) -> tuple:
+    """What a one-character change must alter: the status; for an erratum (which stays one when its display is
+    changed again) the counterexample or the residual."""
+    if rec.status == "erratum":
+        return rec.status, str(rec.counterexample), rec.residual
+    return (rec.status,)
+
+
 @pytest.mark.slow
 @pytest.mark.parametrize("claim", COMPARED, ids=[c.id for c in COMPARED])
-def test_a_one_character_change_in_its_display_changes_the_status(claim, records):
+def test_a_one_character_change_in_its_display_changes_the_verdict(claim, records):
     base = records[claim.id]
     assert base.comparisons > 0, f"{claim.id} reads {claim.printed_keys} but compares nothing with them"
     m = shipped()
@@ -150,9 +158,9 @@ def test_a_one_character_change_in_its_display_changes_the_status(claim, records
         if tried > 60:
             break
         copy = read_manuscript(m.source[: start + pos] + new + m.source[start + pos + 1 :])
-        if run_claim(claim, copy).status != base.status:
+        if _verdict(run_claim(claim, copy)) != _verdict(base):
             return
-    pytest.fail(f"{claim.id}: none of {tried} one-character changes of {claim.printed_keys[0]} changed its status")
+    pytest.fail(f"{claim.id}: none of {tried} one-character changes of {claim.printed_keys[0]} changed its verdict")
 
 
 @pytest.mark.slow

@@ -479,13 +479,14 @@ def to_latex(m: Manuscript) -> str:
     return "\n".join(out) + "\n"
 
 
-_SWAP = {"L": "R", "R": "L", "x": "y", "y": "z", "z": "x", "i": "j", "j": "i", "k": "j", "n": "p", "p": "n"}
+_SWAP = {"L": "R", "R": "L", "T": "R", "x": "y", "y": "z", "z": "x", "i": "j", "j": "i", "k": "j", "n": "p", "p": "n"}
 
 
 def one_character_changes(text: str) -> Iterator[tuple[int, str]]:
     r"""One-character edits of a printed form, outside its equation tag, as (offset, new character):
     a minus dropped (new character ``""``), a plus made a minus, a digit changed, a sub- or superscript letter
-    changed (``R^L`` to ``R^R``, ``n_x`` to ``n_y``).  The edits a claim must notice: they show that it reads
+    changed (``R^L`` to ``R^R``, ``n_x`` to ``n_y``, ``C^T`` to ``C^R``), a one-letter argument changed
+    (``T_n(d)`` to ``T_n(q)``).  The edits a claim must notice: they show that it reads
     its display (tests, and the mutation harness).
 
     >>> list(one_character_changes(r"a - 1 + R^L \quad (7)"))
@@ -505,3 +506,6 @@ def one_character_changes(text: str) -> Iterator[tuple[int, str]]:
     for k in range(1, body_end):
         if text[k - 1] in "^_" and text[k] in _SWAP:
             yield k, _SWAP[text[k]]
+    for k in range(1, body_end - 1):
+        if text[k - 1] == "(" and text[k + 1] == ")" and text[k].isalpha():
+            yield k, "q" if text[k] != "q" else "d"
