@@ -185,8 +185,8 @@ class Fix:
     """How an erratum's printed form is corrected in the manuscript (see :mod:`derivations.correct`).
 
     In the claim's printed form number ``form``: either the ``matrix``-th pmatrix takes the entries of
-    ``derived`` where they differ from the printed ones (the other cells keep their printed text), or the
-    text ``old`` is replaced by ``new``.
+    ``derived / factor`` where they differ from the printed ones (the other cells keep their printed text;
+    ``factor`` is the scalar printed in front of the matrix), or the text ``old`` is replaced by ``new``.
     """
 
     form: int = 0
@@ -194,6 +194,7 @@ class Fix:
     derived: Any = None
     old: str = ""
     new: str = ""
+    factor: Any = 1  # the printed scalar in front of the matrix: its cells are derived / factor
 
 
 def _negate(x: Any) -> Any:

@@ -67,6 +67,13 @@ class PrintedForm:
         ``dual=True`` reduces every product modulo eps**2 as it is formed."""
         return self._guard(lambda t: read_with(t, names, dual=dual), self.member_text(index))
 
+    def factor_of(self, index: int) -> Any:
+        """The scalar printed in front of the first matrix of member ``index`` (1 when there is none): how a
+        correction of the matrix's cells is scaled (``\\frac{1}{\\sqrt{t^2+1}} \\begin{pmatrix}...``)."""
+        text = self.member_text(index)
+        head = text.split(r"\begin{pmatrix}", 1)[0].strip()
+        return self._guard(read, head) if head else 1
+
     def statements(self) -> list[list[str]]:
         """A display of several comma-separated statements, as lists of '='-members."""
         return self._guard(statements, self.text)

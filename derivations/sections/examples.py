@@ -116,6 +116,7 @@ def _eq46(p: PrintedForms) -> Outcome:
     return Outcome(
         example_m(),
         against_print=compare(printed, example_m(), "expand"),
+        fixes=[Fix(matrix=0, derived=example_m())],
         printed=printed,
         note="with the right-handed R_y (+sin at (1,3)); Table I's printed R_y would give another matrix",
     )
@@ -125,7 +126,12 @@ def _eq46(p: PrintedForms) -> Outcome:
 def _eq47(p: PrintedForms) -> Outcome:
     printed = ImmutableMatrix(p.read(1))
     derived = F(example_m())
-    return Outcome(derived, against_print=compare(printed, derived, "expand"), printed=printed)
+    return Outcome(
+        derived,
+        against_print=compare(printed, derived, "expand"),
+        fixes=[Fix(matrix=0, derived=derived)],
+        printed=printed,
+    )
 
 
 @cache
@@ -143,6 +149,7 @@ def _dual_factor_claim(p: PrintedForms, left: bool) -> Outcome:
     return Outcome(
         derived,
         against_print=compare([printed_matrix, printed_quat], [derived, derived], "dual"),
+        fixes=[Fix(matrix=0, derived=derived)],
         printed=printed_matrix,
         note=f"Cayley's factorization (appendix, pivot i = 1, j = 1) of (47) in dual arithmetic: "
         f"{'l' if left else 'r'} = ({', '.join(str(x) for x in coeffs)})",
@@ -209,6 +216,7 @@ def _eq50(p: PrintedForms) -> Outcome:
         derived,
         checks=[prove_equal(gram, I4, "series", small=x)],
         against_print=compare(printed, derived, "expand"),
+        fixes=[Fix(matrix=0, derived=derived)],
         printed=printed,
         note="(33) with eps replaced by 1/delta; orthogonal to first order in 1/delta",
     )

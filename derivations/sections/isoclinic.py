@@ -6,7 +6,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from ..algebra import I4, A, B, left_isoclinic, quaternion_product, right_coefficients, right_isoclinic
-from ..claims import claim
+from ..claims import Fix, claim
 from ..paper import UnreadError
 from ..transcription import evaluate_units
 from ._common import Outcome, PrintedForms, compare, l, prove_equal, r, sym, unit_norm_l, unit_norm_r
@@ -66,6 +66,7 @@ def _isoclinic_definition(p: PrintedForms, core: ImmutableMatrix, norm: sp.Expr)
         core,
         checks=[prove_equal(core.T * core, I4, "reduce", constraints=[norm])],
         against_print=compare(printed, core, "expand"),
+        fixes=[Fix(matrix=0, derived=core)],
         printed=printed,
         note="checked: orthogonal modulo the unit norm; the core's matrix equals the printed one",
     )

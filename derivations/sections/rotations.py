@@ -59,6 +59,7 @@ def _eq24(p: PrintedForms) -> Outcome:
         m,
         checks=[prove_equal(m.T * m, I4, "trig-expand"), prove_equal(m.det(), 1, "trig-expand")],
         against_print=compare(printed, m, "expand"),
+        fixes=[Fix(matrix=0, derived=m)],
         printed=printed,
         note="checked: a rotation of R^4 (orthogonal, det +1), equal to the core's R_x",
     )
@@ -70,6 +71,7 @@ def _factor_claim(p: PrintedForms, which: int) -> Outcome:
     return Outcome(
         derived,
         against_print=compare(printed, derived, "cancel"),
+        fixes=[Fix(matrix=0, derived=derived, factor=p[0].factor_of(1))],
         printed=printed,
         note="Cayley's factorization of R_x(phi) by the appendix's procedure (pivot i = 1, j = 1), t = tan(phi/2)",
     )
@@ -140,6 +142,7 @@ def _table_i(p: PrintedForms, axis: str, column: str) -> Outcome:
             derived,
             checks=[prove_equal(derived, (I4 + t * unit) / sp.sqrt(t**2 + 1), "cancel")],
             against_print=compare(parts[column], derived, "cancel"),
+            fixes=[Fix(matrix=1 if column == "left" else 2, derived=derived, factor=1 / sp.sqrt(t**2 + 1))],
             printed=parts[column],
             note=f"Cayley's factorization (appendix) of the derived R_{axis}(phi)",
         )

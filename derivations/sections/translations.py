@@ -175,6 +175,7 @@ def _table_ii(p: PrintedForms, axis: str, column: str) -> Outcome:
         return Outcome(
             derived,
             against_print=compare(parts[column], derived, "cancel"),
+            fixes=[Fix(matrix=2 if column == "left" else 3, derived=derived)],
             printed=parts[column],
             note="Cayley's factorization (appendix) of the approximating rotation, d/delta as eps d",
         )
