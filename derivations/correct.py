@@ -61,7 +61,9 @@ def fix_matrix(text: str, fix: Fix) -> str:
     m = found[fix.matrix]
     body = m.group(1)
     cells = _cells(body)
-    derived = sp.Matrix(fix.derived).applyfunc(lambda e: sp.radsimp(sp.cancel(e / fix.factor)))
+    derived = sp.Matrix(fix.derived)
+    if fix.factor != 1:
+        derived = derived.applyfunc(lambda e: sp.radsimp(sp.cancel(e / fix.factor)))
     if (len(cells), max(len(r) for r in cells)) != derived.shape:
         raise ValueError(f"the printed matrix is {len(cells)} x {max(len(r) for r in cells)}, derived {derived.shape}")
     out, last = [], 0

@@ -99,3 +99,13 @@ def test_a_latex_manuscript_gets_a_latex_correction(tmp_path):
     assert (out / "paper_corrected.diff").read_text(encoding="utf-8").startswith("--- a/paper.tex")
     again = {r.status for r in verify_all(paper=out / "paper_corrected.tex")}
     assert "erratum" not in again and "unread" not in again
+
+
+def test_a_planted_error_in_a_verified_display_is_corrected():
+    planted = read_manuscript(_planted("(26)", r"0 & t & 1 & 0", r"0 & -t & 1 & 0"))
+    recs = verify_all("(26)", paper=planted)
+    assert [r.status for r in recs] == ["erratum"]
+    text, uncorrected = corrected_manuscript(planted, recs)
+    assert uncorrected == []
+    assert r"0 & \frac{t}{\sqrt{t^{2} + 1}} \cdot" not in text  # the cell is derived / the printed factor
+    assert [r.status for r in verify_all("(26)", paper=text)] == ["verified"]
