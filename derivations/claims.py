@@ -539,7 +539,7 @@ def verify_all(
     ``jobs`` worker processes share the claims (default :func:`default_jobs`); the records, their
     order and everything derived are the same for any ``jobs``.
 
-    >>> [r.status for r in verify_all("(23)")]
+    >>> sorted({r.status for r in verify_all("(23)")})  # (23) and its K_1..K_4, E_i R
     ['verified']
     """
     global _WORKER_MANUSCRIPT

@@ -238,6 +238,8 @@ def is_provably_zero(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | 
     if constraints and _zero_reduce(c, constraints, sorted(c.free_symbols, key=str)):
         return True
     if c.is_number:
+        if c.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+            return False  # not a number, or infinite: certainly not 0
         return c.is_zero  # True, False, or None when even evaluation cannot tell (never read as "nonzero")
     nz = c.is_zero
     if nz is False:
