@@ -37,6 +37,7 @@ from _timing import best_of_interleaved  # noqa: E402
 
 from derivations import numeric as nm  # noqa: E402
 from derivations.algebra import quaternion_product  # noqa: E402
+from derivations.codegen import compile_block  # noqa: E402
 from derivations.dual import eps, split_dual, truncate  # noqa: E402
 from derivations.motions import rotation_about_axis  # noqa: E402
 from derivations.numeric import dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion  # noqa: E402
@@ -215,7 +216,7 @@ def batch_composition_times(n: int = 10**6, repeat: int = 3) -> dict[str, float]
     pq = rng.normal(size=(8, n))
     qmul = float_kernels()["quat_mul_np"]
     syms = sp.symbols("p0:4 q0:4")
-    prog = nm._compile(quaternion_product(syms[:4], syms[4:]), syms, "quat_mul")
+    prog = compile_block(quaternion_product(syms[:4], syms[4:]), syms, "quat_mul")
     block = nm._BLOCK
 
     def blocked() -> np.ndarray:

@@ -10,11 +10,44 @@
 True
 """
 
-from .algebra import I4, A, B, D, E, left_isoclinic, right_isoclinic
-from .cayley import CayleyFactors, cayley_factor
-from .claims import verify_all
-from .dual import Dual, DualMatrix, eps, truncate
-from .motions import homogeneous_from_rotation4d, rotation4d_from_homogeneous
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+#: Public name -> the module that defines it.  Imported on first use (PEP 562), so that ``import
+#: derivations.numeric`` pays no sympy: the numeric kernels are generated code over numpy.
+_EXPORTS = {
+    "A": "algebra",
+    "B": "algebra",
+    "D": "algebra",
+    "E": "algebra",
+    "I4": "algebra",
+    "left_isoclinic": "algebra",
+    "right_isoclinic": "algebra",
+    "CayleyFactors": "cayley",
+    "cayley_factor": "cayley",
+    "verify_all": "claims",
+    "Dual": "dual",
+    "DualMatrix": "dual",
+    "eps": "dual",
+    "truncate": "dual",
+    "homogeneous_from_rotation4d": "motions",
+    "rotation4d_from_homogeneous": "motions",
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _EXPORTS:
+        value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
+        globals()[name] = value
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted({*globals(), *_EXPORTS})
+
 
 __version__ = "0.1.0"
 

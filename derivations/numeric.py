@@ -1,24 +1,25 @@
-"""Batch numeric Cayley factorization and dual quaternions, generated from the derivation (issue 6).
+"""Batch numeric Cayley factorization and dual quaternions, generated from the derivation.
 
-Nothing here re-types a formula of the paper.  The numeric kernels are generated once (``functools.cache``)
-from the symbolic core and compiled to numpy code:
+Nothing here re-types a formula of the paper.  The kernels are generated from the symbolic core by
+:mod:`derivations.codegen` (``python tools/gen_numeric.py``) and checked in as ``derivations/_numeric_generated.py``
+(a test asserts that the file is current), so importing and using this module pays no sympy:
 
 * ``W(F(M)) = P0 + eps P1``: the map F of (33) applied to a 4x4 matrix of symbols, split into real and eps
   parts by :meth:`derivations.dual.DualMatrix.from_matrix`, and the matrix of (61) applied to both parts by
-  :func:`derivations.cayley.cayley_w` (its integer coefficients derived from (60) by
-  :func:`derivations.cayley.cayley_w_coefficients`);
+  :func:`derivations.cayley.cayley_w`;
+* the dual normalization of the pivot row of (61), (63)-(64), in dual arithmetic;
 * ``W(S)`` for a general 4D rotation, the same (61);
 * the way back: the exact product ``left_isoclinic(l) * right_isoclinic(r)`` with l = (q, -q_eps),
   r = (q, q_eps) (exchange A_i and B_i and change the sign of the dual part, Sections V-VI), truncated
   modulo eps**2 and read through F^{-1} (R from the real 3x3 block, t from the eps part of the last column);
-* the screw parameters: the identification of (55) with the dual quaternion, (56)-(59), in dual arithmetic
-  (:mod:`derivations.dual`: dual sqrt, atan2 and division);
-* the input checks R^T R - I and det R, from sympy matrices of symbols.
+* the screw parameters: the identification of (55) with the dual quaternion, (56)-(59), in dual arithmetic;
+* the input checks R^T R - I, det R and the last row.
 
-The generated code (common subexpressions by ``sympy.cse``, each result written into a preallocated row)
-runs on blocks of a few thousand elements in component-major layout, so that its temporaries stay in cache;
-per element pivots are chosen by comparisons and applied with ``numpy.take``.  No BLAS call is in the hot
-loop (a threaded BLAS on a loaded machine made the timings erratic).
+Homogeneous transforms -> dual quaternions run in one pass over the input, checks included: a per-element loop
+compiled by numba (``cache=True``: compiled once per installation) when numba is installed, else numpy code on
+blocks of a few thousand elements in component-major layout (temporaries in cache, pivots by comparisons and
+``numpy.take``); :func:`backend` says which runs (``DERIVATIONS_NUMERIC_BACKEND=numpy`` or ``numba`` chooses).
+The other functions run the numpy block code.
 
 Conventions: quaternions scalar first; a dual quaternion is an array (..., 8) ``(q0, q1, q2, q3, e0, e1, e2,
 e3)``, real part then dual part: the right factor r of Cayley's factorization of F(M), which is the unit dual
@@ -33,8 +34,10 @@ Float input that has drifted from a rotation (``on_drift``):
   R = U V^T from the SVD R = U S V^T (the construction quoted at the start of Section V); elements within
   ``tol`` are used as given (the dual normalization of (63)-(64) returns a unit dual quaternion anyway).
 
-A reflection or singular block (det <= 0) is refused with either policy: it has no nearest rotation worth
-the name (U V^T would be a reflection or arbitrary).
+Projection is for drift (rounding accumulated in long products), not for matrices that are no rotation: an
+element beyond :data:`PROJECTION_LIMIT` (max |R^T R - I|, or the unit conditions of a dual quaternion) is
+refused with either policy, and so is a reflection or singular block (det <= 0): U V^T would be a reflection
+or arbitrary.
 
 >>> import numpy as np
 >>> M = np.array([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])   # (46)
@@ -44,24 +47,23 @@ array([ 0.5,  0.5,  0.5,  0.5, -2. , -1.5,  0. ,  3.5])
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
-from dataclasses import dataclass
+import inspect
+import os
+from collections.abc import Callable
 from functools import cache
 from typing import Any, Literal, NamedTuple
 
 import numpy as np
-import sympy as sp
 from numpy.typing import ArrayLike, NDArray
 
-from .algebra import left_isoclinic, right_isoclinic
-from .cayley import cayley_w
-from .dual import Dual, DualMatrix, datan2, dsqrt, eps, truncate
-from .motions import rotation4d_from_homogeneous
+from . import _numeric_generated as _gen
 
 __all__ = [
     "random_transforms",
     "DEFAULT_TOL",
+    "PROJECTION_LIMIT",
     "ScrewParameters",
+    "backend",
     "cayley_factor_batch",
     "dual_quaternion_from_homogeneous",
     "homogeneous_from_dual_quaternion",
@@ -70,129 +72,45 @@ __all__ = [
     "generated_source",
 ]
 
-#: Default tolerance for float input: max |R^T R - I| (rotations), | |q|^2 - 1 | and |q . q_eps| (dual quaternions).
+#: Default tolerance for float input: max |R^T R - I| (rotations), | |q|^2 - 1 | and |q . q_eps| / max(1, |q_eps|)
+#: (dual quaternions).
 DEFAULT_TOL = 1e-9
+
+#: Largest drift that ``on_drift="project"`` repairs: max |R^T R - I| (or | |q|^2 - 1 | and the relative
+#: |q . q_eps| of a dual quaternion).  Beyond it the input is no drifted rotation (e.g. 1.5 I, or a
+#: homogeneous matrix passed as a 4D rotation) and is refused with either policy.
+PROJECTION_LIMIT = 0.1
 
 DriftPolicy = Literal["raise", "project"]
 
 FloatArray = NDArray[np.float64]
 
-#: Elements per block of the batch kernels (the temporaries of one block stay in the L2 cache).
+#: Elements per block of the numpy kernels (the temporaries of one block stay in the L2 cache).
 _BLOCK = 4096
 
-#: m_11 .. m_44, the entries of a symbolic 4x4 matrix, row-major.
-M_SYMS: tuple[sp.Symbol, ...] = tuple(sp.Symbol(f"m_{i}{j}", real=True) for i in range(1, 5) for j in range(1, 5))
-#: Real and dual coefficients of a dual quaternion, scalar first.
-Q_SYMS: tuple[sp.Symbol, ...] = sp.symbols("q_0:4", real=True)
-QE_SYMS: tuple[sp.Symbol, ...] = sp.symbols("e_0:4", real=True)
 
-# --------------------------------------------------------------------------- code generation
+def __getattr__(name: str) -> Any:
+    """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use."""
+    if name in ("M_SYMS", "Q_SYMS", "QE_SYMS"):
+        from . import codegen
 
+        return getattr(codegen, name)
+    if name == "eps":
+        from .dual import eps
 
-def _py(e: sp.Expr) -> str:
-    """numpy source of a polynomial expression (symbols, rationals, +, *, integer powers)."""
-    if e.is_Symbol:
-        return e.name
-    if e.is_Rational:
-        return repr(float(e))
-    if e.is_Add:
-        out = []
-        for k, t in enumerate(e.as_ordered_terms()):
-            c, rest = t.as_coeff_Mul()
-            if c < 0:
-                out.append(f"- {_py(-t)}")
-            else:
-                out.append(_py(t) if k == 0 else f"+ {_py(t)}")
-        return "(" + " ".join(out).lstrip("+ ") + ")"
-    if e.is_Mul:
-        c, rest = e.as_coeff_Mul()
-        if c == -1:
-            return f"(-{_py(rest)})"
-        return "(" + "*".join(_py(a) for a in e.args) + ")"
-    if e.is_Pow and e.exp.is_Integer and e.exp > 0:
-        return "(" + "*".join([_py(e.base)] * int(e.exp)) + ")"
-    raise NotImplementedError(f"cannot generate numpy code for {e!r}")  # pragma: no cover
+        return eps
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
-def _emit_product_into(t: sp.Expr, target: str) -> list[str]:
-    """Statements writing a product of symbols and a number into ``target``."""
-    c, rest = t.as_coeff_Mul()
-    factors = [f for f in sp.Mul.make_args(rest) for _ in range(int(f.exp) if f.is_Pow else 1)]
-    factors = [f.base if f.is_Pow else f for f in factors]
-    if len(factors) == 1:
-        if c == 1:
-            return [f"np.copyto({target}, {_py(factors[0])})"]
-        if c == -1:
-            return [f"np.negative({_py(factors[0])}, out={target})"]
-        return [f"np.multiply({_py(factors[0])}, {float(c)!r}, out={target})"]
-    lines = [f"np.multiply({_py(factors[0])}, {_py(factors[1])}, out={target})"]
-    lines += [f"np.multiply({target}, {_py(f)}, out={target})" for f in factors[2:]]
-    if c != 1:
-        lines.append(f"np.multiply({target}, {float(c)!r}, out={target})")
-    return lines
+# --------------------------------------------------------------------------- the generated programs
 
 
-def _is_product(t: sp.Expr) -> bool:
-    _, rest = t.as_coeff_Mul()
-    return all(
-        f.is_Symbol or (f.is_Pow and f.base.is_Symbol and f.exp.is_Integer and f.exp > 0)
-        for f in sp.Mul.make_args(rest)
-    )
-
-
-def _emit_value(t: sp.Expr, target: str) -> list[str]:
-    if t.is_Number:
-        return [f"{target}.fill({float(t)!r})"]
-    if _is_product(t):
-        return _emit_product_into(t, target)
-    return [f"np.copyto({target}, {_py(t)})"]
-
-
-def _emit_into(e: sp.Expr, target: str) -> list[str]:
-    """Statements writing the value of e into the array ``target`` (ufuncs with out=; products via scratch ``w``)."""
-    if not e.is_Add:
-        return _emit_value(e, target)
-    pos, neg = [], []
-    for t in e.as_ordered_terms():
-        if t.as_coeff_Mul()[0] < 0:
-            neg.append(-t)
-        else:
-            pos.append(t)
-    pos.sort(key=lambda t: t.is_Number)  # numbers last
-    neg.sort(key=lambda t: t.is_Number)
-    simple = lambda t: t.is_Symbol or t.is_Number  # noqa: E731
-    lines: list[str] = []
-    if pos:
-        first = pos.pop(0)
-        if simple(first) and pos and simple(pos[0]):
-            lines.append(f"np.add({_py(first)}, {_py(pos.pop(0))}, out={target})")
-        elif simple(first) and neg and simple(neg[0]):
-            lines.append(f"np.subtract({_py(first)}, {_py(neg.pop(0))}, out={target})")
-        else:
-            lines += _emit_value(first, target)
-    else:
-        lines += _emit_value(neg.pop(0), target)
-        lines.append(f"np.negative({target}, out={target})")
-    for op, rest in (("add", pos), ("subtract", neg)):
-        for t in rest:
-            if simple(t):
-                lines.append(f"np.{op}({target}, {_py(t)}, out={target})")
-            elif _is_product(t):
-                lines += _emit_product_into(t, "w")
-                lines.append(f"np.{op}({target}, w, out={target})")
-            else:
-                lines.append(f"np.{op}({target}, {_py(t)}, out={target})")
-    return lines
-
-
-@dataclass(frozen=True)
-class _Program:
-    """Generated numpy code: ``fn(a, o)`` writes expression k of the rows of ``a`` into row k of ``o``."""
+class _Program(NamedTuple):
+    """A generated numpy block function: ``fn(a, o)`` writes expression k of the rows of ``a`` into row k of ``o``."""
 
     fn: Callable[[Any, FloatArray], FloatArray]
     n_out: int
     constant_rows: dict[int, float]  # rows that are constants: written once when ``o`` is allocated
-    source: str
 
     def buffer(self, n: int) -> FloatArray:
         o = np.empty((self.n_out, n))
@@ -201,128 +119,83 @@ class _Program:
         return o
 
 
-def _compile(exprs: Sequence[sp.Expr], syms: Sequence[sp.Symbol], name: str, *, expand: bool = True) -> _Program:
-    """Compile polynomial expressions in ``syms`` to numpy code (sympy.cse, results written in place).
-
-    A common subexpression that is itself a result is computed straight into its output row; rows equal to
-    an earlier row are copied; constant rows are filled once per buffer.
-    """
-    inputs = [sp.Symbol(f"a{k}") for k in range(len(syms))]
-    exprs = [sp.sympify(e).xreplace(dict(zip(syms, inputs))) for e in exprs]
-    if expand:
-        exprs = [sp.expand(e) for e in exprs]
-    temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), order="none")
-    home = {}  # temp -> the first output row that is exactly that temp
-    for k, e in enumerate(reduced):
-        if e.is_Symbol and e not in inputs and e not in home:
-            home[e] = k
-    lines = [f"def {name}(a, o):", f"    {', '.join(x.name for x in inputs)}, = a", "    w = np.empty_like(a0)"]
-    for t, v in temps:
-        if t in home:
-            lines += [f"    {x}" for x in _emit_into(v, f"o[{home[t]}]")]
-            lines.append(f"    {t.name} = o[{home[t]}]")
-        else:
-            lines.append(f"    {t.name} = np.empty_like(a0)")
-            lines += [f"    {x}" for x in _emit_into(v, t.name)]
-    constants: dict[int, float] = {}
-    first_row: dict[sp.Expr, int] = {}
-    for k, e in enumerate(reduced):
-        if e.is_Number:
-            constants[k] = float(e)
-        elif e in home and home[e] == k:
-            first_row.setdefault(e, k)
-        elif e in first_row:
-            lines.append(f"    np.copyto(o[{k}], o[{first_row[e]}])")
-        else:
-            first_row[e] = k
-            lines += [f"    {x}" for x in _emit_into(e, f"o[{k}]")]
-    lines.append("    return o")
-    source = "\n".join(lines) + "\n"
-    namespace: dict[str, Any] = {"np": np}
-    exec(compile(source, f"<derivations.numeric generated {name}>", "exec"), namespace)  # noqa: S102
-    return _Program(namespace[name], len(exprs), constants, source)
+def _program(name: str) -> _Program:
+    return _Program(
+        getattr(_gen, name), getattr(_gen, f"{name.upper()}_N_OUT"), getattr(_gen, f"{name.upper()}_CONSTANT_ROWS")
+    )
 
 
-@cache
 def _dq_program() -> _Program:
     """Rows 0-15: the real part of W(F(M)), rows 16-31 its eps part, row-major, from (33) and (61)."""
-    m = sp.Matrix(4, 4, M_SYMS)
-    f = DualMatrix.from_matrix(rotation4d_from_homogeneous(m, check=False))  # (33), split a + eps b
-    w = cayley_w(f)  # (61) on both parts: W(F) = W(F0) + eps W(F1)
-    return _compile([*w.real, *w.dual], M_SYMS, "w_of_f")
+    return _program("w_of_f")
 
 
-@cache
 def _homogeneous_check_program() -> _Program:
     """Rows 0-5: the upper triangle of R^T R - I; row 6: det R; rows 7-10: last row - (0, 0, 0, 1)."""
-    m = sp.Matrix(4, 4, M_SYMS)
-    r = m[:3, :3]
-    g = r.T * r - sp.eye(3)
-    upper = [g[i, j] for i in range(3) for j in range(i, 3)]
-    det = sum(r[0, j] * r.cofactor(0, j) for j in range(3))  # Laplace expansion along the first row, unexpanded
-    if sp.expand(det - r.det()) != 0:  # pragma: no cover
-        raise ArithmeticError("cofactor expansion is not det R")
-    last = m[3, :] - sp.Matrix([[0, 0, 0, 1]])
-    return _compile([*(sp.expand(e) for e in upper), det, *last], M_SYMS, "check_homogeneous", expand=False)
+    return _program("check_homogeneous")
 
 
-@cache
 def _w_program() -> _Program:
     """The 16 entries w_ij(S) of (61), row-major."""
-    return _compile(list(cayley_w(sp.Matrix(4, 4, M_SYMS))), M_SYMS, "w_of_s")
+    return _program("w_of_s")
 
 
-@cache
 def _rotation4d_check_program() -> _Program:
     """Rows 0-9: the upper triangle of S^T S - I; row 10: det S."""
-    s = sp.Matrix(4, 4, M_SYMS)
-    g = s.T * s - sp.eye(4)
-    upper = [g[i, j] for i in range(4) for j in range(i, 4)]
-    return _compile([*upper, s.det(method="berkowitz")], M_SYMS, "check_rotation4d")
+    return _program("check_rotation4d")
 
 
-@cache
 def _back_program() -> _Program:
     """vec(M), row-major, of M = F^{-1}(R^L(l) R^R(r)), l = (q, -q_eps), r = (q, q_eps)."""
-    lq = [q - eps * e for q, e in zip(Q_SYMS, QE_SYMS)]
-    rq = [q + eps * e for q, e in zip(Q_SYMS, QE_SYMS)]
-    x = DualMatrix.from_matrix(truncate(left_isoclinic(lq) * right_isoclinic(rq)))  # an element of the image of F
-    # the shape of F(M) in (33): no eps in the 3x3 block, a pure-eps last row and column
-    if any(sp.expand(e) != 0 for e in (*x.dual[:3, :3], *x.real[:3, 3], *x.real[3, :3])):  # pragma: no cover
-        raise ArithmeticError("R^L(l) R^R(r) is not of the form F(M)")
-    m = sp.zeros(4, 4)
-    m[:3, :3] = x.real[:3, :3]  # F^{-1}: R is the real 3x3 block ...
-    m[:3, 3] = x.dual[:3, 3]  # ... and t the eps part of the last column
-    m[3, 3] = 1
-    return _compile(list(m), [*Q_SYMS, *QE_SYMS], "homogeneous_of_dq")
-
-
-@cache
-def _screw_map() -> Callable[..., Any]:
-    """(q, q_eps, s = |q_vec|) -> (theta, d, n, m) by identifying (55) with the dual quaternion, (56)-(59).
-
-    cos(theta^/2) = q0 + eps e0 and n^ sin(theta^/2) = q_vec + eps e_vec with theta^ = theta + eps d and
-    n^ = n + eps m: |n^| = 1 gives sin(theta^/2) = |q_vec + eps e_vec| (dual root), theta^/2 = atan2(sin, cos)
-    (dual) and n^ = (q_vec + eps e_vec) / sin(theta^/2) (dual division).
-    """
-    s = sp.Symbol("s", positive=True)
-    q0, *qv = Q_SYMS
-    e0, *ev = QE_SYMS
-    sin_half = dsqrt(Dual(s**2, 2 * sum(a * b for a, b in zip(qv, ev))))  # |q_vec + eps e_vec|, real part s
-    half = datan2(sin_half, Dual(q0, e0))  # theta^ / 2
-    n_hat = [Dual(a, b) / sin_half for a, b in zip(qv, ev)]
-    exprs = [2 * half.real, 2 * half.dual, *(x.real for x in n_hat), *(x.dual for x in n_hat)]
-    return sp.lambdify([*Q_SYMS, *QE_SYMS, s], exprs, modules="numpy", cse=True)
+    return _program("homogeneous_of_dq")
 
 
 def generated_source() -> str:
-    """The numpy source generated from the symbolic core, for inspection.
+    """The source generated from the symbolic core (the module ``derivations._numeric_generated``).
 
     >>> "def w_of_f(a, o):" in generated_source()
     True
     """
-    programs = (_dq_program, _homogeneous_check_program, _w_program, _rotation4d_check_program, _back_program)
-    return "\n".join(p().source for p in programs)
+    return inspect.getsource(_gen)
+
+
+# --------------------------------------------------------------------------- backends
+
+
+def backend(n: int | None = None) -> Literal["numba", "numpy"]:
+    """The backend that :func:`dual_quaternion_from_homogeneous` uses for a batch of ``n`` elements.
+
+    "numba" when numba is installed and either its kernel is already loaded in this process or the batch has
+    more than ``_BLOCK`` elements (``n=None``: a large batch); else "numpy".  Loading the compiled kernel
+    from numba's cache costs about 0.5 s once per process, so a few small batches never pay it.  The
+    environment variable ``DERIVATIONS_NUMERIC_BACKEND`` ("numba" or "numpy") chooses for every size.
+
+    >>> backend() in ("numba", "numpy")
+    True
+    """
+    choice = os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "")
+    if choice not in ("", "numba", "numpy"):
+        raise ValueError(f"DERIVATIONS_NUMERIC_BACKEND must be 'numba' or 'numpy'; got {choice!r}")
+    if choice:
+        return choice  # type: ignore[return-value]
+    if _numba_available() and (n is None or n > _BLOCK or _numba_dq_kernel.cache_info().currsize):
+        return "numba"
+    return "numpy"
+
+
+@cache
+def _numba_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
+
+
+@cache
+def _numba_dq_kernel() -> Callable[[FloatArray, FloatArray, float, FloatArray], None]:
+    """The generated per-element loop, compiled by numba (cached on disk beside the generated module)."""
+    import numba
+
+    return numba.njit(cache=True, nogil=True, error_model="numpy")(_gen.dq_from_homogeneous_kernel)
 
 
 # --------------------------------------------------------------------------- input checks
@@ -383,9 +256,19 @@ def _raise_drift(err: FloatArray, batch: tuple[int, ...], tol: float, name: str)
 
 
 def _raise_drift_at(worst: float, k: int, count: int, batch: tuple[int, ...], tol: float, name: str) -> None:
+    where = f"{name} = {worst:.3g} at batch index {_index(k, batch)}"
+    if not worst <= PROJECTION_LIMIT:
+        _refuse_beyond_limit(where, count)
     raise ValueError(
-        f"drift from a rotation: {name} = {worst:.3g} at batch index {_index(k, batch)} exceeds tol = {tol:g} "
+        f"drift from a rotation: {where} exceeds tol = {tol:g} "
         f"({count} element(s) beyond tol); pass on_drift='project' for the nearest rotation U V^T (SVD, Section V)"
+    )
+
+
+def _refuse_beyond_limit(where: str, count: int) -> None:
+    raise ValueError(
+        f"not a rotation: {where} exceeds the projection limit {PROJECTION_LIMIT:g} ({count} element(s) beyond "
+        "tol): too far for drift, refused with either on_drift policy"
     )
 
 
@@ -454,17 +337,32 @@ def dual_quaternion_normalize(dq: ArrayLike) -> FloatArray:
     result has |q| = 1 and q . q_eps = 0, the unit conditions.  The same normalization turns a pivot row of
     (61) into r in (63)-(64).
 
+    The input is not modified.  Refused (ValueError): NaN/inf, a zero real part, and |p|**2 or a result
+    beyond float64 (overflow: |p| >= 1e154 or so).
+
     >>> dual_quaternion_normalize([2.0, 0, 0, 0, 0, 2.0, 0, 0])
     array([1., 0., 0., 0., 0., 1., 0., 0.])
     """
     flat, batch = _as_batch(dq, (8,), "dual quaternion")
     _check_finite(flat, batch, "dual quaternion")
-    zero = ~(np.einsum("nk,nk->n", flat[:, :4], flat[:, :4]) > 0)
+    with np.errstate(over="ignore"):
+        sq = np.einsum("nk,nk->n", flat[:, :4], flat[:, :4])
+    zero = ~(sq > 0)
     if zero.any():
         raise ValueError(f"dual quaternion with zero real part at batch index {_index(int(np.argmax(zero)), batch)}")
+    _refuse_overflow(~np.isfinite(sq), batch, "dual quaternion", "|q|^2")
     out = np.empty_like(flat)
-    _dual_normalize_into(np.ascontiguousarray(flat.T), out)
+    with np.errstate(over="ignore", invalid="ignore"):
+        _dual_normalize_into(flat.T.copy(), out)  # a copy: the caller's array is never written
+    _refuse_overflow(~np.isfinite(out).all(axis=1), batch, "dual quaternion", "the normalized dual part")
     return out.reshape(batch + (8,))
+
+
+def _refuse_overflow(bad: NDArray[np.bool_], batch: tuple[int, ...], what: str, quantity: str) -> None:
+    if bad.any():
+        raise ValueError(
+            f"{what}: overflow at batch index {_index(int(np.argmax(bad)), batch)}: {quantity} is beyond float64"
+        )
 
 
 # --------------------------------------------------------------------------- Cayley factorization (60)-(65)
@@ -488,7 +386,7 @@ def cayley_factor_batch(
         largest accepted max |S^T S - I| per element.
     on_drift : {"raise", "project"}
         beyond ``tol``: raise ValueError naming the worst element, or replace the element by its nearest
-        rotation U V^T (SVD, Section V).
+        rotation U V^T (SVD, Section V).  Beyond :data:`PROJECTION_LIMIT` refused with either policy.
 
     Returns
     -------
@@ -525,7 +423,7 @@ def cayley_factor_batch(
         _refuse_reflection(float(det[k]), _index(k, batch), "det S", "4D rotation")
     bad = err > tol
     if bad.any():
-        if on_drift == "raise":
+        if on_drift == "raise" or not err.max() <= PROJECTION_LIMIT:
             _raise_drift(err, batch, tol, "max |S^T S - I|")
         fixed = _nearest_rotation(flat[bad].reshape(-1, 4, 4))
         l_out[bad], r_out[bad] = cayley_factor_batch(fixed, tol=np.inf)
@@ -588,7 +486,8 @@ def dual_quaternion_from_homogeneous(
         largest accepted max |R^T R - I| and max |last row - (0, 0, 0, 1)| per element.
     on_drift : {"raise", "project"}
         beyond ``tol``: raise ValueError naming the worst element, or replace R by its nearest rotation
-        U V^T (SVD, Section V).  The last row and det R > 0 are checked with either policy.
+        U V^T (SVD, Section V).  The last row, det R > 0 and :data:`PROJECTION_LIMIT` are checked with either
+        policy.
 
     Returns
     -------
@@ -600,8 +499,9 @@ def dual_quaternion_from_homogeneous(
     TypeError
         non-numeric or complex input.
     ValueError
-        wrong shape, NaN/inf, last row not (0, 0, 0, 1), det R <= 0, or drift beyond ``tol`` with
-        ``on_drift="raise"``.
+        wrong shape, NaN/inf, overflow, last row not (0, 0, 0, 1), det R <= 0, max |R^T R - I| beyond
+        :data:`PROJECTION_LIMIT`, or drift beyond ``tol`` with ``on_drift="raise"``.  The first offending
+        element (in batch order) is named.
 
     Examples
     --------
@@ -620,83 +520,144 @@ def dual_quaternion_from_homogeneous(
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(T, (4, 4), "homogeneous transform")
     out = np.empty((flat.shape[0], 8))
-    with np.errstate(all="ignore"):  # NaN/inf/overflow are detected and reported below, element by element
-        drift = _dq_kernel(flat, out, batch, tol)
-    if drift.bad.size:
-        if on_drift == "raise":
-            _raise_drift_at(drift.worst, drift.worst_index, drift.bad.size, batch, tol, "max |R^T R - I|")
-        fixed = flat[drift.bad].reshape(-1, 4, 4).copy()
+    st = _dq_pass(flat, out, float(tol))
+    if st.fault:
+        _refuse_fault(flat, batch, st)
+    if st.count:
+        if on_drift == "raise" or not st.worst <= PROJECTION_LIMIT:
+            _raise_drift_at(st.worst, st.worst_index, st.count, batch, tol, "max |R^T R - I|")
+        bad = _drifted(flat, tol)
+        fixed = flat[bad].reshape(-1, 4, 4).copy()
         fixed[:, :3, :3] = _nearest_rotation(fixed[:, :3, :3])
         sub = np.empty((fixed.shape[0], 8))
-        _dq_kernel(fixed.reshape(-1, 16), sub, (fixed.shape[0],), np.inf)
-        out[drift.bad] = sub
+        _dq_pass(fixed.reshape(-1, 16), sub, np.inf)
+        out[bad] = sub
     return out.reshape(batch + (8,))
 
 
-class _Drift(NamedTuple):
-    worst: float  # the largest max |R^T R - I| of the batch
+class _Pass(NamedTuple):
+    """What one pass of the T -> dq kernel found: the first hard fault, and the drift beyond tol."""
+
+    fault: int  # 0: none; 2: a non-finite result (NaN/inf input or overflow); 3: last row; 4: det R <= 0
+    index: int  # flat index of the faulty element
+    det: float  # its det R (fault 4)
+    worst: float  # the largest max |R^T R - I| beyond tol (-1 if none)
     worst_index: int  # its flat index
-    bad: NDArray[np.intp]  # flat indices of the elements beyond tol
+    count: int  # elements beyond tol
 
 
-def _dq_kernel(flat: FloatArray, out: FloatArray, batch: tuple[int, ...], tol: float) -> _Drift:
-    """The dual Cayley factorization of F(M) blockwise, into out (n, 8); refuses bad elements as it goes.
+def _dq_pass(flat: FloatArray, out: FloatArray, tol: float) -> _Pass:
+    """The dual Cayley factorization of F(M) of every element into out (n, 8), with the checks, in one pass."""
+    status = np.zeros(6)
+    if flat.shape[0]:
+        if backend(flat.shape[0]) == "numba":
+            _numba_dq_kernel()(flat, out, tol, status)
+        else:
+            with np.errstate(all="ignore"):  # NaN/inf/overflow are detected and reported element by element
+                _dq_blocks(flat, out, tol, status)
+    else:
+        status[3] = -1.0
+    return _Pass(int(status[0]), int(status[1]), float(status[2]), float(status[3]), int(status[4]), int(status[5]))
 
-    Returns the drift of R (max |R^T R - I|) for the caller's policy; NaN/inf, a last row other than
-    (0, 0, 0, 1) and det R <= 0 raise at the first offending element.
+
+def _refuse_fault(flat: FloatArray, batch: tuple[int, ...], st: _Pass) -> None:
+    what, k = "homogeneous transform", st.index
+    if st.fault == 2:
+        _refuse_nonfinite(flat[k : k + 1], batch, what, offset=k)
+    if st.fault == 3:
+        raise ValueError(
+            f"last row of a {what} must be (0, 0, 0, 1); at batch index {_index(k, batch)} it is "
+            f"{tuple(float(v) for v in flat[k, 12:])}"
+        )
+    _refuse_reflection(st.det, _index(k, batch), "det R", what)
+
+
+def _drifted(flat: FloatArray, tol: float) -> NDArray[np.intp]:
+    """Flat indices of the elements with max |R^T R - I| > tol (a second pass, only when some were found)."""
+    chk = _homogeneous_check_program()
+    buf, cbuf = np.empty((16, _BLOCK)), chk.buffer(_BLOCK)
+    bad = []
+    for s in _blocks(flat.shape[0]):
+        x = flat[s : s + _BLOCK]
+        c = chk.fn(_transpose_into(buf, x), cbuf[:, : x.shape[0]])
+        bad.append(s + np.flatnonzero(np.abs(c[:6]).max(axis=0) > tol))
+    return np.concatenate(bad)
+
+
+def _dq_blocks(flat: FloatArray, out: FloatArray, tol: float, status: FloatArray) -> None:
+    """The numpy path of :func:`_dq_pass`: blocks of ``_BLOCK`` elements, the same results and status.
+
+    status as in the generated ``dq_from_homogeneous_kernel``: the first faulty element stops the pass.
     """
     prog, chk = _dq_program(), _homogeneous_check_program()
-    n = flat.shape[0]
     buf = np.empty((16, _BLOCK))
     z = prog.buffer(_BLOCK)  # rows: W(F) real part 0-15, eps part 16-31 (row-major 4x4)
     zflat = z.reshape(-1)
     cbuf = chk.buffer(_BLOCK)
-    err, last = np.empty(_BLOCK), np.empty(_BLOCK)
+    err, last, tmp = np.empty(_BLOCK), np.empty(_BLOCK), np.empty(_BLOCK)
     ar = np.arange(_BLOCK)
     offsets = np.array([0, 1, 2, 3, 16, 17, 18, 19])[:, None] * _BLOCK  # row i of P0, then row i of P1
-    worst, worst_index, bad = -1.0, 0, []
-    for s in _blocks(n):
+    worst, worst_index, count = -1.0, 0, 0
+    for s in _blocks(flat.shape[0]):
         x = flat[s : s + _BLOCK]
         k = x.shape[0]
         xt = _transpose_into(buf, x)
         prog.fn(xt, z[:, :k])  # W(F(M)) = P0 + eps P1, (33) + (61)
-        i = _largest_of_four(z[0, :k], z[5, :k], z[10, :k], z[15, :k])  # pivot row: largest |P0_i|
+        i = _largest_of_four(z[0, :k], z[5, :k], z[10, :k], z[15, :k])  # pivot row: largest P0_ii
         g = np.take(zflat, (i * (4 * _BLOCK) + ar[:k]) + offsets)  # (8, k): P0_i, P1_i
-        _dual_normalize_into(g, out[s : s + k])  # (63)-(64): r = P_i / |P_i| (dual)
+        o = out[s : s + k]
+        _dual_normalize_into(g, o)  # (63)-(64): r = P_i / |P_i| (dual)
         c = chk.fn(xt, cbuf[:, :k])
         e = np.abs(c[:6], out=c[:6]).max(axis=0, out=err[:k])  # max |R^T R - I|
         lr = np.abs(c[7:11], out=c[7:11]).max(axis=0, out=last[:k])  # max |last row - (0, 0, 0, 1)|
-        if not (np.isfinite(g).all() and np.isfinite(e).all() and np.isfinite(lr).all()):
-            _refuse_nonfinite(x, batch, "homogeneous transform", offset=s)
-        if not (lr <= tol).all():
-            b = int(np.argmax(~(lr <= tol)))
-            raise ValueError(
-                "last row of a homogeneous transform must be (0, 0, 0, 1); at batch index "
-                f"{_index(s + b, batch)} it is {tuple(float(v) for v in x[b, 12:])}"
-            )
-        if not (c[6] > 0).all():
-            b = int(np.argmax(~(c[6] > 0)))
-            _refuse_reflection(float(c[6, b]), _index(s + b, batch), "det R", "homogeneous transform")
-        m = int(np.argmax(e))
-        if e[m] > worst:
-            worst, worst_index = float(e[m]), s + m
-        if worst > tol and e[m] > tol:
-            bad.append(s + np.flatnonzero(e > tol))
-    return _Drift(worst, worst_index, np.concatenate(bad) if bad else np.zeros(0, dtype=np.intp))
+        t = tmp[:k]  # the kernel's finiteness test: one sum over every result
+        np.add(
+            np.add(o[:, 0], o[:, 1]) + np.add(o[:, 2], o[:, 3]),
+            np.add(o[:, 4], o[:, 5]) + np.add(o[:, 6], o[:, 7]),
+            out=t,
+        )
+        t += (e + lr) + c[6]
+        t *= 0.0
+        nonfinite = t != 0.0
+        fault = nonfinite | (lr > tol) | ~(c[6] > 0)
+        if fault.any():
+            b = int(np.argmax(fault))
+            status[0] = 2 if nonfinite[b] else 3 if lr[b] > tol else 4
+            status[1], status[2] = s + b, c[6, b]
+            return
+        beyond = e > tol
+        if beyond.any():
+            count += int(beyond.sum())
+            m = int(np.argmax(e))
+            if e[m] > worst:
+                worst, worst_index = float(e[m]), s + m
+    status[3:6] = worst, worst_index, count
 
 
 def _check_unit(flat: FloatArray, batch: tuple[int, ...], tol: float, on_drift: str) -> FloatArray:
+    """The unit conditions | |q|^2 - 1 | <= tol and |q . q_eps| <= tol max(1, max_k |q_eps,k|).
+
+    The second is relative to the size of the dual part (q_eps = t q / 2 grows with the translation, and so
+    does the rounding of q . q_eps), so every output of :func:`dual_quaternion_from_homogeneous` is accepted.
+    """
     _check_finite(flat, batch, "dual quaternion")
     q, e = flat[:, :4], flat[:, 4:]
-    err = np.maximum(np.abs(np.einsum("nk,nk->n", q, q) - 1.0), np.abs(np.einsum("nk,nk->n", q, e)))
-    bad = err > tol
+    with np.errstate(over="ignore", invalid="ignore"):
+        scale = np.maximum(1.0, np.abs(e).max(axis=1))
+        err = np.maximum(
+            np.abs(np.einsum("nk,nk->n", q, q) - 1.0), np.abs(np.einsum("nk,nk->n", q, e / scale[:, None]))
+        )
+    bad = ~(err <= tol)
     if not bad.any():
         return flat
+    k = int(np.argmax(np.where(bad, np.nan_to_num(err, nan=np.inf), -1.0)))
+    where = f"max(| |q|^2 - 1 |, |q . q_eps| / max(1, |q_eps|)) = {err[k]:.3g} at batch index {_index(k, batch)}"
+    if not err[k] <= PROJECTION_LIMIT:
+        _refuse_beyond_limit(where, int(bad.sum()))
     if on_drift == "raise":
-        k = int(np.argmax(err))
         raise ValueError(
-            f"not a unit dual quaternion: max(| |q|^2 - 1 |, |q . q_eps|) = {err[k]:.3g} at batch index "
-            f"{_index(k, batch)} exceeds tol = {tol:g}; pass on_drift='project' to normalize (dual norm)"
+            f"not a unit dual quaternion: {where} exceeds tol = {tol:g}; pass on_drift='project' to normalize "
+            "(dual norm)"
         )
     flat = flat.copy()
     flat[bad] = dual_quaternion_normalize(flat[bad])
@@ -717,7 +678,8 @@ def homogeneous_from_dual_quaternion(
     dq : array_like, shape (..., 8)
         (q0, q1, q2, q3, e0, e1, e2, e3), real part then dual part, scalar first.
     tol : float
-        largest accepted | |q|^2 - 1 | and |q . q_eps| (the unit conditions).
+        largest accepted | |q|^2 - 1 | and |q . q_eps| / max(1, max_k |q_eps,k|) (the unit conditions; the
+        second relative to the dual part, whose rounding grows with the translation).
     on_drift : {"raise", "project"}
         beyond ``tol``: raise ValueError, or normalize with :func:`dual_quaternion_normalize`.
 
@@ -743,7 +705,10 @@ def homogeneous_from_dual_quaternion(
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(dq, (8,), "dual quaternion")
     flat = _check_unit(flat, batch, tol, on_drift)
-    return _back_kernel(flat).reshape(batch + (4, 4))
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _back_kernel(flat)
+    _refuse_overflow(~np.isfinite(out).all(axis=1), batch, "dual quaternion", "the translation 2 q_eps q*")
+    return out.reshape(batch + (4, 4))
 
 
 def _back_kernel(flat: FloatArray) -> FloatArray:
@@ -821,7 +786,7 @@ def screw_parameters_from_dual_quaternion(
     flat = np.where(flat[:, :1] < 0, -flat, flat)  # q0 >= 0: theta in [0, pi]
     s = np.sqrt(np.einsum("nk,nk->n", flat[:, 1:4], flat[:, 1:4]))
     with np.errstate(divide="ignore", invalid="ignore"):
-        theta, d, *nm = (np.asarray(v, dtype=float) for v in _screw_map()(*flat.T, s))
+        theta, d, *nm = (np.asarray(v, dtype=float) for v in _gen.screw_map(*flat.T, s))
     n = np.stack(np.broadcast_arrays(*nm[:3]), axis=-1)
     m = np.stack(np.broadcast_arrays(*nm[3:]), axis=-1)
     q = np.cross(n, m)

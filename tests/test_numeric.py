@@ -344,8 +344,8 @@ def test_cayley_factor_batch_drift_and_reflection() -> None:
 
 def test_dual_quaternion_input_drift() -> None:
     dq = PAPER_R.copy()
-    dq[0] += 1e-4
-    with pytest.raises(ValueError, match=r"not a unit dual quaternion: .* = 0\.0002 at batch index \(\)"):
+    dq[0] += 1e-4  # | |q|^2 - 1 | = 1e-4; |q . q_eps| = 2e-4 relative to max(1, max|q_eps,k|) = 3.5: 5.7e-5
+    with pytest.raises(ValueError, match=r"not a unit dual quaternion: .* = 0\.0001 at batch index \(\)"):
         homogeneous_from_dual_quaternion(dq)
     with pytest.raises(ValueError, match="not a unit dual quaternion"):
         screw_parameters_from_dual_quaternion(dq)
