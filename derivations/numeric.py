@@ -258,17 +258,17 @@ def _raise_drift(err: FloatArray, batch: tuple[int, ...], tol: float, name: str)
 def _raise_drift_at(worst: float, k: int, count: int, batch: tuple[int, ...], tol: float, name: str) -> None:
     where = f"{name} = {worst:.3g} at batch index {_index(k, batch)}"
     if not worst <= PROJECTION_LIMIT:
-        _refuse_beyond_limit(where, count)
+        _refuse_beyond_limit("not a rotation", where, tol, count)
     raise ValueError(
         f"drift from a rotation: {where} exceeds tol = {tol:g} "
         f"({count} element(s) beyond tol); pass on_drift='project' for the nearest rotation U V^T (SVD, Section V)"
     )
 
 
-def _refuse_beyond_limit(where: str, count: int) -> None:
+def _refuse_beyond_limit(what: str, where: str, tol: float, count: int) -> None:
     raise ValueError(
-        f"not a rotation: {where} exceeds the projection limit {PROJECTION_LIMIT:g} ({count} element(s) beyond "
-        "tol): too far for drift, refused with either on_drift policy"
+        f"{what}: {where} exceeds tol = {tol:g} and the projection limit {PROJECTION_LIMIT:g} ({count} element(s) "
+        "beyond tol): too far for drift, refused with either on_drift policy"
     )
 
 
@@ -653,7 +653,7 @@ def _check_unit(flat: FloatArray, batch: tuple[int, ...], tol: float, on_drift: 
     k = int(np.argmax(np.where(bad, np.nan_to_num(err, nan=np.inf), -1.0)))
     where = f"max(| |q|^2 - 1 |, |q . q_eps| / max(1, |q_eps|)) = {err[k]:.3g} at batch index {_index(k, batch)}"
     if not err[k] <= PROJECTION_LIMIT:
-        _refuse_beyond_limit(where, int(bad.sum()))
+        _refuse_beyond_limit("not a unit dual quaternion", where, tol, int(bad.sum()))
     if on_drift == "raise":
         raise ValueError(
             f"not a unit dual quaternion: {where} exceeds tol = {tol:g}; pass on_drift='project' to normalize "
@@ -785,7 +785,7 @@ def screw_parameters_from_dual_quaternion(
     flat = _check_unit(flat, batch, tol, on_drift)
     flat = np.where(flat[:, :1] < 0, -flat, flat)  # q0 >= 0: theta in [0, pi]
     s = np.sqrt(np.einsum("nk,nk->n", flat[:, 1:4], flat[:, 1:4]))
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # overflow is refused below
         theta, d, *nm = (np.asarray(v, dtype=float) for v in _gen.screw_map(*flat.T, s))
     n = np.stack(np.broadcast_arrays(*nm[:3]), axis=-1)
     m = np.stack(np.broadcast_arrays(*nm[3:]), axis=-1)
@@ -794,11 +794,14 @@ def screw_parameters_from_dual_quaternion(
     pure = theta < np.finfo(float).eps
     h = np.asarray(d, dtype=float) / np.where(pure, 1.0, theta)
     if pure.any():
-        t = homogeneous_from_dual_quaternion(flat[pure], tol=np.inf)[:, :3, 3]
-        dist = np.linalg.norm(t, axis=-1)
-        tiny = dist < np.finfo(float).eps
-        axis = np.where(tiny[:, None], np.array([1.0, 0.0, 0.0]), t / np.where(tiny, 1.0, dist)[:, None])
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused below
+            t = _back_kernel(flat[pure])[:, [3, 7, 11]]  # the translation, read through F^{-1}
+            dist = np.linalg.norm(t, axis=-1)
+            tiny = dist < np.finfo(float).eps
+            axis = np.where(tiny[:, None], np.array([1.0, 0.0, 0.0]), t / np.where(tiny, 1.0, dist)[:, None])
         n[pure], q[pure], h[pure], theta[pure] = axis, 0.0, np.inf, dist
+    finite = np.isfinite(q).all(axis=1) & np.isfinite(n).all(axis=1) & ~np.isnan(h)
+    _refuse_overflow(~finite, batch, "dual quaternion", "the screw axis")
     return ScrewParameters(q.reshape(batch + (3,)), n.reshape(batch + (3,)), h.reshape(batch), theta.reshape(batch))
 
 

@@ -32,6 +32,16 @@ pt = pytest.importorskip("pytransform3d.transformations")
 ptr = pytest.importorskip("pytransform3d.trajectories")
 Rotation = pytest.importorskip("scipy.spatial.transform").Rotation
 
+BACKENDS = ["numpy"] + (["numba"] if nm._numba_available() else [])
+
+
+@pytest.fixture(autouse=True, params=BACKENDS)
+def backend(request: pytest.FixtureRequest, monkeypatch: pytest.MonkeyPatch) -> str:
+    """Every test runs with each backend of the T -> dq pass: the numba kernel and the numpy block code."""
+    monkeypatch.setenv("DERIVATIONS_NUMERIC_BACKEND", request.param)
+    return request.param
+
+
 #: Integer quaternions (a, b, c, d): the rotation of (a, b, c, d)/|.| has rational entries.
 INTEGER_QUATERNIONS = [
     (1, 0, 0, 0),

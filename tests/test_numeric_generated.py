@@ -1,0 +1,101 @@
+"""The generated numeric module is current, pays no sympy, and its two compiled forms agree.
+
+(a) derivations/_numeric_generated.py is exactly what derivations.codegen generates from the symbolic core
+    today (as ``build_paper_tables.py --check`` does for the goldens);
+(b) ``import derivations.numeric`` and a first call import neither sympy nor the symbolic core;
+(c) the per-element kernel (numba-compiled, and as plain Python) and the numpy block path give the same dual
+    quaternions and stop at the same faulty element with the same fault.
+"""
+
+from __future__ import annotations
+
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from derivations import _numeric_generated as gen
+from derivations import numeric as nm
+from derivations.codegen import module_source
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_generated_module_is_current() -> None:
+    text = (ROOT / "derivations" / "_numeric_generated.py").read_text(encoding="utf-8")
+    assert text == module_source(), "derivations/_numeric_generated.py is stale: run python tools/gen_numeric.py"
+
+
+def test_gen_numeric_check_mode() -> None:
+    done = subprocess.run(
+        [sys.executable, str(ROOT / "tools" / "gen_numeric.py"), "--check"], capture_output=True, text=True
+    )
+    assert done.returncode == 0, done.stderr
+    assert "is current" in done.stdout
+
+
+def test_numeric_imports_no_sympy() -> None:
+    code = (
+        "import sys, numpy as np\n"
+        "import derivations.numeric as nm\n"
+        "nm.dual_quaternion_from_homogeneous(np.eye(4)); nm.homogeneous_from_dual_quaternion(np.eye(8)[0])\n"
+        "nm.cayley_factor_batch(np.eye(4)); nm.screw_parameters_from_dual_quaternion(np.eye(8)[0])\n"
+        "print(sorted(m for m in sys.modules if m == 'sympy' or m.startswith(('sympy.', 'derivations.'))))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
+    assert done.stdout.split() == ["['derivations._numeric_generated',", "'derivations.numeric']"]
+
+
+def _faulty_batches() -> list[tuple[str, np.ndarray]]:
+    t = nm.random_transforms(3 * nm._BLOCK + 5, seed=12)
+    cases = [("valid", t.copy())]
+    for name, index, value in [
+        ("nan", (nm._BLOCK + 7, 1, 2), np.nan),
+        ("inf-t", (2 * nm._BLOCK, 0, 3), np.inf),
+        ("last-row", (5, 3, 1), 0.25),
+        ("overflow", (9, 0, 0), 1e300),
+    ]:
+        bad = t.copy()
+        bad[index] = value
+        cases.append((name, bad))
+    refl = t.copy()
+    refl[17, :3, :3] *= -1
+    refl[nm._BLOCK + 1, 3, 0] = 1.0  # a later fault: the first one (17) is reported
+    cases.append(("reflection", refl))
+    drift = t.copy()
+    drift[[3, 4000, nm._BLOCK + 2], 0, 1] += [1e-6, 3e-4, 2e-4]
+    cases.append(("drift", drift))
+    return cases
+
+
+@pytest.mark.parametrize(("name", "batch"), _faulty_batches(), ids=[c[0] for c in _faulty_batches()])
+def test_kernel_and_numpy_path_agree(name: str, batch: np.ndarray) -> None:
+    flat = np.ascontiguousarray(batch.reshape(-1, 16))
+    results = {}
+    runners = {"numpy": nm._dq_blocks}
+    if nm._numba_available():
+        runners["numba"] = nm._numba_dq_kernel()
+    for label, run in runners.items():
+        out, status = np.zeros((flat.shape[0], 8)), np.zeros(6)
+        with np.errstate(all="ignore"):
+            run(flat, out, 1e-9, status)
+        results[label] = (out, status)
+    # the generated loop as plain Python, on the elements up to the first fault (or a prefix)
+    stop = int(results["numpy"][1][1]) + 1 if results["numpy"][1][0] else 300
+    out, status = np.zeros((stop, 8)), np.zeros(6)
+    with np.errstate(all="ignore"):
+        gen.dq_from_homogeneous_kernel(flat[:stop], out, 1e-9, status)
+    results["python"] = (out, status)
+    ref_out, ref_status = results["numpy"]
+    for label, (o, st) in results.items():
+        assert st[:2].tolist() == ref_status[:2].tolist(), label  # the same fault at the same element
+        if st[0] == 0 and label != "python":
+            np.testing.assert_allclose(st[3:], ref_status[3:], rtol=1e-12)  # worst drift, its index, the count
+        done = int(st[1]) if st[0] else o.shape[0]
+        np.testing.assert_allclose(o[:done], ref_out[:done], rtol=0, atol=1e-14)
+    expected = {"valid": 0, "nan": 2, "inf-t": 2, "last-row": 3, "overflow": 2, "reflection": 4, "drift": 0}
+    assert int(ref_status[0]) == expected[name]
+    if name == "drift":
+        assert ref_status[3:].tolist() == pytest.approx([ref_status[3], 4000, 3])
