@@ -8,12 +8,14 @@ from collections.abc import Callable
 import numpy as np
 
 
-def best_of_interleaved(fns: dict[str, Callable[[], object]], repeat: int) -> dict[str, float]:
-    """Best wall-clock time of each function, the functions taking turns (a passing load hits all of them)."""
+def best_of_interleaved(fns: dict[str, Callable[[], object]], repeat: int, number: int = 1) -> dict[str, float]:
+    """Best wall-clock time of one call of each function (over ``number`` calls in a row, ``repeat`` times), the
+    functions taking turns (a passing load hits all of them)."""
     best = dict.fromkeys(fns, np.inf)
     for _ in range(repeat):
         for name, f in fns.items():
             t0 = time.perf_counter()
-            f()
-            best[name] = min(best[name], time.perf_counter() - t0)
+            for _ in range(number):
+                f()
+            best[name] = min(best[name], (time.perf_counter() - t0) / number)
     return best
