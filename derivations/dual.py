@@ -68,21 +68,31 @@ def split_dual(expr: object) -> tuple[sp.Expr, sp.Expr]:
     e = sp.sympify(expr)
     if eps not in e.free_symbols:
         return e, sp.Integer(0)
-    e = sp.expand(e)
-    try:
-        poly = sp.Poly(e, eps)
-    except sp.PolynomialError as exc:
-        raise ValueError(f"{expr} is not a polynomial in eps") from exc
-    if poly.degree() > 1:
+    parts = _eps_coefficients(sp.expand(e))
+    if parts is None:
+        raise ValueError(f"{expr} is not a polynomial in eps")
+    if len(parts) > 2:
         raise ValueError(
-            f"eps**{poly.degree()} term in {expr}: dual entries are linear in eps; "
+            f"eps**{len(parts) - 1} term in {expr}: dual entries are linear in eps; "
             "reduce with derivations.dual.truncate"
         )
-    a = poly.coeff_monomial(1)
-    b = poly.coeff_monomial(eps)
-    if eps in a.free_symbols or eps in b.free_symbols:  # pragma: no cover - Poly guarantees this
-        raise ValueError(f"{expr} is not a polynomial in eps")
-    return a, b
+    return parts[0], parts[1] if len(parts) > 1 else sp.Integer(0)
+
+
+def _eps_coefficients(e: sp.Expr) -> list[sp.Expr] | None:
+    """[c_0, c_1, ..., c_d] with e = sum_k c_k eps**k for an expanded e (c_k free of eps), or None if e is
+    not a polynomial in eps.
+
+    The terms of the expanded sum are read one by one (``as_coeff_exponent``): the same coefficients as
+    ``Poly(e, eps).coeff_monomial(eps**k)``, several times faster on large entries.
+    """
+    terms: dict[int, list[sp.Expr]] = {}
+    for term in sp.Add.make_args(e):
+        c, k = term.as_coeff_exponent(eps)
+        if not (k.is_Integer and k >= 0) or eps in c.free_symbols:
+            return None
+        terms.setdefault(int(k), []).append(c)
+    return [sp.Add(*terms.get(k, [])) for k in range(max(terms) + 1)]
 
 
 def truncate(obj: sp.Basic | sp.MatrixBase) -> sp.Basic | ImmutableMatrix:
@@ -98,8 +108,11 @@ def truncate(obj: sp.Basic | sp.MatrixBase) -> sp.Basic | ImmutableMatrix:
     e = sp.expand(sp.sympify(obj))
     if eps not in e.free_symbols:
         return e
-    poly = sp.Poly(e, eps)
-    return sp.expand(poly.coeff_monomial(1) + eps * poly.coeff_monomial(eps))
+    parts = _eps_coefficients(e)
+    if parts is None:  # not a polynomial in eps: Poly says why (PolynomialError)
+        poly = sp.Poly(e, eps)
+        parts = [poly.coeff_monomial(1), poly.coeff_monomial(eps)]  # pragma: no cover - Poly raises above
+    return sp.expand(parts[0] + eps * (parts[1] if len(parts) > 1 else 0))
 
 
 def _is_nonzero(x: sp.Expr) -> bool:
