@@ -11,11 +11,12 @@ quaternions (real part, then dual part t q / 2, scalar first):
 * numpy-quaternion ``from_rotation_matrix`` plus the dual part, if installed;
 * a plain copy of the input (``np.copy``): the memory-bandwidth floor.
 
-Times: ns per transform, best of ``--repeat`` (each a loop of calls totalling >= 10^6 transforms), the contenders
-taking turns; ratio = peer time / our time (> 1: we are faster).  Before the table: what a fresh process pays
-(``import derivations.numeric``, first calls, whether sympy is imported), each measured in a new interpreter.
+Times: ns per transform, best of ``--repeat`` (each a loop of calls totalling >= 10^5 transforms: short, so that
+the best of them is one a loaded machine did not interrupt), the contenders taking turns; ratio = peer time / our
+time (> 1: we are faster).  Before the table: what a fresh process pays (``import derivations.numeric``, first
+calls, whether sympy is imported), each measured in a new interpreter.
 
-Run:  python benchmarks/bench_numeric.py   [--sizes 1000 10000 100000 1000000] [--repeat 5]
+Run:  python benchmarks/bench_numeric.py   [--sizes 1000 10000 100000 1000000] [--repeat 9]
 """
 
 from __future__ import annotations
@@ -131,7 +132,7 @@ def startup_report() -> None:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10**3, 10**4, 10**5, 10**6])
-    ap.add_argument("--repeat", type=int, default=5)
+    ap.add_argument("--repeat", type=int, default=9)
     ap.add_argument("--no-startup", action="store_true", help="skip the fresh-process figures")
     args = ap.parse_args()
 
@@ -178,7 +179,7 @@ def main() -> None:
         fns["copy"] = lambda T=T: np.copy(T)
         ours = fns["ours"]()
         accuracy.append((n, {k: up_to_sign(f(), ours) for k, f in fns.items() if k not in ("ours", "copy")}))
-        times = best_of_interleaved(fns, args.repeat, number=max(1, 10**6 // n))
+        times = best_of_interleaved(fns, args.repeat, number=max(1, 10**5 // n))
         rows.append(f"{n:>9} | " + " | ".join(f"{times[k] / n * 1e9:>10.1f} ns" for k in names))
         ratio_rows.append(f"{n:>9} | " + " | ".join(f"{times[k] / times['ours']:>12.2f}x" for k in names))
     print("ns per transform")
