@@ -71,28 +71,31 @@ def split_dual(expr: object) -> tuple[sp.Expr, sp.Expr]:
     parts = _eps_coefficients(sp.expand(e))
     if parts is None:
         raise ValueError(f"{expr} is not a polynomial in eps")
-    if len(parts) > 2:
+    a, b, degree = parts
+    if degree > 1:
         raise ValueError(
-            f"eps**{len(parts) - 1} term in {expr}: dual entries are linear in eps; "
-            "reduce with derivations.dual.truncate"
+            f"eps**{degree} term in {expr}: dual entries are linear in eps; reduce with derivations.dual.truncate"
         )
-    return parts[0], parts[1] if len(parts) > 1 else sp.Integer(0)
+    return a, b
 
 
-def _eps_coefficients(e: sp.Expr) -> list[sp.Expr] | None:
-    """[c_0, c_1, ..., c_d] with e = sum_k c_k eps**k for an expanded e (c_k free of eps), or None if e is
-    not a polynomial in eps.
+def _eps_coefficients(e: sp.Expr) -> tuple[sp.Expr, sp.Expr, int] | None:
+    """(c_0, c_1, d) with e = c_0 + c_1 eps + (terms in eps**2 .. eps**d) for an expanded e (c_k free of eps),
+    or None if e is not a polynomial in eps.
 
-    The terms of the expanded sum are read one by one (``as_coeff_exponent``): the same coefficients as
-    ``Poly(e, eps).coeff_monomial(eps**k)``, several times faster on large entries.
+    The terms of the expanded sum are read one by one (``as_coeff_exponent``): the same c_0, c_1 as
+    ``Poly(e, eps).coeff_monomial``, several times faster on large entries; the higher coefficients are not built.
     """
-    terms: dict[int, list[sp.Expr]] = {}
+    terms: tuple[list[sp.Expr], list[sp.Expr]] = ([], [])
+    degree = 0
     for term in sp.Add.make_args(e):
         c, k = term.as_coeff_exponent(eps)
         if not (k.is_Integer and k >= 0) or eps in c.free_symbols:
             return None
-        terms.setdefault(int(k), []).append(c)
-    return [sp.Add(*terms.get(k, [])) for k in range(max(terms) + 1)]
+        if k < 2:
+            terms[int(k)].append(c)
+        degree = max(degree, int(k))
+    return sp.Add(*terms[0]), sp.Add(*terms[1]), degree
 
 
 def truncate(obj: sp.Basic | sp.MatrixBase) -> sp.Basic | ImmutableMatrix:
@@ -111,8 +114,8 @@ def truncate(obj: sp.Basic | sp.MatrixBase) -> sp.Basic | ImmutableMatrix:
     parts = _eps_coefficients(e)
     if parts is None:  # not a polynomial in eps: Poly says why (PolynomialError)
         poly = sp.Poly(e, eps)
-        parts = [poly.coeff_monomial(1), poly.coeff_monomial(eps)]  # pragma: no cover - Poly raises above
-    return sp.expand(parts[0] + eps * (parts[1] if len(parts) > 1 else 0))
+        parts = (poly.coeff_monomial(1), poly.coeff_monomial(eps), 1)  # pragma: no cover - Poly raises above
+    return sp.expand(parts[0] + eps * parts[1])
 
 
 def _is_nonzero(x: sp.Expr) -> bool:
