@@ -18,6 +18,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 from dataclasses import dataclass
+from functools import lru_cache
 from typing import Union
 
 import sympy as sp
@@ -351,6 +352,12 @@ def dual_product(*factors: sp.MatrixBase) -> ImmutableMatrix:
     """
     if not factors:
         raise ValueError("dual_product needs at least one factor")
+    return _dual_product(tuple(ImmutableMatrix(f) for f in factors))
+
+
+@lru_cache(maxsize=256)
+def _dual_product(factors: tuple[ImmutableMatrix, ...]) -> ImmutableMatrix:
+    # cached: a claim's derivation and its reading of the printed form multiply the same factors
     acc = DualMatrix.from_matrix(factors[0])
     for f in factors[1:]:
         acc = acc @ DualMatrix.from_matrix(f)

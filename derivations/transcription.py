@@ -345,6 +345,8 @@ def evaluate_units(
             return base**e.exp
         raise ValueError(f"cannot evaluate units in {e}")
 
+    if expr in table:  # a single named value is returned as given (already in its final form)
+        return table[expr]
     v = ev(expr)
     if isinstance(v, sp.MatrixBase):
         return sp.ImmutableMatrix(v.applyfunc(sp.expand))
