@@ -345,7 +345,7 @@ def evaluate_units(
             return base**e.exp
         raise ValueError(f"cannot evaluate units in {e}")
 
-    if expr in table:  # a single named value is returned as given (already in its final form)
+    if isinstance(expr, sp.Symbol) and expr in table:  # a single named value is returned as given
         return table[expr]
     v = ev(expr)
     if isinstance(v, sp.MatrixBase):
