@@ -518,6 +518,7 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
         >>> sp.latex(DualQuaternion((1, 0, 0, 0), (0, sp.Rational(1, 2), 0, -2)))
         '\\left(1\\right) + \\varepsilon \\left(\\frac{1}{2} i - 2 k\\right)'
         """
+
         def quat(q: Quad) -> str:
             terms = []
             for c, unit in zip(q, ("", "i", "j", "k")):

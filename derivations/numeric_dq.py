@@ -238,7 +238,9 @@ def dual_quaternion_sclerp(a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: flo
 # --------------------------------------------------------------------------- conversions
 
 
-def dual_quaternion_from_screw_parameters(q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike) -> FloatArray:
+def dual_quaternion_from_screw_parameters(
+    q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike
+) -> FloatArray:
     """(55) from pytransform3d's screw parameters: point q, unit direction s_axis, pitch h, angle theta.
 
     d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis.
