@@ -88,6 +88,7 @@ SECTION_MODULES = (
     "derivations.sections.kinematics",
     "derivations.sections.examples",
     "derivations.sections.appendix",
+    "derivations.sections.beyond",  # claims beyond the paper, labelled as such
 )
 
 

@@ -40,7 +40,7 @@ from sympy.algebras.quaternion import Quaternion
 
 from .algebra import left_isoclinic, quaternion_product, right_isoclinic
 from .cayley import cayley_factor
-from .dual import Dual, DualMatrix, datan2, dsqrt, eps, split_dual, truncate
+from .dual import Dual, DualMatrix, datan2, dsqrt, eps, split_dual
 from .motions import check_homogeneous, homogeneous, homogeneous_from_rotation4d, rotation4d_from_homogeneous
 from .proof import is_provably_zero
 
@@ -251,9 +251,10 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
 
         For a unit r this is F(M) of (33).
         """
-        l = [a - eps * b for a, b in zip(self.real, self.dual)]
-        r = [a + eps * b for a, b in zip(self.real, self.dual)]
-        return truncate(left_isoclinic(l) * right_isoclinic(r))
+        # both matrices are linear in their coefficients: R^L(q - eps q') = R^L(q) - eps R^L(q'), likewise R^R
+        left = DualMatrix(left_isoclinic(self.real), -left_isoclinic(self.dual))
+        right = DualMatrix(right_isoclinic(self.real), right_isoclinic(self.dual))
+        return (left @ right).applyfunc(sp.expand).to_matrix()
 
     def to_homogeneous(self, *, check: bool = True) -> ImmutableMatrix:
         """F^{-1}(R^L(l) R^R(r)) (33): R from the real 3x3 block, t from the eps part of the last column.

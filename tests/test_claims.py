@@ -74,7 +74,7 @@ def test_expected_errata_are_the_known_findings():
 def test_records_carry_what_the_report_needs(records):
     for rec in records.values():
         assert re.fullmatch(r"\(\d+\)|Table I|Table II|.+", rec.label)
-        assert rec.section in ("II", "III", "IV", "V", "VI", "VII", "Appendix")
+        assert rec.section in ("II", "III", "IV", "V", "VI", "VII", "Appendix", "Beyond")
         assert rec.method and rec.method != "error"
         assert rec.seconds >= 0
         assert set(rec.as_json()) >= set(REPORT_FIELDS)
