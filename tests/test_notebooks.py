@@ -34,6 +34,7 @@ EXPECTED = [
     "05_kinematics_VI",
     "06_examples_VII",
     "07_appendix_cayley",
+    "08_sclerp",  # beyond the paper: the dual-quaternion library's ScLERP between the poses of Section VII
 ]
 CELL_TIMEOUT = 120
 #: notebooks executed at the same time (one kernel process each); NOTEBOOK_WORKERS overrides
