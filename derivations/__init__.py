@@ -32,6 +32,8 @@ _EXPORTS = {
     "DualMatrix": "dual",
     "eps": "dual",
     "truncate": "dual",
+    "DualQuaternion": "dual_quaternion",
+    "sclerp": "dual_quaternion",
     "homogeneous_from_rotation4d": "motions",
     "rotation4d_from_homogeneous": "motions",
 }
@@ -60,12 +62,14 @@ __all__ = [
     "CayleyFactors",
     "Dual",
     "DualMatrix",
+    "DualQuaternion",
     "cayley_factor",
     "eps",
     "homogeneous_from_rotation4d",
     "left_isoclinic",
     "right_isoclinic",
     "rotation4d_from_homogeneous",
+    "sclerp",
     "truncate",
     "verify_all",
 ]

@@ -528,6 +528,8 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
                 tex = printer._print(c)
                 if isinstance(c, sp.Add):
                     tex = rf"\left({tex}\right)"
+                elif unit and c in (1, -1):
+                    tex = "" if c == 1 else "-"
                 terms.append(f"{tex} {unit}".strip())
             out = ""
             for k, term in enumerate(terms):
