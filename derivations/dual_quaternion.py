@@ -419,7 +419,8 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
         """(theta, d, n, m) with r = cos(theta^/2) + n^ sin(theta^/2), (55)-(59), theta in [0, 2 pi).
 
         theta^/2 = atan2(|u^|, w^) with w^ + u^ the scalar and vector parts (dual), n^ = u^ / sin(theta^/2).
-        A pure translation (u = 0) has theta = 0 and n = t / |t|, m = 0; ValueError for the identity (no axis)
+        A pure translation (u = 0) has n = t / |t|, m = 0, d = |t| and theta = 0 (2 pi for -(1 + eps t/2));
+        ValueError for the identity (no axis)
         or when u cannot be decided to be zero or nonzero.
 
         >>> M = sp.Matrix([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])
@@ -439,8 +440,8 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
                 raise ValueError("the identity has no screw axis")
             dist = sp.sqrt(dist2)
             n = tuple(sp.radsimp(x / dist) for x in t)
-            if sp.sympify(self.real[0]).is_negative:  # -(1 + eps t/2): theta = 2 pi, n = -t/|t|
-                return 2 * sp.pi, dist, tuple(-x for x in n), (0, 0, 0)
+            if sp.sympify(self.real[0]).is_negative:  # -(1 + eps t/2) = cos(pi + eps d/2) + n sin(pi + eps d/2)
+                return 2 * sp.pi, dist, n, (0, 0, 0)
             return sp.Integer(0), dist, n, (0, 0, 0)
         sin_half = dsqrt(Dual(_dot(u, u), 2 * _dot(u, ue)))
         half = datan2(sin_half, Dual(self.real[0], self.dual[0]))

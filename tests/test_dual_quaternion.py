@@ -189,6 +189,18 @@ def test_screw_of_49_is_56_to_59() -> None:
     assert DualQuaternion.from_screw(theta, d, n, m) == R49
 
 
+def test_screw_of_the_other_sign() -> None:
+    """-r is the same motion: theta^ becomes 2 pi - theta about the axis -n (cos and n^ sin change sign)."""
+    theta, d, n, m = (-R49).screw()
+    assert theta == 4 * sp.pi / 3
+    assert DualQuaternion.from_screw(theta, d, n, m) == -R49
+    assert DualQuaternion.from_screw(theta, d, n, m).to_homogeneous() == M46
+    minus_t = -DualQuaternion.from_translation((0, 3, 4))
+    t_theta, t_d, t_n, t_m = minus_t.screw()
+    assert DualQuaternion.from_screw(t_theta, t_d, t_n, t_m) == minus_t
+    assert (t_theta, t_d, t_n) == (2 * sp.pi, 5, (0, sp.Rational(3, 5), sp.Rational(4, 5)))
+
+
 def test_from_screw_is_general_screw_53() -> None:
     """(55) for the axis through q p with direction n equals (53), read through F and Cayley."""
     n = (0, 0, 1)

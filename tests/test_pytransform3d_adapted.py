@@ -37,6 +37,9 @@ Design differences, on purpose (each test that meets one says so):
    largest |q_k| is positive), pytransform3d's the sign of its rotation-matrix conversion; both are the same
    motion, compared up to sign.
 6. There is no ``dual_quaternion_requires_renormalization``; the unit check raises, naming the defect.
+7. ``dual_quaternion_from_screw_parameters`` requires a unit ``s_axis`` and ``dual_quaternion_from_pq`` a unit
+   quaternion (within 1e-9); pytransform3d normalizes both.  The 8-digit axes printed in
+   ``test_dual_quaternions_from_screw_parameters`` are unit to 1e-8 only and are normalized in the test.
 """
 
 from __future__ import annotations
@@ -413,7 +416,7 @@ def test_screw_parameters_from_dual_quaternions():
 def test_dual_quaternions_from_screw_parameters():
     qs = np.zeros((3, 3))
     s_axis = np.array([[1, 0, 0], [0.55297409, 0.57701644, 0.6010588], [0.55396089, 0.5770426, 0.6001243]])
-    s_axis /= np.linalg.norm(s_axis, axis=1, keepdims=True)  # the printed 8 digits are unit to 1e-8 only
+    s_axis /= np.linalg.norm(s_axis, axis=1, keepdims=True)  # difference 7: the printed 8 digits are unit to 1e-8
     hs = np.array([np.inf, np.inf, 0.0])
     thetas = np.array([0.0, 3.6, 4.1])
     dqs = dual_quaternion_from_screw_parameters(qs, s_axis, hs, thetas)
