@@ -17,7 +17,7 @@ from ..claims import claim
 from ..dual_quaternion import DualQuaternion
 from ..motions import homogeneous, rotation3_from_unit_quaternion
 from ..motions import rotation4d_from_homogeneous as F
-from ._common import Outcome, prove_equal, syms
+from ._common import Outcome, PrintedForms, prove_equal, syms
 
 SEC = "Beyond"
 Q1, Q2 = syms("a_0", "a_1", "a_2", "a_3"), syms("b_0", "b_1", "b_2", "b_3")
@@ -40,8 +40,9 @@ def generic_motions() -> tuple[ImmutableMatrix, ImmutableMatrix]:
     section=SEC,
     title="F(M1 M2) = R^L(l) R^R(r) with r = r(M1) r(M2), the dual-quaternion product (not in the paper)",
     expect="verified",
+    no_print="beyond the paper: the paper states (36) for F, not the dual-quaternion product",
 )
-def _f_product() -> Outcome:
+def _f_product(p: PrintedForms) -> Outcome:
     """Three proofs chain to the claim, with q = q1 q2 and t = t1 + R1 t2:
 
     (a) R^L(l) R^R(r) = F(M) for r = q + eps (0, t) q / 2 and M = (R(q) t; 0 1), generic unit q;
@@ -56,7 +57,7 @@ def _f_product() -> Outcome:
     r12, rp = DualQuaternion.from_pq(t12, q12), r1 * r2
     return Outcome(
         rp.to_expr(),
-        support=[
+        checks=[
             prove_equal(r1.to_rotation4d(), F(m1, check=False), "dual", constraints=UNIT[:1]),  # (a)
             prove_equal(ImmutableMatrix(m1 * m2), m12, "reduce", constraints=UNIT),  # (b)
             prove_equal([*r12.real, *r12.dual], [*rp.real, *rp.dual], "reduce", constraints=UNIT),  # (c)
