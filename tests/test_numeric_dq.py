@@ -11,6 +11,8 @@ The peers (pytransform3d, dqrobotics) are in tests/test_pytransform3d_adapted.py
 from __future__ import annotations
 
 import importlib.util
+import subprocess
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -68,6 +70,17 @@ def test_generated_kernels_are_current() -> None:
     assert gen.generate() == (ROOT / "derivations" / "_dq_kernels.py").read_text(encoding="utf-8"), (
         "derivations/_dq_kernels.py is stale: run python tools/gen_numeric_dq.py"
     )
+
+
+def test_numeric_dq_imports_no_sympy() -> None:
+    code = (
+        "import sys, numpy as np\n"
+        "import derivations.numeric_dq as d\n"
+        "r = np.eye(8)[0]; d.dual_quaternion_sclerp(r, r, 0.5); d.dual_quaternion_conjugate(r, 'combined')\n"
+        "print(sorted(m for m in sys.modules if m == 'sympy' or m.startswith(('sympy.', 'derivations.'))))\n"
+    )
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
+    assert done.stdout.split() == ["['derivations._dq_kernels',", "'derivations.numeric_dq']"]
 
 
 # ---------------------------------------------------------------- (b) tied to the exact algebra

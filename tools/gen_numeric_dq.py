@@ -3,6 +3,7 @@
 Every kernel is an expression of :class:`derivations.dual_quaternion.DualQuaternion` evaluated on symbols and
 printed as numpy code (common subexpressions by ``sympy.cse``):
 
+* ``CONJUGATE_SIGNS``: the quaternion, dual and combined conjugates as sign patterns;
 * ``product``: the dual-quaternion product (Hamilton's product on both parts, eps**2 = 0);
 * ``apply_point``: the sandwich r (1 + eps p) (q* - eps q_eps*), the eps vector part;
 * ``from_pq`` / ``pq``: r = q + eps (0, t) q / 2 and t = 2 q_eps q*;
@@ -76,6 +77,13 @@ def generate() -> str:
     A = DualQuaternion(a[:4], a[4:])
     B = DualQuaternion(b[:4], b[4:])
     parts: list[str] = []
+
+    signs = {}
+    conjugates = {"quaternion": A.conjugate(), "dual": A.dual_conjugate(), "combined": A.combined_conjugate()}
+    for kind, conj in conjugates.items():
+        signs[kind] = tuple(int(c / x) for c, x in zip((*conj.real, *conj.dual), a))
+    head_signs = "#: The signs of the three conjugates, read off the exact conjugates of a symbolic r."
+    parts.append(f"{head_signs}\nCONJUGATE_SIGNS = {signs!r}\n")
 
     prod = A * B
     parts.append(_function("product", [*a, *b], [*prod.real, *prod.dual], "a b, the dual-quaternion product."))
