@@ -32,18 +32,21 @@ Three kinds of input, one algorithm:
 
 from __future__ import annotations
 
+import numbers
 from collections.abc import Sequence
 from functools import cache
-from typing import Any, NamedTuple, Union
+from typing import Any, NamedTuple, Union, overload
 
 import numpy as np
 import sympy as sp
 from sympy import ImmutableMatrix
 
+from ._inputs import warn_if_costly
 from .algebra import l as L_SYMS
 from .algebra import left_isoclinic, right_isoclinic
 from .algebra import r as R_SYMS
 from .dual import Dual, DualMatrix, dsqrt, eps, has_eps
+from .motions import refuse_complex
 from .proof import is_provably_zero
 
 __all__ = [
@@ -55,6 +58,7 @@ __all__ = [
     "CayleyFactors",
     "check_rotation4d",
     "DEFAULT_FLOAT_TOL",
+    "FLOAT_PIVOT_FLOOR",
 ]
 
 #: s_11 .. s_44 of (60), row-major.
@@ -62,11 +66,20 @@ S_SYMS: tuple[sp.Symbol, ...] = tuple(sp.Symbol(f"s_{i}{j}", real=True) for i in
 
 DEFAULT_FLOAT_TOL = 1e-9
 
+#: Float input: the least pivot coefficient |l_{i-1}| (row, (63)) or |r_{j-1}| (column, (64)) divided by.
+#: The divisions of (64), (65) amplify rounding (and drift up to ``tol``) by 1 / pivot; below 1e-6 that
+#: exceeds 1e6.  Some row and some column always reach 1/2 (|l| = |r| = 1), so 'largest' never falls short.
+FLOAT_PIVOT_FLOOR = 1e-6
+
 Pivot = Union[None, str, tuple[int, int]]
 
 
 class CayleyFactors(NamedTuple):
-    """(l, r): S = left_isoclinic(l) * right_isoclinic(r)."""
+    """(l, r): S = left_isoclinic(l) * right_isoclinic(r).
+
+    Each is a tuple of 4 sympy expressions (exact input, a + eps b for dual input) or a float array of
+    shape (4,) (float input); typed Any because sympy ships no types.
+    """
 
     l: Any  # noqa: E741 - the paper's name
     r: Any
@@ -146,12 +159,31 @@ def _check_shape(s: Any) -> None:
         raise ValueError(f"a 4D rotation must be a 4x4 matrix; got shape {shape}")
 
 
-def check_rotation4d(s: Any, *, tol: float = DEFAULT_FLOAT_TOL) -> None:
+def _homogeneous_hint(s: Any) -> str:
+    """A hint when s looks like a homogeneous transform (R t; 0 1) with t != 0, which F turns into a rotation."""
+    try:
+        last = [s[3, j] for j in range(4)]
+        col = [s[i, 3] for i in range(3)]
+        looks = all(bool(x == v) for x, v in zip(last, (0, 0, 0, 1))) and any(bool(x != 0) for x in col)
+    except Exception:  # noqa: BLE001 - a hint only
+        return ""
+    if not looks:
+        return ""
+    return (
+        " (this looks like a homogeneous transform (R t; 0 1): apply the map F of (33) first, "
+        "cayley_factor(rotation4d_from_homogeneous(M)); for floats, "
+        "derivations.numeric.dual_quaternion_from_homogeneous)"
+    )
+
+
+def check_rotation4d(s: Any, *, tol: float = DEFAULT_FLOAT_TOL, constraints: Sequence[sp.Expr] = ()) -> None:
     """Refuse what is not a 4D rotation (orthogonal, det +1), naming the reason.
 
     Exact input must be provably orthogonal (undecidable entries are refused:
-    substitute values or use a rational parametrization); dual input must be
+    substitute values or use a rational parametrization; ``constraints`` such as
+    n_x**2 + n_y**2 + n_z**2 - 1 are used in the proof); dual input must be
     orthogonal modulo eps**2; floats within ``tol`` (max-abs of S^T S - I).
+    Complex entries are refused, exact or float.
 
     >>> check_rotation4d(np.diag([1.0, 1.0, 1.0, -1.0]))
     Traceback (most recent call last):
@@ -160,27 +192,31 @@ def check_rotation4d(s: Any, *, tol: float = DEFAULT_FLOAT_TOL) -> None:
     """
     if isinstance(s, sp.MatrixBase):
         _check_shape(s)
+        refuse_complex(s, "a 4D rotation")
+        for k, e in enumerate(s):
+            if sp.sympify(e).has(sp.nan, sp.oo, -sp.oo, sp.zoo):
+                raise ValueError(f"matrix has NaN or infinite entries: entry ({k // 4 + 1}, {k % 4 + 1}) is {e}")
         if has_eps(s):
             d = DualMatrix.from_matrix(s)
             gram = d.T @ d
-            parts = (("real part", gram.real - sp.eye(4)), ("eps part", gram.dual))
+            parts: tuple[tuple[str, Any], ...] = (("real part", gram.real - sp.eye(4)), ("eps part", gram.dual))
             det0 = d.real.det()
         else:
             parts = (("", ImmutableMatrix(s).T * ImmutableMatrix(s) - sp.eye(4)),)
             det0 = ImmutableMatrix(s).det()
         for what, m in parts:
             for k, e in enumerate(m):
-                z = is_provably_zero(e)
+                z = is_provably_zero(e, constraints)
                 i, j = divmod(k, 4)
                 place = f"entry ({i + 1}, {j + 1}) of S^T S - I" + (f" ({what})" if what else "")
                 if z is False:
-                    raise ValueError(f"not orthogonal: {place} is {sp.cancel(e)}, not 0")
+                    raise ValueError(f"not orthogonal: {place} is {sp.cancel(e)}, not 0{_homogeneous_hint(s)}")
                 if z is None:
                     raise ValueError(
                         f"cannot decide orthogonality: {place} is {sp.cancel(e)}; "
                         "substitute values or use a rational parametrization"
                     )
-        z = is_provably_zero(det0 + 1)
+        z = is_provably_zero(det0 + 1, constraints)
         if z:
             raise ValueError("determinant is -1: a reflection, not a rotation (Cayley's factorization needs det +1)")
         return
@@ -195,7 +231,7 @@ def check_rotation4d(s: Any, *, tol: float = DEFAULT_FLOAT_TOL) -> None:
         raise ValueError("matrix has NaN or infinite entries")
     err = float(np.max(np.abs(arr.T @ arr - np.eye(4))))
     if err > tol:
-        raise ValueError(f"not orthogonal: max |S^T S - I| = {err:.3g} exceeds tol = {tol:g}")
+        raise ValueError(f"not orthogonal: max |S^T S - I| = {err:.3g} exceeds tol = {tol:g}{_homogeneous_hint(arr)}")
     if np.linalg.det(arr) < 0:
         raise ValueError("determinant is -1: a reflection, not a rotation (Cayley's factorization needs det +1)")
 
@@ -215,7 +251,36 @@ def _pivot_arg(pivot: Pivot) -> tuple[int, int] | str:
     raise ValueError(f"pivot must be 'appendix', 'largest' or (i, j) with i, j in 1..4; got {pivot!r}")
 
 
-def cayley_factor(s: Any, pivot: Pivot = None, *, check: bool = True, tol: float = DEFAULT_FLOAT_TOL) -> CayleyFactors:
+@overload
+def cayley_factor(
+    s: np.ndarray,
+    pivot: Pivot = None,
+    *,
+    check: bool = True,
+    tol: float = DEFAULT_FLOAT_TOL,
+    constraints: Sequence[sp.Expr] = (),
+) -> CayleyFactors: ...  # l, r float arrays of shape (4,)
+
+
+@overload
+def cayley_factor(
+    s: sp.MatrixBase | Sequence[Sequence[float]],
+    pivot: Pivot = None,
+    *,
+    check: bool = True,
+    tol: float = DEFAULT_FLOAT_TOL,
+    constraints: Sequence[sp.Expr] = (),
+) -> CayleyFactors: ...  # a sympy Matrix: tuples of sympy expressions; nested lists: float arrays
+
+
+def cayley_factor(
+    s: sp.MatrixBase | np.ndarray | Sequence[Sequence[float]],
+    pivot: Pivot = None,
+    *,
+    check: bool = True,
+    tol: float = DEFAULT_FLOAT_TOL,
+    constraints: Sequence[sp.Expr] = (),
+) -> CayleyFactors:
     """Cayley's factorization S = R^L(l) R^R(r), appendix (60)-(65).
 
     Parameters
@@ -227,7 +292,15 @@ def cayley_factor(s: Any, pivot: Pivot = None, *, check: bool = True, tol: float
     check : bool
         refuse matrices that are not rotations (see :func:`check_rotation4d`).
     tol : float
-        orthogonality tolerance for float input.
+        orthogonality tolerance for float input (any real number >= 0, numpy scalars included).
+    constraints : sequence of sympy expressions equal to 0
+        for symbolic input, e.g. ``[nx**2 + ny**2 + nz**2 - 1]`` for a unit axis: used by the
+        orthogonality check and the pivot decisions.
+
+    Float input: an explicit pivot whose coefficient is below :data:`FLOAT_PIVOT_FLOOR` (1e-6) is
+    refused (zero up to rounding), and 'appendix' takes the first row and column at or above it.
+    Exact input written with cos/sin of a symbol phi usually has no provably nonzero pivot (l_{i-1}
+    vanishes at some phi): the error then says how to factor it with t = tan(phi/2) instead.
 
     Returns
     -------
@@ -241,59 +314,131 @@ def cayley_factor(s: Any, pivot: Pivot = None, *, check: bool = True, tol: float
     >>> r
     (1/2 - 2*varepsilon, 1/2 - 3*varepsilon/2, 1/2, 7*varepsilon/2 + 1/2)
     """
-    if isinstance(tol, bool) or not isinstance(tol, (int, float)) or not tol >= 0:
+    if isinstance(tol, (bool, np.bool_)) or not isinstance(tol, numbers.Real) or not tol >= 0:
         raise ValueError(f"tol must be a number >= 0, got {tol!r}")
+    tol = float(tol)
+    cons = tuple(sp.sympify(c) for c in constraints)
+    warn_if_costly("cayley_factor", s, _PRODUCT_ADVICE)
     if check:
-        check_rotation4d(s, tol=tol)
+        check_rotation4d(s, tol=tol, constraints=cons)
+    elif isinstance(s, sp.MatrixBase):
+        _check_shape(s)
+        refuse_complex(s, "a 4D rotation")
     else:
-        if isinstance(s, sp.MatrixBase):
-            _check_shape(s)
-        else:
-            _check_shape(np.asarray(s))
+        if np.iscomplexobj(s):
+            raise TypeError("complex entries: a 4D rotation is a real matrix")
+        _check_shape(np.asarray(s))
     how = _pivot_arg(pivot)
     if isinstance(s, sp.MatrixBase):
         if has_eps(s):
-            return _factor_dual(DualMatrix.from_matrix(s), how)
-        return _factor_exact(ImmutableMatrix(s), how)
+            return _factor_dual(DualMatrix.from_matrix(s), how, cons)
+        return _factor_exact(ImmutableMatrix(s), how, cons)
     return _factor_float(np.asarray(s, dtype=float), how)
 
 
-def _tidy(e: sp.Expr) -> sp.Expr:
-    return sp.powsimp(sp.cancel(sp.expand(e)))
+#: Expressions with more nodes than this are brought to lowest terms by arithmetic in the field of rational
+#: functions (QQ(symbols)), not by expand + cancel: a product of three symbolic plane rotations then factors in
+#: seconds, not minutes.  Smaller ones (every claim of the paper) keep the expand + cancel route and its forms.
+LARGE_EXPRESSION = 400
 
 
-def _factor_exact(s: ImmutableMatrix, how: tuple[int, int] | str) -> CayleyFactors:
+def _cancel(e: sp.Expr) -> sp.Expr:
+    e = sp.sympify(e)
+    if sum(1 for _ in sp.preorder_traversal(e)) > LARGE_EXPRESSION and e.free_symbols:
+        syms = sorted(e.free_symbols, key=str)
+        try:
+            field = sp.QQ.frac_field(*syms)
+            return sp.factor_terms(field.to_sympy(field.from_sympy(e)))
+        except (sp.CoercionFailed, sp.PolynomialError):  # radicals, trig: not rational in the symbols
+            pass
+    return sp.cancel(sp.expand(e))
+
+
+def _tidy(e: sp.Expr, cons: tuple[sp.Expr, ...] = ()) -> sp.Expr:
+    """e in lowest terms; with constraints (each = 0), numerator and denominator reduced modulo them first."""
+    e = _cancel(e)
+    if cons:
+        gens = sorted(e.free_symbols.union(*(c.free_symbols for c in cons)), key=str)
+        basis = sp.groebner([sp.expand(c) for c in cons], *gens, order="grevlex", domain=sp.QQ)
+        num, den = sp.fraction(e)
+        e = sp.cancel(basis.reduce(sp.expand(num))[1] / basis.reduce(sp.expand(den))[1])
+    return sp.powsimp(e)
+
+
+def _tidy_output(e: sp.Expr, cons: tuple[sp.Expr, ...]) -> sp.Expr:
+    """A returned coefficient reduced modulo the constraints, its radicals (the root of (63)) held as symbols."""
+    if not cons:
+        return e
+    roots = {a: sp.Dummy() for a in e.atoms(sp.Pow) if not a.exp.is_Integer}
+    return _tidy(_tidy(e.xreplace(roots), cons).xreplace({v: k for k, v in roots.items()}))
+
+
+_PRODUCT_ADVICE = (
+    "for a product S = S_1 S_2 ..., factor each S_k and multiply, (l, r) = (l_1 l_2 ..., r_1 r_2 ...) with "
+    "derivations.algebra.quaternion_product (the left and right isoclinic matrices commute)"
+)
+
+
+def _no_pivot_hint(s: Any, sq0: sp.Expr) -> str:
+    """Why no row qualifies: each l_{i-1}**2 vanishes somewhere (shown for the first row), and what to do."""
+    trig = _trig_hint(s)
+    if trig:
+        return trig
+    shown = sp.factor(sq0)
+    first = f" (l_0**2 = {shown})" if len(str(shown)) <= 200 else ""
+    return f": each l_{{i-1}}**2 of (62) may vanish for some values of the symbols{first}; {_PRODUCT_ADVICE}"
+
+
+def _trig_hint(s: Any) -> str:
+    """How to factor a matrix written with cos/sin of symbols: the half-angle substitution of Table I."""
+    angles = sorted({f.args[0] for f in s.atoms(sp.sin, sp.cos) if f.args[0].free_symbols}, key=str)
+    if not angles:
+        return ""
+    phi = angles[0]
+    return (
+        f"; the entries use cos/sin of {', '.join(map(str, angles))}, where l_{{i-1}} may vanish (e.g. l_0 = "
+        f"cos({phi}/2)): substitute t = tan({phi}/2), e.g. t = sp.Symbol('t', real=True); "
+        f"cayley_factor(half_angle(S, {phi}, t)) (derivations.motions.half_angle), which factors for every real t"
+    )
+
+
+def _factor_exact(s: ImmutableMatrix, how: tuple[int, int] | str, cons: tuple[sp.Expr, ...] = ()) -> CayleyFactors:
     if how == "largest":
         raise ValueError("pivot 'largest' compares magnitudes: use it with float input, or give (i, j)")
     p = cayley_w(s) / 4  # p_ij = l_{i-1} r_{j-1}, (61)
     rows = range(4) if not isinstance(how, tuple) else [how[0] - 1]
+    squares = []
     for i in rows:
-        sq = _tidy(sum(p[i, j] ** 2 for j in range(4)))  # (62) with (5)
-        nz = is_provably_zero(sq)
+        sq = _tidy(sum(p[i, j] ** 2 for j in range(4)), cons)  # (62) with (5)
+        squares.append(sq)
+        nz = is_provably_zero(sq, cons)
         if nz is False:
             break
         if isinstance(how, tuple):
-            raise ValueError(f"pivot row i = {i + 1}: l_{i} is {'zero' if nz else 'not provably nonzero'}")
+            raise ValueError(
+                f"pivot row i = {i + 1}: l_{i} is {'zero' if nz else 'not provably nonzero'}"
+                + ("" if nz else _trig_hint(s))
+            )
     else:  # no row provably nonzero: (4) forbids it for a numeric rotation, undecidable symbolic input lands here
-        raise ValueError("no row with l_{i-1} provably nonzero")
+        raise ValueError("no row with l_{i-1} provably nonzero" + _no_pivot_hint(s, squares[0]))
     li = _tidy(sp.sqrt(sq))  # (63), positive root
     rr = [_tidy(p[i, j] / li) for j in range(4)]  # (64)
     cols = range(4) if not isinstance(how, tuple) else [how[1] - 1]
-    for j in cols:
-        nz = is_provably_zero(rr[j])
+    for j in cols:  # r_{j-1} != 0; with constraints decided on r_{j-1}**2 = p_ij**2 / l_{i-1}**2, a rational function
+        nz = is_provably_zero(_tidy(p[i, j] ** 2 / sq, cons) if cons else rr[j])
         if nz is False:
             break
         if isinstance(how, tuple):
             raise ValueError(f"pivot column j = {j + 1}: r_{j} is {'zero' if nz else 'not provably nonzero'}")
     ll = [li if k == i else _tidy(p[k, j] / rr[j]) for k in range(4)]  # (65)
-    return CayleyFactors(tuple(ll), tuple(rr))
+    return CayleyFactors(tuple(_tidy_output(x, cons) for x in ll), tuple(_tidy_output(x, cons) for x in rr))
 
 
 def _dual_tidy(d: Dual) -> Dual:
     return Dual(_tidy(d.real), _tidy(d.dual))
 
 
-def _factor_dual(s: DualMatrix, how: tuple[int, int] | str) -> CayleyFactors:
+def _factor_dual(s: DualMatrix, how: tuple[int, int] | str, cons: tuple[sp.Expr, ...] = ()) -> CayleyFactors:
     if how == "largest":
         raise ValueError("pivot 'largest' compares magnitudes: use it with float input, or give (i, j)")
     w = cayley_w(s)
@@ -301,7 +446,7 @@ def _factor_dual(s: DualMatrix, how: tuple[int, int] | str) -> CayleyFactors:
     rows = range(4) if not isinstance(how, tuple) else [how[0] - 1]
     for i in rows:
         sq = _dual_tidy(sum((p[i][j] * p[i][j] for j in range(4)), Dual(0)))
-        nz = is_provably_zero(sq.real)
+        nz = is_provably_zero(sq.real, cons)
         if nz is False:
             break
         if isinstance(how, tuple):
@@ -312,7 +457,7 @@ def _factor_dual(s: DualMatrix, how: tuple[int, int] | str) -> CayleyFactors:
     rr = [_dual_tidy(p[i][j] / li) for j in range(4)]
     cols = range(4) if not isinstance(how, tuple) else [how[1] - 1]
     for j in cols:
-        nz = is_provably_zero(rr[j].real)
+        nz = is_provably_zero(rr[j].real, cons)
         if nz is False:
             break
         if isinstance(how, tuple):
@@ -326,27 +471,38 @@ def _factor_float(s: np.ndarray, how: tuple[int, int] | str) -> CayleyFactors:
         how = "largest"
     p = cayley_w(s) / 4.0
     norms = np.sqrt((p**2).sum(axis=1))
-    if how == "appendix":
-        i = int(np.argmax(norms > 1e-12))
+    if how == "appendix":  # the first row at or above the floor: "nonzero" up to rounding
+        i = int(np.argmax(norms >= FLOAT_PIVOT_FLOOR))
     elif how == "largest":
         i = int(np.argmax(norms))
     else:
+        assert isinstance(how, tuple)
         i = how[0] - 1
     li = norms[i]
-    if li == 0:
-        raise ValueError(f"pivot row i = {i + 1}: l_{i} is zero")
+    if li < FLOAT_PIVOT_FLOOR:
+        raise ValueError(f"pivot row i = {i + 1}: l_{i} {_small(li)}")
     rr = p[i] / li
     if how == "appendix":
-        j = int(np.argmax(np.abs(rr) > 1e-12))
+        j = int(np.argmax(np.abs(rr) >= FLOAT_PIVOT_FLOOR))
     elif how == "largest":
         j = int(np.argmax(np.abs(rr)))
     else:
+        assert isinstance(how, tuple)
         j = how[1] - 1
-    if rr[j] == 0:
-        raise ValueError(f"pivot column j = {j + 1}: r_{j} is zero")
+    if abs(rr[j]) < FLOAT_PIVOT_FLOOR:
+        raise ValueError(f"pivot column j = {j + 1}: r_{j} {_small(rr[j])}")
     ll = p[:, j] / rr[j]
     ll[i] = li
     return CayleyFactors(ll, rr)
+
+
+def _small(x: float) -> str:
+    if x == 0:
+        return "is zero"
+    return (
+        f"= {x:.3g} is zero up to rounding: below FLOAT_PIVOT_FLOOR = {FLOAT_PIVOT_FLOOR:g}, dividing by it in "
+        "(64)-(65) would lose the accuracy; use pivot='largest' (the default for floats) or another (i, j)"
+    )
 
 
 def isoclinic_factors(s: Any, pivot: Pivot = None) -> tuple[ImmutableMatrix, ImmutableMatrix]:

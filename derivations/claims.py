@@ -526,6 +526,14 @@ def default_jobs(n_claims: int) -> int:
     return max(1, min(2, os.cpu_count() or 1))
 
 
+def _worker_init() -> None:
+    """Pool workers leave Ctrl-C to the parent (which terminates them) and die on SIGTERM."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
 def verify_all(
     labels: str | Iterable[str] | None = None,
     progress: Callable[[Record], None] | None = None,
@@ -537,7 +545,8 @@ def verify_all(
     ``paper`` is the manuscript checked: None for the shipped transcription, a path (Markdown as
     extracted, or LaTeX), the manuscript's text, or a :class:`~derivations.paper.Manuscript`.
     ``jobs`` worker processes share the claims (default :func:`default_jobs`); the records, their
-    order and everything derived are the same for any ``jobs``.
+    order and everything derived are the same for any ``jobs``.  Ctrl-C (or any exception) stops the
+    workers at once.
 
     >>> sorted({r.status for r in verify_all("(23)")})  # (23) and its K_1..K_4, E_i R
     ['verified']
@@ -548,20 +557,25 @@ def verify_all(
     jobs = default_jobs(len(claims)) if jobs is None else max(1, int(jobs))
     out: list[Record] = []
     if jobs == 1:
-        results: Iterable[Record] = (run_claim(c, m) for c in claims)
-    else:
-        _WORKER_MANUSCRIPT = m  # inherited by the forked workers
-        pool = multiprocessing.get_context("fork").Pool(jobs)
-        results = pool.imap(_run_by_id, [c.id for c in claims], chunksize=1)
-    try:
-        for rec in results:
+        for c in claims:
+            rec = run_claim(c, m)
             if progress is not None:
                 progress(rec)
             out.append(rec)
-    finally:
-        if jobs != 1:
-            pool.close()
-            pool.join()
+        return out
+    _WORKER_MANUSCRIPT = m  # inherited by the forked workers
+    pool = multiprocessing.get_context("fork").Pool(jobs, initializer=_worker_init)
+    try:
+        for rec in pool.imap(_run_by_id, [c.id for c in claims], chunksize=1):
+            if progress is not None:
+                progress(rec)
+            out.append(rec)
+    except BaseException:
+        pool.terminate()  # SIGTERM to every worker, now: no waiting for the claims they hold
+        pool.join()
+        raise
+    pool.close()
+    pool.join()
     return out
 
 

@@ -24,6 +24,8 @@ from typing import Union
 import sympy as sp
 from sympy import ImmutableMatrix
 
+from ._inputs import refuse_strings
+
 __all__ = [
     "eps",
     "Dual",
@@ -33,8 +35,22 @@ __all__ = [
     "has_eps",
 ]
 
+
+class DualUnit(sp.Symbol):
+    r"""The class of ``eps``: printed as ``varepsilon`` (LaTeX ``\varepsilon``), yet distinct from a user's
+    ``sp.Symbol("varepsilon")``, which stays an ordinary symbol.
+
+    >>> eps == sp.Symbol("varepsilon"), str(eps), sp.latex(eps)
+    (False, 'varepsilon', '\\varepsilon')
+    """
+
+    @classmethod
+    def class_key(cls) -> tuple[int, int, str]:  # sorted (hence printed) exactly where Symbol("varepsilon") was
+        return sp.Symbol.class_key()
+
+
 #: The dual unit of Section V, eps**2 = 0 (printed as \varepsilon).
-eps = sp.Symbol("varepsilon")
+eps = DualUnit("varepsilon")
 
 DualLike = Union["Dual", int, float, sp.Expr]
 
@@ -66,6 +82,7 @@ def split_dual(expr: object) -> tuple[sp.Expr, sp.Expr]:
     ...
     ValueError: eps**2 term in varepsilon**2: dual entries are linear in eps; reduce with derivations.dual.truncate
     """
+    refuse_strings("split_dual", expr)
     e = sp.sympify(expr)
     if eps not in e.free_symbols:
         return e, sp.Integer(0)
@@ -107,6 +124,7 @@ def truncate(obj: sp.Basic | sp.MatrixBase) -> sp.Basic | ImmutableMatrix:
     >>> truncate(sp.Matrix([[eps**2 + eps]]))
     Matrix([[varepsilon]])
     """
+    refuse_strings("truncate", obj)
     if isinstance(obj, sp.MatrixBase):
         return ImmutableMatrix(obj.shape[0], obj.shape[1], [truncate(e) for e in obj])
     e = sp.expand(sp.sympify(obj))
@@ -138,6 +156,7 @@ class Dual:
     dual: sp.Expr
 
     def __init__(self, real: object, dual: object = 0) -> None:
+        refuse_strings("Dual", real, dual)
         object.__setattr__(self, "real", sp.sympify(real))
         object.__setattr__(self, "dual", sp.sympify(dual))
 
@@ -208,7 +227,7 @@ class Dual:
     def __eq__(self, other: object) -> bool:
         if not isinstance(other, (Dual, int, float, sp.Basic)):
             return NotImplemented
-        o = Dual.lift(other)  # type: ignore[arg-type]
+        o = Dual.lift(other)
         return sp.expand(self.real - o.real) == 0 and sp.expand(self.dual - o.dual) == 0
 
     def __hash__(self) -> int:

@@ -20,6 +20,7 @@ from collections.abc import Sequence
 import sympy as sp
 from sympy import ImmutableMatrix
 
+from ._inputs import refuse_strings, warn_if_costly
 from .dual import DualMatrix, eps, has_eps
 from .proof import is_provably_zero
 
@@ -39,12 +40,15 @@ __all__ = [
     "rotation4d_approximation",
     "check_homogeneous",
     "rotation3_from_unit_quaternion",
+    "refuse_complex",
 ]
 
 
-def _vec3(v: Sequence[object], name: str) -> tuple[sp.Expr, ...]:
-    if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 3:
+def _vec3(v: Sequence[object], name: str, func: str) -> tuple[sp.Expr, ...]:
+    refuse_strings(func, v)
+    if not hasattr(v, "__len__") or len(v) != 3:
         raise ValueError(f"{name} must be a 3-vector, got {v!r}")
+    refuse_strings(func, *v)
     return tuple(sp.sympify(x) for x in v)
 
 
@@ -54,7 +58,7 @@ def homogeneous(rot: sp.MatrixBase, t: Sequence[object] = (0, 0, 0)) -> Immutabl
     >>> homogeneous(sp.eye(3), (1, 2, 3))[:, 3].T
     Matrix([[1, 2, 3, 1]])
     """
-    tx, ty, tz = _vec3(t, "t")
+    tx, ty, tz = _vec3(t, "t", "homogeneous")
     m = sp.eye(4)
     m[:3, :3] = rot
     m[:3, 3] = sp.Matrix([tx, ty, tz])
@@ -63,6 +67,7 @@ def homogeneous(rot: sp.MatrixBase, t: Sequence[object] = (0, 0, 0)) -> Immutabl
 
 def rotation_x(phi: object) -> ImmutableMatrix:
     """R_x(phi) of (24)."""
+    refuse_strings("rotation_x", phi)
     c, s = sp.cos(phi), sp.sin(phi)
     return homogeneous(sp.Matrix([[1, 0, 0], [0, c, -s], [0, s, c]]))
 
@@ -76,12 +81,14 @@ def rotation_y(phi: object) -> ImmutableMatrix:
     [ 0, 1, 0],
     [-1, 0, 0]])
     """
+    refuse_strings("rotation_y", phi)
     c, s = sp.cos(phi), sp.sin(phi)
     return homogeneous(sp.Matrix([[c, 0, s], [0, 1, 0], [-s, 0, c]]))
 
 
 def rotation_z(phi: object) -> ImmutableMatrix:
     """R_z(phi), the rotation about z."""
+    refuse_strings("rotation_z", phi)
     c, s = sp.cos(phi), sp.sin(phi)
     return homogeneous(sp.Matrix([[c, -s, 0], [s, c, 0], [0, 0, 1]]))
 
@@ -93,6 +100,7 @@ def half_angle(m: sp.MatrixBase, phi: sp.Symbol, t: sp.Symbol) -> ImmutableMatri
     >>> half_angle(rotation_x(phi), phi, t)[2, 1]
     2*t/(t**2 + 1)
     """
+    refuse_strings("half_angle", phi, t)
     return ImmutableMatrix(m.subs({sp.cos(phi): (1 - t**2) / (t**2 + 1), sp.sin(phi): 2 * t / (t**2 + 1)}))
 
 
@@ -105,7 +113,8 @@ def rotation_about_axis(n: Sequence[object], theta: object) -> ImmutableMatrix:
     >>> rotation_about_axis((0, 0, 1), sp.Symbol("a")) == rotation_z(sp.Symbol("a"))
     True
     """
-    nx, ny, nz = _vec3(n, "n")
+    nx, ny, nz = _vec3(n, "n", "rotation_about_axis")
+    refuse_strings("rotation_about_axis", theta)
     c, s = sp.cos(theta), sp.sin(theta)
     nn = sp.Matrix([nx, ny, nz])
     cross = sp.Matrix([[0, -nz, ny], [nz, 0, -nx], [-ny, nx, 0]])
@@ -120,6 +129,7 @@ def rotation3_from_unit_quaternion(p: Sequence[object]) -> ImmutableMatrix:
     >>> rotation3_from_unit_quaternion((1, 0, 0, 0)) == sp.eye(4)
     True
     """
+    refuse_strings("rotation3_from_unit_quaternion", p, *p)
     p0, p1, p2, p3 = (sp.sympify(x) for x in p)
     return homogeneous(
         sp.Matrix(
@@ -138,12 +148,14 @@ def translation(t: Sequence[object]) -> ImmutableMatrix:
     >>> translation((4, -3, 7))[:3, 3].T
     Matrix([[4, -3, 7]])
     """
-    return homogeneous(sp.eye(3), t)
+    refuse_strings("translation", t)
+    return homogeneous(sp.eye(3), _vec3(t, "t", "translation"))
 
 
 def translation_along(n: Sequence[object], d: object) -> ImmutableMatrix:
     """T_n(d): translation by d along the unit vector n (Section V, (34))."""
-    nx, ny, nz = _vec3(n, "n")
+    nx, ny, nz = _vec3(n, "n", "translation_along")
+    refuse_strings("translation_along", d)
     d = sp.sympify(d)
     return translation((d * nx, d * ny, d * nz))
 
@@ -155,8 +167,9 @@ def screw_motion(n: Sequence[object], theta: object, d: object) -> ImmutableMatr
 
 def general_screw(n: Sequence[object], p: Sequence[object], q: object, theta: object, d: object) -> ImmutableMatrix:
     """S = T_p(q) R_n(theta) T_n(d) T_p(-q), eq. (53): the screw about the axis through q p."""
-    q = sp.sympify(q)
-    return ImmutableMatrix(translation_along(p, q) * screw_motion(n, theta, d) * translation_along(p, -q))
+    refuse_strings("general_screw", q)
+    qq = sp.sympify(q)
+    return ImmutableMatrix(translation_along(p, qq) * screw_motion(n, theta, d) * translation_along(p, -qq))
 
 
 def check_homogeneous(m: sp.MatrixBase, constraints: Sequence[sp.Expr] = ()) -> None:
@@ -168,9 +181,15 @@ def check_homogeneous(m: sp.MatrixBase, constraints: Sequence[sp.Expr] = ()) -> 
     ValueError: last row of a homogeneous transform must be (0, 0, 0, 1); entry (4, 3) is 1
     """
     if not isinstance(m, sp.MatrixBase):
-        raise TypeError(f"expected a sympy Matrix, got {type(m).__name__}")
+        hint = (
+            "; for float arrays use derivations.numeric (dual_quaternion_from_homogeneous, ...)"
+            if type(m).__module__ == "numpy"
+            else ""
+        )
+        raise TypeError(f"expected a sympy Matrix, got {type(m).__name__}{hint}")
     if m.shape != (4, 4):
         raise ValueError(f"a homogeneous transform is 4x4; got shape {m.shape}")
+    refuse_complex(m, "a homogeneous transform")
     if has_eps(m):
         raise ValueError("a homogeneous transform has no eps entries (did you pass F(M) instead of M?)")
     for j, want in enumerate((0, 0, 0, 1)):
@@ -206,6 +225,7 @@ def rotation4d_from_homogeneous(
     >>> rotation4d_from_homogeneous(M)[3, :]    # the last row of (47)
     Matrix([[3*varepsilon, -7*varepsilon, -4*varepsilon, 1]])
     """
+    warn_if_costly("rotation4d_from_homogeneous", m)
     if check:
         check_homogeneous(m, constraints)
     rot = sp.Matrix(m[:3, :3])
@@ -218,7 +238,22 @@ def rotation4d_from_homogeneous(
     return ImmutableMatrix(out)
 
 
-def homogeneous_from_rotation4d(x: sp.MatrixBase) -> ImmutableMatrix:
+def refuse_complex(m: sp.MatrixBase, what: str) -> None:
+    """TypeError for an exact matrix with a non-real entry, as the float paths refuse complex arrays.
+
+    >>> refuse_complex(sp.Matrix([[1, sp.I]]), "a 4D rotation")
+    Traceback (most recent call last):
+    ...
+    TypeError: complex entries: a 4D rotation is a real matrix; entry (1, 2) is I
+    """
+    cols = m.shape[1]
+    for k, e in enumerate(m):
+        e = sp.sympify(e)
+        if e.has(sp.I) or e.is_extended_real is False:
+            raise TypeError(f"complex entries: {what} is a real matrix; entry ({k // cols + 1}, {k % cols + 1}) is {e}")
+
+
+def homogeneous_from_rotation4d(x: sp.MatrixBase, *, constraints: Sequence[sp.Expr] = ()) -> ImmutableMatrix:
     """F^{-1} of (33): (R eps t; -eps t^T R 1) -> (R t; 0 1).
 
     ValueError if x is not in the image of F (eps in the 3x3 block, a last row
@@ -232,6 +267,8 @@ def homogeneous_from_rotation4d(x: sp.MatrixBase) -> ImmutableMatrix:
         raise TypeError(f"expected a sympy Matrix, got {type(x).__name__}")
     if x.shape != (4, 4):
         raise ValueError(f"F(M) is 4x4; got shape {x.shape}")
+    refuse_complex(x, "F(M)")
+    warn_if_costly("homogeneous_from_rotation4d", x)
     d = DualMatrix.from_matrix(x)
     if any(e != 0 for e in d.dual[:3, :3]):
         raise ValueError("not in the image of F: the 3x3 block has eps terms")
@@ -243,10 +280,10 @@ def homogeneous_from_rotation4d(x: sp.MatrixBase) -> ImmutableMatrix:
     t = sp.Matrix(d.dual[:3, 3])
     want = -t.T * rot
     for j in range(3):
-        if is_provably_zero(d.dual[3, j] - want[0, j]) is not True:
+        if is_provably_zero(d.dual[3, j] - want[0, j], constraints) is not True:
             raise ValueError(f"not in the image of F: entry (4, {j + 1}) is not -eps t^T R")
     m = homogeneous(rot, list(t))
-    check_homogeneous(m)
+    check_homogeneous(m, constraints)
     return m
 
 

@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from ._inputs import refuse_strings
 from .dual import eps, split_dual  # noqa: F401 - eps is used by the doctests
 
 __all__ = ["Proof", "prove_equal", "METHODS", "is_provably_zero", "residual_entries"]
@@ -229,6 +230,7 @@ def is_provably_zero(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | 
     >>> is_provably_zero(sp.Integer(2)), is_provably_zero(sp.Symbol("a"))
     (False, None)
     """
+    refuse_strings("is_provably_zero", e)
     e = sp.sympify(e)
     if e.has(sp.sin, sp.cos):
         e = _sin_cos_reduce(e)
@@ -268,6 +270,7 @@ def prove_equal(
     >>> prove_equal(1 + 2 * eps, 1 + 3 * eps, "dual").residual
     -varepsilon
     """
+    refuse_strings("prove_equal", lhs, rhs)
     if method not in METHODS:
         raise ValueError(f"unknown proof method {method!r}; expected one of {', '.join(METHODS)}")
     cons = tuple(sp.sympify(c) for c in constraints)

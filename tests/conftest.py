@@ -1,10 +1,25 @@
-"""Shared fixtures: the proved records, computed once per test session."""
+"""Shared fixtures (the proved records, computed once per test session) and the ``slow`` marker.
+
+``python -m pytest -m "not slow"`` leaves out what starts whole proof runs in fresh processes, executes the
+notebooks, runs pdflatex or a browser.  Tests in this folder mark themselves with ``@pytest.mark.slow``; the
+notebook and browser tests, whose files other work owns, are marked here by name.
+"""
 
 from __future__ import annotations
 
 import pytest
 
 from derivations.claims import verify_all
+
+#: Substrings of test node ids that are slow although their files carry no marker.
+SLOW_BY_NAME = ("test_notebook_executes", "test_rendered_page", "browser", "chromium")
+
+
+@pytest.hookimpl(tryfirst=True)  # before -m deselects by marker
+def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item]) -> None:
+    for item in items:
+        if any(name in item.nodeid for name in SLOW_BY_NAME):
+            item.add_marker(pytest.mark.slow)
 
 
 @pytest.fixture(scope="session")

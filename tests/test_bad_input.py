@@ -1,4 +1,4 @@
-"""Bad input is refused with a clear error, and a failed build loses nothing (issue 5, item 3).
+"""Bad input is refused with a clear error, and a failed or interrupted build loses nothing.
 
 Every row of the table in ``docs/bad_input.md`` is a case here: the library cases assert the exception type
 AND its message; the command-line cases call ``derivations.build.main`` in-process and assert the exit status
@@ -36,15 +36,16 @@ from derivations.algebra import right_isoclinic as right_iso
 from derivations.build import main
 from derivations.cayley import cayley_factor
 from derivations.claims import Record, select, verify
-from derivations.dual import Dual, DualMatrix, dacos, datan2, dsqrt, dual_product, eps, split_dual
+from derivations.dual import Dual, DualMatrix, dacos, datan2, dsqrt, dual_product, eps, split_dual, truncate
 from derivations.motions import (
     homogeneous,
     homogeneous_from_rotation4d,
     rotation4d_from_homogeneous,
     rotation_about_axis,
+    rotation_x,
     translation,
 )
-from derivations.proof import prove_equal
+from derivations.proof import is_provably_zero, prove_equal
 
 x = sp.Symbol("x", real=True)
 M46 = sp.Matrix([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])
@@ -55,6 +56,21 @@ def _with(m, where: tuple[int, int], value: object):  # noqa: ANN001, ANN202 - n
     out = m.copy() if isinstance(m, np.ndarray) else sp.Matrix(m)
     out[where] = value
     return out
+
+
+def _complex_orthogonal() -> sp.Matrix:
+    """diag(C, I_2) with C = (5/4, -3i/4; 3i/4, 5/4): S^T S = I and det S = 1 over the complex numbers."""
+    c = sp.Matrix([[sp.Rational(5, 4), -3 * sp.I / 4], [3 * sp.I / 4, sp.Rational(5, 4)]])
+    return sp.diag(c, sp.eye(2))
+
+
+def _float_rotation(lq, rq) -> np.ndarray:  # noqa: ANN001
+    """S = R^L(l) R^R(r), the product taken in floats, for unit l, r."""
+    return np.array(left_isoclinic(lq), dtype=float) @ np.array(right_iso(rq), dtype=float)
+
+
+#: l = (2/3, 0, 1/3, 2/3): the computed l_1 is 5.6e-17, zero up to rounding; the pivot (2, 2) divides by it.
+TINY_L1 = _float_rotation([2 / 3, 0, 1 / 3, 2 / 3], [0.5, 0.5, 0.5, 0.5])
 
 
 def _dual_reflection() -> sp.Matrix:
@@ -73,6 +89,21 @@ class Case:
 
 
 SHEAR = homogeneous(sp.Matrix([[1, x, 0], [0, 1, 0], [0, 0, 1]]))
+PHI = sp.Symbol("phi", real=True)
+
+
+def _half_angle_rotations() -> sp.Matrix:
+    """R_x(phi_1) R_y(phi_2) R_z(phi_3) with cos/sin written in t_k = tan(phi_k/2) (Table I)."""
+    from derivations.motions import half_angle, rotation_y, rotation_z
+
+    t = sp.symbols("t_1:4", real=True)
+    out = sp.eye(4)
+    for k, rot in enumerate((rotation_x, rotation_y, rotation_z)):
+        out = out * half_angle(rot(PHI), PHI, t[k])
+    return sp.Matrix(out)
+
+
+THREE_ROTATIONS = _half_angle_rotations()
 
 CASES: list[Case] = [
     # --------------------------------------------------------------- wrong shapes and types
@@ -165,7 +196,7 @@ CASES: list[Case] = [
         "`rotation4d_from_homogeneous(np.eye(4))`",
         lambda: rotation4d_from_homogeneous(np.eye(4)),
         TypeError,
-        r"expected a sympy Matrix, got ndarray",
+        r"expected a sympy Matrix, got ndarray; for float arrays use derivations.numeric \(dual_quaternion_from_",
     ),
     Case(
         "F-list",
@@ -315,14 +346,14 @@ CASES: list[Case] = [
         "sympy identity with s_11 = nan",
         lambda: cayley_factor(_with(sp.eye(4), (0, 0), sp.nan)),
         ValueError,
-        r"not orthogonal: entry \(1, 1\) of S\^T S - I is nan, not 0",
+        r"matrix has NaN or infinite entries: entry \(1, 1\) is nan",
     ),
     Case(
         "cayley-oo-exact",
         "sympy identity with s_11 = oo",
         lambda: cayley_factor(_with(sp.eye(4), (0, 0), sp.oo)),
         ValueError,
-        r"not orthogonal: entry \(1, 1\) of S\^T S - I is oo, not 0",
+        r"matrix has NaN or infinite entries: entry \(1, 1\) is oo",
     ),
     Case(
         "F-nan-last-row",
@@ -351,6 +382,123 @@ CASES: list[Case] = [
         lambda: cayley_factor(_with(np.eye(4, dtype=complex), (0, 1), 1e-3j)),
         TypeError,
         r"complex entries: a 4D rotation is a real matrix",
+    ),
+    # --------------------------------------------------------------- strings (sympify would evaluate them as code)
+    Case(
+        "dual-str",
+        "`Dual('x')`",
+        lambda: Dual("x"),
+        TypeError,
+        r"Dual: got the string 'x'; pass a number or a sympy expression .*evaluated as Python code by sympify",
+    ),
+    Case(
+        "split-dual-str",
+        "`split_dual(\"__import__('os').getcwd()\")`",
+        lambda: split_dual("__import__('os').getcwd()"),
+        TypeError,
+        r"split_dual: got the string",
+    ),
+    Case("truncate-str", "`truncate('eps**2')`", lambda: truncate("eps**2"), TypeError, r"truncate: got the string"),
+    Case(
+        "translation-str", "`translation('abc')`", lambda: translation("abc"), TypeError, r"translation: got the string"
+    ),
+    Case(
+        "translation-str-entries",
+        "`translation(('1', '2', '3'))`",
+        lambda: translation(("1", "2", "3")),
+        TypeError,
+        r"translation: got the string '1'",
+    ),
+    Case("rotation-x-str", "`rotation_x('phi')`", lambda: rotation_x("phi"), TypeError, r"rotation_x: got the string"),
+    Case(
+        "prove-equal-str",
+        "`prove_equal('x', 'x', 'expand')`",
+        lambda: prove_equal("x", "x", "expand"),
+        TypeError,
+        r"prove_equal: got the string 'x'",
+    ),
+    Case(
+        "is-provably-zero-str",
+        "`is_provably_zero('x - x')`",
+        lambda: is_provably_zero("x - x"),
+        TypeError,
+        r"is_provably_zero: got the string",
+    ),
+    # --------------------------------------------------------------- complex exact matrices (as the float path)
+    Case(
+        "cayley-complex-exact",
+        "`cayley_factor(diag(C, I))`, C = (5/4, -3i/4; 3i/4, 5/4) complex orthogonal, det 1",
+        lambda: cayley_factor(_complex_orthogonal()),
+        TypeError,
+        r"complex entries: a 4D rotation is a real matrix; entry \(1, 2\) is -3\*I/4",
+    ),
+    Case(
+        "cayley-complex-exact-nocheck",
+        "`cayley_factor(diag(C, I), check=False)`",
+        lambda: cayley_factor(_complex_orthogonal(), check=False),
+        TypeError,
+        r"complex entries: a 4D rotation is a real matrix",
+    ),
+    Case(
+        "F-complex-translation",
+        "`rotation4d_from_homogeneous(translation((I, 0, 0)))`",
+        lambda: rotation4d_from_homogeneous(translation((sp.I, 0, 0))),
+        TypeError,
+        r"complex entries: a homogeneous transform is a real matrix; entry \(1, 4\) is I",
+    ),
+    Case(
+        "Finv-complex",
+        "`homogeneous_from_rotation4d(F(T((I, 0, 0))))` (F applied unchecked)",
+        lambda: homogeneous_from_rotation4d(rotation4d_from_homogeneous(translation((sp.I, 0, 0)), check=False)),
+        TypeError,
+        r"complex entries: F\(M\) is a real matrix; entry \(1, 4\) is I\*varepsilon",
+    ),
+    # --------------------------------------------------------------- float pivots zero up to rounding
+    Case(
+        "pivot-rounding-row-float",
+        "`cayley_factor(S, (2, 2))`, S = R^L(l) R^R(r) in floats, l = (2/3, 0, 1/3, 2/3): computed l_1 = 5.6e-17",
+        lambda: cayley_factor(TINY_L1, (2, 2)),
+        ValueError,
+        r"pivot row i = 2: l_1 = [\d.e-]+ is zero up to rounding: below FLOAT_PIVOT_FLOOR = 1e-06, .*pivot='largest'",
+    ),
+    Case(
+        "pivot-rounding-column-float",
+        "`cayley_factor(S, (1, 4))`, S float, r = (2/3, 1/3, 2/3, 0): computed r_3 = -2.8e-17",
+        lambda: cayley_factor(_float_rotation([0.5, 0.5, 0.5, 0.5], [2 / 3, 1 / 3, 2 / 3, 0]), (1, 4)),
+        ValueError,
+        r"pivot column j = 4: r_3 = -?[\d.e-]+ is zero up to rounding",
+    ),
+    # --------------------------------------------------------------- the wrong kind of matrix, and what to do
+    Case(
+        "cayley-homogeneous",
+        "`cayley_factor(M)`, M the homogeneous transform (46)",
+        lambda: cayley_factor(M46),
+        ValueError,
+        r"not orthogonal: .* \(this looks like a homogeneous transform \(R t; 0 1\): apply the map F of \(33\) "
+        r"first, cayley_factor\(rotation4d_from_homogeneous\(M\)\)",
+    ),
+    Case(
+        "cayley-homogeneous-float",
+        "`cayley_factor(np.array(M, dtype=float))`, M as (46)",
+        lambda: cayley_factor(np.array(M46, dtype=float)),
+        ValueError,
+        r"not orthogonal: max .* \(this looks like a homogeneous transform .*dual_quaternion_from_homogeneous",
+    ),
+    Case(
+        "cayley-cos-sin",
+        "`cayley_factor(R_x(phi))`, entries cos(phi), sin(phi)",
+        lambda: cayley_factor(sp.Matrix(rotation_x(PHI))),
+        ValueError,
+        r"no row with l_\{i-1\} provably nonzero; the entries use cos/sin of phi, .*substitute t = tan\(phi/2\).*"
+        r"cayley_factor\(half_angle\(S, phi, t\)\)",
+    ),
+    Case(
+        "cayley-product-of-three",
+        "`cayley_factor(R_x R_y R_z)`, each written with t_k = tan(phi_k/2)",
+        lambda: cayley_factor(THREE_ROTATIONS),
+        ValueError,
+        r"no row with l_\{i-1\} provably nonzero: each l_\{i-1\}\*\*2 of \(62\) may vanish .*l_0\*\*2 = "
+        r"\(t_1\*t_2\*t_3 - 1\)\*\*2/.*factor each S_k and multiply",
     ),
     # --------------------------------------------------------------- undecidable symbolic input
     Case(
@@ -765,6 +913,105 @@ def test_well_formed_input_of_every_kind_is_accepted() -> None:
     assert homogeneous_from_rotation4d(rotation4d_from_homogeneous(rot)) == rot  # decidable by sin^2 + cos^2 = 1
 
 
+def test_verify_all_takes_one_label_as_a_string() -> None:
+    from derivations.claims import verify_all
+
+    recs = verify_all("(23)")
+    assert recs and {r.label for r in recs} == {"(23)"}
+
+
+@pytest.mark.parametrize("tol", [np.float32(1e-6), np.float64(1e-9), np.int64(1)], ids=["float32", "float64", "int64"])
+def test_numpy_scalar_tolerances_are_accepted(tol) -> None:
+    assert np.allclose(cayley_factor(np.eye(4), tol=tol).l, [1, 0, 0, 0])
+
+
+def test_a_users_varepsilon_is_not_the_dual_unit() -> None:
+    mine = sp.Symbol("varepsilon")
+    assert mine != eps
+    assert split_dual(1 + 2 * mine) == (1 + 2 * mine, 0)
+    assert truncate(mine**2) == mine**2 and truncate(eps**2) == 0
+    assert split_dual(1 + 2 * eps) == (1, 2)
+
+
+def test_the_appendix_pivot_skips_a_row_that_is_zero_up_to_rounding() -> None:
+    """l_0 = 1e-11: dividing by it lost accuracy (1.4e-6); 'appendix' now takes the first row >= FLOAT_PIVOT_FLOOR."""
+    lq = np.array([1e-11, 0.6, 0.8, 0.0])
+    lq /= np.linalg.norm(lq)
+    rq = np.array([0.5, 0.5, 0.5, 0.5])
+    s = _float_rotation(lq, rq)
+    got = cayley_factor(s, "appendix")
+    assert got.l[1] > 0  # the pivot row is 2: l_1 > 0 by the sign convention
+    assert np.max(np.abs(got.l - lq)) < 1e-14 and np.max(np.abs(got.r - rq)) < 1e-14
+
+
+def test_constraints_for_a_symbolic_unit_axis() -> None:
+    """R about the unit axis (n_x, n_y, 0), cos/sin in t = tan(theta/2): decidable only with n_x^2 + n_y^2 = 1."""
+    nx, ny, t = sp.symbols("n_x n_y t", real=True)
+    c, s = (1 - t**2) / (1 + t**2), 2 * t / (1 + t**2)
+    n = sp.Matrix([nx, ny, 0])
+    cross = sp.Matrix([[0, 0, ny], [0, 0, -nx], [-ny, nx, 0]])
+    m = homogeneous(c * sp.eye(3) + s * cross + (1 - c) * n * n.T)
+    unit = [nx**2 + ny**2 - 1]
+    with pytest.raises(ValueError, match="cannot decide orthogonality"):
+        cayley_factor(m)
+    root = sp.sqrt(t**2 + 1)
+    half = (1 / root, nx * t / root, ny * t / root, 0)  # cos(theta/2), sin(theta/2) n
+    assert cayley_factor(m, constraints=unit) == (half, half)
+    moved = m * translation((1, 2, 3))
+    back = homogeneous_from_rotation4d(rotation4d_from_homogeneous(moved, constraints=unit), constraints=unit)
+    assert prove_equal(back, moved, "reduce", constraints=unit).holds
+
+
+def test_a_large_symbolic_input_is_announced_before_the_work_starts() -> None:
+    import warnings
+
+    from derivations._inputs import SymbolicCostWarning
+
+    big = sp.Matrix(4, 4, lambda i, j: sum(sp.symbols(f"a_{i}{j}_0:200")))
+    with warnings.catch_warnings():
+        warnings.simplefilter("error", SymbolicCostWarning)
+        with pytest.raises(SymbolicCostWarning, match=r"cayley_factor: exact computation .* may take minutes"):
+            cayley_factor(big)
+        with pytest.raises(SymbolicCostWarning, match=r"rotation4d_from_homogeneous: exact computation"):
+            rotation4d_from_homogeneous(big)
+
+
+def test_three_symbolic_rotations_are_refused_in_seconds_and_factor_one_by_one() -> None:
+    """What the refusal of cayley-product-of-three advises: factor each rotation, multiply the quaternions."""
+    from derivations.algebra import quaternion_product
+    from derivations.motions import half_angle, rotation_y, rotation_z
+
+    t = sp.symbols("t_1:4", real=True)
+    parts = [
+        cayley_factor(sp.Matrix(half_angle(rot(PHI), PHI, tk)))
+        for rot, tk in zip((rotation_x, rotation_y, rotation_z), t)
+    ]
+    lq, rq = parts[0]
+    for pl, pr in parts[1:]:
+        lq, rq = quaternion_product(lq, pl), quaternion_product(rq, pr)
+    assert prove_equal(left_isoclinic(lq) * right_iso(rq), THREE_ROTATIONS, "cancel").holds
+
+
+@pytest.mark.slow
+def test_a_slow_symbolic_factorization_stops_on_ctrl_c() -> None:
+    import signal
+    import time
+
+    code = (
+        "import sympy as sp, sys; from derivations import cayley_factor; from derivations.motions import *;"
+        "a, b, c, x, y, z = sp.symbols('a b c x y z', real=True); t = sp.symbols('t1:4', real=True);"
+        "M = half_angle(rotation_x(a), a, t[0]) * half_angle(rotation_y(b), b, t[1]) * translation((x, y, z))"
+        " * half_angle(rotation_z(c), c, t[2]); X = rotation4d_from_homogeneous(M);"
+        "print('started', flush=True); cayley_factor(X)"
+    )
+    proc = _start(["-c", code])
+    assert proc.stdout.readline().strip() == "started", proc.communicate()
+    time.sleep(1.0)
+    os.kill(proc.pid, signal.SIGINT)
+    status, seconds, err = _stop(proc)
+    assert status != 0 and "KeyboardInterrupt" in err and seconds < 2.0, (status, seconds, err[-500:])
+
+
 # ----------------------------------------------------------------------------- the command line
 
 CLI_CASES = [
@@ -786,6 +1033,22 @@ CLI_CASES = [
         2,
         r"error: cannot write to .*xfile/sub/deeper: .*xfile is not a folder",
     ),
+    ("out-too-long", ["--out", "{tmp}/" + "x" * 300, "--quiet"], 2, r"cannot write to .*: the path is too long"),
+    ("out-in-proc", ["--out", "/proc/derivations-out", "--quiet"], 2, r"cannot write to /proc/derivations-out: "),
+    ("out-dangling-symlink", ["--out", "{dangling}", "--quiet"], 2, r"cannot write to .*dangling: a dangling symlink"),
+    ("out-symlink-loop", ["--out", "{loop}", "--quiet"], 2, r"cannot write to .*loop: a symlink loop"),
+    (
+        "check-missing-folder",
+        ["--check", "--out", "{tmp}/nothing", "--quiet"],
+        2,
+        r"error: --check: .*nothing does not exist: nothing to compare with",
+    ),
+    (
+        "check-with-only",
+        ["--check", "--only", "(9)", "--out", "{tmp}", "--quiet"],
+        2,
+        r"error: --check compares every table with DIR, --only builds none: use one or the other",
+    ),
 ]
 
 
@@ -798,17 +1061,39 @@ def _plain_files(folder: Path) -> tuple[Path, Path]:
     return f, x
 
 
-def _argv(argv: list[str], f: Path, x: Path) -> list[str]:
-    return [a.replace("{file}", str(f)).replace("{xfile}", str(x)) for a in argv]
+def _places(folder: Path) -> dict[str, str]:
+    """What the placeholders of CLI_CASES stand for, created in folder."""
+    f, x = _plain_files(folder)
+    (folder / "dangling").symlink_to(folder / "no-such-target")
+    (folder / "loop").symlink_to(folder / "loop2")
+    (folder / "loop2").symlink_to(folder / "loop")
+    return {"{file}": str(f), "{xfile}": str(x), "{dangling}": str(folder / "dangling"), "{loop}": str(folder / "loop")}
+
+
+def _argv(argv: list[str], places: dict[str, str], tmp: Path) -> list[str]:
+    out = []
+    for a in argv:
+        for k, v in places.items():
+            a = a.replace(k, v)
+        out.append(a.replace("{tmp}", str(tmp)))
+    return out
+
+
+def _must_not_prove(*args: object, **kwargs: object) -> object:
+    raise AssertionError("the command line ran the proofs before refusing its arguments")
 
 
 @pytest.mark.parametrize("argv,status,message", [c[1:] for c in CLI_CASES], ids=[c[0] for c in CLI_CASES])
-def test_cli_refuses(tmp_path, capsys, argv, status, message) -> None:
-    f, x = _plain_files(tmp_path)
-    assert main(_argv(argv, f, x)) == status
+def test_cli_refuses(tmp_path, capsys, monkeypatch, argv, status, message) -> None:
+    """Each refusal comes before any proof runs (verify_all would raise) and writes nothing."""
+    places = _places(tmp_path)
+    monkeypatch.setattr(build, "verify_all", _must_not_prove)
+    before = sorted(p.name for p in tmp_path.iterdir())
+    assert main(_argv(argv, places, tmp_path)) == status
     err = capsys.readouterr().err
     assert re.search(message, err), err
-    assert f.read_text() == "x" and x.read_text() == "x"
+    assert sorted(p.name for p in tmp_path.iterdir()) == before
+    assert Path(places["{file}"]).read_text() == "x" and Path(places["{xfile}"]).read_text() == "x"
 
 
 @pytest.mark.skipif(os.name != "posix" or os.geteuid() == 0, reason="root can write to a read-only folder")
@@ -821,6 +1106,30 @@ def test_cli_refuses_a_read_only_folder(tmp_path, capsys) -> None:
         assert re.search(r"cannot write to .*ro/out: .*ro is not writable", capsys.readouterr().err)
     finally:
         ro.chmod(0o700)
+
+
+def test_help_is_plain_text_with_the_documented_metavars(capsys) -> None:
+    with pytest.raises(SystemExit) as exit_:
+        main(["--help"])
+    assert exit_.value.code == 0
+    text = capsys.readouterr().out
+    assert "``" not in text and "`" not in text, text
+    assert "--out DIR" in text and "--only LABEL [LABEL ...]" in text and "--out OUT" not in text
+
+
+def test_a_second_build_into_the_same_folder_is_refused(tmp_path, monkeypatch, capsys) -> None:
+    import fcntl
+
+    out = tmp_path / "out"
+    monkeypatch.setattr(build, "verify_all", _must_not_prove)
+    with open(tmp_path / ".build-out.lock", "w") as held:  # what a running build holds
+        held.write("4242\n")
+        held.flush()
+        fcntl.flock(held, fcntl.LOCK_EX)
+        assert main(["--out", str(out), "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "error: another build (pid 4242) is writing to" in err and "choose another --out" in err
+    assert not out.exists()
 
 
 # ----------------------------------------------------------------------------- a failed build loses nothing
@@ -846,15 +1155,12 @@ def previous(tmp_path):
 
 def _unchanged(out: Path, snapshot: dict[str, bytes]) -> None:
     assert {p.name: p.read_bytes() for p in out.iterdir()} == snapshot
-    assert not [p for p in out.parent.iterdir() if p.name.startswith(".build-")], "temporary folder left behind"
+    _no_leftovers(out)
 
 
-def test_check_against_a_missing_folder_exits_1(tmp_path, records, monkeypatch, capsys) -> None:
-    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
-    assert main(["--out", str(tmp_path / "nothing"), "--quiet", "--check"]) == 1
-    err = capsys.readouterr().err
-    assert "differs: " in err and "--check: 25 file(s) differ from" in err
-    assert not (tmp_path / "nothing").exists()
+def _no_leftovers(out: Path) -> None:
+    left = [p.name for p in out.parent.iterdir() if p.name.startswith(".build-")]
+    assert not left, f"temporary files left behind: {left}"
 
 
 def test_a_failed_claim_leaves_every_output_as_it_was(previous, records, monkeypatch, capsys) -> None:
@@ -884,6 +1190,7 @@ def test_a_write_error_leaves_every_output_as_it_was(previous, records, monkeypa
     _unchanged(out, snapshot)
 
 
+@pytest.mark.slow
 def test_a_latex_error_leaves_every_output_as_it_was(previous, records, monkeypatch, capsys) -> None:
     if shutil.which("pdflatex") is None:
         pytest.skip("pdflatex not on PATH: cannot provoke a LaTeX error")
@@ -896,20 +1203,260 @@ def test_a_latex_error_leaves_every_output_as_it_was(previous, records, monkeypa
     _unchanged(out, snapshot)
 
 
-def test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were(previous, records, monkeypatch) -> None:
-    out, snapshot = previous
-    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
-    real, calls = os.replace, []
+def _fail_on_swap_in(monkeypatch, exc: BaseException) -> None:
+    """os.replace raises exc when it would move the finished .build-out.new folder into place."""
+    real = os.replace
 
     def flaky(src, dst):  # noqa: ANN001
-        calls.append(dst)
-        if len(calls) == 3:
-            raise OSError(5, "Input/output error")
+        if Path(src).name == ".build-out.new":
+            raise exc
         return real(src, dst)
 
     monkeypatch.setattr(build.os, "replace", flaky)
-    assert main(["--out", str(out), "--quiet", "--no-pdf"]) == 1  # the message says "left as they were"
+
+
+@pytest.mark.parametrize(
+    "exc,status", [(OSError(5, "Input/output error"), 1), (KeyboardInterrupt(), 130)], ids=["EIO", "SIGINT"]
+)
+def test_a_failure_while_swapping_the_outputs_in_leaves_them_as_they_were(
+    previous, records, monkeypatch, capsys, exc, status
+) -> None:
+    out, snapshot = previous
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
+    _fail_on_swap_in(monkeypatch, exc)
+    assert main(["--out", str(out), "--quiet", "--no-pdf"]) == status
+    assert "left as they were" in capsys.readouterr().err
     _unchanged(out, snapshot)
+
+
+def test_sigterm_during_the_swap_waits_for_it_to_complete(previous, records, monkeypatch, capsys) -> None:
+    """SIGTERM arriving between the two renames is held back: DIR is wholly the new build, nothing left over."""
+    import signal
+
+    out, _ = previous
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
+    real = os.replace
+
+    def signalled(src, dst):  # noqa: ANN001
+        if Path(dst).name == ".build-out.old":
+            os.kill(os.getpid(), signal.SIGTERM)
+        return real(src, dst)
+
+    monkeypatch.setattr(build.os, "replace", signalled)
+    assert main(["--out", str(out), "--quiet", "--no-pdf"]) == 143
+    assert "terminated (SIGTERM)" in capsys.readouterr().err
+    assert (out / "table_I.tex").read_bytes() != b"previous table_I.tex"
+    assert (out / "paper_tables.tex").is_file() and not (out / "paper_tables.pdf").exists()
+    _no_leftovers(out)
+
+
+def test_files_the_build_does_not_write_are_kept(previous, records, monkeypatch) -> None:
+    out, _ = previous
+    (out / "notebooks").mkdir()
+    (out / "notebooks" / "index.html").write_text("kept")
+    (out / "notes.txt").write_text("kept too")
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
+    assert main(["--out", str(out), "--quiet", "--no-pdf"]) == 0
+    assert (out / "notebooks" / "index.html").read_text() == "kept" and (out / "notes.txt").read_text() == "kept too"
+    _no_leftovers(out)
+
+
+@pytest.mark.parametrize(
+    "fail", [None, OSError(5, "Input/output error"), KeyboardInterrupt()], ids=["ok", "EIO", "SIGINT"]
+)
+def test_out_a_mount_point_is_written_entry_by_entry(previous, records, monkeypatch, fail) -> None:
+    """A mount point (a docker volume) cannot be renamed: its entries are swapped one by one, restored on failure."""
+    out, snapshot = previous
+    (out / "notes.txt").write_text("kept")
+    snapshot["notes.txt"] = b"kept"
+    monkeypatch.setattr(os.path, "ismount", lambda p: os.path.realpath(p) == os.path.realpath(out))
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
+    if fail is not None:
+        real, calls = os.replace, []
+
+        def flaky(src, dst):  # noqa: ANN001
+            calls.append(dst)
+            if len(calls) == 7:
+                raise fail
+            return real(src, dst)
+
+        monkeypatch.setattr(build.os, "replace", flaky)
+    status = main(["--out", str(out), "--quiet", "--no-pdf"])
+    if fail is None:
+        assert status == 0 and (out / "notes.txt").read_text() == "kept" and not (out / "paper_tables.pdf").exists()
+        assert (out / "table_II.tex").is_file() and not [p for p in out.iterdir() if p.name.startswith(".build-")]
+        _no_leftovers(out)
+    else:
+        assert status == (1 if isinstance(fail, OSError) else 130)
+        _unchanged(out, snapshot)
+        assert not [p for p in out.iterdir() if p.name.startswith(".build-")]
+
+
+@pytest.mark.parametrize("how", ["--no-pdf", "no-pdflatex"])
+def test_no_stale_pdf_survives_a_build(previous, records, monkeypatch, capsys, tmp_path, how) -> None:
+    """Without a new PDF the earlier one is removed, and --quiet still says so (and gives the summary)."""
+    out, _ = previous
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
+    argv = ["--out", str(out), "--quiet"]
+    if how == "--no-pdf":
+        argv.append("--no-pdf")
+    else:
+        (tmp_path / "empty-bin").mkdir()
+        monkeypatch.setenv("PATH", str(tmp_path / "empty-bin"))
+    assert main(argv) == 0
+    captured = capsys.readouterr()
+    assert not (out / "paper_tables.pdf").exists()
+    assert f"removed the earlier {out / 'paper_tables.pdf'}" in captured.err
+    assert re.search(
+        r"121 claims in [\d.]+ s: 98 verified, 13 erratum, 10 definition, 0 unread, 0 failed", captured.err
+    )
+    if how == "no-pdflatex":
+        assert "pdflatex not found: paper_tables.pdf not written" in captured.err
+    assert captured.out == ""
+    _no_leftovers(out)
+
+
+def test_out_through_a_symlink_to_another_file_system(records, monkeypatch, tmp_path) -> None:
+    shm = Path("/dev/shm")
+    if not shm.is_dir() or os.stat(shm).st_dev == os.stat(tmp_path).st_dev:
+        pytest.skip("no tmpfs at /dev/shm on another device than the test folder")
+    import tempfile
+
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
+    with tempfile.TemporaryDirectory(dir=shm) as elsewhere:
+        target = Path(elsewhere) / "out"
+        target.mkdir()
+        (target / "paper_tables.pdf").write_text("old")
+        link = tmp_path / "out"
+        link.symlink_to(target)
+        assert main(["--out", str(link), "--quiet", "--no-pdf"]) == 0
+        assert link.is_symlink() and (target / "table_I.tex").is_file() and not (target / "paper_tables.pdf").exists()
+        _no_leftovers(target)
+        assert main(["--out", str(Path(elsewhere) / "fresh" / "out"), "--quiet", "--no-pdf"]) == 0
+        assert (Path(elsewhere) / "fresh" / "out" / "report.json").is_file()
+
+
+# ----------------------------------------------------------------------------- signals (real processes)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+#: Runs build.main with verify_all replaced by records unpickled from argv[1]: the faults below hit the writing.
+_DRIVER = (
+    "import pickle, sys; from derivations import build; recs = pickle.load(open(sys.argv[1], 'rb'));"
+    "build.verify_all = lambda *a, **k: recs; sys.exit(build.main(sys.argv[2:]))"
+)
+
+
+def _start(argv: list[str], **env: str):  # noqa: ANN202 - a Popen
+    import subprocess
+
+    return subprocess.Popen(
+        [sys.executable, *argv],
+        cwd=ROOT,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        start_new_session=True,  # its own process group: the workers and pdflatex can be counted and killed
+        env={**os.environ, **env},
+    )
+
+
+def _group_gone(pgid: int, within: float = 2.0) -> bool:
+    import time
+
+    end = time.monotonic() + within
+    while time.monotonic() < end:
+        try:
+            os.killpg(pgid, 0)
+        except ProcessLookupError:
+            return True
+        time.sleep(0.05)
+    return False
+
+
+def _stop(proc) -> tuple[int, float, str]:  # noqa: ANN001
+    """Wait for proc to exit: (status, seconds waited, stderr)."""
+    import time
+
+    start = time.monotonic()
+    try:
+        _, err = proc.communicate(timeout=10)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, 9)
+    return proc.returncode, time.monotonic() - start, err
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("signame,to_group", [("SIGINT", True), ("SIGINT", False), ("SIGTERM", False)])
+def test_an_interrupt_during_the_proofs_stops_everything(previous, signame, to_group) -> None:
+    """A real build with its 2 worker processes, interrupted after 5 claims: exit 130/143 at once, nothing left."""
+    import signal
+
+    out, snapshot = previous
+    proc = _start(["build_paper_tables.py", "--out", str(out), "--no-pdf"], DERIVATIONS_JOBS="2")
+    for _ in range(5):
+        assert proc.stdout.readline(), proc.stderr.read()
+    (os.killpg if to_group else os.kill)(proc.pid, getattr(signal, signame))
+    status, seconds, err = _stop(proc)
+    assert status == (130 if signame == "SIGINT" else 143) and seconds < 2.0, (status, seconds, err)
+    assert "earlier outputs left as they were" in err
+    assert _group_gone(proc.pid), "worker processes outlived the build"
+    _unchanged(out, snapshot)
+
+
+def _fake_pdflatex(folder: Path) -> tuple[Path, Path]:
+    """A pdflatex that writes half a PDF, says so in a marker file, and hangs."""
+    bin_dir, marker = folder / "bin", folder / "pdflatex-started"
+    bin_dir.mkdir()
+    exe = bin_dir / "pdflatex"
+    exe.write_text(f"#!/bin/sh\nprintf '%%PDF-1.5 trunc' > paper_tables.pdf\ntouch {marker}\nexec sleep 60\n")
+    exe.chmod(0o755)
+    return bin_dir, marker
+
+
+def _run_until_pdflatex(previous, records, tmp_path):  # noqa: ANN001, ANN202
+    import pickle
+    import time
+
+    out, _ = previous
+    pickled = tmp_path / "records.pickle"
+    pickled.write_bytes(pickle.dumps(list(records.values())))
+    bin_dir, marker = _fake_pdflatex(tmp_path)
+    proc = _start(["-c", _DRIVER, str(pickled), "--out", str(out), "--quiet"], PATH=f"{bin_dir}:{os.environ['PATH']}")
+    end = time.monotonic() + 60
+    while not marker.exists():
+        assert proc.poll() is None and time.monotonic() < end, proc.communicate()
+        time.sleep(0.05)
+    return proc
+
+
+def test_sigterm_during_pdflatex_leaves_no_partial_pdf(previous, records, tmp_path) -> None:
+    import signal
+
+    out, snapshot = previous
+    proc = _run_until_pdflatex(previous, records, tmp_path)
+    os.kill(proc.pid, signal.SIGTERM)
+    status, seconds, err = _stop(proc)
+    assert status == 143 and seconds < 2.0, (status, seconds, err)
+    assert _group_gone(proc.pid), "pdflatex outlived the build"
+    _unchanged(out, snapshot)
+
+
+def test_sigkill_during_pdflatex_is_repaired_by_the_next_build(previous, records, tmp_path, monkeypatch) -> None:
+    import signal
+
+    out, snapshot = previous
+    proc = _run_until_pdflatex(previous, records, tmp_path)
+    os.killpg(proc.pid, signal.SIGKILL)
+    proc.communicate()
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == snapshot  # DIR untouched, no partial PDF in it
+    left = sorted(p.name for p in out.parent.iterdir() if p.name.startswith(".build-"))
+    assert left == [".build-out.lock", ".build-out.new"]
+    assert (out.parent / ".build-out.new" / "paper_tables.pdf").read_bytes() == b"%PDF-1.5 trunc"
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
+    assert main(["--out", str(out), "--quiet", "--no-pdf"]) == 0
+    _no_leftovers(out)
 
 
 # ----------------------------------------------------------------------------- the table of docs/bad_input.md
@@ -931,27 +1478,31 @@ def _cli_outcome(argv: list[str]) -> str:
     return f"exit {status}: {' / '.join(lines)}"
 
 
+@contextlib.contextmanager
+def _not_proving():  # noqa: ANN202
+    real = build.verify_all
+    build.verify_all = _must_not_prove
+    try:
+        yield
+    finally:
+        build.verify_all = real
+
+
 def _cell(s: str) -> str:
     return s.replace("|", "\\|")
 
 
 BUILD_ROWS = [
     (
-        "`--check` against a folder that does not exist",
-        "exit 1: `differs: DIR/table_I.tex` ... `--check: 25 file(s) differ from DIR; regenerate with ...`; "
-        "nothing written",
-        "test_check_against_a_missing_folder_exits_1",
-    ),
-    (
         "a claim fails (seeded `failed` record)",
         "exit 1: `FAILED <label> (<id>): seeded failure` / `claims failed: outputs left as they were`; "
-        "every earlier output byte-identical, no temporary folder left",
+        "every earlier output byte-identical, no `.build-*` left",
         "test_a_failed_claim_leaves_every_output_as_it_was",
     ),
     (
-        "a write error (ENOSPC) on the 5th file written to the temporary folder",
+        "a write error (ENOSPC) on the 5th file written to `.build-out.new`",
         "exit 1: `build_paper_tables.py: [Errno 28] No space left on device` / `outputs in DIR left as they "
-        "were`; every earlier output byte-identical, no temporary folder left",
+        "were`; every earlier output byte-identical, no `.build-*` left",
         "test_a_write_error_leaves_every_output_as_it_was",
     ),
     (
@@ -961,10 +1512,58 @@ BUILD_ROWS = [
         "test_a_latex_error_leaves_every_output_as_it_was",
     ),
     (
-        "an I/O error on the 3rd `os.replace` moving the outputs into place",
-        "exit 1: `outputs in DIR left as they were`; the files already moved are put back, every earlier "
-        "output byte-identical",
-        "test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were",
+        "an I/O error, or Ctrl-C, on the rename that swaps the new folder in",
+        "exit 1 (EIO) or 130 (Ctrl-C): `... left as they were`; DIR put back, byte-identical, no `.build-*` left",
+        "test_a_failure_while_swapping_the_outputs_in_leaves_them_as_they_were",
+    ),
+    (
+        "SIGTERM between the two renames of the swap",
+        "held back until the swap is complete, then exit 143; DIR is wholly the new build, no `.build-*` left",
+        "test_sigterm_during_the_swap_waits_for_it_to_complete",
+    ),
+    (
+        "DIR holds files the build does not write (`notebooks/`, `notes.txt`)",
+        "kept (hard-linked into the new folder before the swap)",
+        "test_files_the_build_does_not_write_are_kept",
+    ),
+    (
+        "an earlier `paper_tables.pdf`, then a build with `--no-pdf` or without pdflatex (`--quiet`)",
+        "exit 0; the PDF removed; stderr: the summary line, `pdflatex not found: ...`, `removed the earlier "
+        "DIR/paper_tables.pdf (...)`",
+        "test_no_stale_pdf_survives_a_build",
+    ),
+    (
+        "`--out LINK`, LINK a symlink to a folder on a tmpfs (`/dev/shm`); `--out` on the tmpfs itself",
+        "exit 0: the new folder is built beside the symlink's target (same file system), the symlink kept",
+        "test_out_through_a_symlink_to_another_file_system",
+    ),
+    (
+        "`--out` a mount point (a docker volume; simulated), then an I/O error or Ctrl-C on the 7th rename",
+        "exit 0: entries swapped one rename each in `DIR/.build-new`, other files kept; on the error exit 1 / 130 "
+        "and every entry put back",
+        "test_out_a_mount_point_is_written_entry_by_entry",
+    ),
+    (
+        "a second build into a DIR whose `.build-NAME.lock` another build holds",
+        "exit 2 before any proof: `error: another build (pid N) is writing to DIR; wait for it or choose "
+        "another --out`",
+        "test_a_second_build_into_the_same_folder_is_refused",
+    ),
+    (
+        "Ctrl-C to the process group, SIGINT or SIGTERM to the main process, during the proofs (2 workers)",
+        "exit 130 / 143 within 2 s, every worker gone, DIR byte-identical, no `.build-*` left",
+        "test_an_interrupt_during_the_proofs_stops_everything",
+    ),
+    (
+        "SIGTERM during pdflatex (a stand-in that writes half a PDF and sleeps)",
+        "exit 143 within 2 s, pdflatex killed, DIR byte-identical (no partial PDF), no `.build-*` left",
+        "test_sigterm_during_pdflatex_leaves_no_partial_pdf",
+    ),
+    (
+        "SIGKILL during pdflatex, then the next build",
+        "the killed build leaves `.build-out.new` (with the partial PDF) and its lock beside DIR, DIR untouched; "
+        "the next build removes both",
+        "test_sigkill_during_pdflatex_is_repaired_by_the_next_build",
     ),
 ]
 
@@ -974,8 +1573,10 @@ Generated by `python tests/test_bad_input.py > docs/bad_input.md`: every outcome
 was obtained by running the input when the file was generated (messages are the first line of the
 exception).  Each row is a test in `tests/test_bad_input.py` that asserts the exception type **and** the
 message (`pytest.raises(..., match=...)`), or, for the command line, the exit status and the message on
-stderr (`derivations.build.main([...])` called in-process).  Exit status of the command line: 2 for bad
-arguments, 1 for a failed claim, a failed `--check` or a failed write, 0 otherwise.
+stderr (`derivations.build.main([...])` called in-process, its proofs replaced by a function that fails
+the test if called: every refusal comes before any proof).  Exit status of the command line: 2 for bad
+arguments, 1 for a failed claim, a failed `--check` or a failed write, 130 after Ctrl-C, 143 after SIGTERM,
+0 otherwise.
 
 """
 
@@ -989,13 +1590,57 @@ FOOTER = """
 2. `cayley_factor` admitted complex float arrays (the imaginary part was dropped with a warning). Now:
    `TypeError: complex entries: a 4D rotation is a real matrix` (`test_refused[cayley-complex-float]`).
 3. `write_outputs` moved the finished files into DIR one by one; an `OSError` mid-way left a half-replaced
-   folder. Now every replaced file is backed up first and put back on failure
-   (`test_a_failure_while_moving_outputs_into_place_leaves_them_as_they_were`).
+   folder. Now the new outputs are built in `.build-NAME.new` beside DIR and swapped in by renaming
+   (`test_a_failure_while_swapping_the_outputs_in_leaves_them_as_they_were`).
 4. `--out afile/sub` with `afile` a regular file (execute bit set) proved every claim before failing with
    `[Errno 17]`; now refused up front, exit 2: `cannot write to afile/sub: afile is not a folder`
    (`test_cli_refuses[out-under-an-executable-file]`).
 5. `cayley_factor(..., tol=-1)` refused the identity as "not orthogonal"; now `ValueError: tol must be a
    number >= 0, got -1` (`test_refused[cayley-negative-tol]`).
+
+## Faults and inputs of the hardening pass (each test failed before its fix)
+
+6. Ctrl-C to the process group hung the build in `pool.join()`; SIGINT to the main process waited ~54 s for
+   the workers. Now the workers ignore SIGINT and are terminated by the parent: exit 130 / 143 within 2 s,
+   every worker gone (`test_an_interrupt_during_the_proofs_stops_everything`).
+7. An interrupt while the outputs were moved into place left a mix of old and new files; SIGTERM left
+   temporary folders; SIGTERM/SIGKILL during pdflatex left `.build-*` (not in `.gitignore`) with a truncated
+   PDF. Now: one sibling folder, swapped by two renames with SIGINT/SIGTERM held back, `.build-*` removed on
+   signals (repaired by the next build after SIGKILL) and ignored by git
+   (`test_sigterm_during_the_swap_waits_for_it_to_complete`, `test_sigterm_during_pdflatex_leaves_no_partial_pdf`,
+   `test_sigkill_during_pdflatex_is_repaired_by_the_next_build`).
+8. `--out` on another file system (a tmpfs, a symlink to one) failed with `[Errno 18] Invalid cross-device
+   link`; a mount point cannot be renamed at all. Now the new folder is built beside the real target, and a
+   mount point is written entry by entry inside it (`test_out_through_a_symlink_to_another_file_system`,
+   `test_out_a_mount_point_is_written_entry_by_entry`).
+9. Two concurrent builds into one DIR could fail with `FileNotFoundError`; now the second is refused, naming
+   the first (`test_a_second_build_into_the_same_folder_is_refused`).
+10. With pdflatex missing and `--quiet` the build printed nothing and kept an older `paper_tables.pdf`;
+    `--no-pdf` kept it too. Now it is removed and stderr says so, with the summary line
+    (`test_no_stale_pdf_survives_a_build`).
+11. A too-long `--out` crashed with a traceback; `/proc/...`, a dangling symlink and a symlink loop proved
+    121 claims before failing with a bare errno; `--check` of a missing folder proved everything to report
+    23 differences; `--check --only` compared nothing and exited 0. All now exit 2 before any proof
+    (`test_cli_refuses[out-too-long]` ... `[check-with-only]`); `--help` shows no RST backticks and
+    `--out DIR` (`test_help_is_plain_text_with_the_documented_metavars`).
+12. Float `cayley_factor` with an explicit pivot zero up to rounding returned wrong factors (residual 0.68);
+    now refused below `FLOAT_PIVOT_FLOOR = 1e-6`, and 'appendix' skips such rows (l_0 = 1e-11 lost accuracy to
+    1.4e-6; now 1e-16) (`test_refused[pivot-rounding-row-float]`,
+    `test_the_appendix_pivot_skips_a_row_that_is_zero_up_to_rounding`).
+13. Exact paths accepted complex matrices (`test_refused[cayley-complex-exact]`, `[F-complex-translation]`,
+    `[Finv-complex]`); strings reached `sympify`, which evaluates them as code (`test_refused[dual-str]` ...
+    `[is-provably-zero-str]`); a user's `Symbol('varepsilon')` was the dual unit
+    (`test_a_users_varepsilon_is_not_the_dual_unit`); numpy scalar `tol` values were refused
+    (`test_numpy_scalar_tolerances_are_accepted`); `verify_all("(23)")` read the string as four labels
+    (`test_verify_all_takes_one_label_as_a_string`).
+14. `cayley_factor` of three symbolic plane rotations ran for over 300 s (expand + cancel); large rational
+    inputs are now brought to lowest terms in QQ(symbols) and refused in about 5 s with what to do instead,
+    inputs above 2000 expression nodes get a `SymbolicCostWarning` first, and Ctrl-C stops the work
+    (`test_refused[cayley-product-of-three]`, `test_a_large_symbolic_input_is_announced_before_the_work_starts`,
+    `test_a_slow_symbolic_factorization_stops_on_ctrl_c`). Rotations written with cos/sin of a symbol get the
+    half-angle route (`test_refused[cayley-cos-sin]`); symbolic unit axes are accepted with `constraints=`
+    (`test_constraints_for_a_symbolic_unit_axis`); a homogeneous matrix or a numpy array gets told to apply F
+    or use `derivations.numeric` (`test_refused[cayley-homogeneous]`, `[F-ndarray]`).
 """
 
 
@@ -1009,12 +1654,12 @@ def markdown_table() -> str:
     for c in NUMERIC_CASES:
         out.append(f"| numeric: {_cell(c.what)} | {_cell(_outcome(c.call))} | `test_numeric_refused[{c.id}]` |")
     out += ["", "## Command line (`build_paper_tables.py`)\n", "| input tried | what it gets | test |", "|---|---|---|"]
-    with tempfile.TemporaryDirectory() as tmp:
-        f, x = _plain_files(Path(tmp))
+    with tempfile.TemporaryDirectory() as tmp, _not_proving():
+        places = _places(Path(tmp))
         for cid, argv, _, _ in CLI_CASES:
-            real = _argv(argv, f, x)
-            shown = " ".join(a.replace(str(tmp), "TMP") for a in real)
-            got = _cli_outcome(real).replace(str(tmp), "TMP")
+            real = _argv(argv, places, Path(tmp))
+            shown = " ".join(a.replace(str(tmp), "TMP").replace("x" * 300, "x...x (300 x)") for a in real)
+            got = _cli_outcome(real).replace(str(tmp), "TMP").replace("x" * 300, "x...x (300 x)")
             out.append(f"| `build_paper_tables.py {_cell(shown)}` | {_cell(got)} | `test_cli_refuses[{cid}]` |")
     out.append(
         "| `--out RO/out`, RO a read-only folder (non-root only) | exit 2: `build_paper_tables.py: error: cannot "
@@ -1024,6 +1669,13 @@ def markdown_table() -> str:
     out.append("|---|---|---|")
     out += [f"| {_cell(a)} | {_cell(b)} | `{c}` |" for a, b, c in BUILD_ROWS]
     return "\n".join(out) + "\n" + FOOTER
+
+
+def test_docs_bad_input_md_is_the_table_these_cases_generate() -> None:
+    doc = Path(__file__).resolve().parents[1] / "docs" / "bad_input.md"
+    assert doc.read_text(encoding="utf-8") == markdown_table(), (
+        "docs/bad_input.md is stale: regenerate with python tests/test_bad_input.py > docs/bad_input.md"
+    )
 
 
 if __name__ == "__main__":  # pragma: no cover - regenerates the table of docs/bad_input.md

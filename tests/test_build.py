@@ -98,6 +98,7 @@ def test_a_failed_claim_exits_1_and_leaves_outputs(tmp_path, records, monkeypatc
     assert "FAILED" in capsys.readouterr().err
 
 
+@pytest.mark.slow
 def test_a_latex_error_leaves_outputs(tmp_path, records, monkeypatch):
     if shutil.which("pdflatex") is None:
         pytest.skip("pdflatex not on PATH: cannot provoke a LaTeX error")
@@ -122,24 +123,45 @@ def test_successful_write_and_check(tmp_path, records, monkeypatch, capsys):
     assert "differs: " in capsys.readouterr().err
 
 
-def _digest(seed: str) -> str:
-    code = (
-        "import hashlib; from derivations.claims import verify_all; from derivations.build import render;"
-        "f = render(verify_all(), total_seconds=0.0);"
-        "print(hashlib.sha256(b''.join(f[k] for k in sorted(f) if k.endswith('.tex'))).hexdigest())"
-    )
+#: One fresh proof run: the digest of every .tex file, and of report.json without its times.
+_DIGESTS = (
+    "import hashlib, json; from derivations.claims import verify_all; from derivations.build import render;"
+    "f = render(verify_all(), total_seconds=0.0);"
+    "print(hashlib.sha256(b''.join(f[k] for k in sorted(f) if k.endswith('.tex'))).hexdigest());"
+    "r = json.loads(f['report.json']); [c.pop('seconds') for c in r['claims']]; r['summary'].pop('total_seconds');"
+    "print(hashlib.sha256(json.dumps(r, sort_keys=True).encode()).hexdigest())"
+)
+
+
+def _digests_here(files) -> list[str]:
+    import json
+
+    tex = hashlib.sha256(b"".join(files[k] for k in sorted(files) if k.endswith(".tex"))).hexdigest()
+    report = json.loads(files["report.json"])
+    for c in report["claims"]:
+        c.pop("seconds")
+    report["summary"].pop("total_seconds")
+    return [tex, hashlib.sha256(json.dumps(report, sort_keys=True).encode()).hexdigest()]
+
+
+def _digests_in_a_fresh_run(seed: str) -> list[str]:
     env = {**os.environ, "PYTHONHASHSEED": seed}
-    proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
+    proc = subprocess.run(
+        [sys.executable, "-c", _DIGESTS], capture_output=True, text=True, env=env, cwd=ROOT, timeout=600
+    )
     assert proc.returncode == 0, proc.stderr
-    return proc.stdout.strip()
+    return proc.stdout.split()
 
 
-def test_tex_is_identical_across_hash_seeds(files):
-    here = hashlib.sha256(b"".join(files[k] for k in sorted(files) if k.endswith(".tex"))).hexdigest()
-    assert _digest("1") == here
-    assert _digest("12345") == here
+@pytest.mark.slow
+def test_outputs_are_identical_across_hash_seeds_and_runs(files):
+    """The .tex files byte for byte, and report.json but for its times, in this run and two fresh runs."""
+    here = _digests_here(files)
+    assert _digests_in_a_fresh_run("1") == here
+    assert _digests_in_a_fresh_run("12345") == here
 
 
+@pytest.mark.slow
 def test_paper_tables_compiles(tmp_path):
     exe = shutil.which("pdflatex")
     if exe is None:

@@ -14,13 +14,6 @@ Reproducible: ``derandomize=True`` (the examples are a function of the test), no
 
 from __future__ import annotations
 
-import hashlib
-import json
-import os
-import subprocess
-import sys
-from pathlib import Path
-
 import numpy as np
 import pytest
 import sympy as sp
@@ -37,12 +30,9 @@ from derivations import (
     truncate,
 )
 from derivations.algebra import quaternion_product
-from derivations.build import render
 from derivations.cayley import check_rotation4d
 from derivations.dual import Dual, DualMatrix, dcos, dsin, dsqrt, dual_product, split_dual
 from derivations.motions import rotation3_from_unit_quaternion, translation
-
-ROOT = Path(__file__).resolve().parents[1]
 
 EXACT = settings(
     max_examples=40,
@@ -266,35 +256,5 @@ def test_exact_and_numeric_dual_quaternions_agree(t, p):
     assert np.allclose(bl, fl, atol=1e-12) and np.allclose(br, fr, atol=1e-12)
 
 
-# ----------------------------------------------------------------------------- determinism (item 4)
-
-_REPORT_DIGEST = (
-    "import hashlib, json; from derivations.claims import verify_all; from derivations.build import render;"
-    "r = json.loads(render(verify_all(), total_seconds=0.0)['report.json']);"
-    "[c.pop('seconds') for c in r['claims']]; r['summary'].pop('total_seconds');"
-    "print(hashlib.sha256(json.dumps(r, sort_keys=True).encode()).hexdigest())"
-)
-
-
-def _report_digest_in_process(records) -> str:
-    report = json.loads(render(list(records.values()), total_seconds=0.0)["report.json"])
-    for c in report["claims"]:
-        c.pop("seconds")
-    report["summary"].pop("total_seconds")
-    return hashlib.sha256(json.dumps(report, sort_keys=True).encode()).hexdigest()
-
-
-def _report_digest_subprocess(seed: str) -> str:
-    env = {**os.environ, "PYTHONHASHSEED": seed}
-    proc = subprocess.run(
-        [sys.executable, "-c", _REPORT_DIGEST], capture_output=True, text=True, env=env, cwd=ROOT, timeout=600
-    )
-    assert proc.returncode == 0, proc.stderr
-    return proc.stdout.strip()
-
-
-def test_report_json_is_identical_across_hash_seeds_and_runs(records):
-    """report.json, all fields but the times, is the same in this run and in two fresh runs with other seeds."""
-    here = _report_digest_in_process(records)
-    assert _report_digest_subprocess("1") == here
-    assert _report_digest_subprocess("4242") == here
+# Determinism (report.json across hash seeds and fresh runs) is one test with the .tex files:
+# tests/test_build.py::test_outputs_are_identical_across_hash_seeds_and_runs.
