@@ -92,7 +92,7 @@ def w_of_f(a, o):
 
 
 W_OF_F_N_OUT = 32
-W_OF_F_CONSTANT_ROWS = {16: 0.0, 21: 0.0, 26: 0.0, 31: 0.0}
+W_OF_F_CONSTANT_ROWS: dict[int, float] = {16: 0.0, 21: 0.0, 26: 0.0, 31: 0.0}
 
 
 def check_homogeneous(a, o):
@@ -143,7 +143,7 @@ def check_homogeneous(a, o):
 
 
 CHECK_HOMOGENEOUS_N_OUT = 11
-CHECK_HOMOGENEOUS_CONSTANT_ROWS = {}
+CHECK_HOMOGENEOUS_CONSTANT_ROWS: dict[int, float] = {}
 
 
 def w_of_s(a, o):
@@ -234,7 +234,7 @@ def w_of_s(a, o):
 
 
 W_OF_S_N_OUT = 16
-W_OF_S_CONSTANT_ROWS = {}
+W_OF_S_CONSTANT_ROWS: dict[int, float] = {}
 
 
 def check_rotation4d(a, o):
@@ -414,7 +414,7 @@ def check_rotation4d(a, o):
 
 
 CHECK_ROTATION4D_N_OUT = 11
-CHECK_ROTATION4D_CONSTANT_ROWS = {}
+CHECK_ROTATION4D_CONSTANT_ROWS: dict[int, float] = {}
 
 
 def homogeneous_of_dq(a, o):
@@ -496,7 +496,7 @@ def homogeneous_of_dq(a, o):
 
 
 HOMOGENEOUS_OF_DQ_N_OUT = 16
-HOMOGENEOUS_OF_DQ_CONSTANT_ROWS = {12: 0.0, 13: 0.0, 14: 0.0, 15: 1.0}
+HOMOGENEOUS_OF_DQ_CONSTANT_ROWS: dict[int, float] = {12: 0.0, 13: 0.0, 14: 0.0, 15: 1.0}
 
 
 def screw_map(q_0, q_1, q_2, q_3, e_0, e_1, e_2, e_3, s):

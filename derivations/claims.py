@@ -34,7 +34,7 @@ import multiprocessing
 import os
 import sys
 import time
-from collections.abc import Callable, Iterable
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -204,29 +204,35 @@ def _negate(x: Any) -> Any:
     return -x
 
 
-@dataclass
 class Outcome:
     """What a check returns.
 
     ``checks``: proofs that the derivation itself holds (any failure: status ``failed``).
     ``against_print``: comparisons of derived with printed (any failure: ``erratum``, with a counterexample);
-    refused when the claim has no printed form.
+    refused when the claim has no printed form.  Either may be given as one item or a sequence.
     ``printed``: the printed form as read, for display.  ``correction``: for an erratum, what it should read.
+    ``fixes``: how the erratum's display is corrected in the manuscript.
     """
 
-    derived: Any
-    checks: list[Proof] = field(default_factory=list)
-    against_print: list[Comparison] = field(default_factory=list)
-    printed: Any = None
-    note: str = ""
-    correction: str = ""
-    fixes: list[Fix] = field(default_factory=list)
-
-    def __post_init__(self) -> None:
-        if isinstance(self.checks, Proof):
-            self.checks = [self.checks]
-        if isinstance(self.against_print, Comparison):
-            self.against_print = [self.against_print]
+    def __init__(
+        self,
+        derived: Any,
+        checks: Proof | Sequence[Proof] = (),
+        against_print: Comparison | Sequence[Comparison] = (),
+        printed: Any = None,
+        note: str = "",
+        correction: str = "",
+        fixes: Sequence[Fix] = (),
+    ) -> None:
+        self.derived = derived
+        self.checks: list[Proof] = [checks] if isinstance(checks, Proof) else list(checks)
+        self.against_print: list[Comparison] = (
+            [against_print] if isinstance(against_print, Comparison) else list(against_print)
+        )
+        self.printed = printed
+        self.note = note
+        self.correction = correction
+        self.fixes: list[Fix] = list(fixes)
         for c in self.against_print:
             if not isinstance(c, Comparison):
                 raise TypeError(f"against_print takes comparisons made by compare(), got {type(c).__name__}")

@@ -194,7 +194,7 @@ def _block_program(
     lines.append("")
     lines.append("")
     lines.append(f"{name.upper()}_N_OUT = {len(exprs)}")
-    lines.append(f"{name.upper()}_CONSTANT_ROWS = {constants!r}")
+    lines.append(f"{name.upper()}_CONSTANT_ROWS: dict[int, float] = {constants!r}")
     return "\n".join(lines) + "\n"
 
 

@@ -49,7 +49,7 @@ __all__ = ["DualQuaternion", "sclerp", "exp_series_functions", "log_series_funct
 Quad = tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]
 
 
-def _quad(q: object, name: str) -> Quad:
+def _quad(q: Any, name: str) -> Quad:
     if isinstance(q, Quaternion):
         return (q.a, q.b, q.c, q.d)
     if isinstance(q, (str, bytes)) or not hasattr(q, "__len__") or len(q) != 4:  # type: ignore[arg-type]
@@ -65,7 +65,7 @@ def _quad(q: object, name: str) -> Quad:
     return out  # type: ignore[return-value]
 
 
-def _vec3(v: object, name: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+def _vec3(v: Any, name: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
     if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 3:  # type: ignore[arg-type]
         raise ValueError(f"{name} must be a 3-vector, got {v!r}")
     return tuple(sp.sympify(x) for x in v)  # type: ignore[return-value, union-attr]

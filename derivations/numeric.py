@@ -358,7 +358,7 @@ def dual_quaternion_normalize(dq: ArrayLike) -> FloatArray:
     return out.reshape(batch + (8,))
 
 
-def _refuse_overflow(bad: NDArray[np.bool_], batch: tuple[int, ...], what: str, quantity: str) -> None:
+def _refuse_overflow(bad: Any, batch: tuple[int, ...], what: str, quantity: str) -> None:
     if bad.any():
         raise ValueError(
             f"{what}: overflow at batch index {_index(int(np.argmax(bad)), batch)}: {quantity} is beyond float64"
@@ -523,9 +523,9 @@ def dual_quaternion_from_homogeneous(
     st = _dq_pass(flat, out, float(tol))
     if st.fault:
         _refuse_fault(flat, batch, st)
-    if st.count:
+    if st.beyond:
         if on_drift == "raise" or not st.worst <= PROJECTION_LIMIT:
-            _raise_drift_at(st.worst, st.worst_index, st.count, batch, tol, "max |R^T R - I|")
+            _raise_drift_at(st.worst, st.worst_index, st.beyond, batch, tol, "max |R^T R - I|")
         bad = _drifted(flat, tol)
         fixed = flat[bad].reshape(-1, 4, 4).copy()
         fixed[:, :3, :3] = _nearest_rotation(fixed[:, :3, :3])
@@ -539,11 +539,11 @@ class _Pass(NamedTuple):
     """What one pass of the T -> dq kernel found: the first hard fault, and the drift beyond tol."""
 
     fault: int  # 0: none; 2: a non-finite result (NaN/inf input or overflow); 3: last row; 4: det R <= 0
-    index: int  # flat index of the faulty element
+    at: int  # flat index of the faulty element
     det: float  # its det R (fault 4)
     worst: float  # the largest max |R^T R - I| beyond tol (-1 if none)
     worst_index: int  # its flat index
-    count: int  # elements beyond tol
+    beyond: int  # elements beyond tol
 
 
 def _dq_pass(flat: FloatArray, out: FloatArray, tol: float) -> _Pass:
@@ -561,7 +561,7 @@ def _dq_pass(flat: FloatArray, out: FloatArray, tol: float) -> _Pass:
 
 
 def _refuse_fault(flat: FloatArray, batch: tuple[int, ...], st: _Pass) -> None:
-    what, k = "homogeneous transform", st.index
+    what, k = "homogeneous transform", st.at
     if st.fault == 2:
         _refuse_nonfinite(flat[k : k + 1], batch, what, offset=k)
     if st.fault == 3:
@@ -786,7 +786,7 @@ def screw_parameters_from_dual_quaternion(
     flat = np.where(flat[:, :1] < 0, -flat, flat)  # q0 >= 0: theta in [0, pi]
     s = np.sqrt(np.einsum("nk,nk->n", flat[:, 1:4], flat[:, 1:4]))
     with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # overflow is refused below
-        theta, d, *nm = (np.asarray(v, dtype=float) for v in _gen.screw_map(*flat.T, s))
+        theta, d, *nm = (np.asarray(v, dtype=float) for v in _gen.screw_map(*flat.T, s))  # type: ignore[call-arg]
     n = np.stack(np.broadcast_arrays(*nm[:3]), axis=-1)
     m = np.stack(np.broadcast_arrays(*nm[3:]), axis=-1)
     q = np.cross(n, m)

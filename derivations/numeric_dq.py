@@ -187,7 +187,7 @@ def dual_quaternion_exp(Stheta: ArrayLike) -> FloatArray:
     c1 = _scalar(K.closed_Cp, K.SERIES_Cp, x, small, x)
     s0 = _scalar(K.closed_S, K.SERIES_S, x, small, x)
     s1 = _scalar(K.closed_Sp, K.SERIES_Sp, x, small, x)
-    return _stack(K.exp(*_split(w), c0, c1, s0, s1), w.shape[:-1])
+    return _stack(K.exp(*_split(w), c0, c1, s0, s1), w.shape[:-1])  # type: ignore[call-arg]
 
 
 def dual_quaternion_log(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
@@ -206,7 +206,7 @@ def dual_quaternion_log(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
     y = phi * phi
     g0 = _scalar(K.closed_G, K.SERIES_G, phi, small, y)
     h0 = _scalar(K.closed_H, K.SERIES_H, phi, small, y)
-    return 2.0 * _stack(K.log(*_split(r), g0, h0), r.shape[:-1])
+    return 2.0 * _stack(K.log(*_split(r), g0, h0), r.shape[:-1])  # type: ignore[call-arg]
 
 
 def dual_quaternion_power(dq: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
@@ -255,7 +255,8 @@ def dual_quaternion_from_screw_parameters(
     d = np.where(pure, th, np.where(pure, 0.0, hh) * th)
     angle = np.where(pure, 0.0, th)
     shape = np.broadcast_shapes(qq.shape[:-1], ss.shape[:-1], d.shape)
-    return _stack(K.from_screw(*_split(qq), *_split(ss), d, np.cos(angle / 2), np.sin(angle / 2)), shape)
+    parts = K.from_screw(*_split(qq), *_split(ss), d, np.cos(angle / 2), np.sin(angle / 2))  # type: ignore[call-arg]
+    return _stack(parts, shape)
 
 
 def dual_quaternion_from_pq(pq: ArrayLike) -> FloatArray:

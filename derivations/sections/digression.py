@@ -8,6 +8,7 @@ from sympy import ImmutableMatrix
 from ..algebra import E_SIGNS, I4, Z4, A, B, D, E, d_in_e_basis, k_terms, left_isoclinic, q_terms, right_isoclinic
 from ..claims import Fix, claim
 from ..paper import UnreadError
+from ..paper.forms import PrintedForm
 from ..transcription import evaluate_units
 from ._common import Outcome, PrintedForms, compare, prove_equal
 
@@ -103,7 +104,7 @@ def _b_from_d(p: PrintedForms) -> Outcome:
     return Outcome(rhs, against_print=compare(rhs, lhs, "expand"), printed=rhs)
 
 
-def _printed_q(p: PrintedForms) -> dict[str, ImmutableMatrix]:
+def _printed_q(p: PrintedForm) -> dict[str, ImmutableMatrix]:
     """The Q_i of (18) as printed (the display of their definitions)."""
     return {str(p.parse(st[0])): evaluate_units(p.parse(st[1])) for st in p.statements()}
 
@@ -175,10 +176,12 @@ def _e_table(p: PrintedForms) -> Outcome:
 )
 def _inversion(p: PrintedForms) -> Outcome:
     sts = p.statements()
-    if len(sts) == 1:  # the extraction lays the four lines out as one chain
+    if len(sts) == 1:  # the extraction lays the four lines out as one chain: lhs = rhs lhs = rhs ...
         chain = sts[0]
-        sts = [[chain[0], chain[1]]] + [[None, c] for c in chain[2:]]
-    printed = [evaluate_units(p.parse(st[1].split(r"\mathbf{D}")[0])) for st in sts]
+        rights = chain[1:]
+    else:
+        rights = [st[1] for st in sts]
+    printed = [evaluate_units(p.parse(rhs.split(r"\mathbf{D}")[0])) for rhs in rights]
     derived = [sum((c * e for c, e in zip(row, E)), Z4) for row in d_in_e_basis()]
     return Outcome(
         derived,

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 from functools import cache
+from typing import Any
 
 import numpy as np
 import sympy as sp
@@ -397,7 +398,7 @@ def _eq55(p: PrintedForms) -> Outcome:
 
 
 @cache
-def screw_parameters() -> dict[str, object]:
+def screw_parameters() -> dict[str, Any]:
     """theta_hat, n, and the moment q p x n read off (49) through (55)."""
     _, rq = example_factors()
     r0 = Dual.from_expr(rq[0])

@@ -138,7 +138,7 @@ def _table_ii_parts(p: PrintedForms) -> dict[str, object]:
 
 
 def _translation_axis(axis: str, amount: object) -> ImmutableMatrix:
-    t = [0, 0, 0]
+    t: list[object] = [0, 0, 0]
     t[AXIS[axis]] = amount
     return translation(t)
 
