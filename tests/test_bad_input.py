@@ -35,7 +35,7 @@ from derivations.algebra import A, B, left_coefficients, left_isoclinic, quatern
 from derivations.algebra import right_isoclinic as right_iso
 from derivations.build import main
 from derivations.cayley import cayley_factor
-from derivations.claims import Record, select, verify
+from derivations.claims import STATUSES, Record, select, summary, verify
 from derivations.dual import Dual, DualMatrix, dacos, datan2, dsqrt, dual_product, eps, split_dual, truncate
 from derivations.motions import (
     homogeneous,
@@ -1307,9 +1307,9 @@ def test_no_stale_pdf_survives_a_build(previous, records, monkeypatch, capsys, t
     captured = capsys.readouterr()
     assert not (out / "paper_tables.pdf").exists()
     assert f"removed the earlier {out / 'paper_tables.pdf'}" in captured.err
-    assert re.search(
-        r"121 claims in [\d.]+ s: 98 verified, 13 erratum, 10 definition, 0 unread, 0 failed", captured.err
-    )
+    counts = summary(records.values())["counts"]
+    line = ", ".join(f"{counts[k]} {k}" for k in STATUSES)
+    assert re.search(rf"{len(records)} claims in [\d.]+ s: {line}", captured.err)
     if how == "no-pdflatex":
         assert "pdflatex not found: paper_tables.pdf not written" in captured.err
     assert captured.out == ""
