@@ -89,8 +89,28 @@ FloatArray = NDArray[np.float64]
 _BLOCK = 4096
 
 
+#: The dual-quaternion algebra of derivations.numeric_dq, also reachable here (loaded on first use).
+_DUAL_QUATERNION_ALGEBRA = (
+    "dual_quaternion_product",
+    "dual_quaternion_conjugate",
+    "dual_quaternion_apply",
+    "dual_quaternion_exp",
+    "dual_quaternion_log",
+    "dual_quaternion_power",
+    "dual_quaternion_sclerp",
+    "dual_quaternion_from_screw_parameters",
+    "dual_quaternion_from_pq",
+    "pq_from_dual_quaternion",
+)
+
+
 def __getattr__(name: str) -> Any:
-    """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use."""
+    """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use;
+    the dual-quaternion algebra of :mod:`derivations.numeric_dq` (``dual_quaternion_product``, ...)."""
+    if name in _DUAL_QUATERNION_ALGEBRA:
+        from . import numeric_dq
+
+        return getattr(numeric_dq, name)
     if name in ("M_SYMS", "Q_SYMS", "QE_SYMS"):
         from . import codegen
 

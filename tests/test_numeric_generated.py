@@ -48,6 +48,15 @@ def test_numeric_imports_no_sympy() -> None:
     assert done.stdout.split() == ["['derivations._numeric_generated',", "'derivations.numeric']"]
 
 
+def test_the_dual_quaternion_algebra_is_reachable_from_numeric() -> None:
+    from derivations import numeric_dq
+
+    for name in nm._DUAL_QUATERNION_ALGEBRA:
+        assert getattr(nm, name) is getattr(numeric_dq, name)
+    q = np.array([1.0, 0, 0, 0, 0, 0.5, 0, 0])
+    assert np.allclose(nm.dual_quaternion_product(q, q), numeric_dq.dual_quaternion_product(q, q))
+
+
 def _faulty_batches() -> list[tuple[str, np.ndarray]]:
     t = nm.random_transforms(3 * nm._BLOCK + 5, seed=12)
     cases = [("valid", t.copy())]
