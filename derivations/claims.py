@@ -279,6 +279,9 @@ class Record:
     comparisons: int = 0
     fixes: list[Fix] = field(default_factory=list, repr=False)
     _derived_latex: str | None = field(default=None, repr=False)
+    #: {"kind": "coq", "lemmas": [...]} or {"kind": "none", "reason": ...} (derivations.coq.claim_certificate)
+    certificate: dict[str, Any] = field(default_factory=lambda: {"kind": "none", "reason": "not proved"})
+    lemmas: tuple[Any, ...] = field(default=(), repr=False)  # (name, Certificate, role) for derivations.coq
 
     @property
     def derived_latex(self) -> str:
@@ -304,6 +307,7 @@ class Record:
             "note": self.note,
             "correction": self.correction,
             "counterexample": self.counterexample,
+            "certificate": self.certificate,
         }
 
 
@@ -421,6 +425,8 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     compared = 0
     fixes: list[Fix] = []
     items: list[Item] = []
+    certificate: dict[str, Any] = {"kind": "none", "reason": "the check raised"}
+    lemmas: tuple[Any, ...] = ()
     try:
         items = [m.resolve(k) for k in c.printed_keys]
         out = c.check(PrintedForms(c.printed_keys, items))
@@ -433,6 +439,10 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         status, residual, cex = _status(c, out)
         if status == "erratum" and not correction:
             correction = "the printed form should read as derived"
+        if status not in ("failed", "unread"):
+            from .coq import claim_certificate
+
+            certificate, lemmas = claim_certificate(c.id, c.label, status, out.checks, out.against_print)
     except UnreadError as exc:
         status, residual = "unread", str(exc)
     except Exception as exc:  # a check that raises is a failed claim, reported, not a crash
@@ -461,6 +471,8 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         no_print=c.no_print,
         comparisons=compared,
         fixes=fixes if status == "erratum" else [],
+        certificate=certificate,
+        lemmas=lemmas,
     )
 
 

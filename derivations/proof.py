@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
+from .certificate import Certificate, Uncertifiable, certify
 from .dual import eps, split_dual  # noqa: F401 - eps is used by the doctests
 
 __all__ = ["Proof", "prove_equal", "METHODS", "is_provably_zero", "residual_entries"]
@@ -53,6 +54,8 @@ class Proof:
 
     ``holds`` is the verdict, ``method`` how it was reached, ``residual`` the
     first entry of lhs - rhs that did not reduce to zero (None when it holds).
+    A proof that holds carries its ``certificate`` (checked by expansion) or,
+    in ``uncertified``, why it has none.
     """
 
     holds: bool
@@ -60,6 +63,9 @@ class Proof:
     residual: sp.Expr | None = None
     where: tuple[int, ...] | None = None
     detail: str = field(default="")
+    #: for a proof that holds: its certificate (:mod:`derivations.certificate`), or None and why not
+    certificate: Certificate | None = field(default=None, compare=False, repr=False)
+    uncertified: str = field(default="", compare=False, repr=False)
 
     def __bool__(self) -> bool:
         return self.holds
@@ -305,7 +311,27 @@ def prove_equal(
         if not ok:
             shown = sp.cancel(sp.expand(e)) if method != "dual" else sp.expand(e)
             return Proof(False, method, residual=shown, where=where)
-    return Proof(True, method)
+    return _certified(lhs, rhs, method, cons, angles, small)
+
+
+def _certified(
+    lhs: object,
+    rhs: object,
+    method: str,
+    cons: Sequence[sp.Expr],
+    angles: dict[sp.Symbol, sp.Symbol] | None,
+    small: sp.Symbol | None,
+) -> Proof:
+    """The proof that holds, with its certificate (or the reason it has none)."""
+    la, ra = _entries(lhs), _entries(rhs)
+    pairs = [(a, b) for (_, a), (_, b) in zip(la, ra)]
+    if method == "dual":
+        small = eps
+    try:
+        cert = certify(method, pairs, constraints=cons, angles=angles, small=small, wheres=[w for w, _ in la])
+    except Uncertifiable as exc:
+        return Proof(True, method, uncertified=str(exc))
+    return Proof(True, method, certificate=cert)
 
 
 def _prove_decimal(lhs: object, rhs: object, decimals: int) -> Proof:
@@ -322,4 +348,6 @@ def _prove_decimal(lhs: object, rhs: object, decimals: int) -> Proof:
                 where=where,
                 detail=f"derived {float(a):.{decimals + 2}f} rounds to {a_r}, printed {b_r}",
             )
-    return Proof(True, "decimal", detail=f"every entry agrees to {decimals} decimals")
+    return Proof(
+        True, "decimal", detail=f"every entry agrees to {decimals} decimals", uncertified="decimal: computed with floats"
+    )

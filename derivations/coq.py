@@ -1,0 +1,319 @@
+"""Coq export of the certificates: one ``.v`` file per section of the paper, one lemma per proof.
+
+Each lemma states a proof of a claim over ``R`` (Coq's Reals), entry by entry, with the claim's
+constraints and the denominators that must not vanish as hypotheses, and proves each entry by
+``ring``/``field`` after rewriting with the cofactors of its certificate
+(:mod:`derivations.certificate`): ``lhs - rhs = sum(cofactor_k * fact_k)``, each fact being 0.
+No search tactic (``nsatz``, ``psatz``, ``lra``) is used; the facts come from hypotheses or from the
+standard library (``sqrt_sqrt``, ``sin2_cos2``, ``sin_plus``, ...).
+
+Lemma names follow the claim: ``(23)`` is ``eq23``, claim ``K2`` of (23) is ``eq23_K2``, ``Table I
+R_x left`` is ``table_I_Rx_left``; the comparison with the printed form takes the bare name, support
+proofs add ``_support1``, ``_support2``, ...
+
+>>> lemma_base("K2", "(23)"), lemma_base("Table I R_x left", "Table I"), lemma_base("(48)-(49) redundancy", "(49)")
+('eq23_K2', 'table_I_Rx_left', 'eq48_eq49_redundancy')
+>>> x = sp.Symbol("x", real=True)
+>>> coq_term((x + 1) ** 2 / 2 - sp.sqrt(x**2 + 1), {x: "x"})
+'((((x + 1) ^ 2) / 2) - (sqrt ((x ^ 2) + 1)))'
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Iterable, Sequence
+from typing import Any
+
+import sympy as sp
+
+from .certificate import Certificate
+
+__all__ = ["lemma_base", "coq_term", "lemma", "claim_certificate", "export", "PROOFS_DIR", "CHECK_COMMAND"]
+
+PROOFS_DIR = "proofs"
+#: the one-line check of every exported file (run in the proofs folder)
+CHECK_COMMAND = "for f in *.v; do coqc -q \"$f\" || exit 1; done"
+
+PRELUDE = """\
+Require Import Reals.
+Open Scope R_scope.
+
+(* t ^ 2 + 1 is positive: the denominators of the half-angle forms (Table I) *)
+Lemma sq1_pos (t : R) : 0 < t ^ 2 + 1.
+Proof. apply Rplus_le_lt_0_compat. apply pow2_ge_0. apply Rlt_0_1. Qed.
+
+(* the side conditions of field: each denominator is nonzero by an assumption in context *)
+Ltac nz := repeat split; assumption.
+"""
+
+_RESERVED = {"R", "S", "O", "sin", "cos", "sqrt", "PI", "exp", "ln", "pow", "fun", "forall", "let", "in", "if"}
+_RESERVED |= {"then", "else", "match", "end", "Type", "Prop", "Set", "as", "at", "with", "return", "Rsqr", "IZR"}
+
+
+def lemma_base(claim_id: str, label: str) -> str:
+    """The Coq name of a claim: its id (prefixed by its equation label when the id does not say it)."""
+
+    def words(text: str) -> list[str]:
+        text = re.sub(r"\((\d+)\)", r" eq\1 ", text)
+        out = []
+        for w in re.split(r"[\s,\-]+", text):
+            w = re.sub(r"[^A-Za-z0-9]", "", w)
+            if w:
+                out.append("table" if w == "Table" else w)
+        return out
+
+    base = words(claim_id)
+    lab = words(label)
+    if re.fullmatch(r"\(\d+\)", label) and (not base or base[0] != lab[0]):
+        base = lab + base
+    name = "_".join(base) or "claim"
+    return name if name[0].isalpha() else "c_" + name
+
+
+def _ident(name: str, taken: set[str]) -> str:
+    base = name if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name) and name not in _RESERVED else None
+    if base is None:
+        base = "v_" + (re.sub(r"[^A-Za-z0-9_]", "_", name) or "x")
+    out, k = base, 1
+    while out in taken:
+        k += 1
+        out = f"{base}{k}"
+    taken.add(out)
+    return out
+
+
+def coq_term(e: sp.Expr, names: dict[sp.Symbol, str]) -> str:
+    """e as a Coq term over R (compound terms parenthesized); ``names`` maps symbols to Coq text."""
+    e = sp.sympify(e)
+    if e.is_Symbol:
+        return names[e]
+    if e.is_Integer:
+        return str(int(e)) if e >= 0 else f"(- {-int(e)})"
+    if e.is_Rational:
+        s = f"({abs(e.p)} / {e.q})"
+        return s if e.p > 0 else f"(- {s})"
+    if e is sp.pi:
+        return "PI"
+    if e.is_Add:
+        terms = e.as_ordered_terms()
+        out = coq_term(terms[0], names)
+        for t in terms[1:]:
+            if t.could_extract_minus_sign():
+                out += " - " + coq_term(-t, names)
+            else:
+                out += " + " + coq_term(t, names)
+        return f"({out})"
+    if e.is_Mul:
+        c, rest = e.as_coeff_Mul()
+        if c < 0:
+            return f"(- {coq_term(-e, names)})"
+        num: list[str] = [] if c.p == 1 else [str(c.p)]
+        den: list[str] = [] if c.q == 1 else [str(c.q)]
+        for f in sp.Mul.make_args(rest):
+            if f.is_Pow and f.exp.is_Integer and f.exp < 0:
+                den.append(coq_term(f.base ** (-f.exp), names))
+            else:
+                num.append(coq_term(f, names))
+        top = " * ".join(num) if num else "1"
+        if not den:
+            return f"({top})" if len(num) > 1 else top
+        bottom = " * ".join(den)
+        return f"({top} / {bottom if len(den) == 1 else '(' + bottom + ')'})"
+    if e.is_Pow:
+        b, x = e.args
+        if x.is_Integer:
+            if x > 0:
+                return f"({coq_term(b, names)} ^ {int(x)})"
+            return f"(/ {coq_term(b ** (-x), names)})"
+        if x == sp.Rational(1, 2):
+            return f"(sqrt {coq_term(b, names)})"
+        if x.is_Rational and x.q == 2:
+            return coq_term(sp.sqrt(b) ** x.p, names)
+    if isinstance(e, (sp.sin, sp.cos)):
+        return f"({type(e).__name__} {coq_term(e.args[0], names)})"
+    raise ValueError(f"no Coq term for {e!r}")
+
+
+def _names(cert: Certificate) -> dict[sp.Symbol, str]:
+    taken = set(_RESERVED) | {"x_"}
+    names = {v: _ident(v.name, taken) for v in cert.variables()}
+    for s, a in cert.atoms:
+        names[s] = coq_term(a, names)
+    return names
+
+
+def lemma(name: str, cert: Certificate, comment: str = "") -> str:
+    """The Coq lemma (statement and proof) of one certificate."""
+    names = _names(cert)
+
+    def t(e: sp.Expr) -> str:
+        return coq_term(e, names)
+
+    variables = [names[v] for v in cert.variables()]
+    hyps: list[tuple[str, str]] = []  # (name, statement) of the lemma's hypotheses
+    steps: list[str] = []  # the asserts of the proof
+    pos_of: dict[sp.Expr, str] = {}
+    for k, c in enumerate(cert.conditions, 1):
+        if c.relation == "positive":
+            h = f"pos{k}"
+            pos_of[c.expr] = h
+            stmt = f"0 < {t(c.expr)}"
+            if not c.proved:
+                hyps.append((h, stmt))
+            else:
+                tac = "apply IZR_lt; reflexivity" if c.expr.is_Integer else "apply sq1_pos"
+                steps.append(f"assert ({h} : {stmt}) by ({tac}).  (* {c.why} *)")
+    sqrt_base = {s: a.base for s, a in cert.atoms if isinstance(a, sp.Pow)}
+    for k, c in enumerate(cert.conditions, 1):
+        if c.relation != "nonzero":
+            continue
+        h, stmt = f"nz{k}", f"{t(c.expr)} <> 0"
+        if not c.proved:
+            hyps.append((h, stmt))
+        elif c.expr in sqrt_base:
+            q = _abstract_base(cert, c.expr)
+            steps.append(f"assert ({h} : {stmt}) by (apply Rgt_not_eq; apply sqrt_lt_R0; exact {pos_of[q]}).")
+        else:
+            steps.append(f"assert ({h} : {stmt}) by (apply Rgt_not_eq; apply sq1_pos).  (* {c.why} *)")
+    fact_names: list[str] = []
+    for k, f in enumerate(cert.facts, 1):
+        g = f"fact{k}"
+        fact_names.append(g)
+        stmt = f"{t(f.lhs)} - {t(f.rhs)} = 0"
+        if f.kind == "hypothesis":
+            h = f"hyp{k}"
+            hyps.append((h, f"{t(f.lhs)} = {t(f.rhs)}"))
+            tac = f"apply Rminus_diag_eq; exact {h}"
+        elif f.kind == "sqrt":
+            (s,) = [s for s in f.lhs.free_symbols if s in sqrt_base]
+            q = _abstract_base(cert, s)
+            tac = (
+                f"transitivity ({names[s]} * {names[s]} - {t(f.rhs)}); [ring | apply Rminus_diag_eq; "
+                f"apply sqrt_sqrt; apply Rlt_le; exact {pos_of[q]}]"
+            )
+        elif f.why == "sin2_cos2":
+            (arg,) = {a.args[0] for s, a in cert.atoms if s in f.lhs.free_symbols}
+            x = coq_term(arg, names)
+            tac = (
+                f"transitivity (Rsqr (sin {x}) + Rsqr (cos {x}) - 1); "
+                f"[unfold Rsqr; ring | apply Rminus_diag_eq; apply sin2_cos2]"
+            )
+        else:  # an addition theorem
+            tac = "rewrite ?sin_plus, ?cos_plus, ?sin_minus, ?cos_minus, ?sin_2a, ?cos_2a, ?sin_neg, ?cos_neg; ring"
+        steps.append(f"assert ({g} : {stmt}) by ({tac}).  (* {f.why} *)")
+
+    goals: list[str] = []
+    tactics: list[str] = []
+    for e in cert.entries:
+        rhs = t(e.rhs)
+        if e.witness != 0:
+            rhs = f"{rhs} + {names[cert.small]} ^ 2 * {t(e.witness)}"  # type: ignore[index]
+        goals.append(f"{t(e.lhs)} = {rhs}")
+        used = [(c, g) for c, g, f in zip(e.cofactors, fact_names, cert.facts) if c != 0]
+        if e.trivial:
+            tactics.append("reflexivity")
+            continue
+        rf = "field; nz" if "/" in goals[-1] or any("/" in t(c) for c, _ in used) else "ring"
+        if not used:
+            tactics.append(rf)
+        else:
+            combo = " + ".join(f"{t(c)} * ({t(f.lhs)} - {t(f.rhs)})" for c, f in zip(e.cofactors, cert.facts) if c != 0)
+            rewrites = ", ".join(g for _, g in used)
+            tactics.append(f"apply Rminus_diag_uniq; transitivity ({combo}); [{rf} | rewrite {rewrites}; ring]")
+    out = []
+    if comment:
+        out.append(f"(* {comment} *)")
+    head = f"Lemma {name} :"
+    if variables:
+        head += " forall " + " ".join(variables) + " : R,"
+    out.append(head)
+    for _, stmt in hyps:
+        out.append(f"  {stmt} ->")
+    out.append("  " + " /\\\n  ".join(goals) + ".")
+    out.append("Proof.")
+    intro = variables + [h for h, _ in hyps]
+    if intro:
+        out.append("  intros " + " ".join(intro) + ".")
+    out.extend("  " + s for s in steps)
+    for k, tac in enumerate(tactics):
+        if k < len(tactics) - 1:
+            out.append(f"  split; [{tac} |].")
+        else:
+            out.append(f"  {tac}.")
+    out.append("Qed.")
+    return "\n".join(out) + "\n"
+
+
+def _abstract_base(cert: Certificate, s: sp.Symbol) -> sp.Expr:
+    """The radicand of sqrt atom s, over the atom symbols (as the conditions state it)."""
+    inverse = {a: sym for sym, a in cert.atoms}
+    (a,) = [a for sym, a in cert.atoms if sym == s]
+    return a.base.xreplace(inverse)
+
+
+def claim_certificate(
+    claim_id: str, label: str, status: str, support: Sequence[Any], comparison: Any | None
+) -> tuple[dict[str, Any], tuple[tuple[str, Certificate, str], ...]]:
+    """The ``certificate`` field of a claim's record and its lemmas (name, certificate, role).
+
+    Every proof that holds and has a certificate becomes a lemma; the claim's field is
+    ``{"kind": "coq", "lemmas": [...]}`` when each of its proofs that must hold has one, else
+    ``{"kind": "none", "reason": ...}`` (listing the lemmas it has, if any).
+    """
+    base = lemma_base(claim_id, label)
+    lemmas: list[tuple[str, Certificate, str]] = []
+    missing: list[str] = []
+    proofs = [(f"{base}_support{k}", p, f"support proof {k}") for k, p in enumerate(support, 1)]
+    if comparison is not None:
+        proofs.append((base, comparison, "derived against printed"))
+    for name, p, role in proofs:
+        if not p.holds:
+            if p is comparison and status == "erratum":
+                missing.append("the printed form differs (erratum): no lemma for the comparison")
+            continue
+        if p.certificate is None:
+            missing.append(f"{role} ({p.method}): {p.uncertified}")
+            continue
+        lemmas.append((name, p.certificate, role))
+    if not proofs:
+        return {"kind": "none", "reason": "no proof (nothing to compare)"}, ()
+    names = [n for n, _, _ in lemmas]
+    errata_only = missing and all(m.startswith("the printed form differs") for m in missing)
+    if lemmas and (not missing or errata_only):
+        out: dict[str, Any] = {"kind": "coq", "lemmas": names}
+        if errata_only:
+            out["note"] = missing[0]
+        return out, tuple(lemmas)
+    reason = "; ".join(missing) if missing else "no proof holds"
+    out = {"kind": "none", "reason": reason}
+    if names:
+        out["lemmas"] = names
+    return out, tuple(lemmas)
+
+
+def section_file(section: str) -> str:
+    """The exported file of a section: ``proofs/section_II.v``."""
+    return f"{PROOFS_DIR}/section_{re.sub(r'[^A-Za-z0-9]', '_', section)}.v"
+
+
+def export(records: Iterable[Any]) -> dict[str, bytes]:
+    """{relative path: bytes} of ``proofs/``: one .v per section, a _CoqProject and a Makefile."""
+    by_section: dict[str, list[str]] = {}
+    for r in records:
+        for name, cert, role in getattr(r, "lemmas", ()):
+            text = lemma(name, cert, f"{r.label}, claim {r.id!r}: {role}; method {cert.method}")
+            by_section.setdefault(r.section, []).append(text)
+    files: dict[str, bytes] = {}
+    for section, lemmas in by_section.items():
+        head = f"(* Section {section} of the paper: certificates exported by derivations.coq *)\n\n" + PRELUDE
+        files[section_file(section)] = (head + "\n" + "\n".join(lemmas)).encode("utf-8")
+    vs = sorted(p.split("/", 1)[1] for p in files)
+    files[f"{PROOFS_DIR}/_CoqProject"] = ("-R . Paper\n" + "\n".join(vs) + "\n").encode("utf-8")
+    files[f"{PROOFS_DIR}/Makefile"] = (
+        "# check every certificate: make (or, without make: " + CHECK_COMMAND + ")\n"
+        "COQC ?= coqc\n"
+        "all: " + " ".join(v[:-2] + ".vo" for v in vs) + "\n"
+        "%.vo: %.v\n\t$(COQC) -q $<\n"
+        "clean:\n\trm -f *.vo *.vok *.vos *.glob .*.aux\n"
+    ).encode("utf-8")
+    return files
