@@ -1,4 +1,5 @@
-"""What ``python build_paper_tables.py`` runs: prove the claims, write LaTeX, a report and (if possible) a PDF.
+"""What ``python build_paper_tables.py`` runs: prove the claims, write LaTeX, a report, the Coq certificates
+(``proofs/``) and (if possible) a PDF.
 
 Usage::
 
@@ -37,6 +38,8 @@ from pathlib import Path
 from . import __version__
 from .claims import STATUSES, Record, labels, select, summary, verify_all
 from .correct import corrected_manuscript, unified_diff
+from .coq import PROOFS_DIR
+from .coq import export as coq_export
 from .latex import FRAGMENT_ORDER, document, fragments
 from .paper import Manuscript, read_manuscript, shipped
 
@@ -100,6 +103,7 @@ def render(
         "summary": {**summary(records)["counts"], "claims": len(records), "total_seconds": round(total_seconds, 3)},
     }
     files["report.json"] = (json.dumps(report, indent=2, sort_keys=False, ensure_ascii=False) + "\n").encode("utf-8")
+    files.update(coq_export(records))  # proofs/: the Coq certificates (see derivations.coq)
     return files
 
 
@@ -131,6 +135,7 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say) -> None
     tmp = Path(tempfile.mkdtemp(prefix=".build-", dir=out.parent))
     try:
         for name, data in files.items():
+            (tmp / name).parent.mkdir(parents=True, exist_ok=True)
             (tmp / name).write_bytes(data)
         if pdf:
             msg = _compile_pdf(tmp, say)
@@ -157,7 +162,10 @@ def _move_into_place(new: Path, out: Path) -> None:
             placed.append(item.name)
     except OSError:
         for name in placed:
-            (out / name).unlink(missing_ok=True)
+            if (out / name).is_dir():
+                shutil.rmtree(out / name)
+            else:
+                (out / name).unlink(missing_ok=True)
         for name in saved:
             os.replace(backup / name, out / name)
         raise
@@ -168,8 +176,8 @@ def _move_into_place(new: Path, out: Path) -> None:
 def _check(files: dict[str, bytes], out: Path) -> list[str]:
     differ = []
     for name, data in files.items():
-        if name == "report.json":
-            continue  # carries the times; compared by status in the tests, not byte for byte
+        if name == "report.json" or name.startswith(PROOFS_DIR + "/"):
+            continue  # report.json carries the times; proofs/ is checked by coqc in tests/test_coq.py
         target = out / name
         if not target.is_file() or target.read_bytes() != data:
             differ.append(name)
@@ -248,7 +256,8 @@ def main(argv: Sequence[str] | None = None) -> int:
                 file=sys.stderr,
             )
             return EXIT_FAILED
-        say(f"--check: all {len(files) - 1} files in {out} (all but report.json) are up to date")
+        checked = [n for n in files if n != "report.json" and not n.startswith(PROOFS_DIR + "/")]
+        say(f"--check: all {len(checked)} files in {out} (all but report.json and proofs/) are up to date")
         return EXIT_FAILED if failed else errata_exit
     if failed:
         print("claims failed: outputs left as they were", file=sys.stderr)

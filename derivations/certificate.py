@@ -30,10 +30,10 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-__all__ = ["Fact", "Condition", "Entry", "Certificate", "Uncertifiable", "certify", "check"]
+__all__ = ["Fact", "Condition", "Entry", "Certificate", "UncertifiableError", "certify", "check"]
 
 
-class Uncertifiable(ValueError):
+class UncertifiableError(ValueError):
     """Raised when a proof has no certificate of this kind; the message says why."""
 
 
@@ -130,23 +130,23 @@ class _Atoms:
     def abstract(self, e: object) -> sp.Expr:
         e = sp.sympify(e)
         if isinstance(e, sp.MatrixBase) or not isinstance(e, sp.Expr):
-            raise Uncertifiable(f"entry {e} is not a scalar expression")
+            raise UncertifiableError(f"entry {e} is not a scalar expression")
         mapping: dict[sp.Expr, sp.Expr] = {}
         for a in sorted(e.atoms(sp.Function, sp.Pow), key=sp.default_sort_key):
             if isinstance(a, (sp.sin, sp.cos)):
                 if a.args[0].atoms(sp.Function, sp.Pow) - {p for p in a.args[0].atoms(sp.Pow) if p.exp.is_Integer}:
-                    raise Uncertifiable(f"nested atom {a}")
+                    raise UncertifiableError(f"nested atom {a}")
                 mapping[a] = self.symbol(a)
             elif isinstance(a, sp.Pow):
                 if a.exp.is_Integer:
                     continue
                 if not (a.exp.is_Rational and a.exp.q == 2):
-                    raise Uncertifiable(f"power {a} is neither integer nor half-integer")
+                    raise UncertifiableError(f"power {a} is neither integer nor half-integer")
                 if a.base.atoms(sp.Function) or any(not p.exp.is_Integer for p in a.base.atoms(sp.Pow)):
-                    raise Uncertifiable(f"nested atom {a}")
+                    raise UncertifiableError(f"nested atom {a}")
                 mapping[a] = self.symbol(sp.sqrt(a.base)) ** a.exp.p
             elif isinstance(a, sp.Function):
-                raise Uncertifiable(f"function {a.func} has no certificate (only sin, cos, sqrt)")
+                raise UncertifiableError(f"function {a.func} has no certificate (only sin, cos, sqrt)")
         return e.xreplace(mapping) if mapping else e
 
     def items(self) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:
@@ -214,7 +214,7 @@ def certify(
 ) -> Certificate:
     """The certificate of ``lhs = rhs`` for each pair (the entries of a proof that holds).
 
-    Raises :class:`Uncertifiable` naming why there is none.  The certificate is checked by
+    Raises :class:`UncertifiableError` naming why there is none.  The certificate is checked by
     :func:`check` before it is returned.
     """
     atoms = _Atoms()
@@ -245,9 +245,11 @@ def certify(
     if small is not None:
         for a in atoms.table:
             if small in a.free_symbols:
-                raise Uncertifiable(f"{a} depends on the small symbol {small}: a first-order Taylor step, not algebra")
+                raise UncertifiableError(
+                    f"{a} depends on the small symbol {small}: a first-order Taylor step, not algebra"
+                )
     # polynomial facts: the square roots and sin**2 + cos**2 = 1
-    poly_facts = [f for f in facts]
+    poly_facts = list(facts)
     for a, s in list(atoms.table.items()):
         if isinstance(a, sp.Pow):
             poly_facts.append(Fact(s**2, atoms.abstract(a.base), "sqrt", f"sqrt({a.base})**2 = {a.base}, {a.base} > 0"))
@@ -261,11 +263,11 @@ def certify(
     polys = [sp.expand(f.residual) for f in poly_facts]
     leads = [_lead(p) for p in polys]
     if any(v is None for v in leads):
-        raise Uncertifiable("a constraint is not monic in the square of one variable")
+        raise UncertifiableError("a constraint is not monic in the square of one variable")
     if len(set(leads)) != len(leads) or any(
         leads[i] in polys[j].free_symbols for i in range(len(polys)) for j in range(len(polys)) if i != j
     ):
-        raise Uncertifiable("the constraints share their leading variables (division would need a Groebner basis)")
+        raise UncertifiableError("the constraints share their leading variables (division would need a Groebner basis)")
 
     entries: list[Entry] = []
     for k, (el, er) in enumerate(zip(lhs_s, rhs_s)):
@@ -284,7 +286,9 @@ def certify(
     entries = [Entry(e.where, e.lhs, e.rhs, e.witness, tuple(e.cofactors[i] for i in keep)) for e in entries]
 
     conditions: list[Condition] = []
-    used_syms = set().union(*(_all_free(e) for e in entries), *(f.lhs.free_symbols | f.rhs.free_symbols for f in facts_kept))
+    used_syms = set().union(
+        *(_all_free(e) for e in entries), *(f.lhs.free_symbols | f.rhs.free_symbols for f in facts_kept)
+    )
     for a, s in atoms.table.items():
         if isinstance(a, sp.Pow) and s in used_syms:
             q = atoms.abstract(a.base)
@@ -307,7 +311,7 @@ def certify(
             conditions.append(Condition(cleared, "nonzero", f"the numerator of {b}, nonzero with it", False))
     cert = Certificate(method, atoms.items(), facts_kept, tuple(conditions), tuple(entries), small)
     if not check(cert):
-        raise Uncertifiable("the certificate does not check by expansion")  # pragma: no cover - a bug guard
+        raise UncertifiableError("the certificate does not check by expansion")  # pragma: no cover - a bug guard
     return cert
 
 
@@ -358,9 +362,9 @@ def _entry(
     if small is not None and num != 0:
         if small in den.free_symbols:
             if sp.expand(den.subs(small, 0)) == 0:
-                raise Uncertifiable(f"denominator {den} vanishes at {small} = 0")
+                raise UncertifiableError(f"denominator {den} vanishes at {small} = 0")
             if method == "dual":
-                raise Uncertifiable(f"eps in a denominator: {den}")
+                raise UncertifiableError(f"eps in a denominator: {den}")
         p = sp.Poly(num, small)
         high = sum((c * small ** (m - 2) for (m,), c in p.terms() if m >= 2), sp.Integer(0))
         if high != 0:
@@ -381,19 +385,19 @@ def _entry(
         return witness, cof
     used = [j for j, v in enumerate(leads) if v in num.free_symbols]
     if not used:
-        raise Uncertifiable(f"entry {where}: residual {num} is not zero and no fact applies")
+        raise UncertifiableError(f"entry {where}: residual {num} is not zero and no fact applies")
     # each fact is monic in its own lead**2 and no other fact has that lead: successive division decides
     rest = num
     for j in used:
         v = leads[j]
         p = _poly(rest, [v])
         if p is None:
-            raise Uncertifiable(f"entry {where}: numerator is not a polynomial")
+            raise UncertifiableError(f"entry {where}: numerator is not a polynomial")
         q, r = p.div(sp.Poly(polys[j], *p.gens))
         cof[len(substitutions) + j] = q.as_expr() / den
         rest = r.as_expr()
     if rest != 0:
-        raise Uncertifiable(f"entry {where}: remainder {rest} modulo the facts is not zero")
+        raise UncertifiableError(f"entry {where}: remainder {rest} modulo the facts is not zero")
     return witness, cof
 
 

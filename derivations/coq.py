@@ -32,7 +32,7 @@ __all__ = ["lemma_base", "coq_term", "lemma", "claim_certificate", "export", "PR
 
 PROOFS_DIR = "proofs"
 #: the one-line check of every exported file (run in the proofs folder)
-CHECK_COMMAND = "for f in *.v; do coqc -q \"$f\" || exit 1; done"
+CHECK_COMMAND = 'for f in *.v; do coqc -q "$f" || exit 1; done'
 
 PRELUDE = """\
 Require Import Reals.

@@ -40,7 +40,7 @@ from dataclasses import dataclass, field
 
 import sympy as sp
 
-from .certificate import Certificate, Uncertifiable, certify
+from .certificate import Certificate, UncertifiableError, certify
 from .dual import eps, split_dual  # noqa: F401 - eps is used by the doctests
 
 __all__ = ["Proof", "prove_equal", "METHODS", "is_provably_zero", "residual_entries"]
@@ -329,7 +329,7 @@ def _certified(
         small = eps
     try:
         cert = certify(method, pairs, constraints=cons, angles=angles, small=small, wheres=[w for w, _ in la])
-    except Uncertifiable as exc:
+    except UncertifiableError as exc:
         return Proof(True, method, uncertified=str(exc))
     return Proof(True, method, certificate=cert)
 
@@ -349,5 +349,8 @@ def _prove_decimal(lhs: object, rhs: object, decimals: int) -> Proof:
                 detail=f"derived {float(a):.{decimals + 2}f} rounds to {a_r}, printed {b_r}",
             )
     return Proof(
-        True, "decimal", detail=f"every entry agrees to {decimals} decimals", uncertified="decimal: computed with floats"
+        True,
+        "decimal",
+        detail=f"every entry agrees to {decimals} decimals",
+        uncertified="decimal: computed with floats",
     )

@@ -18,7 +18,9 @@ from derivations.latex import FRAGMENT_ORDER
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
-REGENERATE = "python build_paper_tables.py --out tests/golden --no-pdf && rm tests/golden/report.json"
+REGENERATE = (
+    "python build_paper_tables.py --out tests/golden --no-pdf && rm -r tests/golden/report.json tests/golden/proofs"
+)
 
 
 @pytest.fixture(scope="module")
@@ -126,7 +128,8 @@ def _digest(seed: str) -> str:
     code = (
         "import hashlib; from derivations.claims import verify_all; from derivations.build import render;"
         "f = render(verify_all(), total_seconds=0.0);"
-        "print(hashlib.sha256(b''.join(f[k] for k in sorted(f) if k.endswith('.tex'))).hexdigest())"
+        "print(hashlib.sha256(b''.join(f[k] for k in sorted(f)"
+        " if k.endswith('.tex') or k.startswith('proofs/'))).hexdigest())"
     )
     env = {**os.environ, "PYTHONHASHSEED": seed}
     proc = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, cwd=ROOT, timeout=600)
@@ -135,7 +138,9 @@ def _digest(seed: str) -> str:
 
 
 def test_tex_is_identical_across_hash_seeds(files):
-    here = hashlib.sha256(b"".join(files[k] for k in sorted(files) if k.endswith(".tex"))).hexdigest()
+    here = hashlib.sha256(
+        b"".join(files[k] for k in sorted(files) if k.endswith(".tex") or k.startswith("proofs/"))
+    ).hexdigest()
     assert _digest("1") == here
     assert _digest("12345") == here
 

@@ -1,0 +1,91 @@
+"""The Coq export: every exported file compiles with coqc, and a tampered lemma does not."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+import pytest
+
+from derivations.build import render
+from derivations.coq import PRELUDE, PROOFS_DIR, export, lemma_base, section_file
+
+COQC = shutil.which("coqc")
+needs_coq = pytest.mark.skipif(COQC is None, reason="coqc not on PATH (.ci/run installs Debian's coq)")
+
+
+@pytest.fixture(scope="module")
+def proofs(records):
+    return export(list(records.values()))
+
+
+def _coqc(folder: Path, name: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([COQC, "-q", name], cwd=folder, capture_output=True, text=True, timeout=600)
+
+
+def test_the_build_writes_proofs_beside_the_tables(records):
+    files = render(list(records.values()), total_seconds=0.0)
+    names = [n for n in files if n.startswith(PROOFS_DIR + "/")]
+    assert f"{PROOFS_DIR}/_CoqProject" in names and f"{PROOFS_DIR}/Makefile" in names
+    sections = list(dict.fromkeys(r.section for r in records.values()))
+    assert sorted(n for n in names if n.endswith(".v")) == sorted(section_file(s) for s in sections)
+
+
+def test_every_lemma_named_in_the_report_is_in_its_section_file(records, proofs):
+    seen: set[str] = set()
+    for rec in records.values():
+        text = proofs.get(section_file(rec.section), b"").decode()
+        for name in rec.certificate.get("lemmas", []):
+            assert f"\nLemma {name} :" in text, (rec.id, name)
+            assert name not in seen, f"lemma {name} exported twice"
+            seen.add(name)
+    assert lemma_base("K2", "(23)") in seen and lemma_base("Table I R_x left", "Table I") in seen
+
+
+def test_no_search_tactics(proofs):
+    for name, data in proofs.items():
+        assert not re.search(rb"\b(nsatz|psatz|lra|nra|lia|nia)\b", data), name
+
+
+@needs_coq
+def test_every_exported_file_compiles(tmp_path, proofs):
+    for name, data in proofs.items():
+        (tmp_path / Path(name).name).write_bytes(data)
+    files = sorted(Path(n).name for n in proofs if n.endswith(".v"))
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        results = list(pool.map(lambda f: (f, _coqc(tmp_path, f)), files))
+    failed = [(f, p.stdout[-2000:] + p.stderr[-2000:]) for f, p in results if p.returncode != 0]
+    assert not failed, failed
+    assert all((tmp_path / (f[:-2] + ".vo")).is_file() for f in files)
+
+
+def _one_lemma(proofs: dict[str, bytes], records, claim_id: str) -> tuple[str, str]:
+    rec = records[claim_id]
+    (name,) = [n for n in rec.certificate["lemmas"] if n == lemma_base(rec.id, rec.label)]
+    text = proofs[section_file(rec.section)].decode()
+    start = text.index(f"Lemma {name} :")
+    return name, text[start : text.index("Qed.", start) + len("Qed.")] + "\n"
+
+
+@needs_coq
+@pytest.mark.parametrize("claim_id", ["K2", "(30)"])  # by ring alone; with the cofactors of (4) and c^2 + s^2 = 1
+def test_a_flipped_sign_in_one_lemma_is_rejected(tmp_path, proofs, records, claim_id):
+    _name, lemma = _one_lemma(proofs, records, claim_id)
+    (tmp_path / "Intact.v").write_text(PRELUDE + lemma)
+    assert _coqc(tmp_path, "Intact.v").returncode == 0
+    # the first entry whose right-hand side is not 0: negate it
+    head, _, body = lemma.partition("\n")
+    goals = body[: body.index("Proof.")].split("\n")
+    k = next(i for i, g in enumerate(goals) if " = " in g and g.split(" = ", 1)[1].rstrip(" /\\.") != "0")
+    lhs, rhs = goals[k].split(" = ", 1)
+    tail = " /\\" if rhs.endswith(" /\\") else "."
+    goals[k] = f"{lhs} = - ({rhs[: -len(tail)]}){tail}"
+    tampered = head + "\n" + "\n".join(goals) + body[body.index("Proof.") :]
+    assert tampered != lemma
+    (tmp_path / "Tampered.v").write_text(PRELUDE + tampered)
+    proc = _coqc(tmp_path, "Tampered.v")
+    assert proc.returncode != 0
+    assert "Error" in proc.stdout + proc.stderr
