@@ -59,14 +59,16 @@ class Fact:
 class Condition:
     """``expr != 0`` (relation ``"nonzero"``) or ``expr > 0`` (``"positive"``), with why it holds.
 
-    ``proved`` is True when the condition holds for all real values (``t**2 + 1``, a positive integer, the
-    square root of such); otherwise it is a hypothesis of the lemma.
+    ``proved`` is True when the condition holds for all real values: ``factored`` then writes ``expr`` as a
+    positive integer times powers of ``v**2 + 1`` (the square root of such for a root atom); otherwise the
+    condition is a hypothesis of the lemma.
     """
 
     expr: sp.Expr
     relation: str
     why: str
     proved: bool
+    factored: sp.Expr | None = None
 
 
 @dataclass(frozen=True)
@@ -156,11 +158,29 @@ class _Atoms:
 # --- conditions ---------------------------------------------------------------------------------------
 
 
-def _always_positive(e: sp.Expr) -> bool:
-    """e is a positive integer or v**2 + 1 for a variable v (the shapes the Coq prelude proves positive)."""
+def _positive_form(e: sp.Expr) -> sp.Expr | None:
+    """e as c * prod((v**2 + 1)**k), c a positive integer, if it is one (the shapes the Coq prelude proves
+    positive), else None."""
     if e.is_Integer:
-        return bool(e > 0)
-    return _square_plus_one(e) is not None
+        return e if e > 0 else None
+    if _square_plus_one(e) is not None:
+        return e
+    if e.is_Atom or not e.free_symbols:
+        return None
+    try:
+        c, factors = sp.factor_list(e)
+    except sp.PolynomialError:
+        return None
+    if not (c.is_Integer and c > 0) or not factors:
+        return None
+    if not all(_square_plus_one(f) is not None for f, _ in factors):
+        return None
+    parts = [sp.Pow(f, k, evaluate=False) if k > 1 else f for f, k in factors]
+    return sp.Mul(*([c] if c != 1 else []), *parts, evaluate=False)
+
+
+def _always_positive(e: sp.Expr) -> bool:
+    return _positive_form(e) is not None
 
 
 def _square_plus_one(e: sp.Expr) -> sp.Symbol | None:
@@ -292,20 +312,22 @@ def certify(
     for a, s in atoms.table.items():
         if isinstance(a, sp.Pow) and s in used_syms:
             q = atoms.abstract(a.base)
-            conditions.append(Condition(q, "positive", f"sqrt({a.base}) is real", _always_positive(q)))
+            form = _positive_form(q)
+            conditions.append(Condition(q, "positive", f"sqrt({a.base}) is real", form is not None, form))
     exprs = [x for e in entries for x in (e.lhs, e.rhs, e.witness, *e.cofactors)]
     exprs += [x for f in facts_kept for x in (f.lhs, f.rhs)]
     sqrt_syms = {s: a for a, s in atoms.table.items() if isinstance(a, sp.Pow)}
     for b in _denominators(exprs):
+        form = None
         if b in sqrt_syms:
             why, proved = f"sqrt({sqrt_syms[b].base}) > 0", True
-        elif _always_positive(b):
+        elif (form := _positive_form(b)) is not None:
             why, proved = f"{b} > 0 for every real value", True
         else:
             why, proved = "a hypothesis of the claim (the expression is undefined otherwise)", False
         if small is not None and small in b.free_symbols:
             why += f"; nonzero at {small} = 0"
-        conditions.append(Condition(b, "nonzero", why, proved))
+        conditions.append(Condition(b, "nonzero", why, proved, form))
         if _denominators([b]):  # field asks for the numerator of a nested fraction
             cleared = sp.fraction(sp.together(b))[0]
             conditions.append(Condition(cleared, "nonzero", f"the numerator of {b}, nonzero with it", False))

@@ -35,7 +35,7 @@ import os
 import sys
 import time
 from collections.abc import Callable, Iterable
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -159,6 +159,7 @@ def all_of(*proofs: Proof) -> Proof:
         True,
         proofs[0].method if len(set(p.method for p in proofs)) == 1 else proofs[0].method,
         detail=f"all {len(proofs)} parts hold ({methods})",
+        parts=tuple(proofs),  # each part keeps its certificate (derivations.coq)
     )
 
 
@@ -177,7 +178,7 @@ def up_to_sign(lhs: Any, rhs: Any, method: str, **options: Any) -> tuple[Proof, 
         return same, 1
     opposite = prove_equal(lhs, _negate(rhs), method, **options)
     if opposite.holds:
-        return Proof(True, opposite.method, detail="equal with the opposite sign (the double cover)"), -1
+        return replace(opposite, detail="equal with the opposite sign (the double cover)"), -1
     return same, 1
 
 

@@ -8,8 +8,8 @@ No search tactic (``nsatz``, ``psatz``, ``lra``) is used; the facts come from hy
 standard library (``sqrt_sqrt``, ``sin2_cos2``, ``sin_plus``, ...).
 
 Lemma names follow the claim: ``(23)`` is ``eq23``, claim ``K2`` of (23) is ``eq23_K2``, ``Table I
-R_x left`` is ``table_I_Rx_left``; the comparison with the printed form takes the bare name, support
-proofs add ``_support1``, ``_support2``, ...
+R_x left`` is ``table_I_Rx_left``; the comparison with the printed form takes the bare name (``eq23_K2_print1``,
+``eq23_K2_print2``, ... when there are several), the checks of the derivation add ``_check1``, ``_check2``, ...
 
 >>> lemma_base("K2", "(23)"), lemma_base("Table I R_x left", "Table I"), lemma_base("(48)-(49) redundancy", "(49)")
 ('eq23_K2', 'table_I_Rx_left', 'eq48_eq49_redundancy')
@@ -42,8 +42,13 @@ Open Scope R_scope.
 Lemma sq1_pos (t : R) : 0 < t ^ 2 + 1.
 Proof. apply Rplus_le_lt_0_compat. apply pow2_ge_0. apply Rlt_0_1. Qed.
 
-(* the side conditions of field: each denominator is nonzero by an assumption in context *)
-Ltac nz := repeat split; assumption.
+(* a positive integer times powers of (t ^ 2 + 1) is positive *)
+Ltac pos := repeat first [apply Rmult_lt_0_compat | apply pow_lt]; first [apply sq1_pos | apply IZR_lt; reflexivity].
+
+(* the side conditions of field: each denominator is nonzero by an assumption in context, as written or
+   equal to it by ring (field writes t ^ 2 * s ^ 2 as (t * s) ^ 2) *)
+Ltac nz1 := match goal with H : ?Y <> 0 |- ?X <> 0 => replace X with Y by ring; exact H end.
+Ltac nz := repeat split; first [assumption | nz1].
 """
 
 _RESERVED = {"R", "S", "O", "sin", "cos", "sqrt", "PI", "exp", "ln", "pow", "fun", "forall", "let", "in", "if"}
@@ -64,7 +69,7 @@ def lemma_base(claim_id: str, label: str) -> str:
 
     base = words(claim_id)
     lab = words(label)
-    if re.fullmatch(r"\(\d+\)", label) and (not base or base[0] != lab[0]):
+    if re.fullmatch(r"\(\d+\)", label) and not any(re.fullmatch(r"eq\d+", w) for w in base):
         base = lab + base
     name = "_".join(base) or "claim"
     return name if name[0].isalpha() else "c_" + name
@@ -161,8 +166,7 @@ def lemma(name: str, cert: Certificate, comment: str = "") -> str:
             if not c.proved:
                 hyps.append((h, stmt))
             else:
-                tac = "apply IZR_lt; reflexivity" if c.expr.is_Integer else "apply sq1_pos"
-                steps.append(f"assert ({h} : {stmt}) by ({tac}).  (* {c.why} *)")
+                steps.append(f"assert ({h} : {stmt}) by ({_positive_tactic(c, t)}).  (* {c.why} *)")
     sqrt_base = {s: a.base for s, a in cert.atoms if isinstance(a, sp.Pow)}
     for k, c in enumerate(cert.conditions, 1):
         if c.relation != "nonzero":
@@ -174,7 +178,8 @@ def lemma(name: str, cert: Certificate, comment: str = "") -> str:
             q = _abstract_base(cert, c.expr)
             steps.append(f"assert ({h} : {stmt}) by (apply Rgt_not_eq; apply sqrt_lt_R0; exact {pos_of[q]}).")
         else:
-            steps.append(f"assert ({h} : {stmt}) by (apply Rgt_not_eq; apply sq1_pos).  (* {c.why} *)")
+            tac = f"apply Rgt_not_eq; unfold Rgt; {_positive_tactic(c, t)}"
+            steps.append(f"assert ({h} : {stmt}) by ({tac}).  (* {c.why} *)")
     fact_names: list[str] = []
     for k, f in enumerate(cert.facts, 1):
         g = f"fact{k}"
@@ -202,24 +207,36 @@ def lemma(name: str, cert: Certificate, comment: str = "") -> str:
             tac = "rewrite ?sin_plus, ?cos_plus, ?sin_minus, ?cos_minus, ?sin_2a, ?cos_2a, ?sin_neg, ?cos_neg; ring"
         steps.append(f"assert ({g} : {stmt}) by ({tac}).  (* {f.why} *)")
 
-    goals: list[str] = []
-    tactics: list[str] = []
-    for e in cert.entries:
+    def goal_of(e: Any) -> str:
         rhs = t(e.rhs)
         if e.witness != 0:
             rhs = f"{rhs} + {names[cert.small]} ^ 2 * {t(e.witness)}"  # type: ignore[index]
-        goals.append(f"{t(e.lhs)} = {rhs}")
-        used = [(c, g) for c, g, f in zip(e.cofactors, fact_names, cert.facts) if c != 0]
+        return f"{t(e.lhs)} = {rhs}"
+
+    goals = [goal_of(e) for e in cert.entries]
+    repeated = {g for g in goals if goals.count(g) > 1}
+    tactics: list[str] = []
+    proved: dict[str, str] = {}  # an entry stated more than once is proved once (an assert), then reused
+    for e, goal in zip(cert.entries, goals):
         if e.trivial:
             tactics.append("reflexivity")
             continue
-        rf = "field; nz" if "/" in goals[-1] or any("/" in t(c) for c, _ in used) else "ring"
+        if goal in proved:
+            tactics.append(f"exact {proved[goal]}")
+            continue
+        used = [(c, g) for c, g in zip(e.cofactors, fact_names) if c != 0]
+        rf = "field; nz" if "/" in goal or any("/" in t(c) for c, _ in used) else "ring"
         if not used:
-            tactics.append(rf)
+            tac = rf
         else:
             combo = " + ".join(f"{t(c)} * ({t(f.lhs)} - {t(f.rhs)})" for c, f in zip(e.cofactors, cert.facts) if c != 0)
             rewrites = ", ".join(g for _, g in used)
-            tactics.append(f"apply Rminus_diag_uniq; transitivity ({combo}); [{rf} | rewrite {rewrites}; ring]")
+            tac = f"apply Rminus_diag_uniq; transitivity ({combo}); [{rf} | rewrite {rewrites}; ring]"
+        if goal in repeated:
+            proved[goal] = f"entry{len(proved) + 1}"
+            steps.append(f"assert ({proved[goal]} : {goal}) by ({tac}).")
+            tac = f"exact {proved[goal]}"
+        tactics.append(tac)
     out = []
     if comment:
         out.append(f"(* {comment} *)")
@@ -244,6 +261,14 @@ def lemma(name: str, cert: Certificate, comment: str = "") -> str:
     return "\n".join(out) + "\n"
 
 
+def _positive_tactic(c: Any, t: Any) -> str:
+    """Proves 0 < c.expr from its factored form (a positive integer times powers of v ^ 2 + 1)."""
+    form = c.factored if c.factored is not None else c.expr
+    if form == c.expr or t(form) == t(c.expr):
+        return "pos"
+    return f"replace ({t(c.expr)}) with ({t(form)}) by ring; pos"
+
+
 def _abstract_base(cert: Certificate, s: sp.Symbol) -> sp.Expr:
     """The radicand of sqrt atom s, over the atom symbols (as the conditions state it)."""
     inverse = {a: sym for sym, a in cert.atoms}
@@ -252,40 +277,47 @@ def _abstract_base(cert: Certificate, s: sp.Symbol) -> sp.Expr:
 
 
 def claim_certificate(
-    claim_id: str, label: str, status: str, support: Sequence[Any], comparison: Any | None
+    claim_id: str, label: str, status: str, checks: Sequence[Any], against_print: Sequence[Any]
 ) -> tuple[dict[str, Any], tuple[tuple[str, Certificate, str], ...]]:
     """The ``certificate`` field of a claim's record and its lemmas (name, certificate, role).
 
-    Every proof that holds and has a certificate becomes a lemma; the claim's field is
-    ``{"kind": "coq", "lemmas": [...]}`` when each of its proofs that must hold has one, else
-    ``{"kind": "none", "reason": ...}`` (listing the lemmas it has, if any).
+    ``checks`` are the proofs of the derivation, ``against_print`` the comparisons with the printed
+    form (each with its ``proof``).  Every proof that holds and has a certificate becomes a lemma; the
+    field is ``{"kind": "coq", "lemmas": [...]}`` when every proof that holds has one, else
+    ``{"kind": "none", "reason": ...}`` (listing the lemmas it has, if any).  The comparison of an
+    erratum does not hold: it has no lemma (its counterexample is in the record), which the field notes.
     """
     base = lemma_base(claim_id, label)
-    lemmas: list[tuple[str, Certificate, str]] = []
-    missing: list[str] = []
-    proofs = [(f"{base}_support{k}", p, f"support proof {k}") for k, p in enumerate(support, 1)]
-    if comparison is not None:
-        proofs.append((base, comparison, "derived against printed"))
-    for name, p, role in proofs:
-        if not p.holds:
-            if p is comparison and status == "erratum":
-                missing.append("the printed form differs (erratum): no lemma for the comparison")
-            continue
-        if p.certificate is None:
-            missing.append(f"{role} ({p.method}): {p.uncertified}")
-            continue
-        lemmas.append((name, p.certificate, role))
+    proofs = [(f"{base}_check{k}", p, f"check {k}") for k, p in enumerate(checks, 1)]
+    for k, cmp in enumerate(against_print, 1):
+        name = base if len(against_print) == 1 else f"{base}_print{k}"
+        proofs.append((name, cmp.proof, "derived against printed" + ("" if len(against_print) == 1 else f" {k}")))
     if not proofs:
         return {"kind": "none", "reason": "no proof (nothing to compare)"}, ()
+    lemmas: list[tuple[str, Certificate, str]] = []
+    missing: list[str] = []
+    differs = ""
+    for name, p, role in proofs:
+        if not p.holds:
+            differs = "the printed form differs (erratum; see its counterexample): no lemma for that comparison"
+            continue
+        parts = p.parts or (p,)
+        for j, part in enumerate(parts, 1):
+            part_name = name if len(parts) == 1 else f"{name}_part{j}"
+            part_role = role if len(parts) == 1 else f"{role}, part {j}"
+            if part.certificate is None:
+                missing.append(f"{part_role} ({part.method}): {part.uncertified or 'no certificate'}")
+            else:
+                lemmas.append((part_name, part.certificate, part_role))
     names = [n for n, _, _ in lemmas]
-    errata_only = missing and all(m.startswith("the printed form differs") for m in missing)
-    if lemmas and (not missing or errata_only):
-        out: dict[str, Any] = {"kind": "coq", "lemmas": names}
-        if errata_only:
-            out["note"] = missing[0]
+    out: dict[str, Any]
+    if lemmas and not missing:
+        out = {"kind": "coq", "lemmas": names}
+        if differs:
+            out["note"] = differs
         return out, tuple(lemmas)
-    reason = "; ".join(missing) if missing else "no proof holds"
-    out = {"kind": "none", "reason": reason}
+    reasons = missing + ([differs] if differs else [])
+    out = {"kind": "none", "reason": "; ".join(reasons) if reasons else "no proof holds"}
     if names:
         out["lemmas"] = names
     return out, tuple(lemmas)

@@ -66,6 +66,8 @@ class Proof:
     #: for a proof that holds: its certificate (:mod:`derivations.certificate`), or None and why not
     certificate: Certificate | None = field(default=None, compare=False, repr=False)
     uncertified: str = field(default="", compare=False, repr=False)
+    #: a proof made of several (each with its own certificate), as claims.all_of makes
+    parts: tuple[Proof, ...] = field(default=(), compare=False, repr=False)
 
     def __bool__(self) -> bool:
         return self.holds

@@ -42,7 +42,7 @@ def test_every_lemma_named_in_the_report_is_in_its_section_file(records, proofs)
             assert f"\nLemma {name} :" in text, (rec.id, name)
             assert name not in seen, f"lemma {name} exported twice"
             seen.add(name)
-    assert lemma_base("K2", "(23)") in seen and lemma_base("Table I R_x left", "Table I") in seen
+    assert {"eq23_K2_print1", "table_I_Rx_left", "eq48_eq49_redundancy_check1"} <= seen
 
 
 def test_no_search_tactics(proofs):
@@ -64,7 +64,8 @@ def test_every_exported_file_compiles(tmp_path, proofs):
 
 def _one_lemma(proofs: dict[str, bytes], records, claim_id: str) -> tuple[str, str]:
     rec = records[claim_id]
-    (name,) = [n for n in rec.certificate["lemmas"] if n == lemma_base(rec.id, rec.label)]
+    base = lemma_base(rec.id, rec.label)
+    name = next(n for n in rec.certificate["lemmas"] if n in (base, base + "_print1"))
     text = proofs[section_file(rec.section)].decode()
     start = text.index(f"Lemma {name} :")
     return name, text[start : text.index("Qed.", start) + len("Qed.")] + "\n"
