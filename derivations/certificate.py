@@ -337,16 +337,6 @@ def certify(
     return cert
 
 
-def _common_denominator(exprs: Sequence[sp.Expr]) -> sp.Expr:
-    """The product of every denominator base b of exprs, to the highest power b**(-n) it has."""
-    power: dict[sp.Expr, int] = {}
-    for x in exprs:
-        for p in x.atoms(sp.Pow):
-            if p.exp.is_Integer and p.exp < 0:
-                power[p.base] = max(power.get(p.base, 0), int(-p.exp))
-    return sp.Mul(*(b**n for b, n in sorted(power.items(), key=lambda bn: sp.default_sort_key(bn[0]))))
-
-
 def _poly(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> sp.Poly | None:
     """e as a polynomial over QQ (``first`` leading the generators), or None."""
     gens = list(first) + sorted(e.free_symbols - set(first), key=str)
@@ -357,11 +347,24 @@ def _poly(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> sp.Poly | None:
     return p if (p.domain.is_QQ or p.domain.is_ZZ) else None
 
 
-def _numerator(e: sp.Expr, den: sp.Expr, first: Sequence[sp.Symbol] = ()) -> tuple[sp.Expr, sp.Expr]:
-    """(num, den) with e = num/den, num expanded: by clearing ``den`` when that gives a polynomial."""
-    p = _poly(den * e, first)
-    if p is not None:
-        return p.as_expr(), den
+def _has_denominator(e: sp.Expr) -> bool:
+    return any(p.exp.is_Integer and p.exp < 0 for p in e.atoms(sp.Pow))
+
+
+def _numerator(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> tuple[sp.Expr, sp.Expr]:
+    """(num, den) with e = num/den exactly, num expanded (a polynomial's den is 1)."""
+    if not _has_denominator(e):
+        p = _poly(e, first)
+        if p is not None:
+            return p.as_expr(), sp.Integer(1)
+    gens = sorted(e.free_symbols, key=str)
+    if gens:
+        try:  # sparse rational-function arithmetic: far faster than together() on large sums
+            f = sp.polys.fields.field(gens, sp.QQ)[0].from_expr(e)
+            # the denominator factored, so that each factor's condition reads as the entry's own
+            return f.numer.as_expr(), sp.factor(f.denom.as_expr())
+        except (ValueError, sp.polys.polyerrors.PolynomialError):
+            pass
     num, den = sp.fraction(sp.together(e))
     return sp.expand(num), den
 
@@ -380,18 +383,27 @@ def _entry(
     cof = [sp.Integer(0)] * (len(substitutions) + len(polys))
     witness = sp.Integer(0)
     e = el - er
-    num, den = _numerator(e, _common_denominator([el, er]), [small] if small is not None else [])
+    if method in ("expand", "cancel", "dual") and not substitutions and not (set(leads) & e.free_symbols):
+        # no fact can apply, and the proof found lhs - rhs = 0 (dual: linear in eps, both parts 0):
+        # the certificate is the identity itself, which check() verifies by expansion
+        return witness, cof
+    num, den = _numerator(e, [small] if small is not None else [])
     if small is not None and num != 0:
         if small in den.free_symbols:
             if sp.expand(den.subs(small, 0)) == 0:
                 raise UncertifiableError(f"denominator {den} vanishes at {small} = 0")
             if method == "dual":
                 raise UncertifiableError(f"eps in a denominator: {den}")
-        p = sp.Poly(num, small)
-        high = sum((c * small ** (m - 2) for (m,), c in p.terms() if m >= 2), sp.Integer(0))
-        if high != 0:
-            witness = high / den
-            num = sp.expand(num - small**2 * high)
+        p = _poly(num, [small])
+        if p is None:
+            raise UncertifiableError(f"entry {where}: the numerator is not a polynomial in {small}")
+        terms = p.as_dict()
+        if any(m[0] >= 2 for m in terms):
+            gens = p.gens
+            high = sp.Poly.from_dict({(m[0] - 2, *m[1:]): c for m, c in terms.items() if m[0] >= 2}, *gens)
+            low = {m: c for m, c in terms.items() if m[0] < 2}
+            witness = high.as_expr() / den
+            num = sp.Poly.from_dict(low, *gens).as_expr() if low else sp.Integer(0)
     e = num / den
     # substitutions (atom = value): cofactor (e - e|value) / (atom - value)
     for i, f in enumerate(substitutions):
@@ -409,17 +421,20 @@ def _entry(
     if not used:
         raise UncertifiableError(f"entry {where}: residual {num} is not zero and no fact applies")
     # each fact is monic in its own lead**2 and no other fact has that lead: successive division decides
-    rest = num
+    rest = _poly(num, [leads[used[0]]])
+    if rest is None:
+        raise UncertifiableError(f"entry {where}: numerator is not a polynomial")
+    gens = list(dict.fromkeys([*rest.gens, *sorted(set().union(*(polys[j].free_symbols for j in used)), key=str)]))
     for j in used:
         v = leads[j]
-        p = _poly(rest, [v])
-        if p is None:
-            raise UncertifiableError(f"entry {where}: numerator is not a polynomial")
-        q, r = p.div(sp.Poly(polys[j], *p.gens))
+        order = [v] + [g for g in gens if g != v]
+        rest = rest.reorder(*order) if set(rest.gens) == set(order) else sp.Poly(rest.as_expr(), *order)
+        q, rest = rest.div(sp.Poly(polys[j], *order))
         cof[len(substitutions) + j] = q.as_expr() / den
-        rest = r.as_expr()
-    if rest != 0:
-        raise UncertifiableError(f"entry {where}: remainder {rest} modulo the facts is not zero")
+        if rest.is_zero:
+            break
+    if not rest.is_zero:
+        raise UncertifiableError(f"entry {where}: remainder {rest.as_expr()} modulo the facts is not zero")
     return witness, cof
 
 
@@ -445,7 +460,7 @@ def check(cert: Certificate) -> bool:
         for c, f in zip(e.cofactors, cert.facts):
             if c != 0:
                 z -= c * f.residual
-        num, _ = _numerator(z, _common_denominator([e.lhs, e.rhs, e.witness, *e.cofactors]))
+        num, _ = _numerator(z)
         if num != 0:
             return False
     return True
