@@ -37,9 +37,9 @@ from pathlib import Path
 
 from . import __version__
 from .claims import STATUSES, Record, labels, select, summary, verify_all
-from .correct import corrected_manuscript, unified_diff
 from .coq import PROOFS_DIR
 from .coq import export as coq_export
+from .correct import corrected_manuscript, unified_diff
 from .latex import FRAGMENT_ORDER, document, fragments
 from .paper import Manuscript, read_manuscript, shipped
 
