@@ -1,4 +1,5 @@
-"""What ``python build_paper_tables.py`` runs: prove the claims, write LaTeX, a report and (if possible) a PDF.
+"""What ``python build_paper_tables.py`` runs: prove the claims, write LaTeX, a report, the Coq certificates
+(``proofs/``) and (if possible) a PDF.
 
 Usage::
 
@@ -51,6 +52,8 @@ from typing import NoReturn
 
 from . import __version__
 from .claims import STATUSES, Record, labels, select, summary, verify_all
+from .coq import PROOFS_DIR
+from .coq import export as coq_export
 from .correct import corrected_manuscript, unified_diff
 from .latex import FRAGMENT_ORDER, document, fragments
 from .paper import Manuscript, read_manuscript, shipped
@@ -134,6 +137,7 @@ def render(
         "summary": {**summary(records)["counts"], "claims": len(records), "total_seconds": round(total_seconds, 3)},
     }
     files["report.json"] = (json.dumps(report, indent=2, sort_keys=False, ensure_ascii=False) + "\n").encode("utf-8")
+    files.update(coq_export(records))  # proofs/: the Coq certificates (see derivations.coq)
     return files
 
 
@@ -352,8 +356,8 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
 def _check(files: dict[str, bytes], out: Path) -> list[str]:
     differ = []
     for name, data in files.items():
-        if name == "report.json":
-            continue  # carries the times; compared by status in the tests, not byte for byte
+        if name == "report.json" or name.startswith(PROOFS_DIR + "/"):
+            continue  # report.json carries the times; proofs/ is checked by coqc in tests/test_coq.py
         target = out / name
         if not target.is_file() or target.read_bytes() != data:
             differ.append(name)
@@ -507,7 +511,8 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript) -> int:
                 file=sys.stderr,
             )
             return EXIT_FAILED
-        tell(f"--check: all {len(files) - 1} files in {out} (all but report.json) are up to date")
+        checked = [n for n in files if n != "report.json" and not n.startswith(PROOFS_DIR + "/")]
+        tell(f"--check: all {len(checked)} files in {out} (all but report.json and proofs/) are up to date")
         return EXIT_FAILED if failed else errata_exit
     if failed:
         print("claims failed: outputs left as they were", file=sys.stderr)

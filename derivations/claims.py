@@ -35,7 +35,7 @@ import os
 import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
@@ -159,6 +159,7 @@ def all_of(*proofs: Proof) -> Proof:
         True,
         proofs[0].method if len(set(p.method for p in proofs)) == 1 else proofs[0].method,
         detail=f"all {len(proofs)} parts hold ({methods})",
+        parts=tuple(proofs),  # each part keeps its certificate (derivations.coq)
     )
 
 
@@ -177,7 +178,7 @@ def up_to_sign(lhs: Any, rhs: Any, method: str, **options: Any) -> tuple[Proof, 
         return same, 1
     opposite = prove_equal(lhs, _negate(rhs), method, **options)
     if opposite.holds:
-        return Proof(True, opposite.method, detail="equal with the opposite sign (the double cover)"), -1
+        return replace(opposite, detail="equal with the opposite sign (the double cover)"), -1
     return same, 1
 
 
@@ -285,6 +286,9 @@ class Record:
     comparisons: int = 0
     fixes: list[Fix] = field(default_factory=list, repr=False)
     _derived_latex: str | None = field(default=None, repr=False)
+    #: {"kind": "coq", "lemmas": [...]} or {"kind": "none", "reason": ...} (derivations.coq.claim_certificate)
+    certificate: dict[str, Any] = field(default_factory=lambda: {"kind": "none", "reason": "not proved"})
+    lemmas: tuple[Any, ...] = field(default=(), repr=False)  # (name, Certificate, role) for derivations.coq
 
     @property
     def derived_latex(self) -> str:
@@ -310,6 +314,7 @@ class Record:
             "note": self.note,
             "correction": self.correction,
             "counterexample": self.counterexample,
+            "certificate": self.certificate,
         }
 
 
@@ -427,6 +432,8 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     compared = 0
     fixes: list[Fix] = []
     items: list[Item] = []
+    certificate: dict[str, Any] = {"kind": "none", "reason": "the check raised"}
+    lemmas: tuple[Any, ...] = ()
     try:
         items = [m.resolve(k) for k in c.printed_keys]
         out = c.check(PrintedForms(c.printed_keys, items))
@@ -439,6 +446,10 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         status, residual, cex = _status(c, out)
         if status == "erratum" and not correction:
             correction = "the printed form should read as derived"
+        if status not in ("failed", "unread"):
+            from .coq import claim_certificate
+
+            certificate, lemmas = claim_certificate(c.id, c.label, status, out.checks, out.against_print)
     except UnreadError as exc:
         status, residual = "unread", str(exc)
     except Exception as exc:  # a check that raises is a failed claim, reported, not a crash
@@ -467,6 +478,8 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         no_print=c.no_print,
         comparisons=compared,
         fixes=fixes if status == "erratum" else [],
+        certificate=certificate,
+        lemmas=lemmas,
     )
 
 

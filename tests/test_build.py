@@ -18,7 +18,9 @@ from derivations.latex import FRAGMENT_ORDER
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
-REGENERATE = "python build_paper_tables.py --out tests/golden --no-pdf && rm tests/golden/report.json"
+REGENERATE = (
+    "python build_paper_tables.py --out tests/golden --no-pdf && rm -r tests/golden/report.json tests/golden/proofs"
+)
 
 
 @pytest.fixture(scope="module")
@@ -123,11 +125,12 @@ def test_successful_write_and_check(tmp_path, records, monkeypatch, capsys):
     assert "differs: " in capsys.readouterr().err
 
 
-#: One fresh proof run: the digest of every .tex file, and of report.json without its times.
+#: One fresh proof run: the digest of every .tex and proofs/ file, and of report.json without its times.
 _DIGESTS = (
     "import hashlib, json; from derivations.claims import verify_all; from derivations.build import render;"
     "f = render(verify_all(), total_seconds=0.0);"
-    "print(hashlib.sha256(b''.join(f[k] for k in sorted(f) if k.endswith('.tex'))).hexdigest());"
+    "print(hashlib.sha256(b''.join(f[k] for k in sorted(f)"
+    " if k.endswith('.tex') or k.startswith('proofs/'))).hexdigest());"
     "r = json.loads(f['report.json']); [c.pop('seconds') for c in r['claims']]; r['summary'].pop('total_seconds');"
     "print(hashlib.sha256(json.dumps(r, sort_keys=True).encode()).hexdigest())"
 )
@@ -136,7 +139,9 @@ _DIGESTS = (
 def _digests_here(files) -> list[str]:
     import json
 
-    tex = hashlib.sha256(b"".join(files[k] for k in sorted(files) if k.endswith(".tex"))).hexdigest()
+    tex = hashlib.sha256(
+        b"".join(files[k] for k in sorted(files) if k.endswith(".tex") or k.startswith("proofs/"))
+    ).hexdigest()
     report = json.loads(files["report.json"])
     for c in report["claims"]:
         c.pop("seconds")
@@ -155,7 +160,7 @@ def _digests_in_a_fresh_run(seed: str) -> list[str]:
 
 @pytest.mark.slow
 def test_outputs_are_identical_across_hash_seeds_and_runs(files):
-    """The .tex files byte for byte, and report.json but for its times, in this run and two fresh runs."""
+    """The .tex and proofs/ files byte for byte, and report.json but for its times, in this run and two fresh runs."""
     here = _digests_here(files)
     assert _digests_in_a_fresh_run("1") == here
     assert _digests_in_a_fresh_run("12345") == here
