@@ -47,12 +47,12 @@ import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from . import __version__
 from .claims import STATUSES, Record, labels, select, summary, verify_all
 from .correct import corrected_manuscript, unified_diff
-from .latex import FRAGMENT_ORDER, document, fragments
+from .latex import FRAGMENT_ORDER, compile_pdf, document, fragments
 from .paper import Manuscript, read_manuscript, shipped
 
 __all__ = ["main", "render", "PAPER", "write_outputs", "BuildBusyError"]
@@ -130,11 +130,28 @@ def render(
         "paper": PAPER,
         "manuscript": {"name": "shipped transcription" if m is shipped() else Path(m.name).name, "format": m.format},
         "generated_by": f"derivations {__version__} (build_paper_tables.py)",
+        **provenance(),
         "claims": [r.as_json() for r in records],
         "summary": {**summary(records)["counts"], "claims": len(records), "total_seconds": round(total_seconds, 3)},
     }
     files["report.json"] = (json.dumps(report, indent=2, sort_keys=False, ensure_ascii=False) + "\n").encode("utf-8")
     return files
+
+
+def provenance() -> dict[str, Any]:
+    """The versions of Python, sympy and the toolkit, and the source commit ("unknown" outside a git checkout)."""
+    import platform
+
+    import sympy
+
+    try:
+        commit = subprocess.run(
+            ["git", "rev-parse", "HEAD"], cwd=Path(__file__).parent, capture_output=True, text=True, timeout=10
+        ).stdout.strip()
+    except (OSError, subprocess.SubprocessError):
+        commit = ""
+    versions = {"python": platform.python_version(), "sympy": sympy.__version__, "derivations": __version__}
+    return {"versions": versions, "source_commit": commit or "unknown"}
 
 
 def _compile_pdf(folder: Path, log: object) -> str | None:
@@ -333,7 +350,7 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
             (new / name).write_bytes(data)
         wrote_pdf = False
         if pdf:
-            msg = _compile_pdf(new, say)
+            msg = compile_pdf(new, keep_log=out / "paper_tables.log")
             if msg:
                 say(msg)
             wrote_pdf = (new / PDF).is_file()

@@ -77,6 +77,9 @@ REPORT_FIELDS = (
     "derived_latex",
     "note",
     "counterexample",
+    "printed_srepr",
+    "derived_srepr",
+    "no_printed_form",
 )
 
 #: The section modules, in the paper's order; importing one registers its claims.
@@ -310,7 +313,19 @@ class Record:
             "note": self.note,
             "correction": self.correction,
             "counterexample": self.counterexample,
+            "printed_srepr": _srepr(self.printed),
+            "derived_srepr": _srepr(self.derived),
+            "no_printed_form": (self.no_print or "no reason given") if self.printed_latex is None else None,
         }
+
+
+def _srepr(obj: Any) -> str | None:
+    """``sympy.srepr`` of a printed or derived object (None when absent), so a program can rebuild it."""
+    if obj is None:
+        return None
+    import sympy
+
+    return sympy.srepr(getattr(obj, "expr", obj))
 
 
 _REGISTRY: dict[str, Claim] = {}

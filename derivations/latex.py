@@ -12,8 +12,12 @@ quaternion, and factoring out a common scalar.
 
 from __future__ import annotations
 
+import os
 import re
+import shutil
+import subprocess
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 from typing import Any
 
 import sympy as sp
@@ -31,8 +35,13 @@ __all__ = [
     "quaternion_latex",
     "matrix_latex",
     "escape",
+    "text_tex",
+    "ascii_math",
+    "display",
+    "differing",
     "fragments",
     "document",
+    "compile_pdf",
     "FRAGMENT_ORDER",
 ]
 
@@ -53,8 +62,21 @@ def unit_symbols_for_latex() -> dict[sp.Symbol, sp.Symbol]:
     return out
 
 
+_TEX_CACHE: dict[Any, str] = {}
+
+
 def _tex(e: Any) -> str:
-    return sp.latex(e, **_LATEX_SETTINGS)
+    """sympy's LaTeX with the paper's matrix delimiters (cached: long displays print their parts again)."""
+    try:
+        key = (type(e), e)
+        hit = _TEX_CACHE.get(key)
+    except TypeError:  # a mutable matrix
+        return sp.latex(e, **_LATEX_SETTINGS)
+    if hit is None:
+        if len(_TEX_CACHE) > 50_000:
+            _TEX_CACHE.clear()
+        hit = _TEX_CACHE[key] = sp.latex(e, **_LATEX_SETTINGS)
+    return hit
 
 
 def derived_latex(obj: Any) -> str:
@@ -154,6 +176,484 @@ def matrix_latex(m: sp.MatrixBase, factor_out: bool = False) -> str:
     return _tex(m)
 
 
+# ----------------------------------------------------------------------------- prose with math
+
+_GREEK = (
+    "alpha beta gamma delta epsilon theta phi psi pi sigma Sigma omega Omega lambda mu nu xi eta tau rho kappa "
+    "chi zeta Delta Theta Phi Psi Gamma"
+).split()
+_FUNCS = {"cos": r"\cos", "sin": r"\sin", "tan": r"\tan", "atan": r"\arctan", "acos": r"\arccos", "det": r"\det"}
+_FUNCS |= {
+    "sum": r"\sum",
+    "prod": r"\prod",
+    "diag": r"\operatorname{diag}",
+    "atan2": r"\operatorname{atan2}",
+    "exp": r"\exp",
+    "sqrt": r"\sqrt",
+}
+_MATHWORDS = set(_GREEK) | set(_FUNCS) | {"eps", "varepsilon", "oo"}
+_TOKEN = re.compile(
+    # prose that looks like mathematics: 4D, core's, F. Thomas, quotes, Table II, Sec. V, VII.C, 4x4
+    r"(?P<prose>\d+D\b|'s\b|\b[A-Z]\.(?= [A-Z][a-z])|``|''|(?<=Table )I+\b|(?<=Sec\. )[IVX]+\b|[IVX]+\.[A-Z]\b"
+    r"|\d+x\d+\b)"
+    r"|(?P<num>\d+(?:\.\d+)?)"
+    r"|(?P<ident>[A-Za-z]+\d*~?(?:[_^](?:\{[^{}]*\}|-?[A-Za-z0-9]+))*)"
+    r"|(?P<script>[_^](?:\{[^{}]*\}|-?[A-Za-z0-9]+))"
+    r"|(?P<op><->|->|\+-|-\+|!=|<=|>=|\.\.\.|\.\.|\*\*|[=+\-*/|.,;:()\[\]<>~']|'(?!s\b))"
+    r"|(?P<space>\s+)"
+    r"|(?P<other>.)"
+)
+_ARTICLES = {"a", "A"}
+
+
+def _is_prose_word(tok: str, nxt: str | None) -> bool:
+    base = re.match(r"[A-Za-z]+", tok).group()
+    if base in _MATHWORDS or re.sub(r"_hat$", "", tok) in _MATHWORDS:
+        return False
+    if "_" in tok or "^" in tok or "~" in tok or re.search(r"\d", tok):
+        return False
+    if len(base) == 1:
+        return base in _ARTICLES and nxt is not None and nxt == "prose"
+    if re.fullmatch(r"[A-Z][a-z]", base) and base not in ("An", "In", "Of", "On", "To", "By", "If", "It", "At", "As"):
+        return False  # M_n written Mn
+    return True
+
+
+def _ident_tex(tok: str) -> str:
+    m = re.match(r"([A-Za-z]+?)(\d*)(~?)((?:[_^].*)?)$", tok)
+    base, digits, tilde, rest = m.groups()
+    if base in ("eps", "varepsilon"):
+        body = r"\varepsilon"
+    elif base == "oo":
+        body = r"\infty"
+    elif base in _GREEK:
+        body = "\\" + base
+    elif base in _FUNCS:
+        body = _FUNCS[base]
+    elif re.fullmatch(r"[A-Z][a-z]?", base) and base != "F":
+        body = rf"\mathbf{{{base[0]}}}" + (f"_{{{base[1]}}}" if len(base) == 2 else "")
+    else:
+        body = base
+    if rest.startswith("_hat"):
+        body, rest = rf"\hat{{{body}}}", rest[4:]
+    if tilde:
+        body = rf"\tilde{{{body}}}"
+    sub = digits
+    pieces = re.findall(r"([_^])(\{[^{}]*\}|-?[A-Za-z0-9]+)", rest)
+    sup = ""
+    for kind, val in pieces:
+        val = val[1:-1] if val.startswith("{") else val
+        if kind == "_":
+            sub = f"{sub},{val}" if sub and val else sub + val
+        else:
+            sup = val
+    return body + (f"_{{{sub}}}" if sub else "") + (f"^{{{sup}}}" if sup else "")
+
+
+_OP_TEX = {"<->": r"\leftrightarrow", "->": r"\to", "+-": r"\pm", "-+": r"\mp", "!=": r"\neq", "<=": r"\le"}
+_OP_TEX |= {">=": r"\ge", "...": r"\dots", "..": r"\dots", "*": r"\,", "**": "^"}
+
+
+def ascii_math(text: str) -> str:
+    """The toolkit's plain-text mathematics (``alpha_1``, ``R^L``, ``sqrt(3)``, ``->``) as LaTeX math.
+
+    >>> ascii_math("alpha_1 = -alpha_2")
+    '\\\\alpha_{1} = -\\\\alpha_{2}'
+    >>> ascii_math("l_{i-1} = +-sqrt(w_ij^2 / 16)")
+    'l_{i-1} = \\\\pm \\\\sqrt{w_{ij}^{2} / 16}'
+    """
+    toks = [(m.lastgroup, m.group()) for m in _TOKEN.finditer(text.replace("**", "^"))]
+    return _math_tokens(toks)
+
+
+def _math_tokens(toks: list[tuple[str, str]]) -> str:
+    out: list[str] = []
+    stack: list[str] = []  # closing strings of open parentheses
+    bars = 0
+    for k, (kind, tok) in enumerate(toks):
+        prev = next((t for kd, t in reversed(toks[:k]) if kd != "space"), "")
+        nxt = next((t for kd, t in toks[k + 1 :] if kd != "space"), "")
+        if kind == "ident" and tok == "sqrt" and nxt == "(":
+            out.append(r"\sqrt")
+            continue
+        if kind == "op" and tok == "." and nxt == "" and not stack:
+            out.append(".")
+            continue
+        if kind == "ident" and tok == "x" and prev and nxt and prev not in "(,=" and nxt not in "),=":
+            out.append(r"\times ")
+            continue
+        if kind == "script":
+            val = tok[1:]
+            out.append(tok[0] + (val if val.startswith("{") else "{" + val + "}"))
+        elif kind == "ident":
+            out.append(_ident_tex(tok))
+        elif kind == "op" and tok == "(":
+            opener = out and out[-1] == r"\sqrt"
+            stack.append("}" if opener else ")")
+            out.append("{" if opener else "(")
+        elif kind == "op" and tok == ")":
+            out.append(stack.pop() if stack else ")")
+        elif kind == "op" and tok == "." and prev and nxt and re.fullmatch(r"[\w)]+", prev[-1:]) and nxt[:1].isalpha():
+            out.append(r"\cdot ")
+        elif kind == "op" and tok == "|":
+            bars += 1
+            out.append(r"\lvert " if bars % 2 else r"\rvert ")
+        elif kind == "op":
+            out.append(_OP_TEX.get(tok, tok) + (" " if tok in _OP_TEX else ""))
+        elif kind == "space":
+            out.append(" ")
+        else:
+            out.append(tok)
+    s = "".join(out)
+    s = re.sub(r"(\\[A-Za-z]+)(?![A-Za-z])(?=[0-9])", r"\1 ", s)  # \pi3 -> \pi 3
+    return re.sub(r" {2,}", " ", s).strip()
+
+
+def _prose(text: str) -> str:
+    """Plain text for LaTeX: special characters escaped, typewriter quotes made typographic."""
+    return re.sub(r'"([^"]*)"', r"``\1''", escape(text))
+
+
+def _balanced(toks: list[tuple[str, str]]) -> bool:
+    depth = 0
+    for _, t in toks:
+        depth += {"(": 1, ")": -1, "[": 1, "]": -1}.get(t, 0)
+        if depth < 0:
+            return False
+    return depth == 0
+
+
+def text_tex(text: str) -> str:
+    """A title, note or correction as LaTeX: ``$...$`` segments are math, the rest prose.
+
+    Text without ``$`` is the toolkit's plain text: runs of tokens that are mathematics
+    (``alpha_1 = alpha_2``, ``R^L R^R``, ``sqrt(3)``) are typeset by :func:`ascii_math`.
+
+    >>> text_tex("the angle $\\\\theta$ of 50% rotations")
+    'the angle $\\\\theta$ of 50\\\\% rotations'
+    >>> text_tex("with alpha_1 = u + v, a unit")
+    'with $\\\\alpha_{1} = u + v$, a unit'
+    """
+    text = re.sub(r'"([^"]*)"', r"``\1''", text)
+    parts = text.split("$")
+    if len(parts) > 1 and len(parts) % 2 == 1:
+        return "".join(_prose(p) if k % 2 == 0 else f"${p}$" for k, p in enumerate(parts))
+    toks = [(m.lastgroup, m.group()) for m in _TOKEN.finditer(text.replace("**", "^"))]
+    kinds = []
+    for k, (kind, tok) in enumerate(toks):
+        if kind == "ident":
+            nxt = next((kd for kd, _ in toks[k + 1 :] if kd != "space"), None)
+            nxt_kind = None
+            if nxt == "ident":
+                j = next(j for j in range(k + 1, len(toks)) if toks[j][0] != "space")
+                nxt_kind = "prose" if _is_prose_word(toks[j][1], None) else None
+            kinds.append("prose" if _is_prose_word(tok, nxt_kind) else "ident")
+        else:
+            kinds.append(kind)
+    out, i = [], 0
+    while i < len(toks):
+        if kinds[i] == "prose" or kinds[i] == "other":
+            out.append(_prose(toks[i][1]))
+            i += 1
+            continue
+        j, depth = i, 0
+        while j < len(toks) and kinds[j] not in ("prose", "other"):
+            depth += {"(": 1, "[": 1, ")": -1, "]": -1}.get(toks[j][1], 0)
+            if depth < 0 or (depth == 0 and toks[j][1] in ";:"):
+                break
+            j += 1
+        if j == i:  # an unmatched ")" or a ";" between prose
+            out.append(_prose(toks[i][1]))
+            i += 1
+            continue
+        lo, hi = i, j  # trim spaces, punctuation and unmatched brackets at both ends
+        while True:
+            before = (lo, hi)
+            while lo < hi and (
+                kinds[lo] == "space"
+                or toks[lo][1] in ",;:.="
+                or (toks[lo][1] in "+-" and (lo + 1 == hi or kinds[lo + 1] == "space"))
+            ):
+                lo += 1
+            while hi > lo and (kinds[hi - 1] == "space" or toks[hi - 1][1] in ",;:.=([-+"):
+                hi -= 1
+            if lo < hi and toks[lo][1] in "([" and not _balanced(toks[lo:hi]):
+                lo += 1
+            if lo < hi and toks[hi - 1][1] in ")]" and not _balanced(toks[lo:hi]):
+                hi -= 1
+            if lo < hi and not _balanced(toks[lo:hi]):  # cut at the last unmatched "("
+                opened: list[int] = []
+                for k in range(lo, hi):
+                    if toks[k][1] in "([":
+                        opened.append(k)
+                    elif toks[k][1] in ")]" and opened:
+                        opened.pop()
+                if opened:
+                    hi = opened[0]
+            if (lo, hi) == before:
+                break
+        run = toks[lo:hi]
+        idents = [t for kd, t in run if kd == "ident"]
+        strong = any(
+            "_" in t or "^" in t or "~" in t or re.search(r"\d", t) or t.isupper() or t in _MATHWORDS for t in idents
+        ) or (idents and any(t in ("=", "->", "<->", "!=", "+-") for _, t in run))
+        strong = strong or sum(1 for t in idents if t == "x") and len(idents) >= 3
+        if run and strong and _balanced(run) and not (len(idents) == 1 and idents[0] in _ARTICLES):
+            out.append(_prose("".join(t for _, t in toks[i:lo])))
+            out.append("$" + _math_tokens(run) + "$")
+            out.append(_prose("".join(t for _, t in toks[hi:j])))
+        else:
+            out.append(_prose("".join(t for _, t in toks[i:j])))
+        i = j
+    return "".join(out)
+
+
+# ----------------------------------------------------------------------------- displays that fit the page
+
+#: the widest line of a display, in characters of typeset mathematics (about 17 cm at 10 pt)
+LINE_WIDTH = 80
+HIGHLIGHT = r"\differs"  # \colorbox around an entry that differs from the printed one (defined in document())
+
+
+def _width(tex: str) -> int:
+    r"""A rough printed width of LaTeX math: commands count as one glyph, \frac as its wider part."""
+    env = re.compile(
+        r"\\begin\{([a-z]*matrix|array|aligned|cases)\}(?:\{[^{}]*\})?((?:(?!\\begin\{).)*?)\\end\{\1\}", re.S
+    )
+    while m := env.search(tex):  # a matrix is as wide as its widest cells, column by column
+        rows = [[_width(c) for c in row.split("&")] for row in re.split(r"\\\\(?:\[[^]]*\])?", m.group(2))]
+        cols = [max((r[k] for r in rows if k < len(r)), default=0) + 2 for k in range(max(map(len, rows)))]
+        tex = tex[: m.start()] + "x" * sum(cols) + tex[m.end() :]
+    s = re.sub(r"\\(left|right|big|Big|bigg|Bigg)[lr]?(?![A-Za-z])", "", tex)
+    s = re.sub(r"\\(mathbf|operatorname|displaystyle|mathrm|text)(?![A-Za-z])", "", s)
+    while True:
+        m = re.search(r"\\frac\{", s)
+        if not m:
+            break
+        num, k = _group_at(s, m.end() - 1)
+        den, k2 = _group_at(s, k)
+        s = s[: m.start()] + ("x" * max(_width(num), _width(den))) + s[k2:]
+    s = re.sub(r"[_^]\{([^{}]*)\}", lambda m: "x" * ((len(m.group(1)) + 1) // 2), s)
+    s = re.sub(r"\\(sin|cos|tan|log|exp|det|arctan|arccos|operatorname\{\w+\})", lambda m: "xxxx", s)
+    s = re.sub(r"\\[A-Za-z]+", "x", s)
+    s = re.sub(r"\s*[-+=]\s*", "xx", s)  # binary operators and relations carry space on both sides
+    return len(s.replace("{", "").replace("}", "").replace(" ", "").replace("&", ""))
+
+
+def _group_at(s: str, k: int) -> tuple[str, int]:
+    """The braced group starting at s[k] == '{': (its content, the index after it)."""
+    depth = 0
+    for j in range(k, len(s)):
+        depth += {"{": 1, "}": -1}.get(s[j], 0)
+        if depth == 0:
+            return s[k + 1 : j], j + 1
+    return s[k + 1 :], len(s)
+
+
+def _pieces(e: Any, width: int) -> list[str]:
+    """LaTeX of a scalar in pieces that may be set on separate lines (sums split between terms)."""
+    tex = _tex(e)
+    if _width(tex) <= width or not isinstance(e, sp.Basic):
+        return [tex]
+    if e.is_Add:
+        out: list[str] = []
+        for k, term in enumerate(e.as_ordered_terms()):
+            neg = term.could_extract_minus_sign()
+            sub = _pieces(-term if neg else term, width - 4)
+            sign = "-" if neg else ("+" if k else "")
+            out.append(f"{sign} {sub[0]}".strip())
+            out.extend(sub[1:])
+        return out
+    num, den = sp.fraction(sp.together(e)) if not e.is_Add else (e, sp.Integer(1))
+    if den != 1 and _width(_tex(den)) < width // 2:
+        inner = _pieces(sp.expand(num) if not num.is_Add else num, width - 8)
+        if len(inner) > 1:
+            return [rf"\frac{{1}}{{{_tex(den)}}} \Bigl( {inner[0]}"] + inner[1:-1] + [inner[-1] + r" \Bigr)"]
+    if e.is_Mul:
+        coeff, rest = e.as_coeff_Mul()
+        out = [_tex(coeff) if coeff not in (1, -1) else ("-" if coeff == -1 else "")]
+        for f in sp.Mul.make_args(rest):
+            base = f.base if f.is_Pow and f.exp.is_Integer and f.exp > 0 else f
+            exp = f"^{{{f.exp}}}" if base is not f else ""
+            if base.is_Add:
+                inner = _pieces(base, width - 8)
+                inner[0] = r"\Bigl(" + inner[0]
+                inner[-1] += r"\Bigr)" + exp
+                out.extend(inner)
+            else:
+                out.append(_tex(f))
+        return [p for p in out if p] or [tex]
+    return [tex]
+
+
+def _lines(pieces: Sequence[str], width: int) -> list[str]:
+    """Pack pieces greedily into lines no wider than width (a piece wider than that gets its own line)."""
+    lines: list[str] = []
+    for p in pieces:
+        if lines and _width(lines[-1]) + _width(p) + 1 <= width:
+            lines[-1] += " " + p
+        else:
+            lines.append(p)
+    return lines
+
+
+def _mark(tex: str, on: bool) -> str:
+    return f"{HIGHLIGHT}{{{tex}}}" if on else tex
+
+
+def _matrix_rows(m: sp.MatrixBase, marks: set[tuple[int, int]]) -> str:
+    rows = [" & ".join(_mark(_tex(m[i, j]), (i, j) in marks) for j in range(m.cols)) for i in range(m.rows)]
+    return r"\begin{pmatrix}" + r" \\ ".join(rows) + r"\end{pmatrix}"
+
+
+def _matrix_fits(m: sp.MatrixBase, width: int) -> bool:
+    cols = [max(_width(_tex(m[i, j])) for i in range(m.rows)) + 2 for j in range(m.cols)]
+    return sum(cols) <= width
+
+
+def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[tuple[str, list[str]]]:
+    """An object as rows (left label, lines) of an ``align*``: a matrix whole when it fits the line,
+    else entry by entry (zeros left out) with long entries broken between terms; tuples and dicts by member.
+
+    ``marks``: what differs from the printed form, of the object's shape (a set of (i, j) for a matrix,
+    a list for a list, True for a scalar); those entries are highlighted.
+    """
+    members = _members(obj, marks)
+    if members and all(isinstance(v, sp.MatrixBase) and _matrix_fits(v, width // 2) for _, v, _ in members):
+        cells = [
+            (f"{name}\\colon\\ " if name else "") + _matrix_rows(v, mk if isinstance(mk, set) else set())
+            for name, v, mk in members
+        ]
+        return [("", [r"\quad ".join(c)]) for c in _chunks(cells, width)]
+    if isinstance(obj, dict):
+        out = []
+        for k, v in obj.items():
+            name = ascii_math(k) if isinstance(k, str) else derived_latex(k)
+            sub = display_rows(v, marks.get(k) if isinstance(marks, dict) else None, width - 10)
+            out.extend((rf"{name},\ {lab}" if lab else name, ls) for lab, ls in sub)
+        return out
+    if isinstance(obj, (list, tuple)) and any(isinstance(x, (sp.MatrixBase, list, tuple, dict)) for x in obj):
+        out = []
+        for k, v in enumerate(obj):
+            sub = display_rows(v, marks[k] if isinstance(marks, list) and k < len(marks) else None, width - 10)
+            out.extend(((f"[{k + 1}]" + (rf"\ {lab}" if lab else "")), ls) for lab, ls in sub)
+        return out
+    if isinstance(obj, (list, tuple)):
+        items = [
+            _mark(_tex(sp.sympify(x)), isinstance(marks, list) and k < len(marks) and bool(marks[k]))
+            for k, x in enumerate(obj)
+        ]
+        whole = r"\left(" + ", ".join(items) + r"\right)"
+        if _width(whole) <= width:
+            return [("", [whole])]
+        out = []
+        for k, x in enumerate(obj):
+            on = isinstance(marks, list) and k < len(marks) and bool(marks[k])
+            ls = _lines(_pieces(sp.sympify(x), width - 12), width - 12)
+            out.append((_mark(f"[{k + 1}]", on), ls))
+        return out
+    if isinstance(obj, sp.MatrixBase):
+        mk = marks if isinstance(marks, set) else set()
+        if _matrix_fits(obj, width):
+            return [("", [_matrix_rows(obj, mk) if mk else matrix_latex(obj, factor_out=True)])]
+        out = []
+        skipped = 0
+        for i in range(obj.rows):
+            row = [_mark(_tex(obj[i, j]), (i, j) in mk) for j in range(obj.cols)]
+            whole = r"\left(" + r",\ \ ".join(row) + r"\right)"
+            if _width(whole) <= width - 14:
+                out.append((rf"\text{{row {i + 1}}}", [whole]))
+                continue
+            for j in range(obj.cols):
+                if obj[i, j] == 0 and (i, j) not in mk:
+                    skipped += 1
+                    continue
+                ls = _lines(_pieces(obj[i, j], width - 12), width - 12)
+                out.append((_mark(f"({i + 1},{j + 1})", (i, j) in mk), ls))
+        if all(len(ls) == 1 and _width(ls[0]) <= width // 2 - 12 for _, ls in out):  # two entries a line
+            out = [
+                (a[0], a[1] if b is None else [f"{a[1][0]} &\\qquad {b[0]}\\colon\\ & {b[1][0]}"])
+                for a, b in zip(out[::2], out[1::2] + [None] * (len(out) % 2))
+            ]
+        zeros = skipped
+        if zeros:
+            out.append(("", [rf"\text{{the other {zeros} entries of the ${obj.rows}\times{obj.cols}$ matrix are }} 0"]))
+        return out
+    if isinstance(obj, sp.Basic):
+        tex_obj = obj.xreplace(unit_symbols_for_latex())
+        ls = _lines(_pieces(tex_obj, width), width)
+        if marks is True:
+            ls = [_mark(x, True) for x in ls]
+        return [("", ls)]
+    return [("", [derived_latex(obj)])]
+
+
+def _members(obj: Any, marks: Any) -> list[tuple[str, Any, Any]] | None:
+    """(name, value, marks) of the members of a dict or of a list of matrices, else None."""
+    if isinstance(obj, dict):
+        mk = marks if isinstance(marks, dict) else {}
+        return [(ascii_math(k) if isinstance(k, str) else derived_latex(k), v, mk.get(k)) for k, v in obj.items()]
+    if isinstance(obj, (list, tuple)) and obj and all(isinstance(v, sp.MatrixBase) for v in obj):
+        mk = marks if isinstance(marks, list) else [None] * len(obj)
+        return [(f"[{k + 1}]", v, mk[k]) for k, v in enumerate(obj)]
+    return None
+
+
+def _chunks(cells: list[str], width: int) -> list[list[str]]:
+    """Cells side by side, as many on a line as fit."""
+    lines: list[list[str]] = []
+    for c in cells:
+        if lines and sum(_width(x) + 4 for x in lines[-1]) + _width(c) <= width:
+            lines[-1].append(c)
+        else:
+            lines.append([c])
+    return lines
+
+
+def display(obj: Any, marks: Any = None) -> str:
+    """A displayed object (see :func:`display_rows`) as an ``align*`` environment that fits the line."""
+    rows = display_rows(obj, marks)
+    body = []
+    for label, ls in rows:
+        lab = rf"{label}\colon\ " if label else ""
+        body.append(f"{lab}&{ls[0]}" + "".join(rf" \\ &\quad {x}" for x in ls[1:]))
+    return "\\begin{align*}\n" + " \\\\\n".join(body) + "\n\\end{align*}\n"
+
+
+def _same(a: Any, b: Any) -> bool:
+    """Exact equality of two scalars: the expanded, cancelled difference is zero."""
+    try:
+        d = sp.sympify(a) - sp.sympify(b)
+    except (sp.SympifyError, TypeError):
+        return a == b
+    return sp.expand(d) == 0 or sp.cancel(sp.expand(d)) == 0
+
+
+def differing(printed: Any, derived: Any) -> Any:
+    """Where printed and derived differ, shaped like derived (None when their shapes do not match).
+
+    >>> differing(sp.Matrix([[1, 2], [3, 4]]), sp.Matrix([[1, 2], [3, 5]]))
+    {(1, 1)}
+    >>> differing([1, sp.sqrt(2)], [1, 2 / sp.sqrt(2)])
+    [False, False]
+    """
+    if isinstance(derived, sp.MatrixBase) and isinstance(printed, sp.MatrixBase):
+        if derived.shape != printed.shape:
+            return None
+        return {
+            (i, j) for i in range(derived.rows) for j in range(derived.cols) if not _same(printed[i, j], derived[i, j])
+        }
+    if isinstance(derived, (list, tuple)) and isinstance(printed, (list, tuple)) and len(derived) == len(printed):
+        return [differing(p, d) for p, d in zip(printed, derived)]
+    if isinstance(derived, dict) and isinstance(printed, dict) and set(derived) == set(printed):
+        return {k: differing(printed[k], derived[k]) for k in derived}
+    if isinstance(derived, (sp.MatrixBase, list, tuple, dict)) or isinstance(
+        printed, (sp.MatrixBase, list, tuple, dict)
+    ):
+        return None
+    return not _same(printed, derived)
+
+
 # ----------------------------------------------------------------------------- fragments
 
 #: file name -> (title, builder name); the order of the standalone document.
@@ -202,6 +702,7 @@ _STATUS_MARK = {
     "verified": r"\checkmark",
     "erratum": r"\textbf{erratum}",
     "definition": "def.",
+    "unread": r"\textbf{unread}",
     "failed": r"\textbf{FAILED}",
 }
 
@@ -224,10 +725,13 @@ def _table_rows(recs: dict[str, Any], table: str, letter_pair: tuple[str, str], 
         rq = coefficients_in_basis(right.derived, (_I4,) + _B)
         sym_name = name.replace("_", "_{", 1) + "}"
         arg = r"(\phi)" if table == "Table I" else r"\left(\frac{d}{\delta}\right)"
+        cell = matrix_latex(t.derived)
+        if t.status == "erratum":
+            cell = _matrix_rows(t.derived, differing(t.printed, t.derived) or set())
         rows.append(
             rf"$\mathbf{{{sym_name[0]}}}{sym_name[1:]}{arg}$"
             + (r"$\big|_{\delta\to\infty}$" if table == "Table II" else "")
-            + f" & ${matrix_latex(t.derived)}$"
+            + f" & ${cell}$"
             + f" & ${matrix_latex(left.derived, factor_out=True)}$"
             + f" & ${matrix_latex(right.derived, factor_out=True)}$"
             + f" & ${_paren(quaternion_latex(lq, letter_pair[0]))}"
@@ -243,16 +747,22 @@ def _paren(q: str) -> str:
 
 def _table(recs: dict[str, Any], table: str, caption: str, names: Sequence[str]) -> str:
     first = "Transformation" if table == "Table I" else r"Transformation ($\simeq$ nearest rotation)"
-    statuses = sorted({recs[k].status for k in recs if recs[k].label == table})
+    errata = [r for r in recs.values() if r.label == table and r.status == "erratum"]
+    cells = "; ".join(text_tex(r.title.removeprefix(f"{table}, ")) for r in errata)
+    erratum_note = (
+        f" Erratum cells (the highlighted entries differ from the printed table; see the errata): {cells}."
+        if errata
+        else " No cell is an erratum."
+    )
     return (
         _header(f"{table}, as derived")
         + "\\begin{table}[p]\n\\centering\n"
-        + f"\\caption{{{caption}}}\n"
+        + f"\\caption{{{caption}.{erratum_note}}}\n"
         + "\\resizebox{\\linewidth}{!}{%\n\\begin{tabular}{lcccc}\n\\toprule\n"
         + f" & {first} & Left-isoclinic & Right-isoclinic & Double quaternion \\\\\n\\midrule\n"
         + _table_rows(recs, table, ("A", "B"), names)
         + "\n\\bottomrule\n\\end{tabular}}\n"
-        + f"\\par\\smallskip\\footnotesize Claim statuses: {', '.join(statuses)}. "
+        + "\\par\\smallskip\\footnotesize Every cell is derived exactly from the definitions. "
         + ("$t = \\tan(\\phi/2)$." if table == "Table I" else "Entries to first order in $d/\\delta$.")
         + "\n\\end{table}\n"
     )
@@ -267,12 +777,20 @@ def _product_table(rec: Any, names: Sequence[str], caption: str) -> str:
     return (
         _header(caption)
         + "\\begin{table}[ht]\n\\centering\n"
-        + f"\\caption{{{caption} ({escape(rec.label)}, {rec.status})}}\n"
+        + f"\\caption{{{caption}: {escape(rec.label)}, "
+        + ("every cell verified" if rec.status == "verified" else f"status {rec.status}")
+        + "}\n"
         + "\\begin{tabular}{c|"
         + "c" * len(names)
         + "}\n\\toprule\n"
         + "\n".join(lines)
-        + "\n\\bottomrule\n\\end{tabular}\n\\end{table}\n"
+        + "\n\\bottomrule\n\\end{tabular}\n"
+        + (
+            f"\\par\\smallskip\\footnotesize {text_tex(rec.note)} \\emph{{({escape(rec.method)})}}\n"
+            if rec.note
+            else ""
+        )
+        + "\\end{table}\n"
     )
 
 
@@ -321,13 +839,6 @@ def _eq_number(label: str) -> int | None:
     return None
 
 
-def _fit(tex: str) -> str:
-    """A display scaled down to the line width when it is wider (graphicx's \\width)."""
-    return (
-        f"\\[\\resizebox{{\\ifdim\\width>\\linewidth\\linewidth\\else\\width\\fi}}{{!}}{{$\\displaystyle {tex}$}}\\]\n"
-    )
-
-
 def paper_display(printed_latex: str | None) -> str | None:
     """The paper's own display, made typesettable: equation tag and stray punctuation removed."""
     if not printed_latex or "\n" in printed_latex.strip() or "\t" in printed_latex:
@@ -339,20 +850,152 @@ def paper_display(printed_latex: str | None) -> str | None:
     return s
 
 
-def _claim_block(rec: Any) -> str:
-    tex = rec.derived_latex if len(rec.derived_latex) < 4000 else r"\text{(long; see report.json)}"
+def _marks(rec: Any) -> Any:
+    """For an erratum, where the printed form differs from the derived one (None when not comparable)."""
+    if rec.status != "erratum" or rec.printed is None or rec.derived is None:
+        return None
+    return differing(rec.printed, rec.derived)
+
+
+def _printed_block(rec: Any, marks: Any) -> str:
+    """The printed side: the paper's own display when it fits and nothing is to be highlighted, else the printed
+    form as read (entries that differ highlighted); for a claim that holds, a printed form too wide for the line
+    is not repeated (it is proved equal to the derived one)."""
     paper = paper_display(rec.printed_latex)
+    if paper and marks is None and _width(paper) <= LINE_WIDTH:
+        return "\\emph{Printed:}\n\\[" + paper + "\\]\n"
+    if rec.printed is not None and rec.status != "erratum" and paper:
+        return "\\emph{Printed:} the paper's display, too wide to repeat here, equals the derived form (proved).\n"
+    if rec.printed is not None and not _is_table_of_symbols(rec.printed):
+        return "\\emph{Printed} (as read):\n" + display(rec.printed, marks)
+    if paper:
+        return "\\emph{Printed:}\n\\[" + paper + "\\]\n"
+    return ""
+
+
+def _one_line(obj: Any, marks: Any, width: int) -> str | None:
+    """The object on one line no wider than width, else None."""
+    rows = display_rows(obj, marks, width)
+    if len(rows) != 1 or rows[0][0] or len(rows[0][1]) != 1:
+        return None
+    return rows[0][1][0]
+
+
+def _side_by_side(rec: Any, marks: Any) -> str | None:
+    """Printed and derived on one line, when both are small."""
+    if rec.derived is None:
+        return None
+    half = LINE_WIDTH // 2 - 6
+    paper = paper_display(rec.printed_latex)
+    printed = None
+    if paper and marks is None and "aligned" not in paper and _width(paper) <= half:
+        printed = paper
+    elif rec.printed is not None and not _is_table_of_symbols(rec.printed):
+        printed = _one_line(rec.printed, marks, half)
+    derived = _one_line(rec.derived, marks, half)
+    if printed is None and (paper or rec.printed is not None):
+        return None
+    if derived is None:
+        return None
+    if printed is None:
+        return f"\\[\\text{{Derived: }} {derived}\\]\n"
+    return f"\\[\\text{{Printed: }} {printed} \\qquad \\text{{Derived: }} {derived}\\]\n"
+
+
+def _is_table_of_symbols(obj: Any) -> bool:
+    return isinstance(obj, dict) and any(isinstance(k, tuple) for k in obj)
+
+
+def _value_tex(value: Any) -> str:
+    """A value of a counterexample (sympy's string form, or a few words) as LaTeX."""
+    if not isinstance(value, str):
+        return f"${derived_latex(value)}$"
+    m = re.fullmatch(r"(.*?)\s*(\([a-z][^()]*\))", value)  # "3*x/4 (to first order in x)"
+    if m and m.group(1):
+        return _value_tex(m.group(1)) + " " + text_tex(m.group(2))
+    try:
+        return f"${_tex(sp.sympify(value))}$"
+    except (sp.SympifyError, SyntaxError, TypeError, ValueError):
+        return text_tex(value)
+
+
+def _counterexample(rec: Any) -> str:
+    """The record's counterexample (a dict with "point" and the printed and derived values there), if any."""
+    ce = getattr(rec, "counterexample", None)
+    if not ce:
+        return ""
+    where = ce.get("where")
+    at = []
+    if where:
+        w = [int(k) + 1 for k in where]
+        at.append(
+            f"matrix {w[0]}, entry $({w[1]},{w[2]})$"
+            if len(w) == 3
+            else f"entry $({w[0]},{w[1]})$"
+            if len(w) == 2
+            else f"component {w[0]}"
+        )
+    point = ce.get("point") or {}
+    if point:
+        at.append("with " + ", ".join(text_tex(f"{k} = {v}") for k, v in point.items()))
+    constraints = ce.get("constraints") or []
+    if constraints:
+        at.append("(satisfying " + ", ".join(text_tex(str(c)) for c in constraints) + ")")
+    parts = [(("at " if where else "") + " ".join(at) + ":") if at else ""]
+    if "printed" in ce:
+        parts.append(f"printed {_value_tex(ce['printed'])}")
+    if "derived" in ce:
+        parts.append(f"derived {_value_tex(ce['derived'])}")
+    text = parts[0] + " " + ", ".join(parts[1:]) if parts[0] else ", ".join(parts[1:])
+    decided = f" (decided {escape(str(ce['decided']))})" if ce.get("decided") else ""
+    return f"\\par\\emph{{Counterexample}} {text}{decided}.\n\n"
+
+
+#: a page break before a claim rather than inside its first lines (stretch that cancels when no break is taken)
+_KEEP_TOGETHER = "\\par\\vspace{0pt plus 6\\baselineskip}\\penalty-100\\vspace{0pt plus -6\\baselineskip}\n"
+
+
+def _claim_block(rec: Any) -> str:
+    marks = _marks(rec)
+    derived = display(rec.derived, marks) if rec.derived is not None else "\\ (nothing derived)\n"
     return (
-        f"\\item[{escape(rec.label)}] {escape(rec.title)} --- {_STATUS_MARK[rec.status]} "
+        _KEEP_TOGETHER + f"\\item[{escape(rec.label)}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
         f"\\emph{{({escape(rec.method)})}}\n"
-        + ("\\\\ \\emph{Paper:}" + _fit(paper) if paper else "")
-        + "\\emph{Derived:}"
-        + _fit(tex)
+        + (f"\\\\ {{\\small {text_tex(rec.note)}}}\n" if rec.note else "")
+        + (f"\\\\ {{\\small \\emph{{Correction:}} {text_tex(rec.correction)}}}\n" if rec.correction else "")
+        + "\\par\\nopagebreak"
+        + (_side_by_side(rec, marks) or _printed_block(rec, marks) + "\\emph{Derived:}\n" + derived)
+        + _counterexample(rec)
     )
 
 
+#: claims typeset as tables of their own (Tables I, II by label, the product tables by id), not among the equations
+_IN_TABLES = ("Table I", "Table II", "(12)", "(13)", "(17)", "E table")
+
+
+def _places(records: Sequence[Any]) -> list[int | None]:
+    """The equation number under which each claim is typeset: its own; for "(7)-(8) bases" and the like the
+    first number of its label; for an unnumbered claim ("Sec. II properties") that of the claim before it."""
+    out: list[int | None] = []
+    last = None
+    for r in records:
+        n = _eq_number(r.label)
+        if n is None and (m := re.match(r"\((\d+)\)", r.label)):
+            n = int(m.group(1))
+        tabled = r.label in _IN_TABLES or r.id in _IN_TABLES
+        if n is None and not tabled:
+            n = last
+        out.append(None if tabled else n)
+        last = n if n is not None else last
+    return out
+
+
 def _group(records: Sequence[Any], lo: int, hi: int) -> str:
-    chosen = [r for r in records if (n := _eq_number(r.label)) is not None and lo <= n <= hi]
+    starts = sorted(a for a, _ in _GROUPS.values())
+    after = next((a for a in starts if a > lo), None)  # a claim between two groups goes with the earlier one
+    chosen = [
+        r for r, n in zip(records, _places(records)) if n is not None and lo <= n and (after is None or n < after)
+    ]
     body = "\n".join(_claim_block(r) for r in chosen)
     return (
         _header(f"Equations ({lo})-({hi}), as derived")
@@ -365,21 +1008,22 @@ def _errata(records: Sequence[Any]) -> str:
     for r in records:
         if r.status != "erratum":
             continue
-        printed = derived_latex(r.printed) if r.printed is not None else None
-        printed_tex = printed if printed and len(printed) < 4000 else None
-        derived = r.derived_latex if len(r.derived_latex) < 4000 else None
+        marks = _marks(r)
+        printed = _printed_block(r, marks) or "\\emph{Printed:} see the paper.\n"
         items.append(
-            f"\\item[{escape(r.label)}] {escape(r.title)}.\\\\\n"
-            f"\\emph{{Correction:}} {escape(r.correction)}\\\\\n"
-            + ("Printed:" + _fit(printed_tex) if printed_tex else "Printed: see the paper.\\\\\n")
-            + ("Derived:" + _fit(derived) if derived else "")
+            _KEEP_TOGETHER + f"\\item[{escape(r.label)}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
+            f"\\emph{{Correction:}} {text_tex(r.correction)}\n\\par\\nopagebreak"
+            + (
+                _side_by_side(r, marks)
+                or printed + "\\emph{Derived:}\n" + (display(r.derived, marks) if r.derived is not None else "")
+            )
+            + _counterexample(r)
         )
     return (
         _header("Errata: printed beside derived")
-        + "\\section*{Errata}\nEach entry: the printed form (as transcribed from the paper and read), the derived "
-        "form, and the correction. The derivation decides.\n\\begin{description}\n"
-        + "\n".join(items)
-        + "\n\\end{description}\n"
+        + "\\section*{Errata}\nEach entry: the correction, the printed form (as transcribed from the paper and read) "
+        "and the derived form; $\\differs{\\text{highlighted}}$ entries are those where the two differ. "
+        "The derivation decides.\n\\begin{description}\n" + "\n".join(items) + "\n\\end{description}\n"
     )
 
 
@@ -432,15 +1076,75 @@ def document(paper: str) -> str:
             inputs.append(f"\\input{{{name}}}")
     return (
         "% generated by build_paper_tables.py; do not edit\n"
+        "\\ifdefined\\pdftrailerid\\pdftrailerid{}\\pdfinfoomitdate=1\\pdfsuppressptexinfo=-1\\fi\n"
         "\\documentclass[10pt]{article}\n"
+        "\\usepackage[T1]{fontenc}\n\\usepackage{lmodern}\n"
         "\\usepackage[margin=2cm]{geometry}\n"
-        "\\usepackage{amsmath,amssymb,booktabs,graphicx,pdflscape}\n"
+        "\\usepackage{amsmath,amssymb,booktabs,graphicx,pdflscape,xcolor}\n"
+        "\\newcommand{\\differs}[1]{\\mathpalette\\differsbox{#1}}\n"
+        "\\newcommand{\\differsbox}[2]{\\colorbox{yellow!60}{$#1#2$}}\n"
         "\\setcounter{MaxMatrixCols}{20}\n"
+        "\\clubpenalty=10000\n\\widowpenalty=10000\n"
         "\\allowdisplaybreaks\n"
-        f"\\title{{Tables and identities of {escape(paper)}, re-derived}}\n"
+        f"\\title{{Tables and identities of {_prose(paper)}, re-derived}}\n"
         "\\author{generated by the \\texttt{derivations} toolkit}\n\\date{}\n"
         "\\begin{document}\n\\maketitle\n"
         "Every table and identity below is typeset from its exact derivation (sympy); the status of each claim "
-        "(verified, definition, erratum) comes from an exact proof. Errata are listed at the end with the printed "
-        "form beside the derived one.\n\n" + "\n".join(inputs) + "\n\\end{document}\n"
+        "(verified, definition, erratum) comes from an exact proof. Each claim shows its note (what was checked, and "
+        "what its symbols mean), the printed form and the derived one; long matrices are listed entry by entry, long "
+        "sums set over several lines. Errata are listed at the end with the entries that differ highlighted.\n\n"
+        + "\n".join(inputs)
+        + "\n\\end{document}\n"
     )
+
+
+def latex_errors(log: str) -> str:
+    """The error lines of a pdflatex log: each line starting with "!" and the lines up to its "l.NN" line."""
+    lines = log.splitlines()
+    out: list[str] = []
+    for k, line in enumerate(lines):
+        if line.startswith("!"):
+            out.append(line)
+            for follow in lines[k + 1 : k + 6]:
+                out.append(follow)
+                if follow.startswith("l."):
+                    break
+    return "\n".join(out) or "\n".join(lines[-25:])
+
+
+def compile_pdf(folder: Path, *, keep_log: Path | None = None, source: str = "paper_tables.tex") -> str | None:
+    """Run pdflatex twice on ``folder/source``; a reproducible PDF (no date, no ID: SOURCE_DATE_EPOCH,
+    ``\\pdftrailerid{}``, ``\\pdfinfoomitdate``).  Returns a notice when pdflatex is not installed, else None.
+
+    On a LaTeX error raises RuntimeError with the log's error lines; the whole log is copied to ``keep_log``.
+    On success the auxiliary files and a stale ``keep_log`` are removed.
+    """
+    exe = shutil.which("pdflatex")
+    if exe is None:
+        return "pdflatex not found: paper_tables.pdf not written (install texlive-latex-base/-recommended)"
+    env = {**os.environ, "SOURCE_DATE_EPOCH": os.environ.get("SOURCE_DATE_EPOCH", "0"), "FORCE_SOURCE_DATE": "1"}
+    stem = Path(source).stem
+    for _ in range(2):
+        proc = subprocess.run(
+            [exe, "-interaction=nonstopmode", "-halt-on-error", source],
+            cwd=folder,
+            capture_output=True,
+            text=True,
+            errors="replace",
+            timeout=300,
+            env=env,
+        )
+        if proc.returncode != 0:
+            log = folder / f"{stem}.log"
+            text = log.read_text(errors="replace") if log.is_file() else proc.stdout
+            kept = ""
+            if keep_log is not None:
+                keep_log.parent.mkdir(parents=True, exist_ok=True)
+                keep_log.write_text(text)
+                kept = f"\nthe full log is kept in {keep_log}"
+            raise RuntimeError(f"pdflatex failed on {source}:\n{latex_errors(text)}{kept}")
+    for junk in (".aux", ".log", ".out"):
+        (folder / f"{stem}{junk}").unlink(missing_ok=True)
+    if keep_log is not None:
+        keep_log.unlink(missing_ok=True)
+    return None

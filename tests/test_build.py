@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import hashlib
 import os
+import re
 import shutil
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+import sympy
 
 from derivations import build
 from derivations.build import main, render
@@ -39,13 +41,36 @@ def test_report_has_the_promised_shape(files, records):
     import json
 
     report = json.loads(files["report.json"])
-    assert set(report) == {"paper", "manuscript", "generated_by", "claims", "summary"}
+    assert set(report) == {"paper", "manuscript", "generated_by", "versions", "source_commit", "claims", "summary"}
+    assert set(report["versions"]) == {"python", "sympy", "derivations"}
+    assert report["versions"]["sympy"] == sympy.__version__
+    assert re.fullmatch(r"[0-9a-f]{40}|unknown", report["source_commit"])
     assert len(report["claims"]) == len(records)
     for c in report["claims"]:
         assert set(REPORT_FIELDS) <= set(c)
         assert c["status"] in ("verified", "erratum", "definition", "failed")
+        assert (c["printed_latex"] is None) == bool(c["no_printed_form"]), c["id"]
+        assert c["derived_srepr"] is not None, c["id"]
     s = report["summary"]
     assert s["failed"] == 0 and s["verified"] + s["erratum"] + s["definition"] == len(records)
+
+
+def test_report_srepr_rebuilds_the_sympy_objects(files, records):
+    """report.json's srepr fields evaluate (in sympy's namespace) to the very printed and derived objects."""
+    import json
+
+    by_id = {c["id"]: c for c in json.loads(files["report.json"])["claims"]}
+    namespace = vars(sympy)
+    checked = 0
+    for rec in records.values():
+        for side in ("printed", "derived"):
+            obj, text = getattr(rec, side), by_id[rec.id][f"{side}_srepr"]
+            if obj is None:
+                assert text is None
+            elif isinstance(obj, (sympy.Basic, sympy.MatrixBase)):
+                assert eval(text, namespace) == obj, (rec.id, side)  # noqa: S307 - sympy's own srepr
+                checked += 1
+    assert checked > 100
 
 
 def test_tex_holds_no_times(files):

@@ -1,0 +1,196 @@
+"""What readers see in the PDF: prose with real mathematics, displays that fit the page, errata marked, and a
+reproducible PDF whose failures keep their log."""
+
+from __future__ import annotations
+
+import re
+import shutil
+import subprocess
+from pathlib import Path
+
+import pytest
+import sympy as sp
+
+from derivations import build
+from derivations.build import main, render
+from derivations.claims import Record
+from derivations.latex import LINE_WIDTH, _counterexample, _width, compile_pdf, differing, display, fragments, text_tex
+
+ROOT = Path(__file__).resolve().parents[1]
+GOLDEN = ROOT / "tests" / "golden"
+
+
+@pytest.fixture(scope="module")
+def frags(records):
+    return fragments(list(records.values()))
+
+
+# ----------------------------------------------------------------------------- prose and mathematics
+
+
+@pytest.mark.parametrize(
+    ("text", "math"),
+    [
+        ("(1) = R^L R^R", r"$(1) = \mathbf{R}^{L} \mathbf{R}^{R}$"),
+        ("alpha_1 = alpha_2 is left", r"$\alpha_{1} = \alpha_{2}$ is left"),
+        ("entry 1 - 2p_1^2 - 2p_2^2", r"entry $1 - 2p_{1}^{2} - 2p_{2}^{2}$"),
+        ("(-13, -4, 17)/(3 sqrt(3))", r"$(-13, -4, 17)/(3 \sqrt{3})$"),
+        ("r_{j-1} = w_ij / l_{i-1}", r"$r_{j-1} = w_{ij} / l_{i-1}$"),
+        ("(I t; 0 1) <-> (I eps t; 1)", r"$(\mathbf{I} t; 0 1) \leftrightarrow (\mathbf{I} \varepsilon t; 1)$"),
+        ("The map F: (R t) -> (R eps t)", r"The map $F$: $(\mathbf{R} t) \to (\mathbf{R} \varepsilon t)$"),
+        ("modulo |n| = 1 and", r"modulo $\lvert n\rvert = 1$ and"),
+        ("theta_hat = theta + eps d", r"$\hat{\theta} = \theta + \varepsilon d$"),
+    ],
+)
+def test_plain_text_mathematics_is_typeset_as_math(text: str, math: str) -> None:
+    assert text_tex(text) == math
+
+
+def test_prose_stays_prose_and_is_escaped() -> None:
+    assert text_tex("A 4D rotation in its two invariant planes") == "A 4D rotation in its two invariant planes"
+    assert text_tex("Table I, the core's matrix: 50% & more") == r"Table I, the core's matrix: 50\% \& more"
+    assert text_tex('F. Thomas, "Approaching"') == "F. Thomas, ``Approaching''"
+
+
+def test_dollar_markup_is_math_and_the_rest_prose() -> None:
+    assert text_tex(r"the $\mathbf{R}^L$ factor_1 & co") == r"the $\mathbf{R}^L$ factor\_1 \& co"
+
+
+def test_no_title_note_or_correction_leaves_escaped_ascii_math(frags) -> None:
+    for name, tex in frags.items():
+        for bad in (r"\textasciicircum", "sqrt(", "alpha\\_", "->", "<->", "R^L R^R"):
+            assert bad not in tex, (name, bad)
+
+
+# ----------------------------------------------------------------------------- displays
+
+
+def test_no_claim_is_shrunk_or_left_out(frags, records) -> None:
+    body = "".join(frags.values())
+    assert r"\resizebox" not in "".join(v for k, v in frags.items() if not k.startswith("table_"))
+    assert "see report.json" not in body
+    for rec in records.values():
+        if rec.note and not rec.id.startswith(("Table", "K")):
+            assert text_tex(rec.note) in body, rec.id
+
+
+def test_every_display_line_fits_the_page(frags) -> None:
+    """Each line of each claim's display is within the line width (as estimated; the PDF test measures)."""
+    for name, tex in frags.items():
+        if not name.startswith(("eq_", "errata")):
+            continue
+        for block in re.findall(r"\\begin\{align\*\}(.*?)\\end\{align\*\}", tex, re.S):
+            for line in block.split(r"\\" + "\n"):
+                for part in line.split(r" \\ &\quad "):
+                    assert _width(part) <= LINE_WIDTH + 16, (name, part[:120])
+
+
+def test_a_long_matrix_is_listed_entry_by_entry_with_its_sums_broken() -> None:
+    a, b = sp.symbols("a b")
+    m = sp.Matrix(4, 4, lambda i, j: sp.expand((a + b + i + j + 1) ** 9) if i == j else 0)
+    tex = display(m)
+    assert r"(1,1)\colon" in tex and r"(4,4)\colon" in tex and "the other 12 entries" in tex
+    short = display(sp.Matrix([[a, 0], [0, b]]))
+    assert short == "\\begin{align*}\n&\\begin{pmatrix}a & 0\\\\0 & b\\end{pmatrix}\n\\end{align*}\n"
+    assert tex.count(r"\\ &\quad") >= 4  # each long diagonal entry is set over several lines
+
+
+def test_differing_is_exact_and_entrywise() -> None:
+    t = sp.Symbol("t")
+    assert differing(sp.Matrix([[1, 2 * t / (t**2 + 1)]]), sp.Matrix([[1, -2 * t / (1 + t**2)]])) == {(0, 1)}
+    assert differing(sp.Matrix([[sp.sqrt(2) / 2]]), sp.Matrix([[1 / sp.sqrt(2)]])) == set()
+    assert differing([1, (t + 1) ** 2], [1, t**2 + 2 * t + 1]) == [False, False]
+    assert differing(sp.Matrix([[1, 2]]), sp.Matrix([[1], [2]])) is None
+
+
+def test_errata_highlight_the_entries_that_differ(frags, records) -> None:
+    errata = frags["errata.tex"]
+    assert "Printed" in errata and "Paper:" not in "".join(frags.values())
+    items = errata.split(r"\item[")[1:]
+    shown = [r for r in records.values() if r.status == "erratum"]
+    assert len(items) == len(shown)
+    for rec, item in zip(shown, items):
+        marks = differing(rec.printed, rec.derived) if rec.printed is not None else None
+        if marks is not None:
+            assert r"\differs{" in item, rec.id
+    r_y = frags["table_I.tex"]
+    assert "Erratum cells" in r_y and r"\mathbf{R}_{y}" in r_y and r"\differs{" in r_y
+    assert "No cell is an erratum" in frags["table_II.tex"]
+
+
+def test_each_erratum_shows_its_counterexample(frags, records) -> None:
+    errata = frags["errata.tex"]
+    for rec in records.values():
+        if rec.status == "erratum" and rec.counterexample:
+            assert errata.count(r"\emph{Counterexample}") >= 1
+    det = next(r for r in records.values() if r.id == "det (50)")
+    assert det.counterexample["point"] == {"delta": "3/4"}
+    assert r"\emph{Counterexample} with $\delta = 3/4$: printed $- \frac{71}{9}$, derived $\frac{1193}{9}$" in errata
+    copy = Record(**{**det.__dict__})
+    copy.counterexample = None
+    assert _counterexample(copy) == ""
+
+
+# ----------------------------------------------------------------------------- the PDF
+
+
+def _pdflatex_or_skip() -> None:
+    if shutil.which("pdflatex") is None:
+        pytest.skip("pdflatex not on PATH (CI installs texlive-latex-base and texlive-latex-recommended)")
+
+
+def _golden_copy(folder: Path) -> Path:
+    folder.mkdir()
+    for f in GOLDEN.glob("*.tex"):
+        shutil.copy(f, folder / f.name)
+    return folder
+
+
+def test_two_builds_give_the_same_pdf_bytes(tmp_path, monkeypatch) -> None:
+    _pdflatex_or_skip()
+    monkeypatch.delenv("SOURCE_DATE_EPOCH", raising=False)
+    first, second = _golden_copy(tmp_path / "a"), _golden_copy(tmp_path / "b")
+    assert compile_pdf(first) is None
+    monkeypatch.setenv("SOURCE_DATE_EPOCH", "1700000000")  # a different clock changes nothing either
+    assert compile_pdf(second) is None
+    a, b = (first / "paper_tables.pdf").read_bytes(), (second / "paper_tables.pdf").read_bytes()
+    assert a == b
+    assert b"/CreationDate" not in a and b"/ID" not in a
+    assert sorted(p.name for p in first.iterdir() if not p.name.endswith(".tex")) == ["paper_tables.pdf"]
+
+
+def test_the_pdf_has_no_overfull_lines(tmp_path) -> None:
+    """Every display fits the page: pdflatex reports no box more than 10 pt too wide."""
+    _pdflatex_or_skip()
+    folder = _golden_copy(tmp_path / "c")
+    proc = subprocess.run(
+        ["pdflatex", "-interaction=nonstopmode", "-halt-on-error", "paper_tables.tex"],
+        cwd=folder,
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stdout[-2000:]
+    log = (folder / "paper_tables.log").read_text(errors="replace")
+    wide = [float(x) for x in re.findall(r"Overfull \\hbox \(([\d.]+)pt too wide\)", log)]
+    assert all(w < 10 for w in wide), wide
+
+
+def test_a_latex_error_keeps_the_log_and_prints_the_error(tmp_path, records, monkeypatch, capsys) -> None:
+    _pdflatex_or_skip()
+    out = tmp_path / "out"
+    monkeypatch.setattr(build, "verify_all", lambda *a, **k: [Record(**{**r.__dict__}) for r in records.values()])
+    real = build.fragments
+    monkeypatch.setattr(build, "fragments", lambda recs: {**real(recs), "errata.tex": "\\undefinedcommand\n"})
+    assert main(["--out", str(out), "--quiet"]) == 1
+    err = capsys.readouterr().err
+    assert "! Undefined control sequence." in err and "l.1 \\undefinedcommand" in err
+    assert "Undefined control sequence" in (out / "paper_tables.log").read_text()
+    assert f"kept in {out / 'paper_tables.log'}" in err
+    assert not (out / "table_I.tex").exists()
+
+
+def test_render_is_deterministic(records) -> None:
+    a = render(list(records.values()), total_seconds=0.0)
+    b = render(list(records.values()), total_seconds=0.0)
+    assert {k: v for k, v in a.items() if k.endswith(".tex")} == {k: v for k, v in b.items() if k.endswith(".tex")}
