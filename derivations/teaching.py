@@ -11,7 +11,10 @@ Nothing here derives anything: it shows records of :mod:`derivations.claims`.
 
 from __future__ import annotations
 
+import functools
 import re
+from collections.abc import Callable
+from typing import Any
 
 import sympy as sp
 
@@ -37,6 +40,7 @@ __all__ = [
     "quaternion_tex",
     "section_summary",
     "not_answered",
+    "exercise",
 ]
 
 
@@ -205,3 +209,29 @@ def not_answered(answer):
         display(Markdown("✎ *Not answered yet: replace the `...` in the cell above, run it, then run this cell.*"))
         return True
     return False
+
+
+#: what a reader's answer can raise when it has the wrong shape or type ("abc" for a number, 3 entries for 4)
+ANSWER_ERRORS = (TypeError, ValueError, IndexError, KeyError, AttributeError, ArithmeticError, sp.SympifyError)
+
+
+def exercise(check: Callable[..., Any]) -> Callable[..., Any]:
+    """A notebook exercise's check that answers every input: an answer it cannot read is "not yet", with the reason.
+
+    >>> @exercise
+    ... def check(n, quiet=False):
+    ...     return [1, 2, 3][n] == 2
+    >>> check(1, quiet=True), check(7, quiet=True), check("x", quiet=True)
+    (True, False, False)
+    """
+
+    @functools.wraps(check)
+    def run(*answers: Any, quiet: bool = False) -> Any:
+        try:
+            return check(*answers, quiet=quiet)
+        except ANSWER_ERRORS as exc:
+            if not quiet:
+                verdict(False, bad=f"✗ That answer cannot be read here ({type(exc).__name__}: {esc(str(exc))}).")
+            return False
+
+    return run

@@ -69,12 +69,37 @@ def _kernel_or_skip() -> None:
         pytest.skip("no python3 Jupyter kernel installed")
 
 
-def _execute(path: Path) -> tuple[float, Any]:
-    """Run one notebook in a fresh kernel from the notebooks folder; (wall time in seconds, executed notebook)."""
+#: answers of the wrong shape or type a reader may type into any exercise
+ODD_ANSWERS = ("nonsense", 7, -1.5, (1, 2), (1, 2, 3, 4, 5), ("a", "b", "c", "d"), [])
+
+#: appended to every notebook run: each exercise's check answers every odd input with a verdict, never a traceback
+PROBE = f"""
+import inspect as _inspect
+_checks = {{n: f for n, f in dict(globals()).items() if n.startswith("check_exercise_") and callable(f)}}
+for _name, _check in sorted(_checks.items()):
+    _arity = len([p for p in _inspect.signature(_check).parameters.values() if p.name != "quiet"])
+    for _odd in {ODD_ANSWERS!r}:
+        _got = _check(*([_odd] * _arity), quiet=True)
+        assert _got in (True, False), (_name, _odd, _got)
+print("probed:", sorted(_checks))
+"""
+
+
+def _execute(path: Path, replace: dict[str, str] | None = None) -> tuple[float, Any]:
+    """Run one notebook in a fresh kernel from the notebooks folder; (wall time in seconds, executed notebook).
+
+    ``replace`` maps a cell tag to new source for the cells so tagged (another input for an exercise); the
+    probe cell (``PROBE``) is appended.
+    """
     import nbformat
     from nbclient import NotebookClient
 
     nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        for tag, source in (replace or {}).items():
+            if tag in cell.metadata.get("tags", []):
+                cell.source = source
+    nb.cells.append(nbformat.v4.new_code_cell(PROBE))
     client = NotebookClient(
         nb,
         timeout=CELL_TIMEOUT,
@@ -132,3 +157,56 @@ def test_rendered_page(path: Path, executions: dict[Path, Future[tuple[float, An
     assert "def paper_tex" not in html, "the hide-input helper cell is shown"
     has_figure = any("image/png" in o.get("data", {}) for c in nb.cells if c.cell_type == "code" for o in c.outputs)
     assert not has_figure or "data:image/png;base64," in html
+
+
+def test_every_notebook_has_its_exercises_probed(executions: dict[Path, Future[tuple[float, Any]]]) -> None:
+    """The probe ran in each notebook with exercises and found their checks (so the odd answers were tried)."""
+    found = {}
+    for path, future in executions.items():
+        _, nb = future.result()
+        out = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream")
+        found[path.stem] = out.count("check_exercise_")
+    assert found.pop("00_index") == 0
+    assert all(n >= 2 for n in found.values()), found
+
+
+#: other matrices for notebook 07's "choose your matrix" cell: its two commented suggestions and a dual one of ours
+OTHER_MATRICES = {
+    "3d-rotation": "S = rotation_about_axis((0, 0, 1), sp.pi / 3)",
+    "rigid-motion": "S = rotation4d_from_homogeneous(translation((1, 2, 3)) * rotation_x(sp.pi / 2))",
+    "isoclinic-no-r0": (
+        "S = left_isoclinic((0, sp.Rational(3, 5), 0, sp.Rational(4, 5)))"
+        " * right_isoclinic((0, 0, sp.Rational(5, 13), sp.Rational(12, 13)))"
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(OTHER_MATRICES))
+def test_notebook_07_works_for_other_matrices(name: str) -> None:
+    """Every step, exercise and solution of the appendix notebook holds for a matrix other than the default."""
+    _kernel_or_skip()
+    path = NOTEBOOK_DIR / "07_appendix_cayley.ipynb"
+    imports = (
+        "from derivations.motions import rotation4d_from_homogeneous, rotation_about_axis, rotation_x, translation\n"
+    )
+    saved = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([saved] if saved else []))
+    try:
+        _, nb = _execute(path, replace={"choose-matrix": imports + OTHER_MATRICES[name] + "\nS = sp.Matrix(S)\nS"})
+    finally:
+        if saved is None:
+            os.environ.pop("PYTHONPATH", None)
+        else:
+            os.environ["PYTHONPATH"] = saved
+    chosen = next(c for c in nb.cells if "choose-matrix" in c.metadata.get("tags", []))
+    assert OTHER_MATRICES[name] in chosen.source
+
+
+def test_notebook_07_suggestions_are_the_ones_tested() -> None:
+    """The commented suggestions of the "choose your matrix" cell are among OTHER_MATRICES (so each is run)."""
+    nb = json.loads((NOTEBOOK_DIR / "07_appendix_cayley.ipynb").read_text(encoding="utf-8"))
+    cell = next(c for c in nb["cells"] if "choose-matrix" in c["metadata"].get("tags", []))
+    suggestions = re.findall(r"^#\s*\d\.[^:\n]*:[ \t]*(S = .*)$", "".join(cell["source"]), re.M)
+    assert len(suggestions) == 2
+    for sug in suggestions:
+        assert sug.strip() in OTHER_MATRICES.values(), sug
