@@ -36,6 +36,7 @@ __all__ = [
     "matrix_latex",
     "escape",
     "text_tex",
+    "text_segments",
     "ascii_math",
     "display",
     "differing",
@@ -323,21 +324,14 @@ def _balanced(toks: list[tuple[str, str]]) -> bool:
     return depth == 0
 
 
-def text_tex(text: str) -> str:
-    """A title, note or correction as LaTeX: ``$...$`` segments are math, the rest prose.
-
-    Text without ``$`` is the toolkit's plain text: runs of tokens that are mathematics
-    (``alpha_1 = alpha_2``, ``R^L R^R``, ``sqrt(3)``) are typeset by :func:`ascii_math`.
-
-    >>> text_tex("the angle $\\\\theta$ of 50% rotations")
-    'the angle $\\\\theta$ of 50\\\\% rotations'
-    >>> text_tex("with alpha_1 = u + v, a unit")
-    'with $\\\\alpha_{1} = u + v$, a unit'
-    """
+def text_segments(text: str) -> list[tuple[bool, str]]:
+    """A title, note or correction cut into (is_math, text) segments: ``$...$`` are math, the rest prose; text
+    without ``$`` is the toolkit's plain text, in which runs of mathematics (``alpha_1 = alpha_2``, ``R^L R^R``,
+    ``sqrt(3)``) are found and converted by :func:`ascii_math`."""
     text = re.sub(r'"([^"]*)"', r"``\1''", text)
     parts = text.split("$")
     if len(parts) > 1 and len(parts) % 2 == 1:
-        return "".join(_prose(p) if k % 2 == 0 else f"${p}$" for k, p in enumerate(parts))
+        return [(k % 2 == 1, p) for k, p in enumerate(parts) if p]
     toks = [(m.lastgroup, m.group()) for m in _TOKEN.finditer(text.replace("**", "^"))]
     kinds = []
     for k, (kind, tok) in enumerate(toks):
@@ -350,10 +344,11 @@ def text_tex(text: str) -> str:
             kinds.append("prose" if _is_prose_word(tok, nxt_kind) else "ident")
         else:
             kinds.append(kind)
-    out, i = [], 0
+    out: list[tuple[bool, str]] = []
+    i = 0
     while i < len(toks):
         if kinds[i] == "prose" or kinds[i] == "other":
-            out.append(_prose(toks[i][1]))
+            out.append((False, toks[i][1]))
             i += 1
             continue
         j, depth = i, 0
@@ -363,7 +358,7 @@ def text_tex(text: str) -> str:
                 break
             j += 1
         if j == i:  # an unmatched ")" or a ";" between prose
-            out.append(_prose(toks[i][1]))
+            out.append((False, toks[i][1]))
             i += 1
             continue
         lo, hi = i, j  # trim spaces, punctuation and unmatched brackets at both ends
@@ -399,13 +394,27 @@ def text_tex(text: str) -> str:
         ) or (idents and any(t in ("=", "->", "<->", "!=", "+-") for _, t in run))
         strong = strong or sum(1 for t in idents if t == "x") and len(idents) >= 3
         if run and strong and _balanced(run) and not (len(idents) == 1 and idents[0] in _ARTICLES):
-            out.append(_prose("".join(t for _, t in toks[i:lo])))
-            out.append("$" + _math_tokens(run) + "$")
-            out.append(_prose("".join(t for _, t in toks[hi:j])))
+            out.append((False, "".join(t for _, t in toks[i:lo])))
+            out.append((True, _math_tokens(run)))
+            out.append((False, "".join(t for _, t in toks[hi:j])))
         else:
-            out.append(_prose("".join(t for _, t in toks[i:j])))
+            out.append((False, "".join(t for _, t in toks[i:j])))
         i = j
-    return "".join(out)
+    return [(m, x) for m, x in out if x]
+
+
+def text_tex(text: str) -> str:
+    """A title, note or correction as LaTeX: ``$...$`` segments are math, the rest prose.
+
+    Text without ``$`` is the toolkit's plain text: runs of tokens that are mathematics
+    (``alpha_1 = alpha_2``, ``R^L R^R``, ``sqrt(3)``) are typeset by :func:`ascii_math`.
+
+    >>> text_tex("the angle $\\\\theta$ of 50% rotations")
+    'the angle $\\\\theta$ of 50\\\\% rotations'
+    >>> text_tex("with alpha_1 = u + v, a unit")
+    'with $\\\\alpha_{1} = u + v$, a unit'
+    """
+    return "".join(f"${x}$" if math else _prose(x) for math, x in text_segments(text))
 
 
 # ----------------------------------------------------------------------------- displays that fit the page

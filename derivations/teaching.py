@@ -20,7 +20,7 @@ import sympy as sp
 
 from .algebra import basis_by_name, left_coefficients, right_coefficients
 from .claims import registry, run_claim, verify
-from .latex import derived_latex
+from .latex import derived_latex, text_segments
 from .transcription import pieces
 
 __all__ = [
@@ -28,6 +28,7 @@ __all__ = [
     "setup",
     "paper_tex",
     "esc",
+    "md_text",
     "unit_tex",
     "unit_of",
     "product_table",
@@ -95,6 +96,17 @@ def esc(text):
     return text.replace("<", "&lt;").replace(">", "&gt;")
 
 
+def md_text(text: str) -> str:
+    """A title, note or correction as Markdown: its mathematics as $...$ (MathJax), the rest escaped plain text.
+
+    >>> md_text("R^L R^R for all alpha_1 [see (3)]")
+    '$\\\\mathbf{R}^{L} \\\\mathbf{R}^{R}$ for all $\\\\alpha_{1}$ \\\\[see (3)\\\\]'
+    """
+    return "".join(
+        f"${x}$" if math else esc(x).replace("``", "\u201c").replace("''", "\u201d") for math, x in text_segments(text)
+    )
+
+
 def unit_tex(name: str) -> str:
     """'A1' -> \\mathbf{A}_1, 'I' -> \\mathbf{I}, '0' -> \\mathbf{0}."""
     return rf"\mathbf{{{name}}}" if len(name) == 1 else rf"\mathbf{{{name[0]}}}_{{{name[1:]}}}"
@@ -131,7 +143,7 @@ def show_record(rec, derived=True):
     Markdown, Math, display = _display()
     display(
         Markdown(
-            f"**{esc(rec.label)}**: {esc(rec.title)}  \n{text} "
+            f"**{esc(rec.label)}**: {md_text(rec.title)}  \n{text} "
             f"(proof method `{rec.method}`, {1000 * rec.seconds:.0f} ms)"
         )
     )
@@ -147,11 +159,14 @@ def show_record(rec, derived=True):
     if rec.status == "erratum":
         details = rec.note.replace(f" [{rec.residual}]", "").replace(f"[{rec.residual}]", "").strip()
         display(
-            Markdown(f"> **Erratum.** {esc(rec.correction)}" + (f"  \n> *Details:* {esc(details)}" if details else ""))
+            Markdown(
+                f"> **Erratum.** {md_text(rec.correction)}"
+                + (f"  \n> *Details:* {md_text(details)}" if details else "")
+            )
         )
     elif rec.note:
         note = rec.note[len("checked: ") :] if rec.note.startswith("checked: ") else rec.note
-        display(Markdown(f"*What was checked:* {esc(note)}"))
+        display(Markdown(f"*What was checked:* {md_text(note)}"))
     return rec
 
 
@@ -199,7 +214,7 @@ def section_summary(section):
     for c in registry():
         if c.section == section:
             rec = run_claim(c)
-            rows.append(f"| {esc(rec.label)} | {esc(rec.title)} | {rec.status} | `{rec.method}` |")
+            rows.append(f"| {esc(rec.label)} | {md_text(rec.title)} | {rec.status} | `{rec.method}` |")
     display(Markdown("\n".join(rows)))
 
 

@@ -10,11 +10,16 @@ Skipped, with the reason, when nbclient or the ``python3`` kernel is not install
 
 from __future__ import annotations
 
+import copy
+import html.parser
 import importlib.util
 import json
 import os
 import re
+import shutil
+import subprocess
 import time
+import urllib.parse
 from collections.abc import Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
@@ -210,3 +215,109 @@ def test_notebook_07_suggestions_are_the_ones_tested() -> None:
     assert len(suggestions) == 2
     for sug in suggestions:
         assert sug.strip() in OTHER_MATRICES.values(), sug
+
+
+# ----------------------------------------------------------------------------- the offline site in a browser
+
+
+class _Page(html.parser.HTMLParser):
+    """What the test reads of a page's DOM: links, ids, classes, and the text outside scripts, styles and code."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.links: list[str] = []
+        self.ids: set[str] = set()
+        self.classes: list[str] = []
+        self.text: list[str] = []
+        self.imgs: list[dict[str, str | None]] = []
+        self._skip = 0
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        self.classes.extend((a.get("class") or "").split())
+        for key in ("href", "src"):
+            if a.get(key) and not a[key].startswith("data:"):
+                self.links.append(a[key])
+        if tag == "img":
+            self.imgs.append(a)
+        if tag in ("script", "style", "pre", "code"):  # not what a reader sees as typeset text
+            self._skip += 1
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag in ("script", "style", "pre", "code"):
+            self._skip -= 1
+
+    def handle_data(self, data: str) -> None:
+        if not self._skip:
+            self.text.append(data)
+
+
+def _dom(browser: str, page: Path) -> _Page:
+    """The page's DOM after its scripts ran (MathJax included), from headless Chromium."""
+    proc = subprocess.run(
+        [
+            browser,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--virtual-time-budget=60000",
+            "--dump-dom",
+            page.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    parsed = _Page()
+    parsed.feed(proc.stdout)
+    return parsed
+
+
+def test_offline_site_renders_its_formulas_and_every_link_resolves(
+    tmp_path: Path, executions: dict[Path, Future[tuple[float, Any]]]
+) -> None:
+    """tools/render_notebooks.py's site, opened in headless Chromium with no network: MathJax (from the folder)
+    typesets every formula of the index and of a notebook, and every link, script and anchor resolves."""
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        pytest.skip("chromium not on PATH (CI installs Debian's chromium)")
+    tool = _render_tool()
+    try:
+        mathjax = tool.find_mathjax()
+    except FileNotFoundError as exc:
+        pytest.skip(str(exc))
+    executed = []
+    for path in NOTEBOOKS:
+        _, nb = executions[path].result()
+        nb = copy.deepcopy(nb)
+        nb.cells = nb.cells[:-1]  # the probe cell added by the tests
+        executed.append((path, nb))
+    site = tmp_path / "site"
+    assert tool.write_site(site, executed, mathjax) == 0
+    assert (site / "paper" / "report.json").is_file()
+    for name in ("index.html", "07_appendix_cayley.html"):
+        page = _dom(browser, site / name)
+        text = "".join(page.text)
+        assert "mjx-chtml" in page.classes, f"{name}: MathJax typeset nothing"
+        assert "mjx-merror" not in page.classes and "MathJax_Error" not in page.classes, f"{name}: a MathJax error"
+        assert "Math Processing Error" not in text
+        for raw in ("$$", "\\begin{", "\\mathbf"):
+            assert raw not in text, f"{name}: raw TeX {raw!r} left in the page"
+        for link in page.links:
+            assert not re.match(r"[a-z]+://", link), f"{name}: {link} needs the network"
+            target, _, anchor = link.partition("#")
+            if target:
+                assert (site / urllib.parse.unquote(target.split("?")[0])).is_file(), f"{name}: {link} is broken"
+            elif anchor:
+                assert {anchor, urllib.parse.unquote(anchor)} & page.ids, f"{name}: anchor {link} is broken"
+        assert all(img.get("alt") for img in page.imgs), f"{name}: an image without alt text"
+    index = _Page()
+    index.feed((site / "index.html").read_text(encoding="utf-8"))
+    for path in NOTEBOOKS:
+        assert f"{path.stem}.html" in index.links
+    if shutil.which("pdflatex"):
+        assert "paper/paper_tables.pdf" in index.links
+    assert "paper/report.json" in index.links

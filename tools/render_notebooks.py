@@ -1,10 +1,15 @@
 """Execute the teaching notebooks and render them to HTML.
 
-Usage: python tools/render_notebooks.py [--out build/notebooks]
+Usage: python tools/render_notebooks.py [--out build/notebooks] [--site DIR]
 
 Options (all optional)::
 
     --out DIR           where the pages go (default build/notebooks, relative to the repository root)
+    --site DIR          an offline site in DIR instead: the pages, an index.html linking each of them, the PDF and
+                        report.json of build_paper_tables.py (in DIR/paper/), and MathJax copied into DIR/mathjax/
+                        from --mathjax-dir; it reads with no network (open DIR/index.html)
+    --mathjax-dir DIR   MathJax 2 to copy for --site (default: Debian's libjs-mathjax, /usr/share/javascript/mathjax,
+                        else node_modules/mathjax of the npm package "mathjax@2")
     --timeout SECONDS   per-cell timeout of the kernel (default 120)
     --mathjax-url URL   MathJax 2 script for the pages (default: nbconvert's, loaded from the web when the page is
                         opened); for offline reading point it at a local copy, e.g. Debian's libjs-mathjax:
@@ -18,6 +23,10 @@ written to ``<out>/<name>.html`` with nbconvert's ``HTMLExporter``.  Links from 
 of cells tagged ``hide-input`` (the helper cell of each notebook) is left out of the pages.  The committed
 notebooks are not modified.
 
+With ``--site`` the pages load nothing from the web: MathJax comes from the folder, nbconvert's require.js (used
+only by widgets, which these notebooks do not have) is left out, and every figure carries the ``alt`` text of its
+cell's metadata.
+
 Prints each notebook's execution time.  If a notebook fails, says which notebook and which cell, with the
 error, renders the others, and exits with status 1.
 """
@@ -25,8 +34,11 @@ error, renders the others, and exits with status 1.
 from __future__ import annotations
 
 import argparse
+import html
+import json
 import os
 import re
+import shutil
 import sys
 import time
 from pathlib import Path
@@ -84,8 +96,25 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*m")  # the colours of IPython's tracebacks
 _LINK = re.compile(r'href="(\d\d_[A-Za-z0-9_]+)\.ipynb(#[^"]*)?"')
 
 
-def to_html(nb, mathjax_url: str | None = None) -> str:  # noqa: ANN001 - an nbformat NotebookNode
-    """The notebook as one HTML page; links to sibling notebooks point at their pages, hide-input cells show no code."""
+_IMG = re.compile(r"<img (?=src=\"data:image/)")
+_REQUIRE_JS = re.compile(r'<script src="[^"]*require[^"]*\.js"></script>\s*')
+
+
+def figure_alts(nb) -> list[str]:  # noqa: ANN001 - an nbformat NotebookNode
+    """The alt text of each figure of the notebook, in page order: its cell's ``alt`` metadata."""
+    alts = []
+    for cell in nb.cells:
+        if cell.cell_type != "code":
+            continue
+        for out in cell.get("outputs", []):
+            if any(k.startswith("image/") for k in out.get("data", {})):
+                alts.append(cell.metadata.get("alt") or "a figure of this notebook (no description given)")
+    return alts
+
+
+def to_html(nb, mathjax_url: str | None = None, offline: bool = False) -> str:  # noqa: ANN001 - a NotebookNode
+    """The notebook as one HTML page; links to sibling notebooks point at their pages, hide-input cells show no code,
+    figures carry their alt text; ``offline``: no script is loaded from the web (MathJax from ``mathjax_url``)."""
     from nbconvert import HTMLExporter
     from traitlets.config import Config
 
@@ -96,7 +125,158 @@ def to_html(nb, mathjax_url: str | None = None) -> str:  # noqa: ANN001 - an nbf
     if mathjax_url:
         exporter.mathjax_url = mathjax_url
     body, _ = exporter.from_notebook_node(nb)
-    return _LINK.sub(lambda m: f'href="{m.group(1)}.html{m.group(2) or ""}"', body)
+    body = _LINK.sub(lambda m: f'href="{m.group(1)}.html{m.group(2) or ""}"', body)
+    alts = iter(figure_alts(nb))
+    body = _IMG.sub(lambda m: f'<img alt="{html.escape(next(alts, "a figure"), quote=True)}" ', body)
+    if offline:
+        body = _REQUIRE_JS.sub("", body)
+    return body
+
+
+# ----------------------------------------------------------------------------- the offline site
+
+#: where MathJax 2 may be installed: Debian's libjs-mathjax, the npm package (mathjax@2)
+MATHJAX_DIRS = (Path("/usr/share/javascript/mathjax"), ROOT / "node_modules" / "mathjax")
+#: what the pages use of MathJax 2: the combined TeX/CommonHTML configuration, its extensions and TeX fonts
+MATHJAX_PARTS = (
+    "MathJax.js",
+    "config/TeX-AMS_CHTML-full.js",
+    "config/Safe.js",
+    "extensions",
+    "jax/input/TeX",
+    "jax/element",
+    "jax/output/CommonHTML",
+    "fonts/HTML-CSS/TeX/woff",
+    "localization/en",
+)
+SITE_MATHJAX_URL = "mathjax/MathJax.js?config=TeX-AMS_CHTML-full,Safe"
+
+
+def find_mathjax(given: str | None = None) -> Path:
+    """The MathJax 2 folder to copy; FileNotFoundError saying how to install one."""
+    candidates = [Path(given)] if given else list(MATHJAX_DIRS)
+    for d in candidates:
+        if (d / "MathJax.js").is_file():
+            return d
+    raise FileNotFoundError(
+        "MathJax 2 not found in " + ", ".join(str(d) for d in candidates) + ": install Debian's libjs-mathjax "
+        "(apt-get install libjs-mathjax) or the npm package (npm install mathjax@2), or pass --mathjax-dir"
+    )
+
+
+def copy_mathjax(source: Path, site: Path) -> None:
+    """Copy the parts of MathJax the pages use into site/mathjax."""
+    target = site / "mathjax"
+    for part in MATHJAX_PARTS:
+        src = source / part
+        if src.is_dir():
+            shutil.copytree(src, target / part, dirs_exist_ok=True)
+        elif src.is_file():
+            (target / part).parent.mkdir(parents=True, exist_ok=True)
+            shutil.copy2(src, target / part)
+
+
+def notebook_title(nb) -> str:  # noqa: ANN001 - an nbformat NotebookNode
+    """The first heading of the notebook (its title), else its name."""
+    for cell in nb.cells:
+        if cell.cell_type == "markdown":
+            m = re.search(r"^#\s+(.+)$", cell.source, re.M)
+            if m:
+                return m.group(1).strip()
+    return nb.metadata.get("title", "notebook")
+
+
+def index_html(pages: list[tuple[str, str]], paper: Path, note: str = "") -> str:
+    """The site's index: every page, the PDF and report.json (those that exist), the summary of the report."""
+    items = "\n".join(f'<li><a href="{html.escape(href)}">{html.escape(title)}</a></li>' for href, title in pages)
+    files = []
+    if (paper / "paper_tables.pdf").is_file():
+        files.append(
+            '<li><a href="paper/paper_tables.pdf">paper_tables.pdf</a>: every table and identity of the '
+            "paper, typeset from its exact derivation, with the errata</li>"
+        )
+    if (paper / "report.json").is_file():
+        files.append(
+            '<li><a href="paper/report.json">report.json</a>: every claim with its status, printed and '
+            "derived forms (LaTeX and sympy <code>srepr</code>), versions and source commit</li>"
+        )
+    summary = ""
+    if (paper / "report.json").is_file():
+        s = json.loads((paper / "report.json").read_text(encoding="utf-8"))["summary"]
+        summary = (
+            f"<p>{s['claims']} claims: {s['verified']} verified, {s['erratum']} errata, {s['definition']} "
+            f"definitions, {s['failed']} failed.</p>"
+        )
+    return rf"""<!DOCTYPE html>
+<html lang="en">
+<head>
+<meta charset="utf-8">
+<title>Approaching dual quaternions from matrix algebra, re-derived</title>
+<script type="text/x-mathjax-config">
+MathJax.Hub.Config({{tex2jax: {{inlineMath: [["$", "$"]], displayMath: [["$$", "$$"]], processEscapes: true}},
+                    messageStyle: "none"}});
+</script>
+<script src="{SITE_MATHJAX_URL}"></script>
+<style>body {{ font-family: sans-serif; max-width: 48em; margin: 2em auto; line-height: 1.5; }}</style>
+</head>
+<body>
+<h1>F. Thomas, &ldquo;Approaching Dual Quaternions From Matrix Algebra&rdquo;, re-derived</h1>
+<p>A 4D rotation is the product of a left- and a right-isoclinic rotation,
+$$\mathbf S = \mathbf R^L(l)\,\mathbf R^R(r),$$
+and a rigid motion $\mathbf M$ becomes one through the map $\mathcal F$ of (33). The notebooks follow the paper part
+by part; every matrix in them comes from the <code>derivations</code> toolkit.</p>
+<h2>Notebooks</h2>
+<ol>
+{items}
+</ol>
+<h2>The paper's tables and identities</h2>
+<ul>
+{chr(10).join(files) or "<li>(not built)</li>"}
+</ul>
+{summary}
+{f"<p>{html.escape(note)}</p>" if note else ""}
+<p>This folder works offline: MathJax is served from <code>mathjax/</code>.</p>
+</body>
+</html>
+"""
+
+
+def write_site(site: Path, executed: list[tuple[Path, object]], mathjax: Path) -> int:
+    """The offline site from executed notebooks: their pages, the paper's outputs (build_paper_tables.py, in
+    site/paper), MathJax and index.html; the exit status of the paper's build."""
+    if str(ROOT) not in sys.path:
+        sys.path.insert(0, str(ROOT))
+    from derivations.build import main as build_main
+
+    site.mkdir(parents=True, exist_ok=True)
+    copy_mathjax(mathjax, site)
+    pages = []
+    for path, nb in executed:
+        (site / f"{path.stem}.html").write_text(to_html(nb, SITE_MATHJAX_URL, offline=True), encoding="utf-8")
+        pages.append((f"{path.stem}.html", notebook_title(nb)))
+    status = build_main(["--out", str(site / "paper"), "--quiet"])
+    note = "" if status == 0 else "build_paper_tables.py failed: the paper's outputs may be missing or stale."
+    (site / "index.html").write_text(index_html(pages, site / "paper", note), encoding="utf-8")
+    return status
+
+
+def build_site(site: Path, paths: list[Path], timeout: int, mathjax: Path) -> int:
+    """Execute the notebooks and write the offline site (:func:`write_site`); return the exit status."""
+    failed, executed = [], []
+    for path in paths:
+        start = time.perf_counter()
+        try:
+            executed.append((path, execute(path, timeout=timeout)))
+        except Exception as exc:  # nbclient's CellExecutionError, a dead kernel, a timeout
+            failed.append(path.name)
+            print(f"FAILED  {path.name}: {type(exc).__name__}: {_ANSI.sub('', str(exc))}", file=sys.stderr)
+            continue
+        print(f"{time.perf_counter() - start:5.1f} s  {path.name}", flush=True)
+    status = write_site(site, executed, mathjax)
+    print(f"site: {site / 'index.html'} ({len(executed)} notebooks)")
+    if failed:
+        print(f"error: {len(failed)} notebook(s) failed: {', '.join(failed)}", file=sys.stderr)
+    return 1 if failed or status != 0 else 0
 
 
 def main(argv: list[str] | None = None) -> int:
@@ -104,8 +284,19 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--out", default="build/notebooks", help="output folder (default build/notebooks)")
     parser.add_argument("--timeout", type=int, default=120, help="per-cell timeout in seconds (default 120)")
     parser.add_argument("--mathjax-url", default=None, help="MathJax 2 script URL for the pages")
+    parser.add_argument("--site", default=None, metavar="DIR", help="write an offline site (index, PDF, MathJax)")
+    parser.add_argument("--mathjax-dir", default=None, metavar="DIR", help="MathJax 2 folder copied by --site")
     parser.add_argument("names", nargs="*", help="only these notebooks")
     args = parser.parse_args(argv)
+    if args.site:
+        try:
+            paths = notebook_paths(args.names)
+            mathjax = find_mathjax(args.mathjax_dir)
+        except (ValueError, FileNotFoundError) as exc:
+            print(f"error: {exc}", file=sys.stderr)
+            return 2
+        site = Path(args.site)
+        return build_site(site if site.is_absolute() else Path.cwd() / site, paths, args.timeout, mathjax)
 
     out = Path(args.out)
     if not out.is_absolute():
