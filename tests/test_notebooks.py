@@ -313,7 +313,8 @@ def test_offline_site_renders_its_formulas_and_every_link_resolves(
                 assert (site / urllib.parse.unquote(target.split("?")[0])).is_file(), f"{name}: {link} is broken"
             elif anchor:
                 assert {anchor, urllib.parse.unquote(anchor)} & page.ids, f"{name}: anchor {link} is broken"
-        assert all(img.get("alt") for img in page.imgs), f"{name}: an image without alt text"
+        for img in page.imgs:
+            assert img.get("alt") and "no description" not in img["alt"].lower(), f"{name}: a figure without alt text"
     index = _Page()
     index.feed((site / "index.html").read_text(encoding="utf-8"))
     for path in NOTEBOOKS:

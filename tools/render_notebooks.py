@@ -96,7 +96,8 @@ _ANSI = re.compile(r"\x1b\[[0-9;]*m")  # the colours of IPython's tracebacks
 _LINK = re.compile(r'href="(\d\d_[A-Za-z0-9_]+)\.ipynb(#[^"]*)?"')
 
 
-_IMG = re.compile(r"<img (?=src=\"data:image/)")
+#: a figure of the page, with the alt text nbconvert may have put ("No description has been provided ...")
+_IMG = re.compile(r'<img (?:alt="[^"]*" )?(?=(?:class="[^"]*" )?src="data:image/)')
 _REQUIRE_JS = re.compile(r'<script src="[^"]*require[^"]*\.js"></script>\s*')
 
 
