@@ -938,7 +938,7 @@ def _counterexample(rec: Any) -> str:
     if where:
         w = [int(k) + 1 for k in where]
         at.append(
-            f"matrix {w[0]}, entry $({w[1]},{w[2]})$"
+            f"member {w[0]}, entry $({w[1]},{w[2]})$"
             if len(w) == 3
             else f"entry $({w[0]},{w[1]})$"
             if len(w) == 2

@@ -63,6 +63,7 @@ VERDICTS = {
     "verified": "✓ **verified**: proved exactly, and equal to the printed form",
     "erratum": "⚠ **erratum**: the derivation holds, but the printed form differs from it",
     "definition": "≔ **definition**: the paper defines it; what can be checked about it holds",
+    "unread": "? **unread**: the printed form could not be read, so it was not compared",
     "failed": "✗ **failed**: the toolkit could not prove its own derivation",
 }
 
