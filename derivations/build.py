@@ -52,7 +52,7 @@ from typing import Any, NoReturn
 from . import __version__
 from .claims import STATUSES, Record, labels, select, summary, verify_all
 from .correct import corrected_manuscript, unified_diff
-from .latex import FRAGMENT_ORDER, compile_pdf, document, fragments
+from .latex import FRAGMENT_ORDER, compile_pdf, document, failed_log_path, fragments
 from .paper import Manuscript, read_manuscript, shipped
 
 __all__ = ["main", "render", "PAPER", "write_outputs", "BuildBusyError"]
@@ -350,7 +350,7 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
             (new / name).write_bytes(data)
         wrote_pdf = False
         if pdf:
-            msg = compile_pdf(new, keep_log=out / "paper_tables.log")
+            msg = compile_pdf(new, keep_log=failed_log_path(out))
             if msg:
                 say(msg)
             wrote_pdf = (new / PDF).is_file()

@@ -43,6 +43,7 @@ __all__ = [
     "fragments",
     "document",
     "compile_pdf",
+    "failed_log_path",
     "FRAGMENT_ORDER",
 ]
 
@@ -1119,6 +1120,16 @@ def latex_errors(log: str) -> str:
                 if follow.startswith("l."):
                     break
     return "\n".join(out) or "\n".join(lines[-25:])
+
+
+def failed_log_path(out: Path) -> Path:
+    """Where a failed build's pdflatex log is kept: beside the output folder (which is left as it was).
+
+    >>> failed_log_path(Path("/tmp/build")).as_posix()
+    '/tmp/build-pdflatex.log'
+    """
+    out = out.resolve()
+    return out.parent / f"{out.name}-pdflatex.log"
 
 
 def compile_pdf(folder: Path, *, keep_log: Path | None = None, source: str = "paper_tables.tex") -> str | None:

@@ -185,9 +185,10 @@ def test_a_latex_error_keeps_the_log_and_prints_the_error(tmp_path, records, mon
     assert main(["--out", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err
     assert "! Undefined control sequence." in err and "l.1 \\undefinedcommand" in err
-    assert "Undefined control sequence" in (out / "paper_tables.log").read_text()
-    assert f"kept in {out / 'paper_tables.log'}" in err
-    assert not (out / "table_I.tex").exists()
+    kept = tmp_path / "out-pdflatex.log"  # beside the output folder, which is left as it was
+    assert "Undefined control sequence" in kept.read_text()
+    assert f"kept in {kept}" in err
+    assert not out.exists() or not any(out.iterdir())
 
 
 def test_render_is_deterministic(records) -> None:
