@@ -60,7 +60,9 @@ def test_report_srepr_rebuilds_the_sympy_objects(files, records):
     import json
 
     by_id = {c["id"]: c for c in json.loads(files["report.json"])["claims"]}
-    namespace = vars(sympy)
+    from derivations.dual import DualUnit
+
+    namespace = {**vars(sympy), "DualUnit": DualUnit}  # the dual unit eps is a Symbol subclass
     checked = 0
     for rec in records.values():
         for side in ("printed", "derived"):
