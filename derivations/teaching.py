@@ -11,13 +11,16 @@ Nothing here derives anything: it shows records of :mod:`derivations.claims`.
 
 from __future__ import annotations
 
+import functools
 import re
+from collections.abc import Callable
+from typing import Any
 
 import sympy as sp
 
 from .algebra import basis_by_name, left_coefficients, right_coefficients
 from .claims import registry, run_claim, verify
-from .latex import derived_latex
+from .latex import derived_latex, text_segments
 from .transcription import pieces
 
 __all__ = [
@@ -25,6 +28,7 @@ __all__ = [
     "setup",
     "paper_tex",
     "esc",
+    "md_text",
     "unit_tex",
     "unit_of",
     "product_table",
@@ -37,6 +41,7 @@ __all__ = [
     "quaternion_tex",
     "section_summary",
     "not_answered",
+    "exercise",
 ]
 
 
@@ -58,6 +63,7 @@ VERDICTS = {
     "verified": "✓ **verified**: proved exactly, and equal to the printed form",
     "erratum": "⚠ **erratum**: the derivation holds, but the printed form differs from it",
     "definition": "≔ **definition**: the paper defines it; what can be checked about it holds",
+    "unread": "? **unread**: the printed form could not be read, so it was not compared",
     "failed": "✗ **failed**: the toolkit could not prove its own derivation",
 }
 
@@ -89,6 +95,17 @@ def esc(text):
     for ch in "\\`*_[]|":
         text = text.replace(ch, "\\" + ch)
     return text.replace("<", "&lt;").replace(">", "&gt;")
+
+
+def md_text(text: str) -> str:
+    """A title, note or correction as Markdown: its mathematics as $...$ (MathJax), the rest escaped plain text.
+
+    >>> md_text("R^L R^R for all alpha_1 [see (3)]")
+    '$\\\\mathbf{R}^{L} \\\\mathbf{R}^{R}$ for all $\\\\alpha_{1}$ \\\\[see (3)\\\\]'
+    """
+    return "".join(
+        f"${x}$" if math else esc(x).replace("``", "\u201c").replace("''", "\u201d") for math, x in text_segments(text)
+    )
 
 
 def unit_tex(name: str) -> str:
@@ -127,7 +144,7 @@ def show_record(rec, derived=True):
     Markdown, Math, display = _display()
     display(
         Markdown(
-            f"**{esc(rec.label)}**: {esc(rec.title)}  \n{text} "
+            f"**{esc(rec.label)}**: {md_text(rec.title)}  \n{text} "
             f"(proof method `{rec.method}`, {1000 * rec.seconds:.0f} ms)"
         )
     )
@@ -143,11 +160,14 @@ def show_record(rec, derived=True):
     if rec.status == "erratum":
         details = rec.note.replace(f" [{rec.residual}]", "").replace(f"[{rec.residual}]", "").strip()
         display(
-            Markdown(f"> **Erratum.** {esc(rec.correction)}" + (f"  \n> *Details:* {esc(details)}" if details else ""))
+            Markdown(
+                f"> **Erratum.** {md_text(rec.correction)}"
+                + (f"  \n> *Details:* {md_text(details)}" if details else "")
+            )
         )
     elif rec.note:
         note = rec.note[len("checked: ") :] if rec.note.startswith("checked: ") else rec.note
-        display(Markdown(f"*What was checked:* {esc(note)}"))
+        display(Markdown(f"*What was checked:* {md_text(note)}"))
     return rec
 
 
@@ -195,7 +215,7 @@ def section_summary(section):
     for c in registry():
         if c.section == section:
             rec = run_claim(c)
-            rows.append(f"| {esc(rec.label)} | {esc(rec.title)} | {rec.status} | `{rec.method}` |")
+            rows.append(f"| {esc(rec.label)} | {md_text(rec.title)} | {rec.status} | `{rec.method}` |")
     display(Markdown("\n".join(rows)))
 
 
@@ -205,3 +225,29 @@ def not_answered(answer):
         display(Markdown("✎ *Not answered yet: replace the `...` in the cell above, run it, then run this cell.*"))
         return True
     return False
+
+
+#: what a reader's answer can raise when it has the wrong shape or type ("abc" for a number, 3 entries for 4)
+ANSWER_ERRORS = (TypeError, ValueError, IndexError, KeyError, AttributeError, ArithmeticError, sp.SympifyError)
+
+
+def exercise(check: Callable[..., Any]) -> Callable[..., Any]:
+    """A notebook exercise's check that answers every input: an answer it cannot read is "not yet", with the reason.
+
+    >>> @exercise
+    ... def check(n, quiet=False):
+    ...     return [1, 2, 3][n] == 2
+    >>> check(1, quiet=True), check(7, quiet=True), check("x", quiet=True)
+    (True, False, False)
+    """
+
+    @functools.wraps(check)
+    def run(*answers: Any, quiet: bool = False) -> Any:
+        try:
+            return check(*answers, quiet=quiet)
+        except ANSWER_ERRORS as exc:
+            if not quiet:
+                verdict(False, bad=f"✗ That answer cannot be read here ({type(exc).__name__}: {esc(str(exc))}).")
+            return False
+
+    return run

@@ -10,11 +10,16 @@ Skipped, with the reason, when nbclient or the ``python3`` kernel is not install
 
 from __future__ import annotations
 
+import copy
+import html.parser
 import importlib.util
 import json
 import os
 import re
+import shutil
+import subprocess
 import time
+import urllib.parse
 from collections.abc import Iterator
 from concurrent.futures import Future, ThreadPoolExecutor
 from pathlib import Path
@@ -69,12 +74,37 @@ def _kernel_or_skip() -> None:
         pytest.skip("no python3 Jupyter kernel installed")
 
 
-def _execute(path: Path) -> tuple[float, Any]:
-    """Run one notebook in a fresh kernel from the notebooks folder; (wall time in seconds, executed notebook)."""
+#: answers of the wrong shape or type a reader may type into any exercise
+ODD_ANSWERS = ("nonsense", 7, -1.5, (1, 2), (1, 2, 3, 4, 5), ("a", "b", "c", "d"), [])
+
+#: appended to every notebook run: each exercise's check answers every odd input with a verdict, never a traceback
+PROBE = f"""
+import inspect as _inspect
+_checks = {{n: f for n, f in dict(globals()).items() if n.startswith("check_exercise_") and callable(f)}}
+for _name, _check in sorted(_checks.items()):
+    _arity = len([p for p in _inspect.signature(_check).parameters.values() if p.name != "quiet"])
+    for _odd in {ODD_ANSWERS!r}:
+        _got = _check(*([_odd] * _arity), quiet=True)
+        assert _got in (True, False), (_name, _odd, _got)
+print("probed:", sorted(_checks))
+"""
+
+
+def _execute(path: Path, replace: dict[str, str] | None = None) -> tuple[float, Any]:
+    """Run one notebook in a fresh kernel from the notebooks folder; (wall time in seconds, executed notebook).
+
+    ``replace`` maps a cell tag to new source for the cells so tagged (another input for an exercise); the
+    probe cell (``PROBE``) is appended.
+    """
     import nbformat
     from nbclient import NotebookClient
 
     nb = nbformat.read(path, as_version=4)
+    for cell in nb.cells:
+        for tag, source in (replace or {}).items():
+            if tag in cell.metadata.get("tags", []):
+                cell.source = source
+    nb.cells.append(nbformat.v4.new_code_cell(PROBE))
     client = NotebookClient(
         nb,
         timeout=CELL_TIMEOUT,
@@ -132,3 +162,163 @@ def test_rendered_page(path: Path, executions: dict[Path, Future[tuple[float, An
     assert "def paper_tex" not in html, "the hide-input helper cell is shown"
     has_figure = any("image/png" in o.get("data", {}) for c in nb.cells if c.cell_type == "code" for o in c.outputs)
     assert not has_figure or "data:image/png;base64," in html
+
+
+def test_every_notebook_has_its_exercises_probed(executions: dict[Path, Future[tuple[float, Any]]]) -> None:
+    """The probe ran in each notebook with exercises and found their checks (so the odd answers were tried)."""
+    found = {}
+    for path, future in executions.items():
+        _, nb = future.result()
+        out = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream")
+        found[path.stem] = out.count("check_exercise_")
+    assert found.pop("00_index") == 0
+    assert all(n >= 2 for n in found.values()), sorted(found.items())
+
+
+#: other matrices for notebook 07's "choose your matrix" cell: its two commented suggestions and a dual one of ours
+OTHER_MATRICES = {
+    "3d-rotation": "S = rotation_about_axis((0, 0, 1), sp.pi / 3)",
+    "rigid-motion": "S = rotation4d_from_homogeneous(translation((1, 2, 3)) * rotation_x(sp.pi / 2))",
+    "isoclinic-no-r0": (
+        "S = left_isoclinic((0, sp.Rational(3, 5), 0, sp.Rational(4, 5)))"
+        " * right_isoclinic((0, 0, sp.Rational(5, 13), sp.Rational(12, 13)))"
+    ),
+}
+
+
+@pytest.mark.parametrize("name", sorted(OTHER_MATRICES))
+def test_notebook_07_works_for_other_matrices(name: str) -> None:
+    """Every step, exercise and solution of the appendix notebook holds for a matrix other than the default."""
+    _kernel_or_skip()
+    path = NOTEBOOK_DIR / "07_appendix_cayley.ipynb"
+    imports = (
+        "from derivations.motions import rotation4d_from_homogeneous, rotation_about_axis, rotation_x, translation\n"
+    )
+    saved = os.environ.get("PYTHONPATH")
+    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([saved] if saved else []))
+    try:
+        _, nb = _execute(path, replace={"choose-matrix": imports + OTHER_MATRICES[name] + "\nS = sp.Matrix(S)\nS"})
+    finally:
+        if saved is None:
+            os.environ.pop("PYTHONPATH", None)
+        else:
+            os.environ["PYTHONPATH"] = saved
+    chosen = next(c for c in nb.cells if "choose-matrix" in c.metadata.get("tags", []))
+    assert OTHER_MATRICES[name] in chosen.source
+
+
+def test_notebook_07_suggestions_are_the_ones_tested() -> None:
+    """The commented suggestions of the "choose your matrix" cell are among OTHER_MATRICES (so each is run)."""
+    nb = json.loads((NOTEBOOK_DIR / "07_appendix_cayley.ipynb").read_text(encoding="utf-8"))
+    cell = next(c for c in nb["cells"] if "choose-matrix" in c["metadata"].get("tags", []))
+    suggestions = re.findall(r"^#\s*\d\.[^:\n]*:[ \t]*(S = .*)$", "".join(cell["source"]), re.M)
+    assert len(suggestions) == 2
+    for sug in suggestions:
+        assert sug.strip() in OTHER_MATRICES.values(), sug
+
+
+# ----------------------------------------------------------------------------- the offline site in a browser
+
+
+class _Page(html.parser.HTMLParser):
+    """What the test reads of a page's DOM: links, ids, classes, and the text outside scripts, styles and code."""
+
+    def __init__(self) -> None:
+        super().__init__()
+        self.links: list[str] = []
+        self.ids: set[str] = set()
+        self.classes: list[str] = []
+        self.text: list[str] = []
+        self.imgs: list[dict[str, str | None]] = []
+        self._skip = 0
+
+    def handle_starttag(self, tag: str, attrs: list[tuple[str, str | None]]) -> None:
+        a = dict(attrs)
+        if a.get("id"):
+            self.ids.add(a["id"])
+        self.classes.extend((a.get("class") or "").split())
+        for key in ("href", "src"):
+            if a.get(key) and not a[key].startswith("data:"):
+                self.links.append(a[key])
+        if tag == "img":
+            self.imgs.append(a)
+        if tag in ("script", "style", "pre", "code"):  # not what a reader sees as typeset text
+            self._skip += 1
+
+    def handle_endtag(self, tag: str) -> None:
+        if tag in ("script", "style", "pre", "code"):
+            self._skip -= 1
+
+    def handle_data(self, data: str) -> None:
+        if not self._skip:
+            self.text.append(data)
+
+
+def _dom(browser: str, page: Path) -> _Page:
+    """The page's DOM after its scripts ran (MathJax included), from headless Chromium."""
+    proc = subprocess.run(
+        [
+            browser,
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--virtual-time-budget=60000",
+            "--dump-dom",
+            page.as_uri(),
+        ],
+        capture_output=True,
+        text=True,
+        timeout=300,
+    )
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    parsed = _Page()
+    parsed.feed(proc.stdout)
+    return parsed
+
+
+def test_offline_site_renders_its_formulas_and_every_link_resolves(
+    tmp_path: Path, executions: dict[Path, Future[tuple[float, Any]]]
+) -> None:
+    """tools/render_notebooks.py's site, opened in headless Chromium with no network: MathJax (from the folder)
+    typesets every formula of the index and of a notebook, and every link, script and anchor resolves."""
+    browser = shutil.which("chromium") or shutil.which("chromium-browser")
+    if browser is None:
+        pytest.skip("chromium not on PATH (CI installs Debian's chromium)")
+    tool = _render_tool()
+    try:
+        mathjax = tool.find_mathjax()
+    except FileNotFoundError as exc:
+        pytest.skip(str(exc))
+    executed = []
+    for path in NOTEBOOKS:
+        _, nb = executions[path].result()
+        nb = copy.deepcopy(nb)
+        nb.cells = nb.cells[:-1]  # the probe cell added by the tests
+        executed.append((path, nb))
+    site = tmp_path / "site"
+    assert tool.write_site(site, executed, mathjax) == 0
+    assert (site / "paper" / "report.json").is_file()
+    for name in ("index.html", "07_appendix_cayley.html"):
+        page = _dom(browser, site / name)
+        text = "".join(page.text)
+        assert "mjx-chtml" in page.classes, f"{name}: MathJax typeset nothing"
+        assert "mjx-merror" not in page.classes and "MathJax_Error" not in page.classes, f"{name}: a MathJax error"
+        assert "Math Processing Error" not in text
+        for raw in ("$$", "\\begin{", "\\mathbf"):
+            assert raw not in text, f"{name}: raw TeX {raw!r} left in the page"
+        for link in page.links:
+            assert not re.match(r"[a-z]+://", link), f"{name}: {link} needs the network"
+            target, _, anchor = link.partition("#")
+            if target:
+                assert (site / urllib.parse.unquote(target.split("?")[0])).is_file(), f"{name}: {link} is broken"
+            elif anchor:
+                assert {anchor, urllib.parse.unquote(anchor)} & page.ids, f"{name}: anchor {link} is broken"
+        for img in page.imgs:
+            assert img.get("alt") and "no description" not in img["alt"].lower(), f"{name}: a figure without alt text"
+    index = _Page()
+    index.feed((site / "index.html").read_text(encoding="utf-8"))
+    for path in NOTEBOOKS:
+        assert f"{path.stem}.html" in index.links
+    if shutil.which("pdflatex"):
+        assert "paper/paper_tables.pdf" in index.links
+    assert "paper/report.json" in index.links
