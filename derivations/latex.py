@@ -209,7 +209,8 @@ _ARTICLES = {"a", "A"}
 
 
 def _is_prose_word(tok: str, nxt: str | None) -> bool:
-    base = re.match(r"[A-Za-z]+", tok).group()
+    m = re.match(r"[A-Za-z]+", tok)
+    base = m.group() if m else tok
     if base in _MATHWORDS or re.sub(r"_hat$", "", tok) in _MATHWORDS:
         return False
     if "_" in tok or "^" in tok or "~" in tok or re.search(r"\d", tok):
@@ -223,6 +224,8 @@ def _is_prose_word(tok: str, nxt: str | None) -> bool:
 
 def _ident_tex(tok: str) -> str:
     m = re.match(r"([A-Za-z]+?)(\d*)(~?)((?:[_^].*)?)$", tok)
+    if m is None:
+        return escape(tok)
     base, digits, tilde, rest = m.groups()
     if base in ("eps", "varepsilon"):
         body = r"\varepsilon"
@@ -268,7 +271,7 @@ def ascii_math(text: str) -> str:
     return _math_tokens(toks)
 
 
-def _math_tokens(toks: list[tuple[str, str]]) -> str:
+def _math_tokens(toks: Sequence[tuple[str | None, str]]) -> str:
     out: list[str] = []
     stack: list[str] = []  # closing strings of open parentheses
     bars = 0
@@ -316,7 +319,7 @@ def _prose(text: str) -> str:
     return re.sub(r'"([^"]*)"', r"``\1''", escape(text))
 
 
-def _balanced(toks: list[tuple[str, str]]) -> bool:
+def _balanced(toks: Sequence[tuple[str | None, str]]) -> bool:
     depth = 0
     for _, t in toks:
         depth += {"(": 1, ")": -1, "[": 1, "]": -1}.get(t, 0)
@@ -344,7 +347,7 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
                 nxt_kind = "prose" if _is_prose_word(toks[j][1], None) else None
             kinds.append("prose" if _is_prose_word(tok, nxt_kind) else "ident")
         else:
-            kinds.append(kind)
+            kinds.append(kind or "other")
     out: list[tuple[bool, str]] = []
     i = 0
     while i < len(toks):
@@ -392,8 +395,8 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
         idents = [t for kd, t in run if kd == "ident"]
         strong = any(
             "_" in t or "^" in t or "~" in t or re.search(r"\d", t) or t.isupper() or t in _MATHWORDS for t in idents
-        ) or (idents and any(t in ("=", "->", "<->", "!=", "+-") for _, t in run))
-        strong = strong or sum(1 for t in idents if t == "x") and len(idents) >= 3
+        ) or (bool(idents) and any(t in ("=", "->", "<->", "!=", "+-") for _, t in run))
+        strong = strong or (any(t == "x" for t in idents) and len(idents) >= 3)
         if run and strong and _balanced(run) and not (len(idents) == 1 and idents[0] in _ARTICLES):
             out.append((False, "".join(t for _, t in toks[i:lo])))
             out.append((True, _math_tokens(run)))
@@ -536,7 +539,7 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         ]
         return [("", [r"\quad ".join(c)]) for c in _chunks(cells, width)]
     if isinstance(obj, dict):
-        out = []
+        out: list[tuple[str, list[str]]] = []
         for k, v in obj.items():
             name = ascii_math(k) if isinstance(k, str) else derived_latex(k)
             sub = display_rows(v, marks.get(k) if isinstance(marks, dict) else None, width - 10)
@@ -604,8 +607,8 @@ def _members(obj: Any, marks: Any) -> list[tuple[str, Any, Any]] | None:
         mk = marks if isinstance(marks, dict) else {}
         return [(ascii_math(k) if isinstance(k, str) else derived_latex(k), v, mk.get(k)) for k, v in obj.items()]
     if isinstance(obj, (list, tuple)) and obj and all(isinstance(v, sp.MatrixBase) for v in obj):
-        mk = marks if isinstance(marks, list) else [None] * len(obj)
-        return [(f"[{k + 1}]", v, mk[k]) for k, v in enumerate(obj)]
+        per = marks if isinstance(marks, list) else [None] * len(obj)
+        return [(f"[{k + 1}]", v, per[k]) for k, v in enumerate(obj)]
     return None
 
 
@@ -725,14 +728,22 @@ def _by_id(records: Iterable[Any]) -> dict[str, Any]:
     return {r.id: r for r in records}
 
 
+def _coefficients(m: Any, basis: Sequence[Any]) -> tuple[Any, ...]:
+    """The coefficients of a derived matrix in a quaternion basis (a derived isoclinic factor always has them)."""
+    c = coefficients_in_basis(m, basis)
+    if c is None:
+        raise ValueError(f"not a combination of the basis: {m}")
+    return c
+
+
 def _table_rows(recs: dict[str, Any], table: str, letter_pair: tuple[str, str], names: Sequence[str]) -> str:
     rows = []
     for name in names:
         t = recs[f"{table} {name} transformation"]
         left = recs[f"{table} {name} left"]
         right = recs[f"{table} {name} right"]
-        lq = coefficients_in_basis(left.derived, (_I4,) + _A)
-        rq = coefficients_in_basis(right.derived, (_I4,) + _B)
+        lq = _coefficients(left.derived, (_I4,) + _A)
+        rq = _coefficients(right.derived, (_I4,) + _B)
         sym_name = name.replace("_", "_{", 1) + "}"
         arg = r"(\phi)" if table == "Table I" else r"\left(\frac{d}{\delta}\right)"
         cell = matrix_latex(t.derived)
@@ -808,7 +819,7 @@ def _k_basis(recs: dict[str, Any]) -> str:
     lines = []
     for k in range(1, 5):
         rec = recs[f"K{k}"]
-        coeffs = coefficients_in_basis(rec.derived, (_I4,) + _A)
+        coeffs = _coefficients(rec.derived, (_I4,) + _A)
         terms = []
         for c, unit in zip(coeffs, (r"\mathbf{I}", r"\mathbf{A}_1", r"\mathbf{A}_2", r"\mathbf{A}_3")):
             terms.append(rf"\left({_tex(c)}\right) {unit}")
