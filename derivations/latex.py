@@ -749,8 +749,10 @@ def _table_rows(recs: dict[str, Any], table: str, letter_pair: tuple[str, str], 
         cell = matrix_latex(t.derived)
         if t.status == "erratum":
             cell = _matrix_rows(t.derived, differing(t.printed, t.derived) or set())
+        row_claims = (t, left, right, recs[f"{table} {name} double quaternion"])
         rows.append(
-            rf"$\mathbf{{{sym_name[0]}}}{sym_name[1:]}{arg}$"
+            "".join(_place_mark(r) for r in row_claims)
+            + rf"$\mathbf{{{sym_name[0]}}}{sym_name[1:]}{arg}$"
             + (r"$\big|_{\delta\to\infty}$" if table == "Table II" else "")
             + f" & ${cell}$"
             + f" & ${matrix_latex(left.derived, factor_out=True)}$"
@@ -797,6 +799,7 @@ def _product_table(rec: Any, names: Sequence[str], caption: str) -> str:
         lines.append(f"${bold[a]}$ & " + " & ".join(cells) + r" \\")
     return (
         _header(caption)
+        + _place_mark(rec)
         + "\\begin{table}[ht]\n\\centering\n"
         + f"\\caption{{{caption}: {escape(rec.label)}, "
         + ("every cell verified" if rec.status == "verified" else f"status {rec.status}")
@@ -1011,13 +1014,45 @@ def _places(records: Sequence[Any]) -> list[int | None]:
     return out
 
 
-def _group(records: Sequence[Any], lo: int, hi: int) -> str:
+_TABLE_FRAGMENTS = {
+    "Table I": "table_I.tex",
+    "Table II": "table_II.tex",
+    "(12)": "product_table_12.tex",
+    "(13)": "product_table_13.tex",
+    "(17)": "product_table_17.tex",
+    "E table": "e_basis_table.tex",
+}
+
+
+def placements(records: Sequence[Any]) -> dict[str, str]:
+    """Where each claim is typeset: the one fragment that holds its block (claim id -> file name).
+
+    A claim of Table I or II is a cell of its table, a product table is its own fragment, every other claim
+    is in the group of equations its label names (an unnumbered one beside the claim before it, see
+    :func:`_places`).  ``errata.tex`` repeats the errata as a list; it is not a place.
+    """
     starts = sorted(a for a, _ in _GROUPS.values())
-    after = next((a for a in starts if a > lo), None)  # a claim between two groups goes with the earlier one
-    chosen = [
-        r for r, n in zip(records, _places(records)) if n is not None and lo <= n and (after is None or n < after)
-    ]
-    body = "\n".join(_claim_block(r) for r in chosen)
+    out: dict[str, str] = {}
+    for r, n in zip(records, _places(records)):
+        table = _TABLE_FRAGMENTS.get(r.label) or _TABLE_FRAGMENTS.get(r.id)
+        if table:
+            out[r.id] = table
+            continue
+        lo = max(a for a in starts if a <= n) if n is not None and n >= starts[0] else None
+        out[r.id] = next(name for name, (a, _) in _GROUPS.items() if a == lo) if lo is not None else ""
+    return out
+
+
+def _place_mark(rec: Any) -> str:
+    """The comment that marks where a claim is typeset (tested: once per claim in the whole document)."""
+    return f"% claim: {rec.id}\n"
+
+
+def _group(records: Sequence[Any], lo: int, hi: int) -> str:
+    where = placements(records)
+    name = next(n for n, (a, _) in _GROUPS.items() if a == lo)
+    chosen = [r for r in records if where[r.id] == name]
+    body = "\n".join(_place_mark(r) + _claim_block(r) for r in chosen)
     return (
         _header(f"Equations ({lo})-({hi}), as derived")
         + f"\\subsection*{{Equations ({lo})--({hi})}}\n\\begin{{description}}\n{body}\n\\end{{description}}\n"

@@ -195,3 +195,27 @@ def test_render_is_deterministic(records) -> None:
     a = render(list(records.values()), total_seconds=0.0)
     b = render(list(records.values()), total_seconds=0.0)
     assert {k: v for k, v in a.items() if k.endswith(".tex")} == {k: v for k, v in b.items() if k.endswith(".tex")}
+
+
+def test_every_claim_is_typeset_in_exactly_one_place(records):
+    """Each claim's block (or table cell) is marked once in the whole document, in the fragment placements() names;
+    errata.tex repeats the errata as a list and is not a place."""
+    import collections
+    import re as _re
+
+    from derivations.latex import fragments, placements
+
+    recs = list(records.values())
+    frs = fragments(recs)
+    where = placements(recs)
+    seen: collections.Counter[str] = collections.Counter()
+    found: dict[str, str] = {}
+    for name, text in frs.items():
+        if name == "errata.tex":
+            continue
+        for m in _re.finditer(r"^% claim: (.+)$", text, _re.M):
+            seen[m.group(1)] += 1
+            found[m.group(1)] = name
+    assert set(seen) == set(records), sorted(set(records) - set(seen))
+    assert all(n == 1 for n in seen.values()), [k for k, n in seen.items() if n != 1]
+    assert found == where
