@@ -172,6 +172,7 @@ def test_every_notebook_has_its_exercises_probed(executions: dict[Path, Future[t
         out = "".join(o.get("text", "") for o in nb.cells[-1].outputs if o.output_type == "stream")
         found[path.stem] = out.count("check_exercise_")
     assert found.pop("00_index") == 0
+    assert found.pop("08_sclerp") == 0  # a worked example, without exercises
     assert all(n >= 2 for n in found.values()), sorted(found.items())
 
 
