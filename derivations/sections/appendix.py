@@ -222,11 +222,12 @@ def _eq62(p: PrintedForms) -> Outcome:
     rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
     printed = [[_read_instance(p, k, {"i": i + 1}) for k in range(2)] for i in range(4)]
     return Outcome(
-        rhs,
+        lhs,
         checks=[prove_equal(lhs, rhs, "expand")],
         against_print=compare(printed, [[a, b] for a, b in zip(lhs, rhs)], "expand"),
         printed=printed,
-        note="read at each row i = 1..4 (the sum written out), with w from the derived (61), w = 4 l r^T",
+        note="read at each row i = 1..4 (the sum written out), with w from the derived (61), w = 4 l r^T; shown: "
+        "l_{i-1}^2 |r|^2 for i = 1..4, which the sums equal",
     )
 
 
@@ -243,12 +244,12 @@ def _eq63(p: PrintedForms) -> Outcome:
         b = sp.sympify(_read_instance_text(_instantiate(ms[1].lstrip()[len(r"\pm") :], {"i": i + 1}), p))
         squares.append([a**2, sp.expand(b**2)])
     return Outcome(
-        rhs,
+        [sp.sqrt(x) for x in rhs],
         checks=[prove_equal(lhs, rhs, "reduce", constraints=[unit_norm_r])],
         against_print=compare(squares, [[a, b] for a, b in zip(lhs, rhs)], "reduce", constraints=[unit_norm_r]),
         printed=squares,
         note="the printed +- read as 'up to sign': both sides squared, at each row i = 1..4, modulo "
-        "r0^2 + r1^2 + r2^2 + r3^2 = 1",
+        "r0^2 + r1^2 + r2^2 + r3^2 = 1; shown: the positive roots sqrt(sum_j w_ij^2 / 16), i = 1..4",
     )
 
 

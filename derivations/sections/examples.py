@@ -62,7 +62,8 @@ def _eq43(p: PrintedForms) -> Outcome:
         checks=[prove_equal(rq, ImmutableMatrix(cmat * rp * cmat.T), "reduce", constraints=cons)],
         against_print=compare(printed, [rq, rq], "reduce", constraints=cons),
         printed=printed,
-        note="C from a generic unit quaternion c, p a generic unit vector; Rodrigues' formula both sides",
+        note="C from a generic unit quaternion c, p a generic unit vector, C = cos(theta), S = sin(theta) "
+        "(C^2 + S^2 = 1); Rodrigues' formula both sides",
     )
 
 
@@ -181,11 +182,12 @@ def _eq49(p: PrintedForms) -> Outcome:
     printed="M tilde product",
 )
 def _m_product(p: PrintedForms) -> Outcome:
-    printed = p.read(2)
+    printed = truncate(p.read(2))
     return Outcome(
         printed,
-        against_print=compare(truncate(printed), F(example_m()), "dual"),
-        note="the printed product, expanded modulo eps^2, is (47)",
+        against_print=compare(printed, F(example_m()), "dual"),
+        printed=printed,
+        note="the printed product, expanded and reduced modulo eps^2 (shown), is (47)",
     )
 
 
@@ -310,7 +312,8 @@ def _eq53(p: PrintedForms) -> Outcome:
         checks=[prove_equal(moved, want, "reduce", constraints=[UNIT_N, C_**2 + S_**2 - 1])],
         against_print=compare(printed, [ImmutableMatrix(s_)] * 2, "expand"),
         printed=printed,
-        note="checked: the point q p of the axis slides by d along n (Chasles)",
+        note="checked: the point q p of the axis slides by d along n (Chasles); C = cos(theta), S = sin(theta), "
+        "|n| = 1",
     )
 
 

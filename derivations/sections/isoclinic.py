@@ -297,7 +297,8 @@ def _eq15(p: PrintedForms) -> Outcome:
         product,
         against_print=compare(members, [product] * 3, "expand"),
         printed=members,
-        note="R_k := R_k^L R_k^R with generic coefficients (no constraint needed); each printed member equals R_1 R_2",
+        note="R_k := R_k^L R_k^R with generic coefficients: R_1^L, R_1^R of the quaternions a, c, R_2^L, R_2^R "
+        "of b, e (no constraint needed); each printed member equals R_1 R_2",
     )
 
 

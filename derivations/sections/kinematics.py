@@ -27,6 +27,10 @@ HALF = c**2 + s**2 - 1
 tvars = [syms(f"u_{k}x", f"u_{k}y", f"u_{k}z") for k in range(3)]
 #: three fixed rational rotations (unit quaternions (a, b, c, d)/|.|, rational matrices), generic translations
 QUATS = ((1, 1, 1, 1), (1, 2, 4, 2), (2, 3, 6, 0))  # norms 2, 5, 7: rational rotations
+CHAIN_NOTE = (
+    "M_k = T(u_k) R(q_k): u_k = (u_kx, u_ky, u_kz) symbolic translations, R(q_k) the rotations of the fixed "
+    "rational unit quaternions q_1 = (1,1,1,1)/2, q_2 = (1,2,4,2)/5, q_3 = (2,3,6,0)/7"
+)
 
 
 def rational_rotation(q: tuple[int, int, int, int]) -> ImmutableMatrix:
@@ -108,7 +112,7 @@ def _eq36(p: PrintedForms) -> Outcome:
         checks=[prove_equal(images[0], rhs, "dual")],
         against_print=compare(printed, [images[0], images[0]], "dual"),
         printed=printed,
-        note="three motions (n = 3); for any n by induction from the generic F homomorphism of (33)",
+        note="three motions (n = 3); for any n by induction from the generic F homomorphism of (33); " + CHAIN_NOTE,
     )
 
 
@@ -124,7 +128,7 @@ def _eq37(p: PrintedForms) -> Outcome:
         checks=[prove_equal(dual_product(*facs[0]), f0, "dual"), prove_equal(rhs, f0, "dual")],
         against_print=compare(printed, [f0, f0], "dual"),
         printed=printed,
-        note="every factor from Cayley's factorization (appendix) of the dual matrices; n = 3",
+        note="every factor from Cayley's factorization (appendix) of the dual matrices; n = 3; " + CHAIN_NOTE,
     )
 
 
@@ -144,7 +148,9 @@ def _products_equal(p: PrintedForms, which: int) -> Outcome:
             Comparison(proof, lhs, rhs),
         ],
         printed=rhs,
-        note="equal up to the common sign of the double cover (n = 3)"
+        note="equal up to the common sign of the double cover (n = 3; "
+        + CHAIN_NOTE
+        + ")"
         + (" (here with the opposite sign)" if sign < 0 else ""),
     )
 
@@ -172,9 +178,10 @@ def _exchange(p: PrintedForms) -> Outcome:
         lq, rq = cayley_factor(F(m))
         outs.append(prove_equal(list(lq), [sp.sympify(x).subs(eps, -eps) for x in rq], "dual"))
     return Outcome(
-        [o.holds for o in outs],
+        [list(cayley_factor(F(m))[0]) for m in chain()],
         checks=[all_of(*outs)],
-        note="for each factor of the chain, l(eps) = r(-eps) coefficient by coefficient",
+        note="shown: the left factors l of the chain; for each, l(eps) = r(-eps) coefficient by coefficient; "
+        + CHAIN_NOTE,
     )
 
 
@@ -207,7 +214,8 @@ def _eq40(p: PrintedForms) -> Outcome:
         checks=[prove_equal(rot * tr, tr * rot, "reduce", constraints=[UNIT_N, HALF])],
         against_print=compare(printed, [screw_cs()] * 2, "expand"),
         printed=printed,
-        note="checked: the rotation and the translation along its axis commute (R_n n = n)",
+        note="checked: the rotation and the translation along its axis commute (R_n n = n); c = cos(theta/2), "
+        "s = sin(theta/2), n = (n_x, n_y, n_z) with |n| = 1",
     )
 
 
@@ -244,7 +252,8 @@ def _eq41(p: PrintedForms) -> Outcome:
         derived,
         against_print=compare(printed, derived, "dual", constraints=[UNIT_N]),
         printed=printed,
-        note="layout reconstructed: the extraction shows each coefficient as a two-line bracket whose second line "
+        note="c = cos(theta/2), s = sin(theta/2), |n| = 1; "
+        "layout reconstructed: the extraction shows each coefficient as a two-line bracket whose second line "
         "repeats the other coefficient; the first line of each bracket is read (the only reading that is a "
         "coefficient of I and of n.B respectively)",
     )
@@ -279,7 +288,8 @@ def _eq42(p: PrintedForms) -> Outcome:
         ],
         against_print=compare(printed, derived, "dual"),
         printed=printed,
-        note="cos and sin of the dual angle by f(a + eps b) = f(a) + eps b f'(a); it equals (41) and, with its "
+        note="c = cos(theta/2), s = sin(theta/2); "
+        "cos and sin of the dual angle by f(a + eps b) = f(a) + eps b f'(a); it equals (41) and, with its "
         "A/B-exchanged partner, rebuilds F(S)",
     )
 
