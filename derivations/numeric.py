@@ -89,28 +89,14 @@ FloatArray = NDArray[np.float64]
 _BLOCK = 4096
 
 
-#: The dual-quaternion algebra of derivations.numeric_dq, also reachable here (loaded on first use).
-_DUAL_QUATERNION_ALGEBRA = (
-    "dual_quaternion_product",
-    "dual_quaternion_conjugate",
-    "dual_quaternion_apply",
-    "dual_quaternion_exp",
-    "dual_quaternion_log",
-    "dual_quaternion_power",
-    "dual_quaternion_sclerp",
-    "dual_quaternion_from_screw_parameters",
-    "dual_quaternion_from_pq",
-    "pq_from_dual_quaternion",
-)
-
-
 def __getattr__(name: str) -> Any:
     """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use;
     the dual-quaternion algebra of :mod:`derivations.numeric_dq` (``dual_quaternion_product``, ...)."""
-    if name in _DUAL_QUATERNION_ALGEBRA:
+    if name.startswith(("dual_quaternion_", "pq_from_")) and name != "dual_quaternion_normalize":
         from . import numeric_dq
 
-        return getattr(numeric_dq, name)
+        if name in numeric_dq.__all__:
+            return getattr(numeric_dq, name)
     if name in ("M_SYMS", "Q_SYMS", "QE_SYMS"):
         from . import codegen
 
@@ -228,15 +214,19 @@ def _check_policy(tol: float, on_drift: str) -> None:
         raise ValueError(f"tol must be a number >= 0; got {tol!r}")
 
 
-def _as_batch(x: ArrayLike, trailing: tuple[int, ...], what: str) -> tuple[FloatArray, tuple[int, ...]]:
-    """(float64 C-contiguous array of shape (N, prod(trailing)), batch shape), or TypeError / ValueError."""
+def real_array(x: ArrayLike, what: str, shape: str) -> np.ndarray:
+    """``x`` as a real numeric array (any shape yet), or the TypeError / ValueError that names what is wrong:
+    the first input check of every batch function (here and in :mod:`derivations.numeric_dq`).
+
+    >>> real_array([[1, 2]], "points", "(..., 2)").dtype.kind
+    'i'
+    """
     if isinstance(x, (str, bytes)):
         raise TypeError(f"{what}: expected a numeric array, got {type(x).__name__}")
-    want = ", ".join(map(str, trailing))
     try:
         arr = np.asarray(x)
     except (TypeError, ValueError) as exc:  # ragged nested sequences
-        raise ValueError(f"{what}: cannot read as an array of shape (..., {want}): {exc}") from None
+        raise ValueError(f"{what}: cannot read as an array of shape {shape}: {exc}") from None
     if arr.dtype == object:
         try:
             arr = arr.astype(np.float64)
@@ -244,6 +234,13 @@ def _as_batch(x: ArrayLike, trailing: tuple[int, ...], what: str) -> tuple[Float
             raise TypeError(f"{what}: entries must be real numbers; {exc}") from None
     if arr.dtype.kind not in "iuf":
         raise TypeError(f"{what}: expected a real numeric array, got dtype {arr.dtype}")
+    return arr
+
+
+def _as_batch(x: ArrayLike, trailing: tuple[int, ...], what: str) -> tuple[FloatArray, tuple[int, ...]]:
+    """(float64 C-contiguous array of shape (N, prod(trailing)), batch shape), or TypeError / ValueError."""
+    want = ", ".join(map(str, trailing))
+    arr = real_array(x, what, f"(..., {want})")
     n = len(trailing)
     if arr.ndim < n or arr.shape[arr.ndim - n :] != trailing:
         raise ValueError(f"{what}: expected shape (..., {want}); got {arr.shape}")

@@ -30,6 +30,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import _dq_kernels as K
+from .numeric import real_array
 
 __all__ = [
     "DQ_TOL",
@@ -53,19 +54,7 @@ FloatArray = NDArray[np.float64]
 
 def _array(x: ArrayLike, last: int, what: str) -> FloatArray:
     """float64 array with last axis ``last``; TypeError for non-real input, ValueError for shape or NaN/inf."""
-    if isinstance(x, (str, bytes)):
-        raise TypeError(f"{what}: expected a numeric array, got {type(x).__name__}")
-    try:
-        arr = np.asarray(x)
-    except (TypeError, ValueError) as exc:
-        raise ValueError(f"{what}: cannot read as an array of shape (..., {last}): {exc}") from None
-    if arr.dtype == object:
-        try:
-            arr = arr.astype(np.float64)
-        except (TypeError, ValueError) as exc:
-            raise TypeError(f"{what}: entries must be real numbers; {exc}") from None
-    if arr.dtype.kind not in "iuf":
-        raise TypeError(f"{what}: expected a real numeric array, got dtype {arr.dtype}")
+    arr = real_array(x, what, f"(..., {last})")
     if last and (arr.ndim < 1 or arr.shape[-1] != last):
         raise ValueError(f"{what}: expected shape (..., {last}); got {arr.shape}")
     arr = arr.astype(np.float64, copy=False)

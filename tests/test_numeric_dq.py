@@ -80,7 +80,12 @@ def test_numeric_dq_imports_no_sympy() -> None:
         "print(sorted(m for m in sys.modules if m == 'sympy' or m.startswith(('sympy.', 'derivations.'))))\n"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    assert done.stdout.split() == ["['derivations._dq_kernels',", "'derivations.numeric_dq']"]
+    assert done.stdout.split() == [
+        "['derivations._dq_kernels',",
+        "'derivations._numeric_generated',",
+        "'derivations.numeric',",
+        "'derivations.numeric_dq']",
+    ]  # numeric (its input check), no sympy
 
 
 # ---------------------------------------------------------------- (b) tied to the exact algebra

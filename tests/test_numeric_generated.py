@@ -51,7 +51,7 @@ def test_numeric_imports_no_sympy() -> None:
 def test_the_dual_quaternion_algebra_is_reachable_from_numeric() -> None:
     from derivations import numeric_dq
 
-    for name in nm._DUAL_QUATERNION_ALGEBRA:
+    for name in [n for n in numeric_dq.__all__ if n != "DQ_TOL"]:
         assert getattr(nm, name) is getattr(numeric_dq, name)
     q = np.array([1.0, 0, 0, 0, 0, 0.5, 0, 0])
     assert np.allclose(nm.dual_quaternion_product(q, q), numeric_dq.dual_quaternion_product(q, q))
