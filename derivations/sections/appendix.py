@@ -201,12 +201,8 @@ W_NAMES = {f"w_{{{i + 1},{j + 1}}}": W_OF_LR[i, j] for i in range(4) for j in ra
 
 
 def _read_instance(p: PrintedForms, index: int, values: dict[str, int]) -> sp.Expr:
-    from ..transcription import read_with
-
-    try:
-        return read_with(_instantiate(p.members()[index], values), W_NAMES)
-    except (ValueError, TypeError, IndexError) as exc:
-        raise UnreadError(f"{p[0].key}: cannot read the printed formula at {values}: {exc}") from None
+    """Member ``index`` of the printed formula at the indices ``values``, w_{i,j} read as the derived (61)."""
+    return _read_instance_text(_instantiate(p[0].member_text(index), values), p)
 
 
 @claim(
@@ -258,7 +254,7 @@ def _read_instance_text(text: str, p: PrintedForms) -> sp.Expr:
 
     try:
         return read_with(text, W_NAMES)
-    except (ValueError, TypeError) as exc:
+    except (ValueError, TypeError, IndexError) as exc:
         raise UnreadError(f"{p[0].key}: cannot read {text!r}: {exc}") from None
 
 

@@ -222,11 +222,10 @@ def _eq28(p: PrintedForms) -> Outcome:
     rx, ry, rz = (rotation_half_angle(a).subs(t, ti) for a, ti in zip("xyz", (t1, t2, t3)))
     rxyz = rx * ry * rz
     names = {r"\mathbf{R}_x(\phi_1)": rx, r"\mathbf{R}_y(\phi_2)": ry, r"\mathbf{R}_z(\phi_3)": rz}
-    chain = [p.read_with(k, names) for k in range(3)] if len(p.members()) == 3 else None
-    if chain is None:
+    if len(p.members()) != 3:
         raise UnreadError(f"(28): expected R_x R_y R_z = Q1 Q2 = Q2 Q1, found {len(p.members())} members")
-    # the chain's Q1, Q2 are the printed ones
-    chain = [p.read(k, extra={"Q1": pq1, "Q2": pq2}) if k else chain[0] for k in range(3)]
+    # the product of the three rotations, then Q1 Q2 and Q2 Q1 with the printed Q1, Q2
+    chain = [p.read_with(0, names), *(p.read(k, extra={"Q1": pq1, "Q2": pq2}) for k in (1, 2))]
     return Outcome(
         {"Q1": left_coefficients(q1), "Q2": right_coefficients(q2)},
         checks=[prove_equal(q1 * q2, rxyz, "cancel"), prove_equal(q2 * q1, rxyz, "cancel")],
