@@ -158,31 +158,6 @@ def provenance() -> dict[str, Any]:
     return {"versions": versions, "source_commit": commit or "unknown"}
 
 
-def _compile_pdf(folder: Path, log: object) -> str | None:
-    """Run pdflatex twice in folder; return an error message or None."""
-    exe = shutil.which("pdflatex")
-    if exe is None:
-        return "pdflatex not found: paper_tables.pdf not written (install texlive-latex-base/-recommended)"
-    for _ in range(2):
-        proc = subprocess.run(
-            [exe, "-interaction=nonstopmode", "-halt-on-error", "paper_tables.tex"],
-            cwd=folder,
-            capture_output=True,
-            text=True,
-            timeout=300,
-        )
-        if proc.returncode != 0:
-            tail = "\n".join(proc.stdout.splitlines()[-25:])
-            raise RuntimeError(f"pdflatex failed on paper_tables.tex:\n{tail}")
-    for junk in ("paper_tables.aux", "paper_tables.log", "paper_tables.out"):
-        (folder / junk).unlink(missing_ok=True)
-    del log
-    return None
-
-
-# --------------------------------------------------------------------------- the output folder
-
-
 def _sibling(out: Path, what: str) -> Path:
     """``.build-NAME.<what>`` beside out: the lock, the folder being built (new), the previous outputs (old).
 
