@@ -1,12 +1,12 @@
 #!/usr/bin/env python3
 """Regenerate the tables and identities of F. Thomas, "Approaching Dual Quaternions From Matrix Algebra".
 
-A thin wrapper over :mod:`derivations.build`; see ``python build_paper_tables.py --help``.
+A thin wrapper over :mod:`derivations.cli`; see ``python build_paper_tables.py --help``.
 """
 
 import sys
 
-from derivations.build import main
+from derivations.cli import main
 
 if __name__ == "__main__":
     sys.exit(main())

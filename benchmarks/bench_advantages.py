@@ -2,7 +2,7 @@
 
 (1) "more compact expressions ... increase speed and reduce storage for ... long sequences of rotations":
     sympy ``count_ops`` and term counts of an expanded chain of n = 1..8 rotations as 3x3 matrices versus
-    quaternion products (:func:`derivations.algebra.quaternion_product`), the chain (35)-(39) restricted to
+    quaternion products (:func:`derivations.core.algebra.quaternion_product`), the chain (35)-(39) restricted to
     rotations; the cost of one composition (generic entries) for rotations and rigid motions; stored scalars;
     the measured time of 10^6 compositions.
 (2) "avoid distortions arising from numerical inaccuracies": 10^6 composed small rotations in float64, as 3x3
@@ -36,11 +36,11 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 from _timing import best_of_interleaved  # noqa: E402
 
 from derivations import numeric as nm  # noqa: E402
-from derivations.algebra import quaternion_product  # noqa: E402
-from derivations.codegen import compile_block  # noqa: E402
-from derivations.dual import eps, split_dual, truncate  # noqa: E402
-from derivations.motions import rotation_about_axis  # noqa: E402
+from derivations.core.algebra import quaternion_product  # noqa: E402
+from derivations.core.dual import eps, split_dual, truncate  # noqa: E402
+from derivations.core.motions import rotation_about_axis  # noqa: E402
 from derivations.numeric import dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion  # noqa: E402
+from derivations.numeric.codegen import compile_block  # noqa: E402
 
 FIGURES = Path(__file__).resolve().parent / "figures"
 

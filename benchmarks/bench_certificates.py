@@ -21,7 +21,7 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 import derivations.proof as proof  # noqa: E402
 from derivations.claims import verify_all  # noqa: E402
-from derivations.coq import export  # noqa: E402
+from derivations.render.coq import export  # noqa: E402
 
 
 def _off(*args: object, **kwargs: object) -> None:

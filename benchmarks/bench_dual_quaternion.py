@@ -1,6 +1,7 @@
 """The batched dual-quaternion functions against pytransform3d's batch functions, timed side by side in one run.
 
-Ours: :mod:`derivations.numeric_dq` (kernels generated from the exact class, with the unit check of the input).
+Ours: :mod:`derivations.numeric.dual_quaternion` (kernels generated from the exact class, with the unit check of
+the input).
 Peer: pytransform3d's ``batch_concatenate_dual_quaternions``, ``batch_dq_prod_vector``,
 ``dual_quaternions_sclerp`` and ``dual_quaternions_power`` (no unit check; pytransform3d normalizes instead).
 Best of 3 wall-clock times, the contenders taking turns; ratio = peer time / our time (> 1: we are faster).
@@ -26,7 +27,7 @@ import pytransform3d.trajectories as ptr  # noqa: E402
 from _timing import best_of_interleaved  # noqa: E402
 
 from derivations.numeric import dual_quaternion_from_homogeneous, random_transforms  # noqa: E402
-from derivations.numeric_dq import (  # noqa: E402
+from derivations.numeric.dual_quaternion import (  # noqa: E402
     dual_quaternion_apply,
     dual_quaternion_power,
     dual_quaternion_product,

@@ -47,8 +47,8 @@ def main() -> None:
     for r in sorted(recs, key=lambda r: -r.seconds)[:10]:
         print(f"  {r.seconds * 1000:8.1f} ms  {r.label:>14}  {r.id}  [{r.method}]")
 
-    from derivations.algebra import left_isoclinic, right_isoclinic
-    from derivations.motions import rotation3_from_unit_quaternion
+    from derivations.core.algebra import left_isoclinic, right_isoclinic
+    from derivations.core.motions import rotation3_from_unit_quaternion
     from derivations.proof import prove_equal
 
     l = sp.symbols("a0:4", real=True)

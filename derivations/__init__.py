@@ -5,7 +5,7 @@
 >>> M = sp.Matrix([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])
 >>> X = rotation4d_from_homogeneous(M)
 >>> l, r = cayley_factor(X)
->>> from derivations.dual import truncate
+>>> from derivations.core.dual import truncate
 >>> truncate(left_isoclinic(l) * right_isoclinic(r)) == X
 True
 """
@@ -15,31 +15,37 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
+from . import _compat
+
+_compat.install()
+
 #: Public name -> the module that defines it.  Imported on first use (PEP 562), so that ``import
 #: derivations.numeric`` pays no sympy: the numeric kernels are generated code over numpy.
 _EXPORTS = {
-    "A": "algebra",
-    "B": "algebra",
-    "D": "algebra",
-    "E": "algebra",
-    "I4": "algebra",
-    "left_isoclinic": "algebra",
-    "right_isoclinic": "algebra",
-    "CayleyFactors": "cayley",
-    "cayley_factor": "cayley",
+    "A": "core.algebra",
+    "B": "core.algebra",
+    "D": "core.algebra",
+    "E": "core.algebra",
+    "I4": "core.algebra",
+    "left_isoclinic": "core.algebra",
+    "right_isoclinic": "core.algebra",
+    "CayleyFactors": "core.cayley",
+    "cayley_factor": "core.cayley",
     "verify_all": "claims",
-    "Dual": "dual",
-    "DualMatrix": "dual",
-    "eps": "dual",
-    "truncate": "dual",
-    "DualQuaternion": "dual_quaternion",
-    "sclerp": "dual_quaternion",
-    "homogeneous_from_rotation4d": "motions",
-    "rotation4d_from_homogeneous": "motions",
+    "Dual": "core.dual",
+    "DualMatrix": "core.dual",
+    "eps": "core.dual",
+    "truncate": "core.dual",
+    "DualQuaternion": "core.dual_quaternion",
+    "sclerp": "core.dual_quaternion",
+    "homogeneous_from_rotation4d": "core.motions",
+    "rotation4d_from_homogeneous": "core.motions",
 }
 
 
 def __getattr__(name: str) -> Any:
+    if f"{__name__}.{name}" in _compat.MOVED:  # ``derivations.core.algebra`` as an attribute, as before the layers
+        return importlib.import_module(f"{__name__}.{name}")
     if name in _EXPORTS:
         value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
         globals()[name] = value

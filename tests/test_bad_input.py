@@ -1,7 +1,7 @@
 """Bad input is refused with a clear error, and a failed or interrupted build loses nothing.
 
 Every row of the table in ``docs/bad_input.md`` is a case here: the library cases assert the exception type
-AND its message; the command-line cases call ``derivations.build.main`` in-process and assert the exit status
+AND its message; the command-line cases call ``derivations.cli.main`` in-process and assert the exit status
 and the message on stderr.  Regenerate the table from the real behaviour with::
 
     python tests/test_bad_input.py > docs/bad_input.md
@@ -30,14 +30,14 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import build
-from derivations.algebra import A, B, left_coefficients, left_isoclinic, quaternion_product, right_coefficients
-from derivations.algebra import right_isoclinic as right_iso
-from derivations.build import main
-from derivations.cayley import cayley_factor
+from derivations import cli as build
 from derivations.claims import STATUSES, Record, select, summary, verify
-from derivations.dual import Dual, DualMatrix, dacos, datan2, dsqrt, dual_product, eps, split_dual, truncate
-from derivations.motions import (
+from derivations.cli import main
+from derivations.core.algebra import A, B, left_coefficients, left_isoclinic, quaternion_product, right_coefficients
+from derivations.core.algebra import right_isoclinic as right_iso
+from derivations.core.cayley import cayley_factor
+from derivations.core.dual import Dual, DualMatrix, dacos, datan2, dsqrt, dual_product, eps, split_dual, truncate
+from derivations.core.motions import (
     homogeneous,
     homogeneous_from_rotation4d,
     rotation4d_from_homogeneous,
@@ -94,7 +94,7 @@ PHI = sp.Symbol("phi", real=True)
 
 def _half_angle_rotations() -> sp.Matrix:
     """R_x(phi_1) R_y(phi_2) R_z(phi_3) with cos/sin written in t_k = tan(phi_k/2) (Table I)."""
-    from derivations.motions import half_angle, rotation_y, rotation_z
+    from derivations.core.motions import half_angle, rotation_y, rotation_z
 
     t = sp.symbols("t_1:4", real=True)
     out = sp.eye(4)
@@ -587,7 +587,7 @@ CASES: list[Case] = [
         lambda: cayley_factor(_with(sp.eye(4), (0, 1), eps**2)),
         ValueError,
         r"entry \(1, 2\): eps\*\*2 term in varepsilon\*\*2: dual entries are linear in eps; reduce with "
-        r"derivations.dual.truncate",
+        r"derivations.core.dual.truncate",
     ),
     Case(
         "dualmatrix-eps2",
@@ -765,7 +765,7 @@ CASES: list[Case] = [
 def _numeric_cases() -> list[Case]:
     try:
         from derivations import numeric as nm
-    except ImportError:  # derivations/numeric.py is written by another engineer
+    except ImportError:  # derivations/numeric/__init__.py is written by another engineer
         return []
     bent = np.eye(4)
     bent[3, 0] = 1.0
@@ -965,7 +965,7 @@ def test_constraints_for_a_symbolic_unit_axis() -> None:
 def test_a_large_symbolic_input_is_announced_before_the_work_starts() -> None:
     import warnings
 
-    from derivations._inputs import SymbolicCostWarning
+    from derivations.core._inputs import SymbolicCostWarning
 
     big = sp.Matrix(4, 4, lambda i, j: sum(sp.symbols(f"a_{i}{j}_0:200")))
     with warnings.catch_warnings():
@@ -978,8 +978,8 @@ def test_a_large_symbolic_input_is_announced_before_the_work_starts() -> None:
 
 def test_three_symbolic_rotations_are_refused_in_seconds_and_factor_one_by_one() -> None:
     """What the refusal of cayley-product-of-three advises: factor each rotation, multiply the quaternions."""
-    from derivations.algebra import quaternion_product
-    from derivations.motions import half_angle, rotation_y, rotation_z
+    from derivations.core.algebra import quaternion_product
+    from derivations.core.motions import half_angle, rotation_y, rotation_z
 
     t = sp.symbols("t_1:4", real=True)
     parts = [
@@ -998,7 +998,7 @@ def test_a_slow_symbolic_factorization_stops_on_ctrl_c() -> None:
     import time
 
     code = (
-        "import sympy as sp, sys; from derivations import cayley_factor; from derivations.motions import *;"
+        "import sympy as sp, sys; from derivations import cayley_factor; from derivations.core.motions import *;"
         "a, b, c, x, y, z = sp.symbols('a b c x y z', real=True); t = sp.symbols('t1:4', real=True);"
         "M = half_angle(rotation_x(a), a, t[0]) * half_angle(rotation_y(b), b, t[1]) * translation((x, y, z))"
         " * half_angle(rotation_z(c), c, t[2]); X = rotation4d_from_homogeneous(M);"
@@ -1342,7 +1342,7 @@ ROOT = Path(__file__).resolve().parents[1]
 
 #: Runs build.main with verify_all replaced by records unpickled from argv[1]: the faults below hit the writing.
 _DRIVER = (
-    "import pickle, sys; from derivations import build; recs = pickle.load(open(sys.argv[1], 'rb'));"
+    "import pickle, sys; from derivations import cli as build; recs = pickle.load(open(sys.argv[1], 'rb'));"
     "build.verify_all = lambda *a, **k: recs; sys.exit(build.main(sys.argv[2:]))"
 )
 
@@ -1573,7 +1573,7 @@ Generated by `python tests/test_bad_input.py > docs/bad_input.md`: every outcome
 was obtained by running the input when the file was generated (messages are the first line of the
 exception).  Each row is a test in `tests/test_bad_input.py` that asserts the exception type **and** the
 message (`pytest.raises(..., match=...)`), or, for the command line, the exit status and the message on
-stderr (`derivations.build.main([...])` called in-process, its proofs replaced by a function that fails
+stderr (`derivations.cli.main([...])` called in-process, its proofs replaced by a function that fails
 the test if called: every refusal comes before any proof).  Exit status of the command line: 2 for bad
 arguments, 1 for a failed claim, a failed `--check` or a failed write, 130 after Ctrl-C, 143 after SIGTERM,
 0 otherwise.

@@ -13,10 +13,11 @@ from pathlib import Path
 import pytest
 import sympy
 
-from derivations import build
-from derivations.build import main, render
-from derivations.claims import REPORT_FIELDS, Record
-from derivations.latex import FRAGMENT_ORDER
+from derivations import cli as build
+from derivations.claims import Record
+from derivations.cli import main, render
+from derivations.render.latex import FRAGMENT_ORDER
+from derivations.render.report import REPORT_FIELDS
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
@@ -62,7 +63,7 @@ def test_report_srepr_rebuilds_the_sympy_objects(files, records):
     import json
 
     by_id = {c["id"]: c for c in json.loads(files["report.json"])["claims"]}
-    from derivations.dual import DualUnit
+    from derivations.core.dual import DualUnit
 
     namespace = {**vars(sympy), "DualUnit": DualUnit}  # the dual unit eps is a Symbol subclass
     checked = 0
@@ -154,7 +155,7 @@ def test_successful_write_and_check(tmp_path, records, monkeypatch, capsys):
 
 #: One fresh proof run: the digest of every .tex and proofs/ file, and of report.json without its times.
 _DIGESTS = (
-    "import hashlib, json; from derivations.claims import verify_all; from derivations.build import render;"
+    "import hashlib, json; from derivations.claims import verify_all; from derivations.cli import render;"
     "f = render(verify_all(), total_seconds=0.0);"
     "print(hashlib.sha256(b''.join(f[k] for k in sorted(f)"
     " if k.endswith('.tex') or k.startswith('proofs/'))).hexdigest());"

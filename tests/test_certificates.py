@@ -7,9 +7,9 @@ import dataclasses
 import pytest
 import sympy as sp
 
-from derivations.certificate import UncertifiableError, certify, check
-from derivations.dual import eps
+from derivations.core.dual import eps
 from derivations.proof import prove_equal
+from derivations.proof.certificate import UncertifiableError, certify, check
 
 x, y, t, phi, h = sp.symbols("x y t phi h", real=True)
 l = sp.symbols("l_0:4", real=True)

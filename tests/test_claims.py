@@ -11,7 +11,9 @@ import re
 
 import pytest
 
-from derivations.claims import REPORT_FIELDS, STATUSES, labels, registry, select, summary, verify
+from derivations.claims import STATUSES, labels, registry, select, summary, verify
+from derivations.render.latex import record_latex
+from derivations.render.report import REPORT_FIELDS, record_json
 
 CLAIMS = registry()
 
@@ -26,7 +28,7 @@ def test_claim(claim, records):
     if rec.status == "erratum":
         assert rec.correction, "an erratum states its correction"
         assert rec.printed_latex, "an erratum keeps the printed form beside the derived one"
-        assert rec.derived_latex
+        assert record_latex(rec)
 
 
 def test_every_numbered_equation_and_table_is_claimed():
@@ -77,7 +79,7 @@ def test_records_carry_what_the_report_needs(records):
         assert rec.section in ("II", "III", "IV", "V", "VI", "VII", "Appendix", "Beyond")
         assert rec.method and rec.method != "error"
         assert rec.seconds >= 0
-        assert set(rec.as_json()) >= set(REPORT_FIELDS)
+        assert set(record_json(rec)) >= set(REPORT_FIELDS)
 
 
 def test_unknown_label_is_refused_with_the_label_named():

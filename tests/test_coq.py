@@ -10,8 +10,8 @@ from pathlib import Path
 
 import pytest
 
-from derivations.build import render
-from derivations.coq import PRELUDE, PROOFS_DIR, export, lemma_base, section_file
+from derivations.cli import render
+from derivations.render.coq import PRELUDE, PROOFS_DIR, export, lemma_base, section_file
 
 COQC = shutil.which("coqc")
 needs_coq = pytest.mark.skipif(COQC is None, reason="coqc not on PATH (.ci/run installs Debian's coq)")

@@ -21,10 +21,10 @@ from derivations import (
     rotation4d_from_homogeneous,
     truncate,
 )
-from derivations.algebra import left_coefficients, quaternion_product, right_coefficients
-from derivations.cayley import cayley_w, cayley_w_matrix, check_rotation4d, factors_equal_up_to_sign
-from derivations.dual import Dual, DualMatrix, dacos, datan2, dcos, dsin, dsqrt, dual_product, split_dual
-from derivations.motions import (
+from derivations.core.algebra import left_coefficients, quaternion_product, right_coefficients
+from derivations.core.cayley import cayley_w, cayley_w_matrix, check_rotation4d, factors_equal_up_to_sign
+from derivations.core.dual import Dual, DualMatrix, dacos, datan2, dcos, dsin, dsqrt, dual_product, split_dual
+from derivations.core.motions import (
     half_angle,
     homogeneous,
     rotation3_from_unit_quaternion,

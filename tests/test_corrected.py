@@ -6,10 +6,10 @@ from pathlib import Path
 
 import pytest
 
-from derivations.build import main, render
 from derivations.claims import verify_all
-from derivations.correct import corrected_manuscript
+from derivations.cli import main, render
 from derivations.paper import read_manuscript, shipped, to_latex
+from derivations.render.correct import corrected_manuscript
 
 GOLDEN = Path(__file__).resolve().parent / "golden"
 

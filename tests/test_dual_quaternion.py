@@ -11,9 +11,9 @@ import pytest
 import sympy as sp
 from sympy.algebras.quaternion import Quaternion
 
-from derivations.dual import eps, truncate
-from derivations.dual_quaternion import DualQuaternion, sclerp
-from derivations.motions import (
+from derivations.core.dual import eps, truncate
+from derivations.core.dual_quaternion import DualQuaternion, sclerp
+from derivations.core.motions import (
     general_screw,
     homogeneous,
     rotation3_from_unit_quaternion,

@@ -11,10 +11,19 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from derivations import build
-from derivations.build import main, render
+from derivations import cli as build
 from derivations.claims import Record
-from derivations.latex import LINE_WIDTH, _counterexample, _width, compile_pdf, differing, display, fragments, text_tex
+from derivations.cli import main, render
+from derivations.render.latex import (
+    LINE_WIDTH,
+    _counterexample,
+    _width,
+    compile_pdf,
+    differing,
+    display,
+    fragments,
+    text_tex,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
@@ -203,7 +212,7 @@ def test_every_claim_is_typeset_in_exactly_one_place(records):
     import collections
     import re as _re
 
-    from derivations.latex import fragments, placements
+    from derivations.render.latex import fragments, placements
 
     recs = list(records.values())
     frs = fragments(recs)

@@ -9,7 +9,7 @@ import pytest
 import sympy as sp
 
 from derivations import cayley_factor, left_isoclinic
-from derivations.dual import Dual
+from derivations.core.dual import Dual
 
 
 def test_reflected_dual_operators():
@@ -44,7 +44,7 @@ def test_exact_pivot_row_must_be_provably_nonzero():
 
 def test_dual_atan2_is_the_first_order_taylor_expansion():
     """Kills dual/datan2/sign: the eps part of atan2(y0 + eps y1, x0 + eps x1) is its derivative at eps = 0."""
-    from derivations.dual import datan2
+    from derivations.core.dual import datan2
 
     e = sp.Symbol("e")
     for (y0, y1), (x0, x1) in (((1, 2), (1, 3)), ((3, -1), (-2, 5)), ((-1, 4), (0, 1))):
@@ -63,7 +63,7 @@ def test_an_explicit_pivot_column_is_the_column_asked_for():
     import numpy as np
 
     from derivations import rotation4d_from_homogeneous
-    from derivations.motions import translation
+    from derivations.core.motions import translation
 
     x = rotation4d_from_homogeneous(translation((1, 2, 3)))
     with pytest.raises(ValueError, match=r"pivot column j = 2: the real part of r_1 is not provably nonzero"):

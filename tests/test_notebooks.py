@@ -193,7 +193,8 @@ def test_notebook_07_works_for_other_matrices(name: str) -> None:
     _kernel_or_skip()
     path = NOTEBOOK_DIR / "07_appendix_cayley.ipynb"
     imports = (
-        "from derivations.motions import rotation4d_from_homogeneous, rotation_about_axis, rotation_x, translation\n"
+        "from derivations.core.motions import (rotation4d_from_homogeneous, rotation_about_axis, rotation_x,\n"
+        "    translation)\n"
     )
     saved = os.environ.get("PYTHONPATH")
     os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([saved] if saved else []))

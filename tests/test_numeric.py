@@ -15,10 +15,10 @@ import pytest
 import sympy as sp
 
 from derivations import numeric as nm
-from derivations.algebra import left_isoclinic, right_isoclinic
-from derivations.cayley import cayley_factor, cayley_w
-from derivations.dual import DualMatrix, split_dual, truncate
-from derivations.motions import homogeneous, rotation3_from_unit_quaternion, rotation4d_from_homogeneous
+from derivations.core.algebra import left_isoclinic, right_isoclinic
+from derivations.core.cayley import cayley_factor, cayley_w
+from derivations.core.dual import DualMatrix, split_dual, truncate
+from derivations.core.motions import homogeneous, rotation3_from_unit_quaternion, rotation4d_from_homogeneous
 from derivations.numeric import (
     cayley_factor_batch,
     dual_quaternion_from_homogeneous,
@@ -147,7 +147,7 @@ def test_cayley_factor_batch_matches_float_core_and_rebuilds() -> None:
 def test_homogeneous_from_dual_quaternion_equals_exact_product(qq: tuple[int, ...], t: tuple[object, ...]) -> None:
     """The back map against F^{-1}(R^L(l) R^R(r)), l = (q, -q_eps), r = (q, q_eps), computed exactly."""
     q = [sp.Rational(x, NORMS[qq]) for x in qq]
-    from derivations.algebra import quaternion_product
+    from derivations.core.algebra import quaternion_product
 
     qd = [x / 2 for x in quaternion_product((0, *t), q)]  # q_eps = t q / 2: rational
     lq = [a - nm.eps * b for a, b in zip(q, qd)]

@@ -1,4 +1,4 @@
-"""The batched float dual quaternions of derivations.numeric_dq, tied to the exact DualQuaternion.
+"""The batched float dual quaternions of derivations.numeric.dual_quaternion, tied to the exact DualQuaternion.
 
 (a) the generated kernels are current (tools/gen_numeric_dq.py regenerates them byte for byte);
 (b) on exact input each float function equals the exact result (evaluated to 30 digits);
@@ -19,10 +19,10 @@ import numpy as np
 import pytest
 import sympy as sp
 
-from derivations import _dq_kernels as K
-from derivations.dual_quaternion import DualQuaternion, sclerp
+from derivations.core.dual_quaternion import DualQuaternion, sclerp
+from derivations.numeric import _dq_kernels as K
 from derivations.numeric import dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion, random_transforms
-from derivations.numeric_dq import (
+from derivations.numeric.dual_quaternion import (
     dual_quaternion_apply,
     dual_quaternion_conjugate,
     dual_quaternion_exp,
@@ -67,24 +67,25 @@ def test_generated_kernels_are_current() -> None:
     spec = importlib.util.spec_from_file_location("gen_numeric_dq", ROOT / "tools" / "gen_numeric_dq.py")
     gen = importlib.util.module_from_spec(spec)
     spec.loader.exec_module(gen)  # type: ignore[union-attr]
-    assert gen.generate() == (ROOT / "derivations" / "_dq_kernels.py").read_text(encoding="utf-8"), (
-        "derivations/_dq_kernels.py is stale: run python tools/gen_numeric_dq.py"
+    assert gen.generate() == (ROOT / "derivations" / "numeric" / "_dq_kernels.py").read_text(encoding="utf-8"), (
+        "derivations/numeric/_dq_kernels.py is stale: run python tools/gen_numeric_dq.py"
     )
 
 
 def test_numeric_dq_imports_no_sympy() -> None:
     code = (
         "import sys, numpy as np\n"
-        "import derivations.numeric_dq as d\n"
+        "import derivations.numeric.dual_quaternion as d\n"
         "r = np.eye(8)[0]; d.dual_quaternion_sclerp(r, r, 0.5); d.dual_quaternion_conjugate(r, 'combined')\n"
         "print(sorted(m for m in sys.modules if m == 'sympy' or m.startswith(('sympy.', 'derivations.'))))\n"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
     assert done.stdout.split() == [
-        "['derivations._dq_kernels',",
-        "'derivations._numeric_generated',",
+        "['derivations._compat',",
         "'derivations.numeric',",
-        "'derivations.numeric_dq']",
+        "'derivations.numeric._dq_kernels',",
+        "'derivations.numeric._generated',",
+        "'derivations.numeric.dual_quaternion']",
     ]  # numeric (its input check), no sympy
 
 

@@ -1,6 +1,6 @@
 """The generated numeric module is current, pays no sympy, and its two compiled forms agree.
 
-(a) derivations/_numeric_generated.py is exactly what derivations.codegen generates from the symbolic core
+(a) derivations/numeric/_generated.py is exactly what derivations.numeric.codegen generates from the symbolic core
     today (as ``build_paper_tables.py --check`` does for the goldens);
 (b) ``import derivations.numeric`` and a first call import neither sympy nor the symbolic core;
 (c) the per-element kernel (numba-compiled, and as plain Python) and the numpy block path give the same dual
@@ -16,16 +16,16 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from derivations import _numeric_generated as gen
 from derivations import numeric as nm
-from derivations.codegen import module_source
+from derivations.numeric import _generated as gen
+from derivations.numeric.codegen import module_source
 
 ROOT = Path(__file__).resolve().parents[1]
 
 
 def test_generated_module_is_current() -> None:
-    text = (ROOT / "derivations" / "_numeric_generated.py").read_text(encoding="utf-8")
-    assert text == module_source(), "derivations/_numeric_generated.py is stale: run python tools/gen_numeric.py"
+    text = (ROOT / "derivations" / "numeric" / "_generated.py").read_text(encoding="utf-8")
+    assert text == module_source(), "derivations/numeric/_generated.py is stale: run python tools/gen_numeric.py"
 
 
 def test_gen_numeric_check_mode() -> None:
@@ -45,11 +45,15 @@ def test_numeric_imports_no_sympy() -> None:
         "print(sorted(m for m in sys.modules if m == 'sympy' or m.startswith(('sympy.', 'derivations.'))))\n"
     )
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    assert done.stdout.split() == ["['derivations._numeric_generated',", "'derivations.numeric']"]
+    assert done.stdout.split() == [
+        "['derivations._compat',",
+        "'derivations.numeric',",
+        "'derivations.numeric._generated']",
+    ]
 
 
 def test_the_dual_quaternion_algebra_is_reachable_from_numeric() -> None:
-    from derivations import numeric_dq
+    from derivations.numeric import dual_quaternion as numeric_dq
 
     for name in [n for n in numeric_dq.__all__ if n != "DQ_TOL"]:
         assert getattr(nm, name) is getattr(numeric_dq, name)

@@ -29,10 +29,10 @@ from derivations import (
     rotation4d_from_homogeneous,
     truncate,
 )
-from derivations.algebra import quaternion_product
-from derivations.cayley import check_rotation4d
-from derivations.dual import Dual, DualMatrix, dcos, dsin, dsqrt, dual_product, split_dual
-from derivations.motions import rotation3_from_unit_quaternion, translation
+from derivations.core.algebra import quaternion_product
+from derivations.core.cayley import check_rotation4d
+from derivations.core.dual import Dual, DualMatrix, dcos, dsin, dsqrt, dual_product, split_dual
+from derivations.core.motions import rotation3_from_unit_quaternion, translation
 
 EXACT = settings(
     max_examples=40,

@@ -55,7 +55,7 @@ from derivations.numeric import (
     random_transforms,
     screw_parameters_from_dual_quaternion,
 )
-from derivations.numeric_dq import (
+from derivations.numeric.dual_quaternion import (
     dual_quaternion_apply,
     dual_quaternion_conjugate,
     dual_quaternion_exp,

@@ -1,4 +1,4 @@
-"""Write derivations/_numeric_generated.py, the numeric kernels generated from the symbolic core.
+"""Write derivations/numeric/_generated.py, the numeric kernels generated from the symbolic core.
 
 Run:  python tools/gen_numeric.py           (rewrite the file)
       python tools/gen_numeric.py --check   (exit 1 if the checked-in file is not what the core generates)
@@ -13,9 +13,9 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 sys.path.insert(0, str(ROOT))
 
-from derivations.codegen import module_source  # noqa: E402
+from derivations.numeric.codegen import module_source  # noqa: E402
 
-TARGET = ROOT / "derivations" / "_numeric_generated.py"
+TARGET = ROOT / "derivations" / "numeric" / "_generated.py"
 
 
 def main(argv: list[str] | None = None) -> int:

@@ -939,10 +939,10 @@ def _manuscript(src: _Source) -> Iterator[Mutant]:
 
 
 GENERATORS: tuple[tuple[str, Callable[[_Source], Iterator[Mutant]]], ...] = (
-    ("derivations/algebra.py", _algebra),
-    ("derivations/dual.py", _dual),
-    ("derivations/cayley.py", _cayley),
-    ("derivations/motions.py", _motions),
+    ("derivations/core/algebra.py", _algebra),
+    ("derivations/core/dual.py", _dual),
+    ("derivations/core/cayley.py", _cayley),
+    ("derivations/core/motions.py", _motions),
     ("derivations/paper/transcription.md", _manuscript),
 )
 

@@ -247,7 +247,7 @@ def write_site(site: Path, executed: list[tuple[Path, object]], mathjax: Path) -
     site/paper), MathJax and index.html; the exit status of the paper's build."""
     if str(ROOT) not in sys.path:
         sys.path.insert(0, str(ROOT))
-    from derivations.build import main as build_main
+    from derivations.cli import main as build_main
 
     site.mkdir(parents=True, exist_ok=True)
     copy_mathjax(mathjax, site)

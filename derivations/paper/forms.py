@@ -20,8 +20,8 @@ from typing import Any
 
 from sympy import ImmutableMatrix
 
-from ..transcription import evaluate_units, pieces, pmatrices, read, read_table, read_with, statements
 from . import Item, UnreadError
+from .formulas import evaluate_units, pieces, pmatrices, read, read_table, read_with, statements
 
 __all__ = ["PrintedForm", "PrintedForms"]
 
@@ -63,7 +63,7 @@ class PrintedForm:
 
     def read_with(self, index: int, names: dict[str, Any], *, dual: bool = False) -> Any:
         """Member ``index`` read with the LaTeX tokens ``names`` standing for values (see
-        :func:`derivations.transcription.read_with`): how a claim reads R^L, M_1, w_{i,j} in a display.
+        :func:`derivations.paper.formulas.read_with`): how a claim reads R^L, M_1, w_{i,j} in a display.
         ``dual=True`` reduces every product modulo eps**2 as it is formed."""
         return self._guard(lambda t: read_with(t, names, dual=dual), self.member_text(index))
 

@@ -1,0 +1,562 @@
+"""The registry of the paper's claims, and the runner that proves them.
+
+A claim is registered by a section module with :func:`claim`.  Its check
+function derives the claim from the definitions (using the core), reads the
+printed forms (resolved by the runner from the manuscript and passed in as a
+:class:`~derivations.paper.forms.PrintedForms`), and returns an :class:`Outcome`:
+the derived object, the ``checks`` that the derivation itself holds, and the
+``against_print`` comparisons of derived against printed.
+
+Status, decided here and nowhere else:
+
+``failed``      a check of the derivation does not hold, the check raised, a comparison was made for a
+                claim with no printed form, or printed and derived were neither proved equal nor
+                shown different (undecided): the toolkit's problem, never the paper's;
+``unread``      a printed form is missing from the manuscript or cannot be read (the reason is kept);
+``definition``  a definition (its ``kind``): its checks hold and its printed form reads as derived;
+``erratum``     the derivation holds and the printed form differs, shown by an exact counterexample
+                (both forms kept, with the correction);
+``verified``    the derivation holds and equals the printed form.
+
+Each claim also declares the status it is expected to reach (``expect``); the
+test suite pins the two together, so a sign flipped anywhere (core, printed
+data, tables) changes a status and fails CI.
+
+>>> from derivations.claims import verify
+>>> [rec.status for rec in verify("(9)")]
+['verified']
+"""
+
+from __future__ import annotations
+
+import importlib
+import multiprocessing
+import os
+import pkgutil
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+from typing import Any
+
+from derivations.paper import Item, Manuscript, UnreadError, read_manuscript, shipped
+from derivations.paper.forms import PrintedForms
+from derivations.proof import Proof, prove_equal
+from derivations.proof.certificate import claim_certificate
+from derivations.proof.counterexample import find_counterexample
+
+__all__ = [
+    "Claim",
+    "Comparison",
+    "Fix",
+    "Outcome",
+    "all_of",
+    "compare",
+    "up_to_sign",
+    "Record",
+    "STATUSES",
+    "claim",
+    "registry",
+    "verify",
+    "verify_all",
+    "labels",
+    "SECTION_ORDER",
+    "section_modules",
+]
+
+STATUSES = ("verified", "erratum", "definition", "unread", "failed")
+
+#: The paper's sections in the order it prints them; each claim names one (``section=``), and the
+#: registry lists claims in this order (within a section, as registered).
+SECTION_ORDER = ("II", "III", "IV", "V", "VI", "VII", "Appendix", "Beyond")
+
+
+def section_modules() -> list[str]:
+    """The modules of :mod:`derivations.claims.sections`, discovered (a new file there is a new section)."""
+    from . import sections
+
+    return sorted(
+        f"{sections.__name__}.{m.name}" for m in pkgutil.iter_modules(sections.__path__) if not m.name.startswith("_")
+    )
+
+
+@dataclass
+class Comparison:
+    """Derived versus printed, decided exactly: the proof, and both sides kept for a counterexample.
+
+    Made by :func:`compare`; ``printed`` and ``derived`` are the objects compared, ``options`` the
+    keyword arguments of :func:`~derivations.proof.prove_equal` (constraints, angles, small).
+    """
+
+    proof: Proof
+    printed: Any
+    derived: Any
+    options: dict[str, Any] = field(default_factory=dict)
+    counterexample: dict[str, Any] | None = None
+
+    @property
+    def holds(self) -> bool:
+        return self.proof.holds
+
+    @property
+    def method(self) -> str:
+        return self.proof.method
+
+    @property
+    def where(self) -> Any:
+        return self.proof.where
+
+    @property
+    def residual(self) -> Any:
+        return self.proof.residual
+
+
+def compare(printed: Any, derived: Any, method: str, **options: Any) -> Comparison:
+    """The printed form against the derived one, by ``method`` (see :func:`~derivations.proof.prove_equal`).
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> compare(x**2 - 1, (x - 1) * (x + 1), "expand").holds
+    True
+    """
+    return Comparison(prove_equal(printed, derived, method, **options), printed, derived, options)
+
+
+def all_of(*proofs: Proof) -> Proof:
+    """One proof that holds when every one of ``proofs`` holds, reporting the first that does not.
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> p = all_of(prove_equal(x, x, "expand"), prove_equal(x, x + 1, "expand"), prove_equal(1, 1, "expand"))
+    >>> p.holds, p.detail
+    (False, 'part 2 of 3 does not hold')
+    """
+    if not proofs:
+        raise ValueError("all_of needs at least one proof")
+    for k, p in enumerate(proofs):
+        if not p.holds:
+            return Proof(
+                False,
+                p.method,
+                residual=p.residual,
+                where=p.where,
+                detail=f"part {k + 1} of {len(proofs)} does not hold",
+            )
+    methods = ", ".join(dict.fromkeys(p.method for p in proofs))
+    return Proof(
+        True,
+        proofs[0].method if len(set(p.method for p in proofs)) == 1 else proofs[0].method,
+        detail=f"all {len(proofs)} parts hold ({methods})",
+        parts=tuple(proofs),  # each part keeps its certificate (derivations.render.coq)
+    )
+
+
+def up_to_sign(lhs: Any, rhs: Any, method: str, **options: Any) -> tuple[Proof, int]:
+    """lhs == rhs or lhs == -rhs (the double cover: Cayley's factors are unique up to (l, r) -> (-l, -r)).
+
+    Returns the proof and the sign that holds (+1 or -1; +1 with the failing proof when neither does).
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> up_to_sign([x, 1], [-x, -1], "expand")[1]
+    -1
+    """
+    same = prove_equal(lhs, rhs, method, **options)
+    if same.holds:
+        return same, 1
+    opposite = prove_equal(lhs, _negate(rhs), method, **options)
+    if opposite.holds:
+        return replace(opposite, detail="equal with the opposite sign (the double cover)"), -1
+    return same, 1
+
+
+@dataclass(frozen=True)
+class Fix:
+    """How an erratum's printed form is corrected in the manuscript (see :mod:`derivations.render.correct`).
+
+    In the claim's printed form number ``form``: either the ``matrix``-th pmatrix takes the entries of
+    ``derived / factor`` where they differ from the printed ones (the other cells keep their printed text;
+    ``factor`` is the scalar printed in front of the matrix), or the text ``old`` is replaced by ``new``.
+    """
+
+    form: int = 0
+    matrix: int | None = None
+    derived: Any = None
+    old: str = ""
+    new: str = ""
+    factor: Any = 1  # the printed scalar in front of the matrix: its cells are derived / factor
+
+
+def _negate(x: Any) -> Any:
+    if isinstance(x, (list, tuple)):
+        return type(x)(_negate(v) for v in x)
+    return -x
+
+
+class Outcome:
+    """What a check returns.
+
+    ``checks``: proofs that the derivation itself holds (any failure: status ``failed``).
+    ``against_print``: comparisons of derived with printed (any failure: ``erratum``, with a counterexample);
+    refused when the claim has no printed form.  Either may be given as one item or a sequence.
+    ``printed``: the printed form as read, for display.  ``correction``: for an erratum, what it should read.
+    ``fixes``: how the erratum's display is corrected in the manuscript.
+    """
+
+    def __init__(
+        self,
+        derived: Any,
+        checks: Proof | Sequence[Proof] = (),
+        against_print: Comparison | Sequence[Comparison] = (),
+        printed: Any = None,
+        note: str = "",
+        correction: str = "",
+        fixes: Sequence[Fix] = (),
+    ) -> None:
+        self.derived = derived
+        self.checks: list[Proof] = [checks] if isinstance(checks, Proof) else list(checks)
+        self.against_print: list[Comparison] = (
+            [against_print] if isinstance(against_print, Comparison) else list(against_print)
+        )
+        self.printed = printed
+        self.note = note
+        self.correction = correction
+        self.fixes: list[Fix] = list(fixes)
+        for c in self.against_print:
+            if not isinstance(c, Comparison):
+                raise TypeError(f"against_print takes comparisons made by compare(), got {type(c).__name__}")
+        for p in self.checks:
+            if not isinstance(p, Proof):
+                raise TypeError(f"checks takes proofs, got {type(p).__name__}")
+
+
+@dataclass(frozen=True)
+class Claim:
+    """A registered claim of the paper: its check receives the printed forms of ``printed_keys``."""
+
+    id: str
+    label: str
+    section: str
+    title: str
+    printed_keys: tuple[str, ...]
+    check: Callable[[PrintedForms], Outcome]
+    kind: str  # "identity" or "definition"
+    expect: str
+    no_print: str = ""
+
+    @property
+    def printed_key(self) -> str | None:
+        """The first printed key (None for a claim with no printed form)."""
+        return self.printed_keys[0] if self.printed_keys else None
+
+
+@dataclass
+class Record:
+    """The result of proving one claim: what report.json, LaTeX, tests and notebooks read."""
+
+    id: str
+    label: str
+    section: str
+    title: str
+    status: str
+    method: str
+    seconds: float
+    printed_latex: str | None
+    note: str
+    correction: str
+    expect: str
+    derived: Any = field(default=None, repr=False)
+    printed: Any = field(default=None, repr=False)
+    residual: str = ""
+    counterexample: dict[str, Any] | None = None
+    printed_keys: tuple[str, ...] = ()
+    no_print: str = ""
+    comparisons: int = 0
+    fixes: list[Fix] = field(default_factory=list, repr=False)
+    _derived_latex: str | None = field(default=None, repr=False)  # filled by derivations.render.latex.record_latex
+    #: {"kind": "coq", "lemmas": [...]} or {"kind": "none", "reason": ...} (derivations.render.coq.claim_certificate)
+    certificate: dict[str, Any] = field(default_factory=lambda: {"kind": "none", "reason": "not proved"})
+    lemmas: tuple[Any, ...] = field(default=(), repr=False)  # (name, Certificate, role) for derivations.render.coq
+
+
+_REGISTRY: dict[str, Claim] = {}
+
+
+def claim(
+    id: str,
+    *,
+    label: str,
+    section: str,
+    title: str,
+    printed: str | tuple[str, ...] | None = None,
+    kind: str = "identity",
+    expect: str | None = None,
+    no_print: str = "",
+) -> Callable[[Callable[[PrintedForms], Outcome]], Callable[[PrintedForms], Outcome]]:
+    """Register a check function as a claim of the paper.
+
+    ``printed`` names the printed form(s) the check receives: ``"(23)"`` (a numbered display or table) or
+    the name of an unnumbered form in :data:`derivations.paper.LOCATORS` (``"K1"``, ``"Table I R_x"``,
+    ``"det (50)"``), or a tuple of them.  A claim with no printed form says why in ``no_print``.
+    """
+    if kind not in ("identity", "definition"):
+        raise ValueError(f"kind must be 'identity' or 'definition', got {kind!r}")
+    if section not in SECTION_ORDER:
+        raise ValueError(f"section must be one of {SECTION_ORDER}, got {section!r}")
+    if expect is None:
+        expect = "definition" if kind == "definition" else "verified"
+    if expect not in STATUSES:
+        raise ValueError(f"expect must be one of {STATUSES}, got {expect!r}")
+    keys = (printed,) if isinstance(printed, str) else tuple(printed or ())
+    if not keys and not no_print:
+        raise ValueError(f"claim {id!r} has no printed form: say why with no_print=")
+
+    def deco(fn: Callable[[PrintedForms], Outcome]) -> Callable[[PrintedForms], Outcome]:
+        if id in _REGISTRY:
+            raise ValueError(f"claim id {id!r} registered twice")
+        _REGISTRY[id] = Claim(id, label, section, title, keys, fn, kind, str(expect), no_print)
+        return fn
+
+    return deco
+
+
+def _load() -> None:
+    for mod in section_modules():
+        importlib.import_module(mod)
+
+
+def registry() -> list[Claim]:
+    """Every claim, in the order of the paper (sections in order, claims as registered)."""
+    _load()
+    return sorted(_REGISTRY.values(), key=lambda c: SECTION_ORDER.index(c.section))
+
+
+def labels() -> list[str]:
+    """The distinct printed labels of the registry, in order."""
+    seen: dict[str, None] = {}
+    for c in registry():
+        seen.setdefault(c.label, None)
+    return list(seen)
+
+
+def _printed_latex(items: list[Item]) -> str | None:
+    """The verbatim printed text of a claim's first form (a table as its rows of cells), for the report."""
+    if not items:
+        return None
+    it = items[0]
+    if it.kind == "table":
+        return "\n".join("\t".join(row) for row in it.cells)
+    return it.text
+
+
+def _status(c: Claim, out: Outcome) -> tuple[str, str, dict[str, Any] | None]:
+    """(status, residual, counterexample) from a check's outcome: the one status policy."""
+    bad = [p for p in out.checks if not p.holds]
+    if bad:
+        p = bad[0]
+        return "failed", f"a check of the derivation ({p.method}) fails at {p.where}: {p.residual}", None
+    if out.against_print and not c.printed_keys:
+        return "failed", "compared with the printed form, but the claim declares none (comparison refused)", None
+    if c.printed_keys and not out.against_print and c.kind != "definition":
+        return "failed", "reads a printed form but compares nothing with it", None
+    wrong = [cmp for cmp in out.against_print if not cmp.holds]
+    if not wrong:
+        return ("definition" if c.kind == "definition" else "verified"), "", None
+    cmp = wrong[0]
+    residual = f"differs at {cmp.where}: {cmp.residual}"
+    cex = cmp.counterexample or find_counterexample(cmp)
+    if cex is None:
+        return (
+            "failed",
+            f"printed and derived were not proved equal at {cmp.where}, and no point where they differ was "
+            "found: undecided, so neither verified nor erratum",
+            None,
+        )
+    return "erratum", residual, cex
+
+
+def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
+    """Prove one claim against the printed forms of ``manuscript`` (default: the shipped transcription).
+
+    Never raises for a failing claim: a missing or unreadable printed form gives ``unread``, a check
+    that raises gives ``failed``.
+    """
+    m = manuscript if manuscript is not None else shipped()
+    start = time.perf_counter()
+    note = correction = residual = ""
+    derived = printed_obj = cex = None
+    method = "none"
+    compared = 0
+    fixes: list[Fix] = []
+    items: list[Item] = []
+    certificate: dict[str, Any] = {"kind": "none", "reason": "the check raised"}
+    lemmas: tuple[Any, ...] = ()
+    try:
+        items = [m.resolve(k) for k in c.printed_keys]
+        out = c.check(PrintedForms(c.printed_keys, items))
+        derived, printed_obj = out.derived, out.printed
+        note, correction = out.note, out.correction
+        methods = [p.method for p in out.checks] + [cmp.method for cmp in out.against_print]
+        method = ", ".join(dict.fromkeys(methods)) or "none"
+        compared = len(out.against_print)
+        fixes = list(out.fixes)
+        status, residual, cex = _status(c, out)
+        if status == "erratum" and not correction:
+            correction = "the printed form should read as derived"
+        if status not in ("failed", "unread"):
+            certificate, lemmas = claim_certificate(c.id, c.label, status, out.checks, out.against_print)
+    except UnreadError as exc:
+        status, residual = "unread", str(exc)
+    except Exception as exc:  # a check that raises is a failed claim, reported, not a crash
+        status, method = "failed", "error"
+        residual = f"{type(exc).__name__}: {exc}"
+    seconds = time.perf_counter() - start
+    if residual and status in ("erratum", "failed", "unread"):
+        note = (note + " " if note else "") + f"[{residual}]"
+    return Record(
+        id=c.id,
+        label=c.label,
+        section=c.section,
+        title=c.title,
+        status=status,
+        method=method,
+        seconds=seconds,
+        printed_latex=_printed_latex(items),
+        note=note,
+        correction=correction,
+        expect=c.expect,
+        derived=derived,
+        printed=printed_obj,
+        residual=residual,
+        counterexample=cex,
+        printed_keys=c.printed_keys,
+        no_print=c.no_print,
+        comparisons=compared,
+        fixes=fixes if status == "erratum" else [],
+        certificate=certificate,
+        lemmas=lemmas,
+    )
+
+
+def select(wanted: str | Iterable[str] | None) -> list[Claim]:
+    """Claims whose label or id is in ``wanted`` (one label, several, or all if None); ValueError naming
+    unknown labels."""
+    claims = registry()
+    if wanted is None:
+        return claims
+    wanted = [wanted] if isinstance(wanted, str) else list(wanted)
+    known = {c.label for c in claims} | {c.id for c in claims}
+    unknown = [w for w in wanted if w not in known]
+    if unknown:
+        raise ValueError(
+            f"unknown label(s): {', '.join(unknown)}; labels look like '(23)', 'Table I', '(12)' "
+            "(see derivations.claims.labels())"
+        )
+    return [c for c in claims if c.label in wanted or c.id in wanted]
+
+
+def manuscript_of(paper: str | os.PathLike[str] | Manuscript | None) -> Manuscript:
+    """The manuscript a run checks: the shipped transcription (None), a path, a text, or a Manuscript."""
+    if paper is None:
+        return shipped()
+    if isinstance(paper, Manuscript):
+        return paper
+    if isinstance(paper, os.PathLike):
+        return read_manuscript(Path(paper))
+    if isinstance(paper, str):
+        if "\n" in paper or "$" in paper or "\\" in paper:
+            return read_manuscript(paper)
+        return read_manuscript(Path(paper))
+    raise TypeError(f"paper must be a path, the manuscript's text or a Manuscript, got {type(paper).__name__}")
+
+
+def verify(label: str, paper: str | os.PathLike[str] | Manuscript | None = None) -> list[Record]:
+    """Prove the claims with this label (or id).
+
+    >>> verify("(14)")[0].status
+    'verified'
+    """
+    m = manuscript_of(paper)
+    return [run_claim(c, m) for c in select([label])]
+
+
+_WORKER_MANUSCRIPT: Manuscript | None = None
+
+
+def _run_by_id(claim_id: str) -> Record:
+    return run_claim(_REGISTRY[claim_id], _WORKER_MANUSCRIPT)
+
+
+def default_jobs(n_claims: int) -> int:
+    """Worker processes for verify_all: $DERIVATIONS_JOBS, else up to 2 on Linux (fork), 1 for few claims."""
+    env = os.environ.get("DERIVATIONS_JOBS")
+    if env:
+        try:
+            jobs = int(env)
+        except ValueError:
+            raise ValueError(f"DERIVATIONS_JOBS must be an integer, got {env!r}") from None
+        return max(1, jobs)
+    if sys.platform != "linux" or n_claims < 20:
+        return 1
+    return max(1, min(2, os.cpu_count() or 1))
+
+
+def _worker_init() -> None:
+    """Pool workers leave Ctrl-C to the parent (which terminates them) and die on SIGTERM."""
+    import signal
+
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+
+
+def verify_all(
+    labels: str | Iterable[str] | None = None,
+    progress: Callable[[Record], None] | None = None,
+    jobs: int | None = None,
+    paper: str | os.PathLike[str] | Manuscript | None = None,
+) -> list[Record]:
+    """Prove every claim (or those labelled), in the paper's order, calling ``progress(record)`` after each.
+
+    ``paper`` is the manuscript checked: None for the shipped transcription, a path (Markdown as
+    extracted, or LaTeX), the manuscript's text, or a :class:`~derivations.paper.Manuscript`.
+    ``jobs`` worker processes share the claims (default :func:`default_jobs`); the records, their
+    order and everything derived are the same for any ``jobs``.  Ctrl-C (or any exception) stops the
+    workers at once.
+
+    >>> sorted({r.status for r in verify_all("(23)")})  # (23) and its K_1..K_4, E_i R
+    ['verified']
+    """
+    global _WORKER_MANUSCRIPT
+    claims = select(labels)
+    m = manuscript_of(paper)
+    jobs = default_jobs(len(claims)) if jobs is None else max(1, int(jobs))
+    out: list[Record] = []
+    if jobs == 1:
+        for c in claims:
+            rec = run_claim(c, m)
+            if progress is not None:
+                progress(rec)
+            out.append(rec)
+        return out
+    _WORKER_MANUSCRIPT = m  # inherited by the forked workers
+    pool = multiprocessing.get_context("fork").Pool(jobs, initializer=_worker_init)
+    try:
+        for rec in pool.imap(_run_by_id, [c.id for c in claims], chunksize=1):
+            if progress is not None:
+                progress(rec)
+            out.append(rec)
+    except BaseException:
+        pool.terminate()  # SIGTERM to every worker, now: no waiting for the claims they hold
+        pool.join()
+        raise
+    pool.close()
+    pool.join()
+    return out
+
+
+def summary(records: Iterable[Record]) -> dict[str, Any]:
+    """Counts by status and total seconds."""
+    records = list(records)
+    counts = {s: sum(1 for r in records if r.status == s) for s in STATUSES}
+    return {"counts": counts, "claims": len(records), "seconds": round(sum(r.seconds for r in records), 3)}

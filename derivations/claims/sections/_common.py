@@ -1,0 +1,55 @@
+"""Small helpers shared by the section modules."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import sympy as sp
+from sympy import ImmutableMatrix
+
+from derivations.claims import Comparison, Outcome, all_of, compare, up_to_sign
+from derivations.core.algebra import l, r
+from derivations.paper.forms import PrintedForms
+from derivations.paper.formulas import evaluate_units
+from derivations.proof import Proof, prove_equal
+
+__all__ = [
+    "Comparison",
+    "Outcome",
+    "PrintedForms",
+    "Proof",
+    "all_of",
+    "compare",
+    "prove_equal",
+    "up_to_sign",
+    "l",
+    "r",
+    "unit_norm_l",
+    "unit_norm_r",
+    "sym",
+    "syms",
+    "mat",
+    "units",
+]
+
+unit_norm_l = sum(x**2 for x in l) - 1  # (4)
+unit_norm_r = sum(x**2 for x in r) - 1  # (5)
+
+
+def sym(name: str) -> sp.Symbol:
+    """The real symbol the transcription reader produces for ``name``."""
+    from derivations.paper.formulas import real_symbol
+
+    return real_symbol(name)
+
+
+def syms(*names: str) -> tuple[sp.Symbol, ...]:
+    return tuple(sym(x) for x in names)
+
+
+def units(value: Any) -> Any:
+    return evaluate_units(value)
+
+
+def mat(m: Any) -> ImmutableMatrix:
+    return ImmutableMatrix(m)

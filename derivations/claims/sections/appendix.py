@@ -1,0 +1,342 @@
+"""Appendix: Cayley's factorization of 4D rotation matrices, (60)-(65)."""
+
+from __future__ import annotations
+
+import re
+
+import sympy as sp
+from sympy import ImmutableMatrix
+
+from derivations.claims import Comparison, Fix, claim
+from derivations.core.algebra import left_isoclinic, right_isoclinic
+from derivations.core.cayley import S_SYMS, _bilinear_inverse, cayley_factor, cayley_w, cayley_w_matrix
+from derivations.paper import UnreadError
+from derivations.paper.formulas import pmatrices
+
+from ._common import Outcome, PrintedForms, compare, l, prove_equal, r, unit_norm_r, up_to_sign
+
+SEC = "Appendix"
+S_GENERIC = ImmutableMatrix((left_isoclinic(l) * right_isoclinic(r)).expand())
+W_OF_LR = cayley_w(S_GENERIC)  # (61) evaluated on S = R^L R^R
+
+
+@claim(
+    "(60)",
+    label="(60)",
+    section=SEC,
+    title="S = R^L R^R with the matrices of (2), (3)",
+    printed="(60)",
+    kind="definition",
+)
+def _eq60(p: PrintedForms) -> Outcome:
+    mats = p.matrices()
+    if len(mats) != 3:
+        raise UnreadError(f"(60): expected S = R^L R^R (three matrices), found {len(mats)}")
+    s_, left, right = mats
+    return Outcome(
+        S_GENERIC,
+        against_print=[
+            compare(s_, ImmutableMatrix(4, 4, S_SYMS), "expand"),
+            compare([left, right], [left_isoclinic(l), right_isoclinic(r)], "expand"),
+        ],
+        printed=(left, right),
+        note="checked: the printed factors are (2) and (3)",
+    )
+
+
+# a rotation with rational factors, where the printed and derived (61) are compared by value
+_L_POINT = tuple(sp.Rational(x, 11) for x in (1, 2, 4, 10))
+_R_POINT = tuple(sp.Rational(x, 13) for x in (2, 4, 7, 10))
+
+
+@claim(
+    "(61)",
+    label="(61)",
+    section=SEC,
+    title="The products l_i r_j as linear combinations of the s_ij",
+    printed="(61)",
+    expect="erratum",
+)
+def _eq61(p: PrintedForms) -> Outcome:
+    ms = p.members()
+    if len(ms) != 2 or not pmatrices(ms[0]):
+        raise UnreadError("(61): expected (l_i r_j) = (1/4)(matrix of the s_ij)")
+    lhs = ImmutableMatrix(p.parse(pmatrices(ms[0])[0]))
+    w = cayley_w_matrix()
+    printed = [sp.expand(4 * e) for e in p.read(1)]  # 4 x the 16 printed entries, comparable with w = 4 l r^T
+    if len(printed) != 16:
+        raise UnreadError(f"(61): expected 16 entries on the right-hand side, found {len(printed)}")
+    derived = [w[i, j] for i in range(4) for j in range(4)]
+    # layout-free comparison: the extraction's 8 x 2 arrangement of the 4 x 4 matrix is not recoverable
+    # unambiguously, so the printed entries are matched to the derived ones as a multiset.
+    unmatched_printed = [e for e in printed if all(sp.expand(e - x) != 0 for x in derived)]
+    unmatched_derived = [x for x in derived if all(sp.expand(e - x) != 0 for e in printed)]
+    holds = not unmatched_printed and not unmatched_derived
+    places = {str(x): (k // 4, k % 4) for k, x in enumerate(derived)}
+
+    def diagnose(e: sp.Expr) -> str:
+        neg = [x for x in derived if sp.expand(e + x) == 0]
+        if neg:
+            i, j = places[str(neg[0])]
+            return f"{e} = -w({i + 1},{j + 1})"
+        return f"{e} (matches no derived entry of either sign)"
+
+    cmp = Comparison(
+        prove_equal(len(unmatched_printed) + len(unmatched_derived), 0, "expand"),
+        printed,
+        derived,
+    )
+    if not holds:
+        s_value = ImmutableMatrix(left_isoclinic(_L_POINT) * right_isoclinic(_R_POINT))
+        at = dict(zip(S_SYMS, s_value))
+        e = unmatched_printed[0] if unmatched_printed else unmatched_derived[0]
+        neg = [x for x in derived if sp.expand(e + x) == 0]
+        i, j = places[str(neg[0])] if neg else places[str(unmatched_derived[0])]
+        cmp.counterexample = {
+            "where": [i, j],
+            "point": {"l": str(_L_POINT), "r": str(_R_POINT), "S": "R^L(l) R^R(r)"},
+            "printed": f"{sp.expand(e / 4)} = {sp.expand(e / 4).xreplace(at)}",
+            "derived": f"l_{i} r_{j} = {_L_POINT[i] * _R_POINT[j]}",
+            "constraints": ["|l| = 1", "|r| = 1"],
+            "decided": "exactly",
+        }
+    return Outcome(
+        w,
+        checks=[
+            prove_equal(cayley_w(S_GENERIC), 4 * ImmutableMatrix(4, 4, lambda i, j: l[i] * r[j]), "expand"),
+        ],
+        against_print=[compare(lhs, ImmutableMatrix(4, 4, lambda i, j: l[i] * r[j]), "expand"), cmp],
+        printed=ImmutableMatrix(8, 2, printed),
+        note="w = 4 l r^T derived by inverting the bilinear map (l, r) -> R^L R^R of (60); the extraction shows the "
+        "4x4 matrix as 8 rows of 2, so printed and derived entries are compared as multisets (the layout is not "
+        f"reconstructed); {16 - len(unmatched_printed)} of 16 printed entries match."
+        + (
+            ""
+            if holds
+            else " Derived entries with no printed match: "
+            + "; ".join(f"w({places[str(x)][0] + 1},{places[str(x)][1] + 1}) = {x}" for x in unmatched_derived)
+            + "."
+        ),
+        correction=""
+        if holds
+        else "printed entries that match no derived entry: "
+        + "; ".join(diagnose(e) for e in unmatched_printed)
+        + " (w(i,j) = 4 l_{i-1} r_{j-1}, as derived)",
+        fixes=[Fix(matrix=1, derived=ImmutableMatrix(8, 2, _corrected_61(printed, derived)))],
+    )
+
+
+def _corrected_61(printed: list[sp.Expr], derived: list[sp.Expr]) -> list[sp.Expr]:
+    """The printed (61) entries (its 8 x 2 layout kept) with each one that matches no derived entry replaced:
+    by the derived entry it negates, else by the derived entry no printed one matches."""
+    free = [x for x in derived if all(sp.expand(e - x) != 0 for e in printed)]
+    out = []
+    for e in printed:
+        if any(sp.expand(e - x) == 0 for x in derived):
+            out.append(e)
+            continue
+        neg = [x for x in free if sp.expand(e + x) == 0]
+        pick = neg[0] if neg else next((x for x in free if all(sp.expand(y + x) != 0 for y in printed)), free[0])
+        free.remove(pick)
+        out.append(pick)
+    return out
+
+
+def _instantiate(latex: str, values: dict[str, int]) -> str:
+    r"""A printed formula with the indices i, j, k given values: subscripts such as ``{i-1}``, ``{i,j}`` are
+    evaluated (``l_{i-1}`` at i = 2 reads ``l_{1}``), and ``\sum_{j=1}^4 body`` is written out term by term
+    (the body extends to the end of the enclosing group).
+
+    >>> _instantiate(r"l_{i-1} = w_{i,j}", {"i": 2, "j": 3})
+    'l_1 = w_{2,3}'
+    """
+
+    def ev(expr: str, vals: dict[str, int]) -> str:
+        parts = []
+        for piece in expr.split(","):
+            tokens = re.findall(r"[+-]?\s*(?:\d+|[a-z])", piece.replace(" ", ""))
+            if "".join(tokens).replace(" ", "") != piece.replace(" ", "") or not tokens:
+                return expr
+            total = 0
+            for tok in tokens:
+                sign = -1 if tok.startswith("-") else 1
+                body = tok.lstrip("+-")
+                if body.isdigit():
+                    total += sign * int(body)
+                elif body in vals:
+                    total += sign * vals[body]
+                else:
+                    return expr
+            parts.append(str(total))
+        return ",".join(parts)
+
+    def sub(inner: str, vals: dict[str, int]) -> str:
+        value = ev(inner, vals)
+        return "_" + value if len(value) == 1 else "_{" + value + "}"
+
+    def subst(text: str, vals: dict[str, int]) -> str:
+        text = re.sub(r"_\{([^{}]*)\}", lambda m: sub(m.group(1), vals), text)
+        return re.sub(r"_([a-z])(?![a-zA-Z{])", lambda m: sub(m.group(1), vals), text)
+
+    m = re.search(r"\\sum_\{([a-z])=(\d+)\}\^\{?(\d+)\}?", latex)
+    if m:
+        var, lo, hi = m.group(1), int(m.group(2)), int(m.group(3))
+        depth, end = 0, len(latex)
+        for k in range(m.end(), len(latex)):
+            if latex[k] == "{":
+                depth += 1
+            elif latex[k] == "}":
+                if depth == 0:
+                    end = k
+                    break
+                depth -= 1
+        raw = latex[m.end() : end]
+        body = raw.rstrip(" ,.")
+        tail = raw[len(body) :]
+        terms = " + ".join(subst(body, {**values, var: v}) for v in range(lo, hi + 1))
+        latex = latex[: m.start()] + "(" + terms + ")" + tail + latex[end:]
+    return subst(latex, values)
+
+
+W_NAMES = {f"w_{{{i + 1},{j + 1}}}": W_OF_LR[i, j] for i in range(4) for j in range(4)}
+
+
+def _read_instance(p: PrintedForms, index: int, values: dict[str, int]) -> sp.Expr:
+    """Member ``index`` of the printed formula at the indices ``values``, w_{i,j} read as the derived (61)."""
+    return _read_instance_text(_instantiate(p[0].member_text(index), values), p)
+
+
+@claim(
+    "(62)",
+    label="(62)",
+    section=SEC,
+    title="Squaring and adding row i: l_{i-1}^2 |r|^2 = sum_j w_ij^2 / 16",
+    printed="(62)",
+)
+def _eq62(p: PrintedForms) -> Outcome:
+    norm_r = sum(x**2 for x in r)
+    lhs = [l[i] ** 2 * norm_r for i in range(4)]
+    rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
+    printed = [[_read_instance(p, k, {"i": i + 1}) for k in range(2)] for i in range(4)]
+    return Outcome(
+        lhs,
+        checks=[prove_equal(lhs, rhs, "expand")],
+        against_print=compare(printed, [[a, b] for a, b in zip(lhs, rhs)], "expand"),
+        printed=printed,
+        note="read at each row i = 1..4 (the sum written out), with w from the derived (61), w = 4 l r^T; shown: "
+        "l_{i-1}^2 |r|^2 for i = 1..4, which the sums equal",
+    )
+
+
+@claim("(63)", label="(63)", section=SEC, title="l_{i-1} = +-sqrt(sum_j w_ij^2 / 16), using (5)", printed="(63)")
+def _eq63(p: PrintedForms) -> Outcome:
+    lhs = [l[i] ** 2 for i in range(4)]
+    rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
+    ms = p.members()
+    if len(ms) != 2 or not ms[1].lstrip().startswith(r"\pm"):
+        raise UnreadError(r"(63): expected l_{i-1} = \pm (a square root)")
+    squares = []
+    for i in range(4):
+        a = _read_instance(p, 0, {"i": i + 1})
+        b = sp.sympify(_read_instance_text(_instantiate(ms[1].lstrip()[len(r"\pm") :], {"i": i + 1}), p))
+        squares.append([a**2, sp.expand(b**2)])
+    return Outcome(
+        [sp.sqrt(x) for x in rhs],
+        checks=[prove_equal(lhs, rhs, "reduce", constraints=[unit_norm_r])],
+        against_print=compare(squares, [[a, b] for a, b in zip(lhs, rhs)], "reduce", constraints=[unit_norm_r]),
+        printed=squares,
+        note="the printed +- read as 'up to sign': both sides squared, at each row i = 1..4, modulo "
+        "r0^2 + r1^2 + r2^2 + r3^2 = 1; shown: the positive roots sqrt(sum_j w_ij^2 / 16), i = 1..4",
+    )
+
+
+def _read_instance_text(text: str, p: PrintedForms) -> sp.Expr:
+    from derivations.paper.formulas import read_with
+
+    try:
+        return read_with(text, W_NAMES)
+    except (ValueError, TypeError, IndexError) as exc:
+        raise UnreadError(f"{p[0].key}: cannot read {text!r}: {exc}") from None
+
+
+def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
+    # the printed right-hand side, w_{i,j}/l_{i-1} (64) or w_{k,j}/r_{j-1} (65), read at every pivot,
+    # with w the entries of the matrix in parentheses of (61) (as (62) requires), w = 4 l r^T
+    printed, targets = [], []
+    for a in range(1, 5):
+        for b in range(1, 5):
+            values = {"i": a, "j": b} if solve_r else {"k": a, "j": b}
+            lhs, rhs = _read_instance(p, 0, values), _read_instance(p, 1, values)
+            printed.append([lhs, rhs])
+            target = r[b - 1] if solve_r else l[a - 1]
+            targets.append([target, target])
+    derived = (
+        [W_OF_LR[0, j] / (4 * l[0]) for j in range(4)] if solve_r else [W_OF_LR[k, 0] / (4 * r[0]) for k in range(4)]
+    )
+    old = p.members()[1].rstrip(". ")
+    denominator = r"l_{i-1}" if solve_r else r"r_{j-1}"
+    new = old.replace("}{" + denominator + "}", "}{4 " + denominator + "}")
+    return Outcome(
+        derived,
+        checks=[prove_equal(derived, list(r) if solve_r else list(l), "cancel")],
+        against_print=compare(printed, targets, "cancel"),
+        fixes=[Fix(old=old, new=new)] if new != old else [],
+        printed=[rhs for _, rhs in (printed[:4] if solve_r else printed[0::4])],
+        note="w_ij as in (62) (the entries of the matrix in parentheses of (61), without its factor 1/4); "
+        "read at every "
+        + ("i, j" if solve_r else "k, j")
+        + " = 1..4 (shown: the printed right-hand sides at "
+        + ("i = 1" if solve_r else "j = 1")
+        + ")",
+        correction=("r_{j-1} = w_{i,j} / (4 l_{i-1})" if solve_r else "l_{k-1} = w_{k,j} / (4 r_{j-1})")
+        + ": with w as used in (62) the printed formula is off by a factor 4 (it holds only if w includes the 1/4, "
+        "and then (62) would lose its 1/16)",
+    )
+
+
+@claim("(64)", label="(64)", section=SEC, title="r_{j-1} = w_ij / l_{i-1}", printed="(64)", expect="erratum")
+def _eq64(p: PrintedForms) -> Outcome:
+    return _ratio_claim(p, True)
+
+
+@claim("(65)", label="(65)", section=SEC, title="l_{k-1} = w_kj / r_{j-1}", printed="(65)", expect="erratum")
+def _eq65(p: PrintedForms) -> Outcome:
+    return _ratio_claim(p, False)
+
+
+@claim(
+    "uniqueness",
+    label="Appendix uniqueness",
+    section=SEC,
+    title="The factorization is unique up to (l, r) -> (-l, -r): quaternions double-cover SO(4)",
+    no_print="a statement of the text after (65)",
+)
+def _uniqueness(p: PrintedForms) -> Outcome:
+    neg = cayley_w(ImmutableMatrix((left_isoclinic([-x for x in l]) * right_isoclinic([-x for x in r])).expand()))
+    det = _bilinear_inverse().det()
+    # S determines l r^T (the 16 x 16 system is invertible); l r^T = l' r'^T with |l| = |l'| = 1 forces l' = +-l.
+    return Outcome(
+        det,
+        checks=[prove_equal(sp.Integer(det != 0), 1, "expand"), prove_equal(neg, W_OF_LR, "expand")],
+        note=f"the linear map S -> l r^T is invertible (det {det}); (-l, -r) gives the same S",
+    )
+
+
+@claim(
+    "round trip",
+    label="Appendix uniqueness",
+    section=SEC,
+    title="The procedure (63)-(65) recovers (l, r) up to sign from an exact rotation",
+    no_print="the procedure of (63)-(65) run on an example of ours",
+)
+def _round_trip(p: PrintedForms) -> Outcome:
+    lq = (sp.Rational(1, 2), sp.Rational(1, 2), sp.Rational(-1, 2), sp.Rational(1, 2))
+    rq = (sp.Rational(2, 7), sp.Rational(3, 7), sp.Rational(6, 7), 0)
+    s_ = left_isoclinic(lq) * right_isoclinic(rq)
+    got_l, got_r = cayley_factor(s_)
+    proof, _sign = up_to_sign([list(got_l), list(got_r)], [list(lq), list(rq)], "expand")
+    return Outcome(
+        (got_l, got_r),
+        checks=proof,
+        note="l = (1, 1, -1, 1)/2, r = (2, 3, 6, 0)/7 (exact rationals)",
+    )

@@ -1,0 +1,346 @@
+"""Section VI: kinematic equations (35)-(39) and screw motions (40)-(42)."""
+
+from __future__ import annotations
+
+import re
+from functools import cache
+
+import sympy as sp
+from sympy import ImmutableMatrix
+
+from derivations.claims import Comparison, claim
+from derivations.core.algebra import I4, B, left_isoclinic, right_isoclinic
+from derivations.core.cayley import cayley_factor, isoclinic_factors
+from derivations.core.dual import Dual, dcos, dsin, dual_product, eps, split_dual, truncate
+from derivations.core.motions import (
+    homogeneous,
+    rotation3_from_unit_quaternion,
+    rotation_about_axis,
+    translation,
+    translation_along,
+)
+from derivations.core.motions import rotation4d_from_homogeneous as F
+from derivations.paper import UnreadError
+from derivations.paper.formulas import evaluate_units
+
+from ._common import Outcome, PrintedForms, all_of, compare, prove_equal, sym, syms, up_to_sign
+
+SEC = "VI"
+theta, d = sym("theta"), sym("d")
+n = syms("n_x", "n_y", "n_z")
+c, s = syms("c", "s")  # cos(theta/2), sin(theta/2)
+UNIT_N = sum(v**2 for v in n) - 1
+HALF = c**2 + s**2 - 1
+tvars = [syms(f"u_{k}x", f"u_{k}y", f"u_{k}z") for k in range(3)]
+#: three fixed rational rotations (unit quaternions (a, b, c, d)/|.|, rational matrices), generic translations
+QUATS = ((1, 1, 1, 1), (1, 2, 4, 2), (2, 3, 6, 0))  # norms 2, 5, 7: rational rotations
+CHAIN_NOTE = (
+    "M_k = T(u_k) R(q_k): u_k = (u_kx, u_ky, u_kz) symbolic translations, R(q_k) the rotations of the fixed "
+    "rational unit quaternions q_1 = (1,1,1,1)/2, q_2 = (1,2,4,2)/5, q_3 = (2,3,6,0)/7"
+)
+
+
+def rational_rotation(q: tuple[int, int, int, int]) -> ImmutableMatrix:
+    norm = sp.sqrt(sum(x**2 for x in q))
+    return rotation3_from_unit_quaternion([sp.Integer(x) / norm for x in q])
+
+
+@cache
+def chain() -> tuple[ImmutableMatrix, ...]:
+    return tuple(ImmutableMatrix(translation(t) * rational_rotation(q)) for t, q in zip(tvars, QUATS))
+
+
+@cache
+def dual_factors(m: ImmutableMatrix) -> tuple[ImmutableMatrix, ImmutableMatrix]:
+    return isoclinic_factors(F(m))
+
+
+@claim(
+    "(35)",
+    label="(35)",
+    section=SEC,
+    title="The kinematic equation M0 = M1 M2 ... Mn",
+    printed="(35)",
+    kind="definition",
+)
+def _eq35(p: PrintedForms) -> Outcome:
+    ms = chain()
+    m0 = ImmutableMatrix(ms[0] * ms[1] * ms[2])
+    rot = ImmutableMatrix(m0[:3, :3])
+    names = {r"\mathbf{M}_0": m0, r"\mathbf{M}_1": ms[0], r"\mathbf{M}_2": ms[1], r"\mathbf{M}_n": ms[2]}
+    names[r"\cdots"] = ""
+    printed = [p.read_with(k, names) for k in range(2)]
+    return Outcome(
+        m0,
+        checks=[
+            prove_equal(m0[3, :], sp.Matrix([[0, 0, 0, 1]]), "expand"),
+            prove_equal(rot.T * rot, sp.eye(3), "cancel"),
+        ],
+        against_print=compare(printed, [m0, m0], "expand"),
+        printed=printed,
+        note="checked on a chain of three motions (rational rotations, symbolic translations; n = 3, the printed "
+        "M_1 M_2 ... M_n read as M_1 M_2 M_3): the product is again a rigid motion",
+    )
+
+
+def _chain_names(kind: str, values: list) -> dict[str, object]:
+    r"""The LaTeX names of the chain (35)-(39), n = 3: ``\tilde{\mathbf{M}}_k{kind}`` for k = 0..3, with
+    ``M_n`` the last factor, M_3, and the ellipsis ``\cdots`` dropped (the printed M_1 M_2 ... M_n read as
+    M_1 M_2 M_3)."""
+    names: dict[str, object] = {r"\cdots": ""}
+    for k, v in enumerate(values):
+        names[rf"\tilde{{\mathbf{{M}}}}_{k}{kind}"] = v
+    names[rf"\tilde{{\mathbf{{M}}}}_n{kind}"] = values[3]
+    return names
+
+
+@cache
+def _chain_images() -> tuple[ImmutableMatrix, ...]:
+    """F(M_0), F(M_1), F(M_2), F(M_3) for the chain M_0 = M_1 M_2 M_3."""
+    ms = chain()
+    return (F(ImmutableMatrix(ms[0] * ms[1] * ms[2])), *(F(m) for m in ms))
+
+
+@cache
+def _chain_factors() -> tuple[tuple[ImmutableMatrix, ImmutableMatrix], ...]:
+    """Cayley's factors (appendix) of F(M_0), ..., F(M_3)."""
+    ms = chain()
+    return (dual_factors(ImmutableMatrix(ms[0] * ms[1] * ms[2])), *(dual_factors(m) for m in ms))
+
+
+@claim("(36)", label="(36)", section=SEC, title="F(M0) = F(M1) F(M2) ... F(Mn)", printed="(36)")
+def _eq36(p: PrintedForms) -> Outcome:
+    images = list(_chain_images())
+    rhs = dual_product(*images[1:])
+    names = _chain_names("", images)
+    printed = [p.read_with(k, names, dual=True) for k in range(2)]
+    return Outcome(
+        rhs,
+        checks=[prove_equal(images[0], rhs, "dual")],
+        against_print=compare(printed, [images[0], images[0]], "dual"),
+        printed=printed,
+        note="three motions (n = 3); for any n by induction from the generic F homomorphism of (33); " + CHAIN_NOTE,
+    )
+
+
+@claim("(37)", label="(37)", section=SEC, title="M0^L M0^R = M1^L M1^R M2^L M2^R ...", printed="(37)")
+def _eq37(p: PrintedForms) -> Outcome:
+    facs = _chain_factors()
+    rhs = dual_product(*(f for pair in facs[1:] for f in pair))
+    names = {**_chain_names("^L", [f[0] for f in facs]), **_chain_names("^R", [f[1] for f in facs])}
+    printed = [p.read_with(k, names, dual=True) for k in range(2)]
+    f0 = _chain_images()[0]
+    return Outcome(
+        rhs,
+        checks=[prove_equal(dual_product(*facs[0]), f0, "dual"), prove_equal(rhs, f0, "dual")],
+        against_print=compare(printed, [f0, f0], "dual"),
+        printed=printed,
+        note="every factor from Cayley's factorization (appendix) of the dual matrices; n = 3; " + CHAIN_NOTE,
+    )
+
+
+def _products_equal(p: PrintedForms, which: int) -> Outcome:
+    facs = [f[which] for f in _chain_factors()]
+    prod = dual_product(*facs[1:])
+    kind = "^L" if which == 0 else "^R"
+    names = _chain_names(kind, facs)
+    lhs, rhs = (p.read_with(k, names, dual=True) for k in range(2))
+    proof, sign = up_to_sign(lhs, rhs, "dual")
+    derived_sign = up_to_sign(facs[0], prod, "dual")
+    return Outcome(
+        prod,
+        checks=[derived_sign[0]],
+        against_print=[
+            compare(lhs, facs[0], "dual"),
+            Comparison(proof, lhs, rhs),
+        ],
+        printed=rhs,
+        note="equal up to the common sign of the double cover (n = 3; "
+        + CHAIN_NOTE
+        + ")"
+        + (" (here with the opposite sign)" if sign < 0 else ""),
+    )
+
+
+@claim("(38)", label="(38)", section=SEC, title="M0^L = M1^L M2^L ... Mn^L", printed="(38)")
+def _eq38(p: PrintedForms) -> Outcome:
+    return _products_equal(p, 0)
+
+
+@claim("(39)", label="(39)", section=SEC, title="M0^R = M1^R M2^R ... Mn^R", printed="(39)")
+def _eq39(p: PrintedForms) -> Outcome:
+    return _products_equal(p, 1)
+
+
+@claim(
+    "(39) exchange",
+    label="(39)",
+    section=SEC,
+    title="Either of (38), (39) follows from the other by A_i <-> B_i and eps -> -eps",
+    no_print="a statement of the text about (38) and (39)",
+)
+def _exchange(p: PrintedForms) -> Outcome:
+    outs = []
+    for m in chain():
+        lq, rq = cayley_factor(F(m))
+        outs.append(prove_equal(list(lq), [sp.sympify(x).subs(eps, -eps) for x in rq], "dual"))
+    return Outcome(
+        [list(cayley_factor(F(m))[0]) for m in chain()],
+        checks=[all_of(*outs)],
+        note="shown: the left factors l of the chain; for each, l(eps) = r(-eps) coefficient by coefficient; "
+        + CHAIN_NOTE,
+    )
+
+
+def _rotation_cs() -> ImmutableMatrix:
+    """R_n(theta) with cos(theta) = c^2 - s^2, sin(theta) = 2 c s (c, s the half-angle cosine and sine)."""
+    return ImmutableMatrix(rotation_about_axis(n, theta).subs({sp.cos(theta): c**2 - s**2, sp.sin(theta): 2 * c * s}))
+
+
+@cache
+def screw_cs() -> ImmutableMatrix:
+    """S = R_n(theta) T_n(d) of (40), in half-angle variables."""
+    return ImmutableMatrix(_rotation_cs() * translation_along(n, d))
+
+
+@claim(
+    "(40)",
+    label="(40)",
+    section=SEC,
+    title="Screw motion S = R_n(theta) T_n(d)",
+    printed="(40)",
+    kind="definition",
+)
+def _eq40(p: PrintedForms) -> Outcome:
+    rot = _rotation_cs()
+    tr = translation_along(n, d)
+    names = {r"\mathbf{S}": screw_cs(), r"\mathbf{R}_{\mathbf{n}}(\theta)": rot, r"\mathbf{T}_{\mathbf{n}}(d)": tr}
+    printed = [p.read_with(k, names) for k in range(2)]
+    return Outcome(
+        screw_cs(),
+        checks=[prove_equal(rot * tr, tr * rot, "reduce", constraints=[UNIT_N, HALF])],
+        against_print=compare(printed, [screw_cs()] * 2, "expand"),
+        printed=printed,
+        note="checked: the rotation and the translation along its axis commute (R_n n = n); c = cos(theta/2), "
+        "s = sin(theta/2), n = (n_x, n_y, n_z) with |n| = 1",
+    )
+
+
+NB = n[0] * B[0] + n[1] * B[1] + n[2] * B[2]
+
+
+@cache
+def right_factor_screw() -> ImmutableMatrix:
+    """The right-isoclinic factor of F(S), by (39): (c I + s n.B)(I + eps d/2 n.B), truncated."""
+    return truncate((c * I4 + s * NB) * (I4 + eps * d / 2 * NB))
+
+
+def _first_rows_of_brackets(latex: str) -> str:
+    """(41) as reconstructed: each two-line bracket of the extraction replaced by its first line."""
+    return re.sub(r"\\begin\{bmatrix\}(.*?)\\\\.*?\\end\{bmatrix\}", r"(\1)", latex, flags=re.S)
+
+
+def _cs(e: object) -> object:
+    return sp.sympify(e).subs({sp.cos(theta / 2): c, sp.sin(theta / 2): s})
+
+
+@claim(
+    "(41)",
+    label="(41)",
+    section=SEC,
+    title="S^R = [cos - eps d/2 sin] I + [sin + eps d/2 cos] (n.B)",
+    printed="(41)",
+)
+def _eq41(p: PrintedForms) -> Outcome:
+    rhs = p[0].member_text(1)
+    printed = ImmutableMatrix(evaluate_units(p.parse(_first_rows_of_brackets(rhs)))).applyfunc(_cs)
+    derived = right_factor_screw()
+    return Outcome(
+        derived,
+        against_print=compare(printed, derived, "dual", constraints=[UNIT_N]),
+        printed=printed,
+        note="c = cos(theta/2), s = sin(theta/2), |n| = 1; "
+        "layout reconstructed: the extraction shows each coefficient as a two-line bracket whose second line "
+        "repeats the other coefficient; the first line of each bracket is read (the only reading that is a "
+        "coefficient of I and of n.B respectively)",
+    )
+
+
+@claim(
+    "(42)",
+    label="(42)",
+    section=SEC,
+    title="S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n.B), theta_hat = theta + eps d",
+    printed=("(42)", "theta hat (42)"),
+)
+def _eq42(p: PrintedForms) -> Outcome:
+    from .examples import dual_angle
+
+    half = Dual(theta / 2, d / 2)
+    cosd, sind = dcos(half), dsin(half)
+    derived = ImmutableMatrix(cosd.expr * I4 + sind.expr * NB).applyfunc(lambda e: _cs(sp.expand(e)))
+    printed_raw = p.read(1)
+    angle = dual_angle(p, 1)
+    printed = ImmutableMatrix(printed_raw).applyfunc(lambda e: _cs(sp.expand(e.subs(angle))))
+    # the factor also rebuilds F(S) with its left partner l(eps) = r(-eps) (A_i <-> B_i)
+    rq = [cosd, sind * n[0], sind * n[1], sind * n[2]]
+    rq_cs = [Dual(_cs(x.real), _cs(x.dual)).expr for x in rq]
+    lq_cs = [sp.expand(x).subs(eps, -eps) for x in rq_cs]
+    rebuilt = dual_product(left_isoclinic(lq_cs), right_isoclinic(rq_cs))
+    return Outcome(
+        derived,
+        checks=[
+            prove_equal(derived, right_factor_screw(), "dual", constraints=[UNIT_N]),
+            prove_equal(rebuilt, F(screw_cs(), check=False), "dual", constraints=[UNIT_N, HALF]),
+        ],
+        against_print=compare(printed, derived, "dual"),
+        printed=printed,
+        note="c = cos(theta/2), s = sin(theta/2); "
+        "cos and sin of the dual angle by f(a + eps b) = f(a) + eps b f'(a); it equals (41) and, with its "
+        "A/B-exchanged partner, rebuilds F(S)",
+    )
+
+
+@claim(
+    "dual Taylor",
+    label="(42)",
+    section=SEC,
+    title="f(a + eps b) = f(a) + eps b f'(a): sin, cos of dual numbers",
+    printed=("dual Taylor", "dual Taylor result", "dual sin", "dual cos"),
+)
+def _taylor(p: PrintedForms) -> Outcome:
+    a, b, h = sp.symbols("a b h", real=True)
+    derived = [dsin(Dual(a, b)).expr, dcos(Dual(a, b)).expr]
+    # the eps-linear part is the exact first-order Taylor term of f(a + h b) at h = 0
+    series = [sp.sin(a + h * b), sp.cos(a + h * b)]
+    pairs = [split_dual(x) for x in derived]
+    checks = [prove_equal(pp[0] + h * pp[1], sr, "series", small=h) for pp, sr in zip(pairs, series)]
+    # the rule as printed, f(a + eps b) -> f(a) + eps b f'(a), applied to sin and cos; then the printed results
+    rule_in, rule_out = (x.text.strip("$").strip() for x in (p[0], p[1]))
+    if rule_in.replace(" ", "") != r"f(a+\varepsilonb)":
+        raise UnreadError(f"dual Taylor: expected the rule for f(a + eps b), found {rule_in!r}")
+    from derivations.paper.formulas import read_with
+
+    try:
+        by_rule = [
+            read_with(rule_out, {"f'(a)": sp.cos(a), "f(a)": sp.sin(a)}),
+            read_with(rule_out, {"f'(a)": -sp.sin(a), "f(a)": sp.cos(a)}),
+        ]
+    except ValueError as exc:
+        raise UnreadError(f"dual Taylor result: cannot read {rule_out!r}: {exc}") from None
+    printed_lhs = [p[2].read(0), p[3].read(0)]
+    printed_rhs = [p[2].read(1), p[3].read(1)]
+    return Outcome(
+        derived,
+        checks=checks,
+        against_print=[
+            compare(printed_lhs, [sp.sin(a + eps * b), sp.cos(a + eps * b)], "expand"),
+            compare(printed_rhs, derived, "dual"),
+            compare(by_rule, derived, "dual"),
+        ],
+        printed=printed_rhs,
+        note="sin(a + eps b) = sin a + eps b cos a, cos(a + eps b) = cos a - eps b sin a [43, p. 3]",
+    )
+
+
+__all__: list[str] = ["chain", "dual_factors", "screw_cs", "right_factor_screw", "homogeneous"]

@@ -1,0 +1,508 @@
+"""What ``python build_paper_tables.py`` runs: prove the claims, write LaTeX, a report, the Coq certificates
+(``proofs/``) and (if possible) a PDF.
+
+Usage::
+
+    python build_paper_tables.py [--paper FILE] [--out DIR] [--only LABEL ...] [--check] [--quiet] [--no-pdf]
+                                 [--fail-on-errata]
+
+``--paper FILE`` checks that manuscript (Markdown as extracted, or LaTeX) instead of the shipped
+transcription; the build then also writes ``paper_corrected.md`` (or ``.tex``), the manuscript with every
+erratum's display replaced by the derived form, and ``paper_corrected.diff`` against the input.
+
+Exit status: 0 when no claim failed (errata are findings, not failures), 1 when
+a claim failed, ``--check`` found a difference, a write failed, or
+``--fail-on-errata`` found an erratum or an unread display, 2 for bad arguments
+(unknown label, an output folder that cannot be written, ``--check`` of a
+missing folder, another build holding DIR, an unreadable manuscript), 130 on
+Ctrl-C (SIGINT), 143 on SIGTERM.
+
+Nothing written is lost: DIR's path is checked before any proof runs; the new
+outputs are written to a sibling folder ``.build-NAME.new`` beside DIR (so on
+DIR's file system), the PDF is compiled there, and the two folders are swapped
+by renaming, with Ctrl-C and SIGTERM held back during the two renames.  On any
+error or signal before the swap DIR is left as it was and the sibling removed
+(a build killed by SIGKILL leaves ``.build-NAME.*``; the next build into DIR
+restores or removes it).  Builds into the same DIR take a lock
+(``.build-NAME.lock``); a second one is refused.  A ``paper_tables.pdf`` of an
+earlier build never survives a build without one.  The ``.tex`` files are
+byte-identical from run to run; times appear only in ``report.json``.
+
+>>> main(["--only", "(99)", "--quiet"])
+2
+"""
+
+from __future__ import annotations
+
+import argparse
+import contextlib
+import errno
+import fcntl
+import os
+import shutil
+import signal
+import subprocess
+import sys
+import threading
+import time
+from collections.abc import Callable, Iterator, Sequence
+from pathlib import Path
+from typing import NoReturn
+
+from .claims import STATUSES, Record, labels, select, summary, verify_all
+from .paper import Manuscript, read_manuscript, shipped
+from .render.coq import PROOFS_DIR
+from .render.coq import export as coq_export
+from .render.correct import corrected_manuscript, unified_diff
+from .render.latex import FRAGMENT_ORDER, compile_pdf, document, failed_log_path, fragments
+from .render.report import report_json
+
+__all__ = ["main", "render", "PAPER", "write_outputs", "BuildBusyError"]
+
+PAPER = 'F. Thomas, "Approaching Dual Quaternions From Matrix Algebra", IEEE Transactions on Robotics'
+EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
+EXIT_SIGINT, EXIT_SIGTERM = 128 + signal.SIGINT, 128 + signal.SIGTERM
+PDF = "paper_tables.pdf"
+
+DESCRIPTION = (
+    "Prove the claims of F. Thomas, 'Approaching Dual Quaternions From Matrix Algebra', and write LaTeX tables, "
+    "report.json, the corrected manuscript and (with pdflatex) paper_tables.pdf to DIR. Exit status: 0 no claim "
+    "failed, 1 a claim failed, --check found a difference, a write failed or --fail-on-errata found errata, "
+    "2 bad arguments, 130 Ctrl-C, 143 SIGTERM."
+)
+
+
+class _Parser(argparse.ArgumentParser):
+    def error(self, message: str) -> NoReturn:  # exit 2 with the message, as argparse does, but testable
+        self.print_usage(sys.stderr)
+        raise _UsageError(message)
+
+
+class _UsageError(Exception):
+    pass
+
+
+class BuildBusyError(OSError):
+    """Another build holds the lock of the output folder."""
+
+
+class _Terminated(BaseException):
+    """SIGTERM, raised in the main thread like KeyboardInterrupt for SIGINT."""
+
+
+def _parser() -> argparse.ArgumentParser:
+    p = _Parser(prog="build_paper_tables.py", description=DESCRIPTION)
+    p.add_argument(
+        "--paper",
+        metavar="FILE",
+        help="the manuscript to check: Markdown as extracted, or LaTeX (default: the shipped transcription)",
+    )
+    p.add_argument("--out", default="build", metavar="DIR", help="output folder (default: build)")
+    p.add_argument(
+        "--only", nargs="+", metavar="LABEL", help="prove only these labels or claim ids, e.g. '(23)' 'Table I'"
+    )
+    p.add_argument(
+        "--check",
+        action="store_true",
+        help="write nothing; compare the .tex files with those in DIR and exit 1 naming the differing files",
+    )
+    p.add_argument("--quiet", action="store_true", help="no per-claim lines (the summary and notices go to stderr)")
+    p.add_argument("--no-pdf", action="store_true", help="do not run pdflatex even if it is available")
+    p.add_argument(
+        "--fail-on-errata",
+        action="store_true",
+        help="exit 1 when any claim is an erratum, unread or failed (for an author's CI), naming them on stderr",
+    )
+    return p
+
+
+def render(
+    records: Sequence[Record], *, total_seconds: float, manuscript: Manuscript | None = None
+) -> dict[str, bytes]:
+    """Every output file (name -> bytes) except the PDF: LaTeX, report.json and the corrected manuscript."""
+    m = manuscript if manuscript is not None else shipped()
+    files = {name: text.encode("utf-8") for name, text in fragments(records).items()}
+    files["paper_tables.tex"] = document(PAPER).encode("utf-8")
+    corrected, uncorrected = corrected_manuscript(m, records)
+    ext = ".tex" if m.format == "latex" else ".md"
+    files[f"paper_corrected{ext}"] = corrected.encode("utf-8")
+    header = "".join(f"# not corrected: {u}\n" for u in uncorrected)
+    files["paper_corrected.diff"] = (header + unified_diff(m.source, corrected, f"paper{ext}")).encode("utf-8")
+    files["report.json"] = report_json(records, manuscript=m, total_seconds=total_seconds, paper=PAPER)
+    files.update(coq_export(records))  # proofs/: the Coq certificates (see derivations.render.coq)
+    return files
+
+
+def _sibling(out: Path, what: str) -> Path:
+    """``.build-NAME.<what>`` beside out: the lock, the folder being built (new), the previous outputs (old).
+
+    When out is a mount point (a docker volume, a tmpfs) it cannot be renamed: the folders being built and
+    swapped out are then inside it (``out/.build-new``, ``out/.build-old``), still on its file system.
+    """
+    if what != "lock" and _in_place(out):
+        return out / f".build-{what}"
+    return out.parent / f".build-{out.name}.{what}"
+
+
+def _in_place(out: Path) -> bool:
+    return out.is_dir() and os.path.ismount(out)
+
+
+def _real(out: Path) -> Path:
+    """out with its symlinks resolved (the folder actually written; its parent is on the same file system)."""
+    return Path(os.path.realpath(out))
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """Hold SIGINT and SIGTERM back (delivered on exit) so that a pair of renames is not cut in two."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    held = {signal.SIGINT, signal.SIGTERM}
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, before)
+
+
+@contextlib.contextmanager
+def output_lock(out: Path) -> Iterator[None]:
+    """Hold ``.build-NAME.lock`` beside out for the whole build; BuildBusyError when another build holds it.
+
+    On entry, leftovers of a build killed by SIGKILL are repaired: a previous output folder parked as
+    ``.build-NAME.old`` is put back when out is missing (else removed), a ``.build-NAME.new`` is removed.
+    """
+    real = _real(out)
+    lock = _sibling(real, "lock")
+    real.parent.mkdir(parents=True, exist_ok=True)
+    while True:
+        fd = os.open(lock, os.O_RDWR | os.O_CREAT, 0o644)
+        try:
+            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+        except BlockingIOError:
+            holder = os.pread(fd, 32, 0).decode(errors="replace").strip() or "?"
+            os.close(fd)
+            raise BuildBusyError(
+                errno.EBUSY, f"another build (pid {holder}) is writing to {out}; wait for it or choose another --out"
+            ) from None
+        try:
+            same = os.fstat(fd).st_ino == os.stat(lock).st_ino  # not unlinked by a build that just finished
+        except FileNotFoundError:
+            same = False
+        if same:
+            break
+        os.close(fd)
+    try:
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{os.getpid()}\n".encode(), 0)
+        old, new = _sibling(real, "old"), _sibling(real, "new")
+        if old.is_dir() and _in_place(real):  # put back what a killed swap had moved aside
+            for item in old.iterdir():
+                if not os.path.lexists(real / item.name):
+                    os.replace(item, real / item.name)
+            shutil.rmtree(old, ignore_errors=True)
+        elif old.exists():
+            if real.exists():
+                shutil.rmtree(old, ignore_errors=True)
+            else:
+                os.rename(old, real)
+        shutil.rmtree(new, ignore_errors=True)
+        yield
+    finally:
+        lock.unlink(missing_ok=True)
+        os.close(fd)
+
+
+def _carry_over(out: Path, new: Path, ours: set[str]) -> None:
+    """Link into new every entry of out that this build does not write (e.g. build/notebooks/)."""
+    for item in sorted(out.iterdir()):
+        if item.name in ours or (new / item.name).exists():
+            continue
+        if item.is_dir() and not item.is_symlink():
+            shutil.copytree(item, new / item.name, symlinks=True, copy_function=_link_or_copy)
+        else:
+            _link_or_copy(item, new / item.name)
+
+
+def _link_or_copy(src: os.PathLike[str] | str, dst: os.PathLike[str] | str) -> None:
+    if os.path.islink(src):
+        os.symlink(os.readlink(src), dst)
+        return
+    try:
+        os.link(src, dst)
+    except OSError:
+        shutil.copy2(src, dst)
+
+
+def _swap(new: Path, out: Path) -> None:
+    """Put new in out's place by renaming (out parked as .build-NAME.old, then removed); restore on failure."""
+    old = _sibling(out, "old")
+    try:
+        with _signals_held():  # a signal that arrives here is raised when both renames are done
+            had = out.exists()
+            if had:
+                os.replace(out, old)
+            try:
+                os.replace(new, out)
+            except BaseException:
+                if had:
+                    os.replace(old, out)
+                raise
+    finally:
+        if out.exists():
+            shutil.rmtree(old, ignore_errors=True)
+
+
+def _swap_entries(new: Path, out: Path, ours: set[str]) -> None:
+    """For a mount point: replace out's entries named in ours by new's, one rename each; restore on failure."""
+    old = _sibling(out, "old")
+    shutil.rmtree(old, ignore_errors=True)
+    old.mkdir()
+    moved: list[str] = []
+    placed: list[str] = []
+    try:
+        with _signals_held():
+            try:
+                for name in sorted(ours | {p.name for p in new.iterdir()}):
+                    if os.path.lexists(out / name):
+                        os.replace(out / name, old / name)
+                        moved.append(name)
+                    if os.path.lexists(new / name):
+                        os.replace(new / name, out / name)
+                        placed.append(name)
+            except BaseException:
+                for name in placed:
+                    if (out / name).is_dir():
+                        shutil.rmtree(out / name)
+                    else:
+                        (out / name).unlink()
+                for name in moved:
+                    os.replace(old / name, out / name)
+                raise
+    finally:
+        shutil.rmtree(old, ignore_errors=True)
+
+
+def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callable[[str], None]) -> bool:
+    """Build every output in ``.build-NAME.new`` beside out, compile the PDF there, then swap it in.
+
+    Files of out that the build does not write are kept (hard links); the old ``paper_tables.pdf`` is not.
+    Returns whether a PDF was written.  On any exception (KeyboardInterrupt included) out is as it was.
+    Call it holding :func:`output_lock`.
+    """
+    real = _real(out)
+    new = _sibling(real, "new")
+    shutil.rmtree(new, ignore_errors=True)
+    try:
+        new.mkdir()
+        if real.is_dir():
+            shutil.copymode(real, new)
+        for name, data in files.items():
+            (new / name).parent.mkdir(parents=True, exist_ok=True)
+            (new / name).write_bytes(data)
+        wrote_pdf = False
+        if pdf:
+            msg = compile_pdf(new, keep_log=failed_log_path(out))
+            if msg:
+                say(msg)
+            wrote_pdf = (new / PDF).is_file()
+        ours = {Path(name).parts[0] for name in files} | {PDF}
+        if _in_place(real):
+            _swap_entries(new, real, ours)
+        else:
+            if real.is_dir():
+                _carry_over(real, new, ours)
+            _swap(new, real)
+        return wrote_pdf
+    finally:
+        shutil.rmtree(new, ignore_errors=True)
+
+
+def _check(files: dict[str, bytes], out: Path) -> list[str]:
+    differ = []
+    for name, data in files.items():
+        if name == "report.json" or name.startswith(PROOFS_DIR + "/"):
+            continue  # report.json carries the times; proofs/ is checked by coqc in tests/test_coq.py
+        target = out / name
+        if not target.is_file() or target.read_bytes() != data:
+            differ.append(name)
+    return differ
+
+
+def _out_problem(out: Path) -> str | None:
+    """Why out cannot receive the outputs (checked before any proof runs), or None."""
+    try:
+        st = os.stat(out)
+    except OSError as exc:
+        if exc.errno == errno.ENAMETOOLONG:
+            return "the path is too long for the file system"
+        if exc.errno == errno.ELOOP:
+            return "a symlink loop"
+        if exc.errno == errno.ENOTDIR:
+            parent = next((p for p in out.parents if p.exists()), Path("."))
+            return f"{parent} is not a folder"
+        if exc.errno != errno.ENOENT:
+            return exc.strerror or str(exc)
+        if out.is_symlink():
+            return f"a dangling symlink (to {os.readlink(out)})"
+        st = None
+    if st is not None and not os.path.isdir(out):
+        return "exists and is not a folder"
+    real = _real(out)
+    probe = next((p for p in real.parents if p.exists()), Path("/"))
+    if not probe.is_dir():
+        return f"{probe} is not a folder"
+    if not os.access(probe, os.W_OK | os.X_OK):
+        return f"{probe} is not writable"
+    tried = probe / f".build-probe-{os.getpid()}"
+    try:  # the file system decides (root passes os.access for /proc, a read-only mount, ...)
+        tried.mkdir()
+        tried.rmdir()
+    except OSError as exc:
+        return f"cannot create a folder in {probe}: {exc.strerror or exc}"
+    return None
+
+
+def _on_sigterm(signum: int, frame: object) -> None:
+    raise _Terminated()
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Command-line entry point; returns the exit status (130 after Ctrl-C, 143 after SIGTERM)."""
+    in_main_thread = threading.current_thread() is threading.main_thread()
+    previous = signal.signal(signal.SIGTERM, _on_sigterm) if in_main_thread else None
+    try:
+        return _main(argv)
+    except KeyboardInterrupt:
+        print("build_paper_tables.py: interrupted (SIGINT); earlier outputs left as they were", file=sys.stderr)
+        return EXIT_SIGINT
+    except _Terminated:
+        print("build_paper_tables.py: terminated (SIGTERM); earlier outputs left as they were", file=sys.stderr)
+        return EXIT_SIGTERM
+    finally:
+        if in_main_thread:
+            signal.signal(signal.SIGTERM, previous)
+
+
+def _error(msg: str) -> int:
+    print(f"build_paper_tables.py: error: {msg}", file=sys.stderr)
+    return EXIT_USAGE
+
+
+def _main(argv: Sequence[str] | None) -> int:
+    try:
+        args = _parser().parse_args(list(argv) if argv is not None else None)
+    except _UsageError as exc:
+        return _error(str(exc))
+    out = Path(args.out)
+    try:
+        select(args.only)
+    except ValueError as exc:
+        return _error(str(exc))
+    if args.check and args.only:
+        return _error("--check compares every table with DIR, --only builds none: use one or the other")
+    if args.check:
+        if not out.is_dir():
+            what = "is not a folder" if out.exists() else "does not exist"
+            return _error(f"--check: {out} {what}: nothing to compare with (build it first: --out {out})")
+        try:
+            manuscript = read_manuscript(Path(args.paper)) if args.paper else shipped()
+        except (OSError, ValueError) as exc:
+            return _error(f"cannot read the manuscript --paper {args.paper}: {exc}")
+        return _run(args, out, manuscript)
+    problem = _out_problem(out)
+    if problem:
+        return _error(f"cannot write to {out}: {problem}")
+    try:
+        manuscript = read_manuscript(Path(args.paper)) if args.paper else shipped()
+    except (OSError, ValueError) as exc:
+        return _error(f"cannot read the manuscript --paper {args.paper}: {exc}")
+    try:
+        with output_lock(out):
+            return _run(args, out, manuscript)
+    except BuildBusyError as exc:
+        return _error(exc.strerror or str(exc))
+    except OSError as exc:  # the lock or the parent folder could not be created
+        return _error(f"cannot write to {out}: {exc}")
+
+
+def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript) -> int:
+    def say(msg: str) -> None:  # per-claim lines: stdout, not with --quiet
+        if not args.quiet:
+            print(msg, flush=True)
+
+    def tell(msg: str) -> None:  # the summary and notices: stdout, or stderr with --quiet
+        print(msg, file=sys.stderr if args.quiet else sys.stdout, flush=True)
+
+    def notice(msg: str) -> None:  # what the user must know even with --quiet
+        print(f"build_paper_tables.py: {msg}", file=sys.stderr, flush=True)
+
+    def progress(rec: Record) -> None:
+        say(f"{rec.label:>22}  {rec.status:<10} {rec.seconds * 1000:8.1f} ms  {rec.id}")
+
+    start = time.perf_counter()
+    records = verify_all(args.only, progress=progress, paper=manuscript)
+    total = time.perf_counter() - start
+    counts = summary(records)["counts"]
+    tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES))
+    for r in records:
+        if r.status == "unread":
+            print(f"UNREAD {r.label} ({r.id}): {r.residual}", file=sys.stderr)
+    findings = [r for r in records if r.status in ("erratum", "unread", "failed")]
+    errata_exit = EXIT_FAILED if args.fail_on_errata and findings else EXIT_OK
+    if args.fail_on_errata and findings:
+        print(
+            f"--fail-on-errata: {len(findings)} claim(s) not verified: "
+            + "; ".join(f"{r.status} {r.id}" for r in findings),
+            file=sys.stderr,
+        )
+    failed = counts["failed"] > 0
+    if failed:
+        for r in records:
+            if r.status == "failed":
+                print(f"FAILED {r.label} ({r.id}): {r.residual}", file=sys.stderr)
+    if args.only:
+        tell("(--only: proofs run; tables need every claim, so nothing is written)")
+        return EXIT_FAILED if failed else errata_exit
+    files = render(records, total_seconds=total, manuscript=manuscript)
+    if args.check:
+        differ = _check(files, out)
+        for name in differ:
+            print(f"differs: {out / name}", file=sys.stderr)
+        if differ:
+            print(
+                f"--check: {len(differ)} file(s) differ from {out}; regenerate with "
+                f"python build_paper_tables.py --out {out} --no-pdf",
+                file=sys.stderr,
+            )
+            return EXIT_FAILED
+        checked = [n for n in files if n != "report.json" and not n.startswith(PROOFS_DIR + "/")]
+        tell(f"--check: all {len(checked)} files in {out} (all but report.json and proofs/) are up to date")
+        return EXIT_FAILED if failed else errata_exit
+    if failed:
+        print("claims failed: outputs left as they were", file=sys.stderr)
+        return EXIT_FAILED
+    had_pdf = (out / PDF).is_file()
+    try:
+        wrote_pdf = write_outputs(files, out, pdf=not args.no_pdf, say=notice)
+    except (RuntimeError, OSError, subprocess.TimeoutExpired) as exc:
+        print(f"build_paper_tables.py: {exc}\noutputs in {out} left as they were", file=sys.stderr)
+        return EXIT_FAILED
+    if had_pdf and not wrote_pdf:
+        why = "--no-pdf" if args.no_pdf else "no PDF compiled"
+        notice(f"removed the earlier {out / PDF} ({why}): it no longer matched the .tex files")
+    tell(
+        f"wrote {len(files)} files"
+        + (f" and {PDF}" if wrote_pdf else "")
+        + f" to {out}/ in {time.perf_counter() - start:.2f} s"
+    )
+    return errata_exit
+
+
+__all__ += ["FRAGMENT_ORDER", "labels", "output_lock"]
+
+
+if __name__ == "__main__":  # python -m derivations.cli
+    sys.exit(main())

@@ -1,0 +1,843 @@
+"""Batch numeric Cayley factorization and dual quaternions, generated from the derivation.
+
+Nothing here re-types a formula of the paper.  The kernels are generated from the symbolic core by
+:mod:`derivations.numeric.codegen` (``python tools/gen_numeric.py``) and checked in as
+``derivations/numeric/_generated.py``
+(a test asserts that the file is current), so importing and using this module pays no sympy:
+
+* ``W(F(M)) = P0 + eps P1``: the map F of (33) applied to a 4x4 matrix of symbols, split into real and eps
+  parts by :meth:`derivations.core.dual.DualMatrix.from_matrix`, and the matrix of (61) applied to both parts by
+  :func:`derivations.core.cayley.cayley_w`;
+* the dual normalization of the pivot row of (61), (63)-(64), in dual arithmetic;
+* ``W(S)`` for a general 4D rotation, the same (61);
+* the way back: the exact product ``left_isoclinic(l) * right_isoclinic(r)`` with l = (q, -q_eps),
+  r = (q, q_eps) (exchange A_i and B_i and change the sign of the dual part, Sections V-VI), truncated
+  modulo eps**2 and read through F^{-1} (R from the real 3x3 block, t from the eps part of the last column);
+* the screw parameters: the identification of (55) with the dual quaternion, (56)-(59), in dual arithmetic;
+* the input checks R^T R - I, det R and the last row.
+
+Homogeneous transforms -> dual quaternions run in one pass over the input, checks included: a per-element loop
+compiled by numba (``cache=True``: compiled once per installation) when numba is installed, else numpy code on
+blocks of a few thousand elements in component-major layout (temporaries in cache, pivots by comparisons and
+``numpy.take``); :func:`backend` says which runs (``DERIVATIONS_NUMERIC_BACKEND=numpy`` or ``numba`` chooses).
+The other functions run the numpy block code.
+
+Conventions: quaternions scalar first; a dual quaternion is an array (..., 8) ``(q0, q1, q2, q3, e0, e1, e2,
+e3)``, real part then dual part: the right factor r of Cayley's factorization of F(M), which is the unit dual
+quaternion q + eps t q / 2 of pytransform3d (``pw, px, py, pz, qw, qx, qy, qz``).  Sign: as in (63) the root
+is taken positive at the pivot row i, so the real part has its largest-magnitude component positive; -dq
+represents the same motion.
+
+Float input that has drifted from a rotation (``on_drift``):
+
+* ``"raise"`` (default): ValueError naming the worst max|R^T R - I| and its batch index, if above ``tol``;
+* ``"project"``: each element beyond ``tol`` is replaced by its nearest rotation in the Frobenius norm,
+  R = U V^T from the SVD R = U S V^T (the construction quoted at the start of Section V); elements within
+  ``tol`` are used as given (the dual normalization of (63)-(64) returns a unit dual quaternion anyway).
+
+Projection is for drift (rounding accumulated in long products), not for matrices that are no rotation: an
+element beyond :data:`PROJECTION_LIMIT` (max |R^T R - I|, or the unit conditions of a dual quaternion) is
+refused with either policy, and so is a reflection or singular block (det <= 0): U V^T would be a reflection
+or arbitrary.
+
+>>> import numpy as np
+>>> M = np.array([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])   # (46)
+>>> dual_quaternion_from_homogeneous(M)                                        # (49)
+array([ 0.5,  0.5,  0.5,  0.5, -2. , -1.5,  0. ,  3.5])
+"""
+
+from __future__ import annotations
+
+import inspect
+import os
+from collections.abc import Callable
+from functools import cache
+from typing import Any, Literal, NamedTuple
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from . import _generated as _gen
+
+__all__ = [
+    "random_transforms",
+    "DEFAULT_TOL",
+    "PROJECTION_LIMIT",
+    "ScrewParameters",
+    "backend",
+    "cayley_factor_batch",
+    "dual_quaternion_from_homogeneous",
+    "homogeneous_from_dual_quaternion",
+    "screw_parameters_from_dual_quaternion",
+    "dual_quaternion_normalize",
+    "generated_source",
+]
+
+#: Default tolerance for float input: max |R^T R - I| (rotations), | |q|^2 - 1 | and |q . q_eps| / max(1, |q_eps|)
+#: (dual quaternions).
+DEFAULT_TOL = 1e-9
+
+#: Largest drift that ``on_drift="project"`` repairs: max |R^T R - I| (or | |q|^2 - 1 | and the relative
+#: |q . q_eps| of a dual quaternion).  Beyond it the input is no drifted rotation (e.g. 1.5 I, or a
+#: homogeneous matrix passed as a 4D rotation) and is refused with either policy.
+PROJECTION_LIMIT = 0.1
+
+DriftPolicy = Literal["raise", "project"]
+
+FloatArray = NDArray[np.float64]
+
+#: Elements per block of the numpy kernels (the temporaries of one block stay in the L2 cache).
+_BLOCK = 4096
+
+
+def __getattr__(name: str) -> Any:
+    """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use;
+    the dual-quaternion algebra of :mod:`derivations.numeric.dual_quaternion` (``dual_quaternion_product``, ...)."""
+    if name.startswith(("dual_quaternion_", "pq_from_")) and name != "dual_quaternion_normalize":
+        from . import dual_quaternion as numeric_dq
+
+        if name in numeric_dq.__all__:
+            return getattr(numeric_dq, name)
+    if name in ("M_SYMS", "Q_SYMS", "QE_SYMS"):
+        from . import codegen
+
+        return getattr(codegen, name)
+    if name == "eps":
+        from derivations.core.dual import eps
+
+        return eps
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+# --------------------------------------------------------------------------- the generated programs
+
+
+class _Program(NamedTuple):
+    """A generated numpy block function: ``fn(a, o)`` writes expression k of the rows of ``a`` into row k of ``o``."""
+
+    fn: Callable[[Any, FloatArray], FloatArray]
+    n_out: int
+    constant_rows: dict[int, float]  # rows that are constants: written once when ``o`` is allocated
+
+    def buffer(self, n: int) -> FloatArray:
+        o = np.empty((self.n_out, n))
+        for k, v in self.constant_rows.items():
+            o[k] = v
+        return o
+
+
+def _program(name: str) -> _Program:
+    return _Program(
+        getattr(_gen, name), getattr(_gen, f"{name.upper()}_N_OUT"), getattr(_gen, f"{name.upper()}_CONSTANT_ROWS")
+    )
+
+
+def _dq_program() -> _Program:
+    """Rows 0-15: the real part of W(F(M)), rows 16-31 its eps part, row-major, from (33) and (61)."""
+    return _program("w_of_f")
+
+
+def _homogeneous_check_program() -> _Program:
+    """Rows 0-5: the upper triangle of R^T R - I; row 6: det R; rows 7-10: last row - (0, 0, 0, 1)."""
+    return _program("check_homogeneous")
+
+
+def _w_program() -> _Program:
+    """The 16 entries w_ij(S) of (61), row-major."""
+    return _program("w_of_s")
+
+
+def _rotation4d_check_program() -> _Program:
+    """Rows 0-9: the upper triangle of S^T S - I; row 10: det S."""
+    return _program("check_rotation4d")
+
+
+def _back_program() -> _Program:
+    """vec(M), row-major, of M = F^{-1}(R^L(l) R^R(r)), l = (q, -q_eps), r = (q, q_eps)."""
+    return _program("homogeneous_of_dq")
+
+
+def generated_source() -> str:
+    """The source generated from the symbolic core (the module ``derivations.numeric._generated``).
+
+    >>> "def w_of_f(a, o):" in generated_source()
+    True
+    """
+    return inspect.getsource(_gen)
+
+
+# --------------------------------------------------------------------------- backends
+
+
+def backend(n: int | None = None) -> Literal["numba", "numpy"]:
+    """The backend that :func:`dual_quaternion_from_homogeneous` uses for a batch of ``n`` elements.
+
+    "numba" when numba is installed and either its kernel is already loaded in this process or the batch has
+    more than ``_BLOCK`` elements (``n=None``: a large batch); else "numpy".  Loading the compiled kernel
+    from numba's cache costs about 0.5 s once per process, so a few small batches never pay it.  The
+    environment variable ``DERIVATIONS_NUMERIC_BACKEND`` ("numba" or "numpy") chooses for every size.
+
+    >>> backend() in ("numba", "numpy")
+    True
+    """
+    choice = os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "")
+    if choice not in ("", "numba", "numpy"):
+        raise ValueError(f"DERIVATIONS_NUMERIC_BACKEND must be 'numba' or 'numpy'; got {choice!r}")
+    if choice:
+        return choice  # type: ignore[return-value]
+    if _numba_available() and (n is None or n > _BLOCK or _numba_dq_kernel.cache_info().currsize):
+        return "numba"
+    return "numpy"
+
+
+@cache
+def _numba_available() -> bool:
+    import importlib.util
+
+    return importlib.util.find_spec("numba") is not None
+
+
+@cache
+def _numba_dq_kernel() -> Callable[[FloatArray, FloatArray, float, FloatArray], None]:
+    """The generated per-element loop, compiled by numba (cached on disk beside the generated module)."""
+    import numba
+
+    return numba.njit(cache=True, nogil=True, error_model="numpy")(_gen.dq_from_homogeneous_kernel)
+
+
+# --------------------------------------------------------------------------- input checks
+
+
+def _check_policy(tol: float, on_drift: str) -> None:
+    if on_drift not in ("raise", "project"):
+        raise ValueError(f"on_drift must be 'raise' or 'project'; got {on_drift!r}")
+    if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)) or not (tol >= 0):
+        raise ValueError(f"tol must be a number >= 0; got {tol!r}")
+
+
+def real_array(x: ArrayLike, what: str, shape: str) -> np.ndarray:
+    """``x`` as a real numeric array (any shape yet), or the TypeError / ValueError that names what is wrong:
+    the first input check of every batch function (here and in :mod:`derivations.numeric.dual_quaternion`).
+
+    >>> real_array([[1, 2]], "points", "(..., 2)").dtype.kind
+    'i'
+    """
+    if isinstance(x, (str, bytes)):
+        raise TypeError(f"{what}: expected a numeric array, got {type(x).__name__}")
+    try:
+        arr = np.asarray(x)
+    except (TypeError, ValueError) as exc:  # ragged nested sequences
+        raise ValueError(f"{what}: cannot read as an array of shape {shape}: {exc}") from None
+    if arr.dtype == object:
+        try:
+            arr = arr.astype(np.float64)
+        except (TypeError, ValueError) as exc:
+            raise TypeError(f"{what}: entries must be real numbers; {exc}") from None
+    if arr.dtype.kind not in "iuf":
+        raise TypeError(f"{what}: expected a real numeric array, got dtype {arr.dtype}")
+    return arr
+
+
+def _as_batch(x: ArrayLike, trailing: tuple[int, ...], what: str) -> tuple[FloatArray, tuple[int, ...]]:
+    """(float64 C-contiguous array of shape (N, prod(trailing)), batch shape), or TypeError / ValueError."""
+    want = ", ".join(map(str, trailing))
+    arr = real_array(x, what, f"(..., {want})")
+    n = len(trailing)
+    if arr.ndim < n or arr.shape[arr.ndim - n :] != trailing:
+        raise ValueError(f"{what}: expected shape (..., {want}); got {arr.shape}")
+    batch = arr.shape[: arr.ndim - n]
+    flat = np.ascontiguousarray(arr, dtype=np.float64).reshape(-1, int(np.prod(trailing)))
+    return flat, batch
+
+
+def _index(k: int, batch: tuple[int, ...]) -> tuple[int, ...]:
+    return tuple(int(i) for i in np.unravel_index(k, batch)) if batch else ()
+
+
+def _check_finite(flat: FloatArray, batch: tuple[int, ...], what: str, offset: int = 0) -> None:
+    """ValueError naming the first element with a NaN or infinite entry, if any."""
+    bad = ~np.isfinite(flat).all(axis=1)
+    if bad.any():
+        k = offset + int(np.argmax(bad))
+        raise ValueError(f"{what}: NaN or infinite entries at batch index {_index(k, batch)}")
+
+
+def _refuse_nonfinite(flat: FloatArray, batch: tuple[int, ...], what: str, offset: int = 0) -> None:
+    """Called when a computed quantity is not finite: NaN/inf input, or else overflow."""
+    _check_finite(flat, batch, what, offset)
+    raise ValueError(f"{what}: overflow (entries too large for float64 arithmetic)")
+
+
+def _raise_drift(err: FloatArray, batch: tuple[int, ...], tol: float, name: str) -> None:
+    k = int(np.argmax(err))
+    _raise_drift_at(float(err[k]), k, int((err > tol).sum()), batch, tol, name)
+
+
+def _raise_drift_at(worst: float, k: int, count: int, batch: tuple[int, ...], tol: float, name: str) -> None:
+    where = f"{name} = {worst:.3g} at batch index {_index(k, batch)}"
+    if not worst <= PROJECTION_LIMIT:
+        _refuse_beyond_limit("not a rotation", where, tol, count)
+    raise ValueError(
+        f"drift from a rotation: {where} exceeds tol = {tol:g} "
+        f"({count} element(s) beyond tol); pass on_drift='project' for the nearest rotation U V^T (SVD, Section V)"
+    )
+
+
+def _refuse_beyond_limit(what: str, where: str, tol: float, count: int) -> None:
+    raise ValueError(
+        f"{what}: {where} exceeds tol = {tol:g} and the projection limit {PROJECTION_LIMIT:g} ({count} element(s) "
+        "beyond tol): too far for drift, refused with either on_drift policy"
+    )
+
+
+def _refuse_reflection(value: float, index: tuple[int, ...], name: str, what: str) -> None:
+    raise ValueError(
+        f"{what}: {name} = {value:.6g} at batch index {index}: a reflection (or singular), "
+        "not a rotation; refused with either on_drift policy"
+    )
+
+
+def _nearest_rotation(m: FloatArray) -> FloatArray:
+    """R = U V^T, the nearest rotation in the Frobenius norm (Section V); m has det > 0."""
+    u, _, vt = np.linalg.svd(m)
+    return u @ vt
+
+
+def _blocks(n: int) -> range:
+    return range(0, n, _BLOCK)
+
+
+def _transpose_into(buf: FloatArray, x: FloatArray) -> FloatArray:
+    """x (n, k) -> the component-major view buf[:, :n] (k, n)."""
+    xt = buf[:, : x.shape[0]]
+    np.copyto(xt, x.T)
+    return xt
+
+
+def _largest_of_four(a: FloatArray, b: FloatArray, c: FloatArray, d: FloatArray) -> NDArray[np.intp]:
+    """Per element index 0..3 of the largest of four arrays (the first one on ties, as numpy.argmax)."""
+    c1 = b > a
+    best = np.maximum(a, b)
+    c2 = c > best
+    np.maximum(best, c, out=best)
+    c3 = d > best
+    return np.where(c3, 3, np.where(c2, 2, c1))
+
+
+# --------------------------------------------------------------------------- dual normalization
+
+
+def _dual_normalize_into(g: FloatArray, out: FloatArray) -> None:
+    """Rows g[:4] + eps g[4:] (component-major) divided by their dual norm, written to out (n, 8).
+
+    |p + eps p_eps| = a + eps b with a = |p|, b = p . p_eps / a (sqrt(a + eps b) = sqrt a + eps b / (2 sqrt a),
+    the expansion quoted after (41)); the quotient is r0 + eps r1, r0 = p / a, r1 = (p_eps - r0 (r0 . p_eps)) / a.
+    """
+    g0, g1 = g[:4], g[4:]
+    a = g0[0] * g0[0]
+    for k in (1, 2, 3):
+        a += g0[k] * g0[k]
+    np.sqrt(a, out=a)
+    np.divide(1.0, a, out=a)
+    g0 *= a
+    b = g0[0] * g1[0]
+    for k in (1, 2, 3):
+        b += g0[k] * g1[k]
+    g1 -= g0 * b
+    g1 *= a
+    out[...] = g.T
+
+
+def dual_quaternion_normalize(dq: ArrayLike) -> FloatArray:
+    """The unit dual quaternion dq / |dq| (dual division by the dual norm), shape (..., 8).
+
+    With dq = p + eps p_eps, |dq| = |p| + eps (p . p_eps) / |p| (the dual square root of (41)'s expansion); the
+    result has |q| = 1 and q . q_eps = 0, the unit conditions.  The same normalization turns a pivot row of
+    (61) into r in (63)-(64).
+
+    The input is not modified.  Refused (ValueError): NaN/inf, a zero real part, and |p|**2 or a result
+    beyond float64 (overflow: |p| >= 1e154 or so).
+
+    >>> dual_quaternion_normalize([2.0, 0, 0, 0, 0, 2.0, 0, 0])
+    array([1., 0., 0., 0., 0., 1., 0., 0.])
+    """
+    flat, batch = _as_batch(dq, (8,), "dual quaternion")
+    _check_finite(flat, batch, "dual quaternion")
+    with np.errstate(over="ignore"):
+        sq = np.einsum("nk,nk->n", flat[:, :4], flat[:, :4])
+    zero = ~(sq > 0)
+    if zero.any():
+        raise ValueError(f"dual quaternion with zero real part at batch index {_index(int(np.argmax(zero)), batch)}")
+    _refuse_overflow(~np.isfinite(sq), batch, "dual quaternion", "|q|^2")
+    out = np.empty_like(flat)
+    with np.errstate(over="ignore", invalid="ignore"):
+        _dual_normalize_into(flat.T.copy(), out)  # a copy: the caller's array is never written
+    _refuse_overflow(~np.isfinite(out).all(axis=1), batch, "dual quaternion", "the normalized dual part")
+    return out.reshape(batch + (8,))
+
+
+def _refuse_overflow(bad: Any, batch: tuple[int, ...], what: str, quantity: str) -> None:
+    if bad.any():
+        raise ValueError(
+            f"{what}: overflow at batch index {_index(int(np.argmax(bad)), batch)}: {quantity} is beyond float64"
+        )
+
+
+# --------------------------------------------------------------------------- Cayley factorization (60)-(65)
+
+
+def cayley_factor_batch(
+    S: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+) -> tuple[FloatArray, FloatArray]:
+    """Cayley's factorization S = R^L(l) R^R(r) of a batch of 4D rotations, appendix (60)-(65).
+
+    W(S) of (61) gives 4 l_{i-1} r_{j-1} = w_ij.  Per element the pivot row i is the row of W of largest
+    norm; l_{i-1} = +sqrt(sum_j w_ij**2) / 4 (63, positive root), r_{j-1} = w_ij / (4 l_{i-1}) (64); the pivot
+    column j is the largest |r_{j-1}| and l_{k-1} = w_kj / (4 r_{j-1}) (65).  The same algorithm and sign as
+    :func:`derivations.core.cayley.cayley_factor` with ``pivot="largest"``, vectorized.
+
+    Parameters
+    ----------
+    S : array_like, shape (..., 4, 4)
+        4D rotation matrices (real numbers; sympy matrices of numbers are accepted).
+    tol : float
+        largest accepted max |S^T S - I| per element.
+    on_drift : {"raise", "project"}
+        beyond ``tol``: raise ValueError naming the worst element, or replace the element by its nearest
+        rotation U V^T (SVD, Section V).  Beyond :data:`PROJECTION_LIMIT` refused with either policy.
+
+    Returns
+    -------
+    l, r : ndarray, shape (..., 4) each
+        scalar-first coefficients with S = left_isoclinic(l) @ right_isoclinic(r); l_{i-1} > 0 at the pivot.
+
+    Raises
+    ------
+    TypeError
+        non-numeric or complex input.
+    ValueError
+        wrong shape, NaN/inf, det S <= 0, or drift beyond ``tol`` with ``on_drift="raise"``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> c, s = np.cos(0.3), np.sin(0.3)
+    >>> S = np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])   # R_z(0.3), (24)-like
+    >>> l, r = cayley_factor_batch(np.stack([S, np.eye(4)]))
+    >>> (np.round(l, 6) + 0.0).tolist(), (np.round(r, 6) + 0.0).tolist()
+    ([[0.988771, 0.0, 0.0, 0.149438], [1.0, 0.0, 0.0, 0.0]], [[0.988771, 0.0, 0.0, 0.149438], [1.0, 0.0, 0.0, 0.0]])
+    """
+    _check_policy(tol, on_drift)
+    flat, batch = _as_batch(S, (4, 4), "4D rotation")
+    n = flat.shape[0]
+    err, det = np.empty(n), np.empty(n)
+    l_out, r_out = np.empty((n, 4)), np.empty((n, 4))
+    with np.errstate(all="ignore"):  # NaN/inf/overflow are reported after the loop
+        _cayley_kernel(flat, err, det, l_out, r_out)
+    if not (np.isfinite(err).all() and np.isfinite(det).all() and np.isfinite(l_out).all()):
+        _refuse_nonfinite(flat, batch, "4D rotation")
+    if not (det > 0).all():
+        k = int(np.argmax(~(det > 0)))
+        _refuse_reflection(float(det[k]), _index(k, batch), "det S", "4D rotation")
+    bad = err > tol
+    if bad.any():
+        if on_drift == "raise" or not err.max() <= PROJECTION_LIMIT:
+            _raise_drift(err, batch, tol, "max |S^T S - I|")
+        fixed = _nearest_rotation(flat[bad].reshape(-1, 4, 4))
+        l_out[bad], r_out[bad] = cayley_factor_batch(fixed, tol=np.inf)
+    return l_out.reshape(batch + (4,)), r_out.reshape(batch + (4,))
+
+
+def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: FloatArray, r_out: FloatArray) -> None:
+    chk, wp = _rotation4d_check_program(), _w_program()
+    buf = np.empty((16, _BLOCK))
+    cbuf, wbuf = chk.buffer(_BLOCK), wp.buffer(_BLOCK)
+    ar = np.arange(_BLOCK)
+    for s in _blocks(flat.shape[0]):
+        x = flat[s : s + _BLOCK]
+        k = x.shape[0]
+        xt = _transpose_into(buf, x)
+        c = chk.fn(xt, cbuf[:, :k])
+        det[s : s + k] = c[10]
+        np.abs(c[:10], out=c[:10]).max(axis=0, out=err[s : s + k])  # max |S^T S - I|
+        p = wp.fn(xt, wbuf[:, :k])  # (61): w_ij = 4 l_{i-1} r_{j-1}
+        l_out[s : s + k], r_out[s : s + k] = _factor_block(p, ar[:k])
+
+
+def _factor_block(p: FloatArray, ar: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
+    """(63)-(65) on a block: p (16, k) holds w_ij row-major, component-major."""
+    k = p.shape[1]
+    sq = p * p
+    norms = sq[0::4] + sq[1::4] + sq[2::4] + sq[3::4]  # sum_j w_ij**2, (4, k)
+    i = _largest_of_four(*norms)
+    li = np.sqrt(np.take_along_axis(norms, i[None, :], axis=0)[0])  # 4 l_{i-1} of (63), positive root
+    r = np.take_along_axis(p.reshape(4, 4, k), i[None, None, :], axis=0)[0] / li  # (64)
+    a = np.abs(r)
+    j = _largest_of_four(*a)
+    rj = np.take_along_axis(r, j[None, :], axis=0)[0]
+    l = np.take_along_axis(p.reshape(4, 4, k), j[None, None, :], axis=1)[:, 0, :] / (4 * rj)  # (65)
+    l[i, ar] = li / 4
+    return l.T, r.T
+
+
+# --------------------------------------------------------------------------- homogeneous <-> dual quaternion
+
+
+def dual_quaternion_from_homogeneous(
+    T: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+) -> FloatArray:
+    """Unit dual quaternions of rigid motions: the right factor r of Cayley's factorization of F(T), (33), (61)-(64).
+
+    F(T) = (R, eps t; -eps t^T R, 1) of (33) is a dual 4D rotation and W(F(T)) = P0 + eps P1 by (61), with
+    P_ij = 4 l_{i-1} r_{j-1}.  Per element the pivot row i is the row of largest norm; r = P_i / |P_i| with the
+    dual norm |P_i| = 4 l_{i-1} > 0 of (63) (positive root): the dual normalization of the pivot row, (64).
+    The result is r = q + eps t q / 2, as (49) for the example (46).
+
+    For F(T) the real part is P0 = 4 q q^T (l = r = q for a rotation, (30)), so |P0_i|**2 = 4 P0_ii: the row of
+    largest norm is the row of largest diagonal entry, which is how the pivot is found.
+
+    Parameters
+    ----------
+    T : array_like, shape (..., 4, 4)
+        homogeneous transforms (R t; 0 1) with R a rotation.
+    tol : float
+        largest accepted max |R^T R - I| and max |last row - (0, 0, 0, 1)| per element.
+    on_drift : {"raise", "project"}
+        beyond ``tol``: raise ValueError naming the worst element, or replace R by its nearest rotation
+        U V^T (SVD, Section V).  The last row, det R > 0 and :data:`PROJECTION_LIMIT` are checked with either
+        policy.
+
+    Returns
+    -------
+    dq : ndarray, shape (..., 8)
+        (q0, q1, q2, q3, e0, e1, e2, e3): real part then dual part, scalar first; the largest |q_k| has q_k > 0.
+
+    Raises
+    ------
+    TypeError
+        non-numeric or complex input.
+    ValueError
+        wrong shape, NaN/inf, overflow, last row not (0, 0, 0, 1), det R <= 0, max |R^T R - I| beyond
+        :data:`PROJECTION_LIMIT`, or drift beyond ``tol`` with ``on_drift="raise"``.  The first offending
+        element (in batch order) is named.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> T = np.eye(4); T[:3, 3] = (1.0, 2.0, 3.0)          # a pure translation, (34): r = 1 + eps t / 2
+    >>> dual_quaternion_from_homogeneous(T)
+    array([1. , 0. , 0. , 0. , 0. , 0.5, 1. , 1.5])
+    >>> bent = T.copy(); bent[0, 1] = 1e-3
+    >>> dual_quaternion_from_homogeneous(bent)  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: drift from a rotation: max |R^T R - I| = 0.001 at batch index () exceeds tol = 1e-09 ...
+    >>> (dual_quaternion_from_homogeneous(bent, on_drift="project")[:4].round(6) + 0.0).tolist()  # R = U V^T
+    [1.0, 0.0, 0.0, -0.00025]
+    """
+    _check_policy(tol, on_drift)
+    flat, batch = _as_batch(T, (4, 4), "homogeneous transform")
+    out = np.empty((flat.shape[0], 8))
+    st = _dq_pass(flat, out, float(tol))
+    if st.fault:
+        _refuse_fault(flat, batch, st)
+    if st.beyond:
+        if on_drift == "raise" or not st.worst <= PROJECTION_LIMIT:
+            _raise_drift_at(st.worst, st.worst_index, st.beyond, batch, tol, "max |R^T R - I|")
+        bad = _drifted(flat, tol)
+        fixed = flat[bad].reshape(-1, 4, 4).copy()
+        fixed[:, :3, :3] = _nearest_rotation(fixed[:, :3, :3])
+        sub = np.empty((fixed.shape[0], 8))
+        _dq_pass(fixed.reshape(-1, 16), sub, np.inf)
+        out[bad] = sub
+    return out.reshape(batch + (8,))
+
+
+class _Pass(NamedTuple):
+    """What one pass of the T -> dq kernel found: the first hard fault, and the drift beyond tol."""
+
+    fault: int  # 0: none; 2: a non-finite result (NaN/inf input or overflow); 3: last row; 4: det R <= 0
+    at: int  # flat index of the faulty element
+    det: float  # its det R (fault 4)
+    worst: float  # the largest max |R^T R - I| beyond tol (-1 if none)
+    worst_index: int  # its flat index
+    beyond: int  # elements beyond tol
+
+
+def _dq_pass(flat: FloatArray, out: FloatArray, tol: float) -> _Pass:
+    """The dual Cayley factorization of F(M) of every element into out (n, 8), with the checks, in one pass."""
+    status = np.zeros(6)
+    if flat.shape[0]:
+        if backend(flat.shape[0]) == "numba":
+            _numba_dq_kernel()(flat, out, tol, status)
+        else:
+            with np.errstate(all="ignore"):  # NaN/inf/overflow are detected and reported element by element
+                _dq_blocks(flat, out, tol, status)
+    else:
+        status[3] = -1.0
+    return _Pass(int(status[0]), int(status[1]), float(status[2]), float(status[3]), int(status[4]), int(status[5]))
+
+
+def _refuse_fault(flat: FloatArray, batch: tuple[int, ...], st: _Pass) -> None:
+    what, k = "homogeneous transform", st.at
+    if st.fault == 2:
+        _refuse_nonfinite(flat[k : k + 1], batch, what, offset=k)
+    if st.fault == 3:
+        raise ValueError(
+            f"last row of a {what} must be (0, 0, 0, 1); at batch index {_index(k, batch)} it is "
+            f"{tuple(float(v) for v in flat[k, 12:])}"
+        )
+    _refuse_reflection(st.det, _index(k, batch), "det R", what)
+
+
+def _drifted(flat: FloatArray, tol: float) -> NDArray[np.intp]:
+    """Flat indices of the elements with max |R^T R - I| > tol (a second pass, only when some were found)."""
+    chk = _homogeneous_check_program()
+    buf, cbuf = np.empty((16, _BLOCK)), chk.buffer(_BLOCK)
+    bad = []
+    for s in _blocks(flat.shape[0]):
+        x = flat[s : s + _BLOCK]
+        c = chk.fn(_transpose_into(buf, x), cbuf[:, : x.shape[0]])
+        bad.append(s + np.flatnonzero(np.abs(c[:6]).max(axis=0) > tol))
+    return np.concatenate(bad)
+
+
+def _dq_blocks(flat: FloatArray, out: FloatArray, tol: float, status: FloatArray) -> None:
+    """The numpy path of :func:`_dq_pass`: blocks of ``_BLOCK`` elements, the same results and status.
+
+    status as in the generated ``dq_from_homogeneous_kernel``: the first faulty element stops the pass.
+    """
+    prog, chk = _dq_program(), _homogeneous_check_program()
+    buf = np.empty((16, _BLOCK))
+    z = prog.buffer(_BLOCK)  # rows: W(F) real part 0-15, eps part 16-31 (row-major 4x4)
+    zflat = z.reshape(-1)
+    cbuf = chk.buffer(_BLOCK)
+    err, last, tmp = np.empty(_BLOCK), np.empty(_BLOCK), np.empty(_BLOCK)
+    ar = np.arange(_BLOCK)
+    offsets = np.array([0, 1, 2, 3, 16, 17, 18, 19])[:, None] * _BLOCK  # row i of P0, then row i of P1
+    worst, worst_index, count = -1.0, 0, 0
+    for s in _blocks(flat.shape[0]):
+        x = flat[s : s + _BLOCK]
+        k = x.shape[0]
+        xt = _transpose_into(buf, x)
+        prog.fn(xt, z[:, :k])  # W(F(M)) = P0 + eps P1, (33) + (61)
+        i = _largest_of_four(z[0, :k], z[5, :k], z[10, :k], z[15, :k])  # pivot row: largest P0_ii
+        g = np.take(zflat, (i * (4 * _BLOCK) + ar[:k]) + offsets)  # (8, k): P0_i, P1_i
+        o = out[s : s + k]
+        _dual_normalize_into(g, o)  # (63)-(64): r = P_i / |P_i| (dual)
+        c = chk.fn(xt, cbuf[:, :k])
+        e = np.abs(c[:6], out=c[:6]).max(axis=0, out=err[:k])  # max |R^T R - I|
+        lr = np.abs(c[7:11], out=c[7:11]).max(axis=0, out=last[:k])  # max |last row - (0, 0, 0, 1)|
+        t = tmp[:k]  # the kernel's finiteness test: one sum over every result
+        np.add(
+            np.add(o[:, 0], o[:, 1]) + np.add(o[:, 2], o[:, 3]),
+            np.add(o[:, 4], o[:, 5]) + np.add(o[:, 6], o[:, 7]),
+            out=t,
+        )
+        t += (e + lr) + c[6]
+        t *= 0.0
+        nonfinite = t != 0.0
+        fault = nonfinite | (lr > tol) | ~(c[6] > 0)
+        if fault.any():
+            b = int(np.argmax(fault))
+            status[0] = 2 if nonfinite[b] else 3 if lr[b] > tol else 4
+            status[1], status[2] = s + b, c[6, b]
+            return
+        beyond = e > tol
+        if beyond.any():
+            count += int(beyond.sum())
+            m = int(np.argmax(e))
+            if e[m] > worst:
+                worst, worst_index = float(e[m]), s + m
+    status[3:6] = worst, worst_index, count
+
+
+def _check_unit(flat: FloatArray, batch: tuple[int, ...], tol: float, on_drift: str) -> FloatArray:
+    """The unit conditions | |q|^2 - 1 | <= tol and |q . q_eps| <= tol max(1, max_k |q_eps,k|).
+
+    The second is relative to the size of the dual part (q_eps = t q / 2 grows with the translation, and so
+    does the rounding of q . q_eps), so every output of :func:`dual_quaternion_from_homogeneous` is accepted.
+    """
+    _check_finite(flat, batch, "dual quaternion")
+    q, e = flat[:, :4], flat[:, 4:]
+    with np.errstate(over="ignore", invalid="ignore"):
+        scale = np.maximum(1.0, np.abs(e).max(axis=1))
+        err = np.maximum(
+            np.abs(np.einsum("nk,nk->n", q, q) - 1.0), np.abs(np.einsum("nk,nk->n", q, e / scale[:, None]))
+        )
+    bad = ~(err <= tol)
+    if not bad.any():
+        return flat
+    k = int(np.argmax(np.where(bad, np.nan_to_num(err, nan=np.inf), -1.0)))
+    where = f"max(| |q|^2 - 1 |, |q . q_eps| / max(1, |q_eps|)) = {err[k]:.3g} at batch index {_index(k, batch)}"
+    if not err[k] <= PROJECTION_LIMIT:
+        _refuse_beyond_limit("not a unit dual quaternion", where, tol, int(bad.sum()))
+    if on_drift == "raise":
+        raise ValueError(
+            f"not a unit dual quaternion: {where} exceeds tol = {tol:g}; pass on_drift='project' to normalize "
+            "(dual norm)"
+        )
+    flat = flat.copy()
+    flat[bad] = dual_quaternion_normalize(flat[bad])
+    return flat
+
+
+def homogeneous_from_dual_quaternion(
+    dq: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+) -> FloatArray:
+    """Homogeneous transforms from unit dual quaternions: F^{-1}(R^L(l) R^R(r)), l = (q, -q_eps), r = (q, q_eps).
+
+    The left factor follows from the right one by exchanging A_i and B_i and changing the sign of the dual part
+    (Sections V-VI); their product, truncated modulo eps**2, is F(M) of (33), and F^{-1} reads R off its real
+    3x3 block and t off the eps part of its last column.  The code is generated from that exact product.
+
+    Parameters
+    ----------
+    dq : array_like, shape (..., 8)
+        (q0, q1, q2, q3, e0, e1, e2, e3), real part then dual part, scalar first.
+    tol : float
+        largest accepted | |q|^2 - 1 | and |q . q_eps| / max(1, max_k |q_eps,k|) (the unit conditions; the
+        second relative to the dual part, whose rounding grows with the translation).
+    on_drift : {"raise", "project"}
+        beyond ``tol``: raise ValueError, or normalize with :func:`dual_quaternion_normalize`.
+
+    Returns
+    -------
+    T : ndarray, shape (..., 4, 4)
+
+    Raises
+    ------
+    TypeError
+        non-numeric or complex input.
+    ValueError
+        wrong shape, NaN/inf, or not unit within ``tol`` with ``on_drift="raise"``.
+
+    Examples
+    --------
+    >>> homogeneous_from_dual_quaternion([0.5, 0.5, 0.5, 0.5, -2, -1.5, 0, 3.5])   # (49) -> (46)
+    array([[ 0.,  0.,  1.,  4.],
+           [ 1.,  0.,  0., -3.],
+           [ 0.,  1.,  0.,  7.],
+           [ 0.,  0.,  0.,  1.]])
+    """
+    _check_policy(tol, on_drift)
+    flat, batch = _as_batch(dq, (8,), "dual quaternion")
+    flat = _check_unit(flat, batch, tol, on_drift)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _back_kernel(flat)
+    _refuse_overflow(~np.isfinite(out).all(axis=1), batch, "dual quaternion", "the translation 2 q_eps q*")
+    return out.reshape(batch + (4, 4))
+
+
+def _back_kernel(flat: FloatArray) -> FloatArray:
+    prog = _back_program()
+    n = flat.shape[0]
+    out = np.empty((n, 16))
+    buf, o = np.empty((8, _BLOCK)), prog.buffer(_BLOCK)
+    for s in _blocks(n):
+        x = flat[s : s + _BLOCK]
+        out[s : s + x.shape[0]] = prog.fn(_transpose_into(buf, x), o[:, : x.shape[0]]).T
+    return out
+
+
+class ScrewParameters(NamedTuple):
+    """Screw parameters in pytransform3d's convention (``screw_parameters_from_dual_quaternion``).
+
+    q : (..., 3) the point of the screw axis nearest the origin (q p of Fig. 1, moved along the axis)
+    s_axis : (..., 3) the unit direction n
+    h : (...,) pitch d / theta (inf for a pure translation)
+    theta : (...,) rotation angle in [0, pi]; for a pure translation pytransform3d stores the distance
+        |t| here (with h = inf), and so do we.
+    """
+
+    q: FloatArray
+    s_axis: FloatArray
+    h: FloatArray
+    theta: FloatArray
+
+    @property
+    def d(self) -> FloatArray:
+        """The translation d along the axis: the dual part of theta^ = theta + eps d."""
+        return np.where(np.isinf(self.h), self.theta, self.h * self.theta)
+
+    @property
+    def moment(self) -> FloatArray:
+        """The moment m = q x n of the axis: the dual part of n^ = n + eps m in (55)."""
+        return np.cross(self.q, self.s_axis)
+
+
+def screw_parameters_from_dual_quaternion(
+    dq: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+) -> ScrewParameters:
+    """Screw parameters by identifying the dual quaternion with (55): cos(theta^/2), n^ sin(theta^/2), (56)-(59).
+
+    theta^ = theta + eps d and n^ = n + eps m follow in dual arithmetic (sqrt, atan2 and division of dual
+    numbers, generated from :mod:`derivations.core.dual`): theta^/2 = atan2(|q_vec + eps e_vec|, q0 + eps e0) and
+    n^ = (q_vec + eps e_vec) / sin(theta^/2).  The sign of dq is chosen so that q0 >= 0 (theta in [0, pi]);
+    the point of the axis nearest the origin is n x m.  A pure translation (theta below machine epsilon) gets
+    pytransform3d's convention: s_axis = t / |t|, q = 0, h = inf, theta = |t|.
+
+    Parameters
+    ----------
+    dq : array_like, shape (..., 8)
+        unit dual quaternions, real part then dual part, scalar first.
+    tol, on_drift :
+        as for :func:`homogeneous_from_dual_quaternion`.
+
+    Returns
+    -------
+    ScrewParameters
+        (q, s_axis, h, theta), with properties ``d`` and ``moment``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> p = screw_parameters_from_dual_quaternion([0.5, 0.5, 0.5, 0.5, -2, -1.5, 0, 3.5])   # (49)
+    >>> float(p.theta / np.pi), float(p.d * np.sqrt(3))                                   # 2 pi / 3, 8 / sqrt(3)
+    (0.6666666666666666, 8.0)
+    >>> np.round(p.s_axis * np.sqrt(3), 12)
+    array([1., 1., 1.])
+    """
+    _check_policy(tol, on_drift)
+    flat, batch = _as_batch(dq, (8,), "dual quaternion")
+    flat = _check_unit(flat, batch, tol, on_drift)
+    flat = np.where(flat[:, :1] < 0, -flat, flat)  # q0 >= 0: theta in [0, pi]
+    s = np.sqrt(np.einsum("nk,nk->n", flat[:, 1:4], flat[:, 1:4]))
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):  # overflow is refused below
+        theta, d, *nm = (np.asarray(v, dtype=float) for v in _gen.screw_map(*flat.T, s))  # type: ignore[call-arg]
+    n = np.stack(np.broadcast_arrays(*nm[:3]), axis=-1)
+    m = np.stack(np.broadcast_arrays(*nm[3:]), axis=-1)
+    q = np.cross(n, m)
+    theta = np.broadcast_to(theta, s.shape).copy()
+    pure = theta < np.finfo(float).eps
+    h = np.asarray(d, dtype=float) / np.where(pure, 1.0, theta)
+    if pure.any():
+        with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused below
+            t = _back_kernel(flat[pure])[:, [3, 7, 11]]  # the translation, read through F^{-1}
+            dist = np.linalg.norm(t, axis=-1)
+            tiny = dist < np.finfo(float).eps
+            axis = np.where(tiny[:, None], np.array([1.0, 0.0, 0.0]), t / np.where(tiny, 1.0, dist)[:, None])
+        n[pure], q[pure], h[pure], theta[pure] = axis, 0.0, np.inf, dist
+    finite = np.isfinite(q).all(axis=1) & np.isfinite(n).all(axis=1) & ~np.isnan(h)
+    _refuse_overflow(~finite, batch, "dual quaternion", "the screw axis")
+    return ScrewParameters(q.reshape(batch + (3,)), n.reshape(batch + (3,)), h.reshape(batch), theta.reshape(batch))
+
+
+def random_transforms(n: int, seed: int = 0, scale: float = 3.0) -> FloatArray:
+    """``n`` random rigid motions, (n, 4, 4): uniform rotations and Gaussian translations (for tests, benchmarks).
+
+    The rotation comes from a normalized Gaussian quaternion through :func:`homogeneous_from_dual_quaternion`
+    (so no rotation formula is typed here); the translation is N(0, scale^2) per coordinate.
+
+    >>> t = random_transforms(3, seed=1)
+    >>> t.shape, bool(np.allclose(t[:, 3], [0, 0, 0, 1]))
+    ((3, 4, 4), True)
+    """
+    if n < 0:
+        raise ValueError(f"n must be >= 0, got {n}")
+    rng = np.random.default_rng(seed)
+    q = rng.normal(size=(n, 4))
+    q /= np.linalg.norm(q, axis=1, keepdims=True)
+    out = homogeneous_from_dual_quaternion(np.concatenate([q, np.zeros((n, 4))], axis=1)).reshape(n, 4, 4)
+    out[:, :3, 3] = rng.normal(scale=scale, size=(n, 3))
+    return out

@@ -1,0 +1,218 @@
+"""The one place that decides, exactly, whether lhs == rhs, and says how.
+
+Every claim of the paper goes through :func:`prove_equal`.  Methods (the
+``method`` string recorded with each claim):
+
+``expand``
+    polynomial identity: expand(lhs - rhs) is 0.
+``cancel``
+    rational functions (square roots allowed as atoms): cancel(lhs - rhs) is 0.
+``reduce``
+    the numerator of together(lhs - rhs) reduces to 0 modulo the Groebner basis
+    of the given polynomial constraints (unit norms (4), (5), c**2 + s**2 = 1).
+``half-angle``
+    cos(phi), sin(phi) replaced by (1 - t**2)/(1 + t**2), 2t/(1 + t**2), t = tan(phi/2)
+    (Table I), then ``cancel``.
+``trig-expand``
+    expand_trig of sums of angles, then reduction by sin**2 + cos**2 = 1.
+``dual``
+    both sides read as a + eps b (eps**2 = 0), each part by ``cancel``.
+``series``
+    exact first-order expansion in a small symbol h (h = d/delta of Section V):
+    the residual and its h-derivative vanish at h = 0.
+``decimal``
+    floats only where the paper computes with floats: each derived number,
+    rounded to the printed number of decimals, equals the printed decimal.
+
+No method calls ``simplify``: its result is slow and its shape unstable.
+
+>>> x = sp.Symbol("x")
+>>> prove_equal((x + 1) ** 2, x**2 + 2 * x + 1, "expand").holds
+True
+>>> prove_equal(x, x + 1, "expand").holds
+False
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
+
+import sympy as sp
+
+from derivations.core._inputs import refuse_strings
+from derivations.core.decide import (
+    _dual_parts,
+    _half_angle,
+    _sin_cos_reduce,
+    _zero_cancel,
+    _zero_poly_or_none,
+    _zero_reduce,
+    is_provably_zero,
+)
+from derivations.core.dual import eps, split_dual  # noqa: F401 - eps is used by the doctests
+
+from .certificate import Certificate, UncertifiableError, certify
+
+__all__ = ["Proof", "prove_equal", "METHODS", "is_provably_zero", "residual_entries"]
+
+METHODS = ("expand", "cancel", "reduce", "half-angle", "trig-expand", "dual", "series", "decimal")
+
+
+@dataclass(frozen=True)
+class Proof:
+    """The outcome of one exact comparison.
+
+    ``holds`` is the verdict, ``method`` how it was reached, ``residual`` the
+    first entry of lhs - rhs that did not reduce to zero (None when it holds).
+    A proof that holds carries its ``certificate`` (checked by expansion) or,
+    in ``uncertified``, why it has none.
+    """
+
+    holds: bool
+    method: str
+    residual: sp.Expr | None = None
+    where: tuple[int, ...] | None = None
+    detail: str = field(default="")
+    #: for a proof that holds: its certificate (:mod:`derivations.proof.certificate`), or None and why not
+    certificate: Certificate | None = field(default=None, compare=False, repr=False)
+    uncertified: str = field(default="", compare=False, repr=False)
+    #: a proof made of several (each with its own certificate), as claims.all_of makes
+    parts: tuple[Proof, ...] = field(default=(), compare=False, repr=False)
+
+    def __bool__(self) -> bool:
+        return self.holds
+
+
+def _entries(x: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
+    if isinstance(x, sp.MatrixBase):
+        return [((i, j), x[i, j]) for i in range(x.shape[0]) for j in range(x.shape[1])]
+    if isinstance(x, (tuple, list)):
+        out: list[tuple[tuple[int, int] | None, sp.Expr]] = []
+        for k, v in enumerate(x):
+            if isinstance(v, (sp.MatrixBase, tuple, list)):
+                out.extend(((k, *(w or ())), e) for w, e in _entries(v))  # type: ignore[misc]
+            else:
+                out.append(((k,), sp.sympify(v)))  # type: ignore[arg-type]
+        return out
+    return [(None, sp.sympify(x))]
+
+
+def residual_entries(lhs: object, rhs: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
+    """Entry-wise lhs - rhs; ValueError when the shapes differ."""
+    a, b = _entries(lhs), _entries(rhs)
+    if len(a) != len(b) or [w for w, _ in a] != [w for w, _ in b]:
+        raise ValueError(f"cannot compare objects of different shapes: {_shape(lhs)} vs {_shape(rhs)}")
+    return [(pa, ea - eb) for (pa, ea), (_, eb) in zip(a, b)]
+
+
+def _shape(x: object) -> object:
+    if isinstance(x, sp.MatrixBase):
+        return x.shape
+    if isinstance(x, (tuple, list)):
+        return (len(x),)
+    return "scalar"
+
+
+def prove_equal(
+    lhs: object,
+    rhs: object,
+    method: str,
+    *,
+    constraints: Iterable[sp.Expr] = (),
+    angles: dict[sp.Symbol, sp.Symbol] | None = None,
+    small: sp.Symbol | None = None,
+    decimals: int | None = None,
+) -> Proof:
+    """Decide lhs == rhs (scalars, tuples or matrices) exactly by ``method``.
+
+    >>> t, phi = sp.symbols("t phi")
+    >>> prove_equal(sp.cos(phi), (1 - t**2) / (1 + t**2), "half-angle", angles={phi: t}).holds
+    True
+    >>> l0, l1 = sp.symbols("l0 l1")
+    >>> prove_equal(l0**2, 1 - l1**2, "reduce", constraints=[l0**2 + l1**2 - 1]).holds
+    True
+    >>> prove_equal(1 + 2 * eps, 1 + 3 * eps, "dual").residual
+    -varepsilon
+    """
+    refuse_strings("prove_equal", lhs, rhs)
+    if method not in METHODS:
+        raise ValueError(f"unknown proof method {method!r}; expected one of {', '.join(METHODS)}")
+    cons = tuple(sp.sympify(c) for c in constraints)
+    if method == "decimal":
+        if decimals is None:
+            raise ValueError("method 'decimal' needs decimals=")
+        return _prove_decimal(lhs, rhs, decimals)
+    for where, e in residual_entries(lhs, rhs):
+        if method == "expand":
+            fast = _zero_poly_or_none(e)
+            ok = fast if fast is not None else sp.expand(e) == 0
+        elif method == "cancel":
+            ok = _zero_cancel(e)
+        elif method == "reduce":
+            ok = _zero_reduce(e, cons, sorted(e.free_symbols, key=str))
+        elif method == "half-angle":
+            if not angles:
+                raise ValueError("method 'half-angle' needs angles={phi: t}")
+            ok = _zero_cancel(_half_angle(e, angles))
+        elif method == "trig-expand":
+            red = _sin_cos_reduce(e)
+            ok = _zero_cancel(red) or (bool(cons) and _zero_reduce(red, cons, sorted(red.free_symbols, key=str)))
+        elif method == "dual":
+            a, b = _dual_parts(e)
+            if cons:
+                ok = _zero_reduce(a, cons, []) and _zero_reduce(b, cons, [])
+            else:
+                ok = _zero_cancel(a) and _zero_cancel(b)
+        else:  # series
+            if small is None:
+                raise ValueError("method 'series' needs small=<symbol>")
+            e0 = e.subs(small, 0)
+            e1 = sp.diff(e, small).subs(small, 0)
+            ok = _zero_cancel(e0) and _zero_cancel(e1)
+        if not ok:
+            shown = sp.cancel(sp.expand(e)) if method != "dual" else sp.expand(e)
+            return Proof(False, method, residual=shown, where=where)
+    return _certified(lhs, rhs, method, cons, angles, small)
+
+
+def _certified(
+    lhs: object,
+    rhs: object,
+    method: str,
+    cons: Sequence[sp.Expr],
+    angles: dict[sp.Symbol, sp.Symbol] | None,
+    small: sp.Symbol | None,
+) -> Proof:
+    """The proof that holds, with its certificate (or the reason it has none)."""
+    la, ra = _entries(lhs), _entries(rhs)
+    pairs = [(a, b) for (_, a), (_, b) in zip(la, ra)]
+    if method == "dual":
+        small = eps
+    try:
+        cert = certify(method, pairs, constraints=cons, angles=angles, small=small, wheres=[w for w, _ in la])
+    except UncertifiableError as exc:
+        return Proof(True, method, uncertified=str(exc))
+    return Proof(True, method, certificate=cert)
+
+
+def _prove_decimal(lhs: object, rhs: object, decimals: int) -> Proof:
+    residual_entries(lhs, rhs)  # the shape check
+    la, ra = _entries(lhs), _entries(rhs)
+    for (where, a), (_, b) in zip(la, ra):
+        a_r = round(float(a), decimals)
+        b_r = round(float(b), decimals)
+        if abs(a_r - b_r) > 0.5 * 10.0 ** (-decimals):
+            return Proof(
+                False,
+                "decimal",
+                residual=sp.Float(a_r - b_r),
+                where=where,
+                detail=f"derived {float(a):.{decimals + 2}f} rounds to {a_r}, printed {b_r}",
+            )
+    return Proof(
+        True,
+        "decimal",
+        detail=f"every entry agrees to {decimals} decimals",
+        uncertified="decimal: computed with floats",
+    )

@@ -1,0 +1,545 @@
+"""Certificates: what makes an exact verdict of :func:`derivations.proof.prove_equal` checkable without sympy.
+
+For every entry ``lhs = rhs`` of a proof the certificate keeps
+
+* the *atoms* that are not polynomial: ``sin(x)``, ``cos(x)`` and square roots ``sqrt(q)``, each read as a
+  variable of its own;
+* the *facts* used, each ``f_lhs = f_rhs`` with why it holds: the hypotheses of the claim (unit norms (4), (5),
+  ``c**2 + s**2 = 1``, the half-angle substitution of Table I), ``sin(x)**2 + cos(x)**2 = 1``, the addition
+  theorems, and ``sqrt(q)**2 = q`` for ``q > 0``;
+* one *cofactor* per fact, so that ``lhs - rhs - small**2 * witness = sum(cofactor_k * (f_lhs_k - f_rhs_k))``
+  is an identity of rational functions in the variables and atoms, checked here by expansion alone;
+* the *denominators*, each with why it is nonzero.
+
+``small`` is the nilpotent eps of the dual numbers (then the witness is 0: dual entries are linear in eps) or
+the small parameter of a first-order expansion (``series``): lhs and rhs agree up to ``small**2 * witness``
+with a witness whose denominator does not vanish at ``small = 0``.
+
+>>> x, y = sp.symbols("x y", real=True)
+>>> cert = certify("reduce", [(x**2, 1 - y**2)], constraints=[x**2 + y**2 - 1])
+>>> [str(f.lhs) + " = " + str(f.rhs) for f in cert.facts], [str(c) for c in cert.entries[0].cofactors]
+(['x**2 + y**2 = 1'], ['1'])
+>>> check(cert)
+True
+"""
+
+from __future__ import annotations
+
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import Any
+
+import sympy as sp
+
+__all__ = [
+    "Fact",
+    "Condition",
+    "Entry",
+    "Certificate",
+    "UncertifiableError",
+    "certify",
+    "check",
+    "claim_certificate",
+    "lemma_base",
+]
+
+
+class UncertifiableError(ValueError):
+    """Raised when a proof has no certificate of this kind; the message says why."""
+
+
+@dataclass(frozen=True)
+class Fact:
+    """``lhs = rhs``, over the variables and the atom symbols.
+
+    ``kind``: ``"hypothesis"`` (stated in the lemma), ``"trig"`` (an addition theorem or
+    sin**2 + cos**2 = 1 of the Reals library) or ``"sqrt"`` (sqrt(q)**2 = q for q > 0).
+    """
+
+    lhs: sp.Expr
+    rhs: sp.Expr
+    kind: str
+    why: str
+
+    @property
+    def residual(self) -> sp.Expr:
+        return self.lhs - self.rhs
+
+
+@dataclass(frozen=True)
+class Condition:
+    """``expr != 0`` (relation ``"nonzero"``) or ``expr > 0`` (``"positive"``), with why it holds.
+
+    ``proved`` is True when the condition holds for all real values: ``factored`` then writes ``expr`` as a
+    positive integer times powers of ``v**2 + 1`` (the square root of such for a root atom); otherwise the
+    condition is a hypothesis of the lemma.
+    """
+
+    expr: sp.Expr
+    relation: str
+    why: str
+    proved: bool
+    factored: sp.Expr | None = None
+
+
+@dataclass(frozen=True)
+class Entry:
+    """One entry: ``lhs = rhs + small**2 * witness``, and the cofactors of ``Certificate.facts``."""
+
+    where: tuple[int, ...] | None
+    lhs: sp.Expr
+    rhs: sp.Expr
+    witness: sp.Expr
+    cofactors: tuple[sp.Expr, ...]
+
+    @property
+    def trivial(self) -> bool:
+        """lhs and rhs are the same expression."""
+        return self.lhs == self.rhs and self.witness == 0 and not any(self.cofactors)
+
+
+@dataclass(frozen=True)
+class Certificate:
+    """Everything a proof checker needs for one exact proof (see the module docstring)."""
+
+    method: str
+    atoms: tuple[tuple[sp.Symbol, sp.Expr], ...]
+    facts: tuple[Fact, ...]
+    conditions: tuple[Condition, ...]
+    entries: tuple[Entry, ...]
+    small: sp.Symbol | None = None
+    notes: tuple[str, ...] = field(default=())
+
+    def variables(self) -> list[sp.Symbol]:
+        """The real variables the lemma quantifies over (atoms excluded), sorted by name."""
+        atom_syms = {a for a, _ in self.atoms}
+        found: set[sp.Symbol] = set()
+        for e in self.entries:
+            for x in (e.lhs, e.rhs, e.witness, *e.cofactors):
+                found |= x.free_symbols
+        for f in self.facts:
+            found |= f.lhs.free_symbols | f.rhs.free_symbols
+        for c in self.conditions:
+            found |= c.expr.free_symbols
+        for _, a in self.atoms:
+            found |= a.free_symbols
+        return sorted(found - atom_syms, key=lambda s: s.name)
+
+
+# --- atoms --------------------------------------------------------------------------------------------
+
+
+class _Atoms:
+    """sin(x), cos(x) and sqrt(q) read as symbols of their own (named deterministically)."""
+
+    def __init__(self) -> None:
+        self.table: dict[sp.Expr, sp.Symbol] = {}
+
+    def symbol(self, atom: sp.Expr) -> sp.Symbol:
+        if atom not in self.table:
+            self.table[atom] = sp.Symbol(f"_atom{len(self.table)}_", real=True)
+        return self.table[atom]
+
+    def abstract(self, e: object) -> sp.Expr:
+        e = sp.sympify(e)
+        if isinstance(e, sp.MatrixBase) or not isinstance(e, sp.Expr):
+            raise UncertifiableError(f"entry {e} is not a scalar expression")
+        mapping: dict[sp.Expr, sp.Expr] = {}
+        for a in sorted(e.atoms(sp.Function, sp.Pow), key=sp.default_sort_key):
+            if isinstance(a, (sp.sin, sp.cos)):
+                if a.args[0].atoms(sp.Function, sp.Pow) - {p for p in a.args[0].atoms(sp.Pow) if p.exp.is_Integer}:
+                    raise UncertifiableError(f"nested atom {a}")
+                mapping[a] = self.symbol(a)
+            elif isinstance(a, sp.Pow):
+                if a.exp.is_Integer:
+                    continue
+                if not (a.exp.is_Rational and a.exp.q == 2):
+                    raise UncertifiableError(f"power {a} is neither integer nor half-integer")
+                if a.base.atoms(sp.Function) or any(not p.exp.is_Integer for p in a.base.atoms(sp.Pow)):
+                    raise UncertifiableError(f"nested atom {a}")
+                mapping[a] = self.symbol(sp.sqrt(a.base)) ** a.exp.p
+            elif isinstance(a, sp.Function):
+                raise UncertifiableError(f"function {a.func} has no certificate (only sin, cos, sqrt)")
+        return e.xreplace(mapping) if mapping else e
+
+    def items(self) -> tuple[tuple[sp.Symbol, sp.Expr], ...]:
+        return tuple((s, a) for a, s in self.table.items())
+
+
+# --- conditions ---------------------------------------------------------------------------------------
+
+
+def _positive_form(e: sp.Expr) -> sp.Expr | None:
+    """e as c * prod((v**2 + 1)**k), c a positive integer, if it is one (the shapes the Coq prelude proves
+    positive), else None."""
+    if e.is_Integer:
+        return e if e > 0 else None
+    if _square_plus_one(e) is not None:
+        return e
+    if e.is_Atom or not e.free_symbols:
+        return None
+    try:
+        c, factors = sp.factor_list(e)
+    except sp.PolynomialError:
+        return None
+    if not (c.is_Integer and c > 0) or not factors:
+        return None
+    if not all(_square_plus_one(f) is not None for f, _ in factors):
+        return None
+    parts = [sp.Pow(f, k, evaluate=False) if k > 1 else f for f, k in factors]
+    return sp.Mul(*([c] if c != 1 else []), *parts, evaluate=False)
+
+
+def _always_positive(e: sp.Expr) -> bool:
+    return _positive_form(e) is not None
+
+
+def _square_plus_one(e: sp.Expr) -> sp.Symbol | None:
+    if e.is_Add and len(e.args) == 2 and sp.S.One in e.args:
+        (other,) = [a for a in e.args if a != 1]
+        if other.is_Pow and other.exp == 2 and other.base.is_Symbol:
+            return other.base
+    return None
+
+
+def _denominators(exprs: Sequence[sp.Expr]) -> list[sp.Expr]:
+    """The bases b of every b**(-n) in exprs, in a deterministic order."""
+    found: dict[sp.Expr, None] = {}
+    for x in exprs:
+        for p in sorted(x.atoms(sp.Pow), key=sp.default_sort_key):
+            if p.exp.is_Integer and p.exp < 0 and not p.base.is_Number:
+                found.setdefault(p.base, None)
+    return list(found)
+
+
+# --- the certificate ----------------------------------------------------------------------------------
+
+
+def _expansion_fact(atom: sp.Expr, atoms: _Atoms) -> Fact | None:
+    """sin/cos of a sum or of 2x, by the addition theorem (expand_trig), or None for a plain argument."""
+    arg = atom.args[0]
+    if not (arg.is_Add or (arg.is_Mul and arg.args[0] == 2)):
+        return None
+    value = sp.expand(sp.expand_trig(atom))
+    if value == atom:
+        return None
+    return Fact(atoms.symbol(atom), atoms.abstract(value), "trig", f"addition theorem for {atom}")
+
+
+def _lead(c: sp.Expr) -> sp.Symbol | None:
+    for v in sorted(c.free_symbols, key=str):
+        p = sp.Poly(c, v)
+        if p.degree() == 2 and p.coeff_monomial(v**2) == 1 and p.coeff_monomial(v) == 0:
+            return v
+    return None
+
+
+def certify(
+    method: str,
+    pairs: Sequence[tuple[object, object]],
+    *,
+    constraints: Sequence[sp.Expr] = (),
+    angles: dict[sp.Symbol, sp.Symbol] | None = None,
+    small: sp.Symbol | None = None,
+    wheres: Sequence[tuple[int, ...] | None] | None = None,
+) -> Certificate:
+    """The certificate of ``lhs = rhs`` for each pair (the entries of a proof that holds).
+
+    Raises :class:`UncertifiableError` naming why there is none.  The certificate is checked by
+    :func:`check` before it is returned.
+    """
+    atoms = _Atoms()
+    lhs_s = [atoms.abstract(a) for a, _ in pairs]
+    rhs_s = [atoms.abstract(b) for _, b in pairs]
+    facts: list[Fact] = []
+    # hypotheses of the claim: constraints g = 0 are stated as (g + c) = c, c the constant term
+    for g in constraints:
+        g = sp.expand(sp.sympify(g))
+        const = g.as_coeff_Add()[0]
+        facts.append(Fact(atoms.abstract(g - const), -const, "hypothesis", "a hypothesis of the claim"))
+    substitutions: list[Fact] = []
+    if method == "half-angle":
+        for phi, t in (angles or {}).items():
+            for f, v in ((sp.cos(phi), (1 - t**2) / (1 + t**2)), (sp.sin(phi), 2 * t / (1 + t**2))):
+                if f in atoms.table:
+                    substitutions.append(Fact(atoms.symbol(f), v, "hypothesis", f"{t} = tan({phi}/2) (Table I)"))
+    if method == "trig-expand":
+        todo = list(atoms.table)
+        while todo:
+            a = todo.pop(0)
+            if isinstance(a, (sp.sin, sp.cos)):
+                before = set(atoms.table)
+                f = _expansion_fact(a, atoms)
+                if f is not None:
+                    substitutions.append(f)
+                    todo.extend(k for k in atoms.table if k not in before)
+    if small is not None:
+        for a in atoms.table:
+            if small in a.free_symbols:
+                raise UncertifiableError(
+                    f"{a} depends on the small symbol {small}: a first-order Taylor step, not algebra"
+                )
+    # polynomial facts: the square roots and sin**2 + cos**2 = 1
+    poly_facts = list(facts)
+    for a, s in list(atoms.table.items()):
+        if isinstance(a, sp.Pow):
+            poly_facts.append(Fact(s**2, atoms.abstract(a.base), "sqrt", f"sqrt({a.base})**2 = {a.base}, {a.base} > 0"))
+    args = sorted({a.args[0] for a in atoms.table if isinstance(a, (sp.sin, sp.cos))}, key=sp.default_sort_key)
+    for x in args:
+        if sp.sin(x) in atoms.table and sp.cos(x) in atoms.table:
+            poly_facts.append(
+                Fact(atoms.symbol(sp.sin(x)) ** 2 + atoms.symbol(sp.cos(x)) ** 2, sp.Integer(1), "trig", "sin2_cos2")
+            )
+    all_facts = substitutions + poly_facts
+    polys = [sp.expand(f.residual) for f in poly_facts]
+    leads = [_lead(p) for p in polys]
+    if any(v is None for v in leads):
+        raise UncertifiableError("a constraint is not monic in the square of one variable")
+    if len(set(leads)) != len(leads) or any(
+        leads[i] in polys[j].free_symbols for i in range(len(polys)) for j in range(len(polys)) if i != j
+    ):
+        raise UncertifiableError("the constraints share their leading variables (division would need a Groebner basis)")
+
+    entries: list[Entry] = []
+    for k, (el, er) in enumerate(zip(lhs_s, rhs_s)):
+        where = wheres[k] if wheres is not None else None
+        if el == er:
+            entries.append(Entry(where, el, er, sp.Integer(0), (sp.Integer(0),) * len(all_facts)))
+            continue
+        witness, cof = _entry(el, er, where, small, method, substitutions, polys, leads)
+        entries.append(Entry(where, el, er, witness, tuple(cof)))
+
+    # keep only the facts some entry uses
+    keep = [i for i in range(len(all_facts)) if any(e.cofactors[i] != 0 for e in entries)]
+    keep_hyp = [i for i, f in enumerate(all_facts) if f.kind == "hypothesis" and i not in keep]
+    keep = sorted(keep + keep_hyp)  # the claim's hypotheses stay stated even where unused
+    facts_kept = tuple(all_facts[i] for i in keep)
+    entries = [Entry(e.where, e.lhs, e.rhs, e.witness, tuple(e.cofactors[i] for i in keep)) for e in entries]
+
+    conditions: list[Condition] = []
+    used_syms = set().union(
+        *(_all_free(e) for e in entries), *(f.lhs.free_symbols | f.rhs.free_symbols for f in facts_kept)
+    )
+    for a, s in atoms.table.items():
+        if isinstance(a, sp.Pow) and s in used_syms:
+            q = atoms.abstract(a.base)
+            form = _positive_form(q)
+            conditions.append(Condition(q, "positive", f"sqrt({a.base}) is real", form is not None, form))
+    exprs = [x for e in entries for x in (e.lhs, e.rhs, e.witness, *e.cofactors)]
+    exprs += [x for f in facts_kept for x in (f.lhs, f.rhs)]
+    sqrt_syms = {s: a for a, s in atoms.table.items() if isinstance(a, sp.Pow)}
+    for b in _denominators(exprs):
+        form = None
+        if b in sqrt_syms:
+            why, proved = f"sqrt({sqrt_syms[b].base}) > 0", True
+        elif (form := _positive_form(b)) is not None:
+            why, proved = f"{b} > 0 for every real value", True
+        else:
+            why, proved = "a hypothesis of the claim (the expression is undefined otherwise)", False
+        if small is not None and small in b.free_symbols:
+            why += f"; nonzero at {small} = 0"
+        conditions.append(Condition(b, "nonzero", why, proved, form))
+        if _denominators([b]):  # field asks for the numerator of a nested fraction
+            cleared = sp.fraction(sp.together(b))[0]
+            conditions.append(Condition(cleared, "nonzero", f"the numerator of {b}, nonzero with it", False))
+    cert = Certificate(method, atoms.items(), facts_kept, tuple(conditions), tuple(entries), small)
+    if not check(cert):
+        raise UncertifiableError("the certificate does not check by expansion")  # pragma: no cover - a bug guard
+    return cert
+
+
+def _poly(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> sp.Poly | None:
+    """e as a polynomial over QQ (``first`` leading the generators), or None."""
+    gens = list(first) + sorted(e.free_symbols - set(first), key=str)
+    try:
+        p = sp.Poly(e, *(gens or [sp.Dummy("x")]))
+    except sp.PolynomialError:
+        return None
+    return p if (p.domain.is_QQ or p.domain.is_ZZ) else None
+
+
+def _has_denominator(e: sp.Expr) -> bool:
+    return any(p.exp.is_Integer and p.exp < 0 for p in e.atoms(sp.Pow))
+
+
+def _numerator(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> tuple[sp.Expr, sp.Expr]:
+    """(num, den) with e = num/den exactly, num expanded (a polynomial's den is 1)."""
+    if not _has_denominator(e):
+        p = _poly(e, first)
+        if p is not None:
+            return p.as_expr(), sp.Integer(1)
+    gens = sorted(e.free_symbols, key=str)
+    if gens:
+        try:  # sparse rational-function arithmetic: far faster than together() on large sums
+            f = sp.polys.fields.field(gens, sp.QQ)[0].from_expr(e)
+            # the denominator factored, so that each factor's condition reads as the entry's own
+            return f.numer.as_expr(), sp.factor(f.denom.as_expr())
+        except (ValueError, sp.polys.polyerrors.PolynomialError):
+            pass
+    num, den = sp.fraction(sp.together(e))
+    return sp.expand(num), den
+
+
+def _entry(
+    el: sp.Expr,
+    er: sp.Expr,
+    where: object,
+    small: sp.Symbol | None,
+    method: str,
+    substitutions: Sequence[Fact],
+    polys: Sequence[sp.Expr],
+    leads: Sequence[sp.Symbol],
+) -> tuple[sp.Expr, list[sp.Expr]]:
+    """The witness and the cofactors (substitutions first, then polys) of one entry el = er."""
+    cof = [sp.Integer(0)] * (len(substitutions) + len(polys))
+    witness = sp.Integer(0)
+    e = el - er
+    if method in ("expand", "cancel", "dual") and not substitutions and not (set(leads) & e.free_symbols):
+        # no fact can apply, and the proof found lhs - rhs = 0 (dual: linear in eps, both parts 0):
+        # the certificate is the identity itself, which check() verifies by expansion
+        return witness, cof
+    num, den = _numerator(e, [small] if small is not None else [])
+    if small is not None and num != 0:
+        if small in den.free_symbols:
+            if sp.expand(den.subs(small, 0)) == 0:
+                raise UncertifiableError(f"denominator {den} vanishes at {small} = 0")
+            if method == "dual":
+                raise UncertifiableError(f"eps in a denominator: {den}")
+        p = _poly(num, [small])
+        if p is None:
+            raise UncertifiableError(f"entry {where}: the numerator is not a polynomial in {small}")
+        terms = p.as_dict()
+        if any(m[0] >= 2 for m in terms):
+            gens = p.gens
+            high = sp.Poly.from_dict({(m[0] - 2, *m[1:]): c for m, c in terms.items() if m[0] >= 2}, *gens)
+            low = {m: c for m, c in terms.items() if m[0] < 2}
+            witness = high.as_expr() / den
+            num = sp.Poly.from_dict(low, *gens).as_expr() if low else sp.Integer(0)
+    e = num / den
+    # substitutions (atom = value): cofactor (e - e|value) / (atom - value)
+    for i, f in enumerate(substitutions):
+        if f.lhs not in e.free_symbols:
+            continue
+        after = e.subs(f.lhs, f.rhs)
+        cof[i] = sp.cancel((e - after) / (f.lhs - f.rhs))
+        e = after
+    if any(cof):
+        num, den = sp.fraction(sp.together(e))
+        num = sp.expand(num)
+    if num == 0:
+        return witness, cof
+    used = [j for j, v in enumerate(leads) if v in num.free_symbols]
+    if not used:
+        raise UncertifiableError(f"entry {where}: residual {num} is not zero and no fact applies")
+    # each fact is monic in its own lead**2 and no other fact has that lead: successive division decides
+    rest = _poly(num, [leads[used[0]]])
+    if rest is None:
+        raise UncertifiableError(f"entry {where}: numerator is not a polynomial")
+    gens = list(dict.fromkeys([*rest.gens, *sorted(set().union(*(polys[j].free_symbols for j in used)), key=str)]))
+    for j in used:
+        v = leads[j]
+        order = [v] + [g for g in gens if g != v]
+        rest = rest.reorder(*order) if set(rest.gens) == set(order) else sp.Poly(rest.as_expr(), *order)
+        q, rest = rest.div(sp.Poly(polys[j], *order))
+        cof[len(substitutions) + j] = q.as_expr() / den
+        if rest.is_zero:
+            break
+    if not rest.is_zero:
+        raise UncertifiableError(f"entry {where}: remainder {rest.as_expr()} modulo the facts is not zero")
+    return witness, cof
+
+
+def _all_free(e: Entry) -> set[sp.Symbol]:
+    out: set[sp.Symbol] = set()
+    for x in (e.lhs, e.rhs, e.witness, *e.cofactors):
+        out |= x.free_symbols
+    return out
+
+
+def check(cert: Certificate) -> bool:
+    """Check every entry by expansion alone: lhs - rhs - small**2 witness - sum(cofactor * fact) is 0.
+
+    The facts themselves are the hypotheses, sqrt(q)**2 = q and the trigonometric identities; a checker
+    takes those from its library (Coq: ``sqrt_sqrt``, ``sin2_cos2``, ``sin_plus``, ...).
+    """
+    for e in cert.entries:
+        if e.trivial:
+            continue
+        z = e.lhs - e.rhs
+        if cert.small is not None:
+            z -= cert.small**2 * e.witness
+        for c, f in zip(e.cofactors, cert.facts):
+            if c != 0:
+                z -= c * f.residual
+        num, _ = _numerator(z)
+        if num != 0:
+            return False
+    return True
+
+
+def lemma_base(claim_id: str, label: str) -> str:
+    """The Coq name of a claim: its id (prefixed by its equation label when the id does not say it)."""
+
+    def words(text: str) -> list[str]:
+        text = re.sub(r"\((\d+)\)", r" eq\1 ", text)
+        out = []
+        for w in re.split(r"[\s,\-]+", text):
+            w = re.sub(r"[^A-Za-z0-9]", "", w)
+            if w:
+                out.append("table" if w == "Table" else w)
+        return out
+
+    base = words(claim_id)
+    lab = words(label)
+    if re.fullmatch(r"\(\d+\)", label) and not any(re.fullmatch(r"eq\d+", w) for w in base):
+        base = lab + base
+    name = "_".join(base) or "claim"
+    return name if name[0].isalpha() else "c_" + name
+
+
+def claim_certificate(
+    claim_id: str, label: str, status: str, checks: Sequence[Any], against_print: Sequence[Any]
+) -> tuple[dict[str, Any], tuple[tuple[str, Certificate, str], ...]]:
+    """The ``certificate`` field of a claim's record and its lemmas (name, certificate, role).
+
+    ``checks`` are the proofs of the derivation, ``against_print`` the comparisons with the printed
+    form (each with its ``proof``).  Every proof that holds and has a certificate becomes a lemma; the
+    field is ``{"kind": "coq", "lemmas": [...]}`` when every proof that holds has one, else
+    ``{"kind": "none", "reason": ...}`` (listing the lemmas it has, if any).  The comparison of an
+    erratum does not hold: it has no lemma (its counterexample is in the record), which the field notes.
+    """
+    base = lemma_base(claim_id, label)
+    proofs = [(f"{base}_check{k}", p, f"check {k}") for k, p in enumerate(checks, 1)]
+    for k, cmp in enumerate(against_print, 1):
+        name = base if len(against_print) == 1 else f"{base}_print{k}"
+        proofs.append((name, cmp.proof, "derived against printed" + ("" if len(against_print) == 1 else f" {k}")))
+    if not proofs:
+        return {"kind": "none", "reason": "no proof (nothing to compare)"}, ()
+    lemmas: list[tuple[str, Certificate, str]] = []
+    missing: list[str] = []
+    differs = ""
+    for name, p, role in proofs:
+        if not p.holds:
+            differs = "the printed form differs (erratum; see its counterexample): no lemma for that comparison"
+            continue
+        parts = p.parts or (p,)
+        for j, part in enumerate(parts, 1):
+            part_name = name if len(parts) == 1 else f"{name}_part{j}"
+            part_role = role if len(parts) == 1 else f"{role}, part {j}"
+            if part.certificate is None:
+                missing.append(f"{part_role} ({part.method}): {part.uncertified or 'no certificate'}")
+            else:
+                lemmas.append((part_name, part.certificate, part_role))
+    names = [n for n, _, _ in lemmas]
+    out: dict[str, Any]
+    if lemmas and not missing:
+        out = {"kind": "coq", "lemmas": names}
+        if differs:
+            out["note"] = differs
+        return out, tuple(lemmas)
+    reasons = missing + ([differs] if differs else [])
+    out = {"kind": "none", "reason": "; ".join(reasons) if reasons else "no proof holds"}
+    if names:
+        out["lemmas"] = names
+    return out, tuple(lemmas)

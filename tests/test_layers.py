@@ -1,0 +1,119 @@
+"""The layers of ARCHITECTURE.md, enforced: no module of derivations imports a layer above its own.
+
+core -> proof -> claims -> render -> cli, with paper (the manuscript reader) beside proof on core, and
+numeric beside them all (its runtime imports numpy only; its generator, codegen, reads the core).
+"""
+
+from __future__ import annotations
+
+import ast
+from pathlib import Path
+
+import pytest
+
+PKG = Path(__file__).resolve().parents[1] / "derivations"
+
+#: layer -> the layers it may import (itself included).
+ALLOWED = {
+    "core": {"core"},
+    "proof": {"core", "proof"},
+    "paper": {"core", "paper"},
+    "claims": {"core", "proof", "paper", "claims"},
+    "render": {"core", "proof", "paper", "claims", "render"},
+    "numeric": {"core", "numeric"},
+    "cli": {"core", "proof", "paper", "claims", "render", "cli"},
+    "top": {"core", "proof", "paper", "claims", "render", "numeric", "cli", "top"},
+}
+#: the numeric modules a process runs: numpy (and numba) only, never sympy or another layer.
+NUMERIC_RUNTIME = {"derivations.numeric", "derivations.numeric._generated", "derivations.numeric.dual_quaternion"}
+
+
+def module_name(path: Path) -> str:
+    parts = list(path.relative_to(PKG.parent).with_suffix("").parts)
+    return ".".join(parts[:-1] if parts[-1] == "__init__" else parts)
+
+
+def layer(module: str) -> str:
+    parts = module.split(".")
+    if len(parts) == 1 or parts[1] in ("_compat",):
+        return "top"
+    return parts[1] if parts[1] in ALLOWED else "top"
+
+
+def imports(path: Path, source: str | None = None) -> list[tuple[int, str]]:
+    """(line, absolute module) of every import in the file, function-level ones included."""
+    name = module_name(path)
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8") if source is None else source)):
+        if isinstance(node, ast.Import):
+            out += [(node.lineno, a.name) for a in node.names]
+        elif isinstance(node, ast.ImportFrom):
+            if node.level:
+                base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                mod = ".".join(base + ([node.module] if node.module else []))
+            else:
+                mod = node.module or ""
+            if mod == "derivations" and all(a.name == "__version__" for a in node.names):
+                continue  # the version number, the one thing every layer may read from the top
+            out.append((node.lineno, mod))
+            out += [(node.lineno, f"{mod}.{a.name}") for a in node.names if f"{mod}.{a.name}" in MODULES]
+    return out
+
+
+MODULES = {module_name(p) for p in PKG.rglob("*.py")}
+FILES = sorted(PKG.rglob("*.py"))
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(PKG.parent)))
+def test_no_module_imports_a_layer_above_its_own(path: Path) -> None:
+    bad = upward(path)
+    assert not bad, f"{module_name(path)} ({layer(module_name(path))}) imports above its layer: {'; '.join(bad)}"
+
+
+def module_level_imports(path: Path) -> list[tuple[int, str]]:
+    """The imports a module runs when it is imported (not those inside its functions, run on demand)."""
+    lines = set()
+    stack = list(ast.parse(path.read_text(encoding="utf-8")).body)
+    while stack:
+        node = stack.pop()
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.ClassDef)):
+            continue
+        if isinstance(node, (ast.Import, ast.ImportFrom)):
+            lines.add(node.lineno)
+        stack.extend(ast.iter_child_nodes(node))
+    return [(line, mod) for line, mod in imports(path) if line in lines]
+
+
+@pytest.mark.parametrize("module", sorted(NUMERIC_RUNTIME))
+def test_the_numeric_runtime_imports_no_sympy_and_no_other_layer(module: str) -> None:
+    """Importing the batch kernels pays for numpy only (the exact core is imported on demand, by name)."""
+    path = next(p for p in FILES if module_name(p) == module)
+    bad = [
+        f"line {line}: {mod}"
+        for line, mod in module_level_imports(path)
+        if mod.split(".")[0] == "sympy" or (mod.split(".")[0] == "derivations" and layer(mod) != "numeric")
+    ]
+    assert not bad, f"{module} imports, when imported, {bad}"
+
+
+def upward(path: Path, source: str | None = None) -> list[str]:
+    here = layer(module_name(path))
+    return [
+        f"line {line}: {mod} ({layer(mod)})"
+        for line, mod in sorted(imports(path, source))
+        if mod.split(".")[0] == "derivations" and layer(mod) not in ALLOWED[here]
+    ]
+
+
+def test_the_layer_test_sees_an_upward_import() -> None:
+    """The rule can fail: a core module importing the claims, or (relatively) the renderers, is reported."""
+    source = (
+        "import sympy\nfrom .dual import eps\ndef f():\n    from derivations.claims import registry\n"
+        "from ..render import latex\n"
+    )
+    assert upward(PKG / "core" / "example.py", source) == [
+        "line 4: derivations.claims (claims)",
+        "line 5: derivations.render (render)",
+        "line 5: derivations.render.latex (render)",
+    ]
