@@ -50,11 +50,14 @@ from pathlib import Path
 from typing import NoReturn
 
 from .claims import STATUSES, Record, labels, select, summary, verify_all
+from .core._parallel import default_jobs, fork_map
 from .paper import Manuscript, read_manuscript, shipped
-from .render.coq import PROOFS_DIR
-from .render.coq import export as coq_export
+from .render.coq import PROOFS_DIR, section_file
+from .render.coq import project as coq_project
+from .render.coq import section_source as coq_section
+from .render.coq import sections_of as coq_sections
 from .render.correct import corrected_manuscript, unified_diff
-from .render.latex import FRAGMENT_ORDER, compile_pdf, document, failed_log_path, fragments
+from .render.latex import FRAGMENT_ORDER, compile_pdf, document, failed_log_path, fragment
 from .render.report import report_json
 
 __all__ = ["main", "render", "PAPER", "write_outputs", "BuildBusyError"]
@@ -117,19 +120,38 @@ def _parser() -> argparse.ArgumentParser:
 
 
 def render(
-    records: Sequence[Record], *, total_seconds: float, manuscript: Manuscript | None = None
+    records: Sequence[Record],
+    *,
+    total_seconds: float,
+    manuscript: Manuscript | None = None,
+    jobs: int | None = None,
 ) -> dict[str, bytes]:
-    """Every output file (name -> bytes) except the PDF: LaTeX, report.json and the corrected manuscript."""
+    """Every output file (name -> bytes) except the PDF: LaTeX, report.json, the Coq files and the corrected
+    manuscript.  The files are independent, so ``jobs`` forked workers share them (default as for the
+    claims); the bytes are the same for any ``jobs``."""
     m = manuscript if manuscript is not None else shipped()
-    files = {name: text.encode("utf-8") for name, text in fragments(records).items()}
+    sections = coq_sections(records)
+    names = ["report.json", *(section_file(s) for s in sections), *FRAGMENT_ORDER]
+
+    def one(name: str) -> bytes:
+        if name == "report.json":
+            return report_json(records, manuscript=m, total_seconds=total_seconds, paper=PAPER)
+        if name.startswith(PROOFS_DIR + "/"):
+            return coq_section(records, sections[[section_file(s) for s in sections].index(name)])
+        return fragment(records, name).encode("utf-8")
+
+    n = default_jobs(len(records)) if jobs is None else max(1, int(jobs))
+    built = dict(zip(names, fork_map(one, names, jobs=n)))
+    files = {name: built[name] for name in FRAGMENT_ORDER}
     files["paper_tables.tex"] = document(PAPER).encode("utf-8")
     corrected, uncorrected = corrected_manuscript(m, records)
     ext = ".tex" if m.format == "latex" else ".md"
     files[f"paper_corrected{ext}"] = corrected.encode("utf-8")
     header = "".join(f"# not corrected: {u}\n" for u in uncorrected)
     files["paper_corrected.diff"] = (header + unified_diff(m.source, corrected, f"paper{ext}")).encode("utf-8")
-    files["report.json"] = report_json(records, manuscript=m, total_seconds=total_seconds, paper=PAPER)
-    files.update(coq_export(records))  # proofs/: the Coq certificates (see derivations.render.coq)
+    files["report.json"] = built["report.json"]
+    files.update({section_file(s): built[section_file(s)] for s in sections})  # proofs/: derivations.render.coq
+    files.update(coq_project(sections))
     return files
 
 

@@ -189,8 +189,10 @@ def test_a_latex_error_keeps_the_log_and_prints_the_error(tmp_path, records, mon
     _pdflatex_or_skip()
     out = tmp_path / "out"
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: [Record(**{**r.__dict__}) for r in records.values()])
-    real = build.fragments
-    monkeypatch.setattr(build, "fragments", lambda recs: {**real(recs), "errata.tex": "\\undefinedcommand\n"})
+    real = build.fragment
+    monkeypatch.setattr(
+        build, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
+    )
     assert main(["--out", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err
     assert "! Undefined control sequence." in err and "l.1 \\undefinedcommand" in err

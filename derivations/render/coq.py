@@ -21,14 +21,25 @@ R_x left`` is ``table_I_Rx_left``; the comparison with the printed form takes th
 from __future__ import annotations
 
 import re
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from typing import Any
 
 import sympy as sp
 
 from derivations.proof.certificate import Certificate, claim_certificate, lemma_base
 
-__all__ = ["lemma_base", "coq_term", "lemma", "claim_certificate", "export", "PROOFS_DIR", "CHECK_COMMAND"]
+__all__ = [
+    "lemma_base",
+    "coq_term",
+    "lemma",
+    "claim_certificate",
+    "export",
+    "project",
+    "section_source",
+    "sections_of",
+    "PROOFS_DIR",
+    "CHECK_COMMAND",
+]
 
 PROOFS_DIR = "proofs"
 #: the one-line check of every exported file (run in the proofs folder)
@@ -67,9 +78,25 @@ def _ident(name: str, taken: set[str]) -> str:
     return out
 
 
-def coq_term(e: sp.Expr, names: dict[sp.Symbol, str]) -> str:
-    """e as a Coq term over R (compound terms parenthesized); ``names`` maps symbols to Coq text."""
+def coq_term(e: sp.Expr, names: dict[sp.Symbol, str], memo: dict[sp.Expr, str] | None = None) -> str:
+    """e as a Coq term over R (compound terms parenthesized); ``names`` maps symbols to Coq text.
+
+    ``memo`` (for one ``names``) keeps the terms already written: a certificate repeats its subterms.
+
+    >>> x = sp.Symbol("x")
+    >>> coq_term(x**2 / 3 - 1, {x: "x"})
+    '(((x ^ 2) / 3) - 1)'
+    """
     e = sp.sympify(e)
+    if memo is None:
+        memo = {}
+    hit = memo.get(e)
+    if hit is None:
+        hit = memo[e] = _coq_term(e, names, memo)
+    return hit
+
+
+def _coq_term(e: sp.Expr, names: dict[sp.Symbol, str], memo: dict[sp.Expr, str]) -> str:
     if e.is_Symbol:
         return names[e]
     if e.is_Integer:
@@ -81,24 +108,24 @@ def coq_term(e: sp.Expr, names: dict[sp.Symbol, str]) -> str:
         return "PI"
     if e.is_Add:
         terms = e.as_ordered_terms()
-        out = coq_term(terms[0], names)
+        out = coq_term(terms[0], names, memo)
         for t in terms[1:]:
             if t.could_extract_minus_sign():
-                out += " - " + coq_term(-t, names)
+                out += " - " + coq_term(-t, names, memo)
             else:
-                out += " + " + coq_term(t, names)
+                out += " + " + coq_term(t, names, memo)
         return f"({out})"
     if e.is_Mul:
         c, rest = e.as_coeff_Mul()
         if c < 0:
-            return f"(- {coq_term(-e, names)})"
+            return f"(- {coq_term(-e, names, memo)})"
         num: list[str] = [] if c.p == 1 else [str(c.p)]
         den: list[str] = [] if c.q == 1 else [str(c.q)]
         for f in sp.Mul.make_args(rest):
             if f.is_Pow and f.exp.is_Integer and f.exp < 0:
-                den.append(coq_term(f.base ** (-f.exp), names))
+                den.append(coq_term(f.base ** (-f.exp), names, memo))
             else:
-                num.append(coq_term(f, names))
+                num.append(coq_term(f, names, memo))
         top = " * ".join(num) if num else "1"
         if not den:
             return f"({top})" if len(num) > 1 else top
@@ -108,14 +135,14 @@ def coq_term(e: sp.Expr, names: dict[sp.Symbol, str]) -> str:
         b, x = e.args
         if x.is_Integer:
             if x > 0:
-                return f"({coq_term(b, names)} ^ {int(x)})"
-            return f"(/ {coq_term(b ** (-x), names)})"
+                return f"({coq_term(b, names, memo)} ^ {int(x)})"
+            return f"(/ {coq_term(b ** (-x), names, memo)})"
         if x == sp.Rational(1, 2):
-            return f"(sqrt {coq_term(b, names)})"
+            return f"(sqrt {coq_term(b, names, memo)})"
         if x.is_Rational and x.q == 2:
-            return coq_term(sp.sqrt(b) ** x.p, names)
+            return coq_term(sp.sqrt(b) ** x.p, names, memo)
     if isinstance(e, (sp.sin, sp.cos)):
-        return f"({type(e).__name__} {coq_term(e.args[0], names)})"
+        return f"({type(e).__name__} {coq_term(e.args[0], names, memo)})"
     raise ValueError(f"no Coq term for {e!r}")
 
 
@@ -130,9 +157,10 @@ def _names(cert: Certificate) -> dict[sp.Symbol, str]:
 def lemma(name: str, cert: Certificate, comment: str = "") -> str:
     """The Coq lemma (statement and proof) of one certificate."""
     names = _names(cert)
+    memo: dict[sp.Expr, str] = {}
 
     def t(e: sp.Expr) -> str:
-        return coq_term(e, names)
+        return coq_term(e, names, memo)
 
     variables = [names[v] for v in cert.variables()]
     hyps: list[tuple[str, str]] = []  # (name, statement) of the lemma's hypotheses
@@ -261,24 +289,40 @@ def section_file(section: str) -> str:
     return f"{PROOFS_DIR}/section_{re.sub(r'[^A-Za-z0-9]', '_', section)}.v"
 
 
-def export(records: Iterable[Any]) -> dict[str, bytes]:
+def sections_of(records: Iterable[Any]) -> list[str]:
+    """The sections with at least one lemma, in the order of the records."""
+    return list(dict.fromkeys(r.section for r in records if getattr(r, "lemmas", ())))
+
+
+def section_source(records: Iterable[Any], section: str) -> bytes:
+    """The .v file of one section: the prelude, then one lemma per certificate of its claims."""
+    lemmas = [
+        lemma(name, cert, f"{r.label}, claim {r.id!r}: {role}; method {cert.method}")
+        for r in records
+        if r.section == section
+        for name, cert, role in getattr(r, "lemmas", ())
+    ]
+    head = f"(* Section {section} of the paper: certificates exported by derivations.render.coq *)\n\n" + PRELUDE
+    return (head + "\n" + "\n".join(lemmas)).encode("utf-8")
+
+
+def project(sections: Sequence[str]) -> dict[str, bytes]:
+    """The _CoqProject and Makefile that check the sections' files."""
+    vs = sorted(section_file(s).split("/", 1)[1] for s in sections)
+    return {
+        f"{PROOFS_DIR}/_CoqProject": ("-R . Paper\n" + "\n".join(vs) + "\n").encode("utf-8"),
+        f"{PROOFS_DIR}/Makefile": (
+            "# check every certificate: make (or, without make: " + CHECK_COMMAND + ")\n"
+            "COQC ?= coqc\n"
+            "all: " + " ".join(v[:-2] + ".vo" for v in vs) + "\n"
+            "%.vo: %.v\n\t$(COQC) -q $<\n"
+            "clean:\n\trm -f *.vo *.vok *.vos *.glob .*.aux\n"
+        ).encode("utf-8"),
+    }
+
+
+def export(records: Sequence[Any]) -> dict[str, bytes]:
     """{relative path: bytes} of ``proofs/``: one .v per section, a _CoqProject and a Makefile."""
-    by_section: dict[str, list[str]] = {}
-    for r in records:
-        for name, cert, role in getattr(r, "lemmas", ()):
-            text = lemma(name, cert, f"{r.label}, claim {r.id!r}: {role}; method {cert.method}")
-            by_section.setdefault(r.section, []).append(text)
-    files: dict[str, bytes] = {}
-    for section, lemmas in by_section.items():
-        head = f"(* Section {section} of the paper: certificates exported by derivations.render.coq *)\n\n" + PRELUDE
-        files[section_file(section)] = (head + "\n" + "\n".join(lemmas)).encode("utf-8")
-    vs = sorted(p.split("/", 1)[1] for p in files)
-    files[f"{PROOFS_DIR}/_CoqProject"] = ("-R . Paper\n" + "\n".join(vs) + "\n").encode("utf-8")
-    files[f"{PROOFS_DIR}/Makefile"] = (
-        "# check every certificate: make (or, without make: " + CHECK_COMMAND + ")\n"
-        "COQC ?= coqc\n"
-        "all: " + " ".join(v[:-2] + ".vo" for v in vs) + "\n"
-        "%.vo: %.v\n\t$(COQC) -q $<\n"
-        "clean:\n\trm -f *.vo *.vok *.vos *.glob .*.aux\n"
-    ).encode("utf-8")
-    return files
+    sections = sections_of(records)
+    files = {section_file(s): section_source(records, s) for s in sections}
+    return {**files, **project(sections)}

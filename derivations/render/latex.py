@@ -30,6 +30,7 @@ from derivations.paper.formulas import UNITS
 
 __all__ = [
     "derived_latex",
+    "fragment",
     "record_latex",
     "unit_symbols_for_latex",
     "unit_name",
@@ -479,8 +480,24 @@ def _group_at(s: str, k: int) -> tuple[str, int]:
     return s[k + 1 :], len(s)
 
 
+_PIECES_CACHE: dict[tuple[Any, int], list[str]] = {}
+
+
 def _pieces(e: Any, width: int) -> list[str]:
-    """LaTeX of a scalar in pieces that may be set on separate lines (sums split between terms)."""
+    """LaTeX of a scalar in pieces that may be set on separate lines (sums split between terms); cached,
+    as printed and derived forms share their long entries."""
+    try:
+        hit = _PIECES_CACHE.get((e, width))
+    except TypeError:  # unhashable: not cached
+        return _pieces_of(e, width)
+    if hit is None:
+        if len(_PIECES_CACHE) > 50_000:
+            _PIECES_CACHE.clear()
+        hit = _PIECES_CACHE[(e, width)] = _pieces_of(e, width)
+    return list(hit)
+
+
+def _pieces_of(e: Any, width: int) -> list[str]:
     tex = _tex(e)
     if _width(tex) <= width or not isinstance(e, sp.Basic):
         return [tex]
@@ -1099,43 +1116,51 @@ def _errata(records: Sequence[Any]) -> str:
     )
 
 
+def _tables(recs: dict[str, Any], name: str) -> str:
+    """The fragment of a table: Tables I, II, the product tables, the K_i, the D_i and E_i."""
+    if name == "table_I.tex":
+        return _table(
+            recs,
+            "Table I",
+            "3D rotations in homogeneous coordinates interpreted as 4D rotations and their factorizations into "
+            "left- and right-isoclinic rotations ($t = \\tan(\\phi/2)$), as derived",
+            ("R_x", "R_y", "R_z"),
+        )
+    if name == "table_II.tex":
+        return _table(
+            recs,
+            "Table II",
+            "Infinitesimal 3D translations in homogeneous coordinates approximated by 4D rotations and their "
+            "factorizations into left- and right-isoclinic rotations, as derived",
+            ("T_x", "T_y", "T_z"),
+        )
+    if name == "product_table_12.tex":
+        return _product_table(recs["(12)"], ("I", "A1", "A2", "A3"), "Products of $\\mathbf{I}, \\mathbf{A}_i$")
+    if name == "product_table_13.tex":
+        return _product_table(recs["(13)"], ("I", "B1", "B2", "B3"), "Products of $\\mathbf{I}, \\mathbf{B}_i$")
+    if name == "product_table_17.tex":
+        return _product_table(recs["(17)"], ("I", "D1", "D2", "D3"), "Products of $\\mathbf{I}, \\mathbf{D}_i$")
+    if name == "e_basis_table.tex":
+        return _product_table(recs["E table"], ("E1", "E2", "E3", "E4"), "Products of the $\\mathbf{E}_i$")
+    if name == "k_basis_23.tex":
+        return _k_basis(recs)
+    return _d_e(recs)
+
+
+def fragment(records: Sequence[Any], name: str) -> str:
+    """One .tex fragment (a name of :data:`FRAGMENT_ORDER`) from the proved records."""
+    if name not in FRAGMENT_ORDER:
+        raise ValueError(f"unknown fragment {name!r}; expected one of {', '.join(FRAGMENT_ORDER)}")
+    if name in _GROUPS:
+        return _group(records, *_GROUPS[name])
+    if name == "errata.tex":
+        return _errata(records)
+    return _tables(_by_id(records), name)
+
+
 def fragments(records: Sequence[Any]) -> dict[str, str]:
     """Every .tex fragment, keyed by file name, from the proved records."""
-    recs = _by_id(records)
-    out: dict[str, str] = {}
-    out["table_I.tex"] = _table(
-        recs,
-        "Table I",
-        "3D rotations in homogeneous coordinates interpreted as 4D rotations and their factorizations into left- "
-        "and right-isoclinic rotations ($t = \\tan(\\phi/2)$), as derived",
-        ("R_x", "R_y", "R_z"),
-    )
-    out["table_II.tex"] = _table(
-        recs,
-        "Table II",
-        "Infinitesimal 3D translations in homogeneous coordinates approximated by 4D rotations and their "
-        "factorizations into left- and right-isoclinic rotations, as derived",
-        ("T_x", "T_y", "T_z"),
-    )
-    out["product_table_12.tex"] = _product_table(
-        recs["(12)"], ("I", "A1", "A2", "A3"), "Products of $\\mathbf{I}, \\mathbf{A}_i$"
-    )
-    out["product_table_13.tex"] = _product_table(
-        recs["(13)"], ("I", "B1", "B2", "B3"), "Products of $\\mathbf{I}, \\mathbf{B}_i$"
-    )
-    out["product_table_17.tex"] = _product_table(
-        recs["(17)"], ("I", "D1", "D2", "D3"), "Products of $\\mathbf{I}, \\mathbf{D}_i$"
-    )
-    out["e_basis_table.tex"] = _product_table(
-        recs["E table"], ("E1", "E2", "E3", "E4"), "Products of the $\\mathbf{E}_i$"
-    )
-    out["k_basis_23.tex"] = _k_basis(recs)
-    out["d_e_matrices.tex"] = _d_e(recs)
-    for name, (lo, hi) in _GROUPS.items():
-        out[name] = _group(records, lo, hi)
-    out["errata.tex"] = _errata(records)
-    assert list(out) == list(FRAGMENT_ORDER)
-    return out
+    return {name: fragment(records, name) for name in FRAGMENT_ORDER}
 
 
 def document(paper: str) -> str:
@@ -1195,7 +1220,8 @@ def failed_log_path(out: Path) -> Path:
 
 
 def compile_pdf(folder: Path, *, keep_log: Path | None = None, source: str = "paper_tables.tex") -> str | None:
-    """Run pdflatex twice on ``folder/source``; a reproducible PDF (no date, no ID: SOURCE_DATE_EPOCH,
+    """Run pdflatex on ``folder/source`` (again only when its log asks to rerun: the document has no cross
+    references, so one run gives the final bytes); a reproducible PDF (no date, no ID: SOURCE_DATE_EPOCH,
     ``\\pdftrailerid{}``, ``\\pdfinfoomitdate``).  Returns a notice when pdflatex is not installed, else None.
 
     On a LaTeX error raises RuntimeError with the log's error lines; the whole log is copied to ``keep_log``.
@@ -1206,7 +1232,7 @@ def compile_pdf(folder: Path, *, keep_log: Path | None = None, source: str = "pa
         return "pdflatex not found: paper_tables.pdf not written (install texlive-latex-base/-recommended)"
     env = {**os.environ, "SOURCE_DATE_EPOCH": os.environ.get("SOURCE_DATE_EPOCH", "0"), "FORCE_SOURCE_DATE": "1"}
     stem = Path(source).stem
-    for _ in range(2):
+    for _ in range(3):
         proc = subprocess.run(
             [exe, "-interaction=nonstopmode", "-halt-on-error", source],
             cwd=folder,
@@ -1225,6 +1251,9 @@ def compile_pdf(folder: Path, *, keep_log: Path | None = None, source: str = "pa
                 keep_log.write_text(text)
                 kept = f"\nthe full log is kept in {keep_log}"
             raise RuntimeError(f"pdflatex failed on {source}:\n{latex_errors(text)}{kept}")
+        log = folder / f"{stem}.log"
+        if "Rerun to get" not in (log.read_text(errors="replace") if log.is_file() else ""):
+            break
     for junk in (".aux", ".log", ".out"):
         (folder / f"{stem}{junk}").unlink(missing_ok=True)
     if keep_log is not None:
