@@ -107,12 +107,21 @@ def fresh_process(arg: str, env: dict[str, str] | None = None) -> dict[str, obje
     return json.loads(out.stdout)
 
 
+NUMBA = {"DERIVATIONS_NUMERIC_BACKEND": "numba"}
+
+
 def startup_report() -> None:
     print("a fresh process (each line a new interpreter; best of 3):")
     cases = [
         ("one transform (numpy block path)", "np.eye(4)[None]", None),
-        ("10^4 transforms, numba kernel from its cache", "nm.random_transforms(10**4)", None),
-        ("10^4 transforms, numpy path forced", "nm.random_transforms(10**4)", {"DERIVATIONS_NUMERIC_BACKEND": "numpy"}),
+        ("10^4 transforms", "nm.random_transforms(10**4)", None),
+        ("10^5 transforms", "nm.random_transforms(10**5)", None),
+        ("2^20 transforms (loads the numba kernel)", "nm.random_transforms(2**20)", None),
+        (
+            "10^5 transforms, numba forced (its start-up)",
+            "nm.random_transforms(10**5)",
+            {"DERIVATIONS_NUMERIC_BACKEND": "numba"},
+        ),
     ]
     for label, arg, env in cases:
         runs = [fresh_process(arg, env) for _ in range(3)]
@@ -124,7 +133,9 @@ def startup_report() -> None:
         )
     if nm._numba_available():
         with tempfile.TemporaryDirectory() as cache:
-            r = fresh_process("nm.random_transforms(10**4)", {"NUMBA_CACHE_DIR": cache})
+            r = fresh_process(
+                "nm.random_transforms(10**4)", {"NUMBA_CACHE_DIR": cache, "DERIVATIONS_NUMERIC_BACKEND": "numba"}
+            )
         print(f"  {'10^4 transforms, empty numba cache (compiles)':<46} first call {r['first'] * 1e3:7.1f} ms")
     print()
 
@@ -148,7 +159,7 @@ def main() -> None:
     )
     if not args.no_startup:
         startup_report()
-    nm.dual_quaternion_from_homogeneous(nm.random_transforms(2 * nm._BLOCK))  # loads the numba kernel
+    nm.dual_quaternion_from_homogeneous(nm.random_transforms(nm.NUMBA_BREAK_EVEN))  # loads the numba kernel
     print(
         f"ours = backend {nm.backend()!r}; ns per transform, best of {args.repeat} (interleaved); ratio = peer / ours\n"
     )

@@ -169,23 +169,35 @@ def generated_source() -> str:
 # --------------------------------------------------------------------------- backends
 
 
+#: Elements after which loading the numba kernel has paid for itself: loading it from numba's cache costs
+#: about 0.5 s once per process, the numpy block path about 0.4 us per element more than the kernel.
+NUMBA_BREAK_EVEN = 1 << 20
+_numpy_elements = 0  # elements this process has sent down the numpy path so far
+
+
 def backend(n: int | None = None) -> Literal["numba", "numpy"]:
     """The backend that :func:`dual_quaternion_from_homogeneous` uses for a batch of ``n`` elements.
 
-    "numba" when numba is installed and either its kernel is already loaded in this process or the batch has
-    more than ``_BLOCK`` elements (``n=None``: a large batch); else "numpy".  Loading the compiled kernel
-    from numba's cache costs about 0.5 s once per process, so a few small batches never pay it.  The
+    "numba" when numba is installed and its kernel is already loaded in this process, or when this batch,
+    added to the elements the numpy path has already done here, reaches :data:`NUMBA_BREAK_EVEN` (``n=None``:
+    a batch that large); else "numpy".  This is the ski-rental rule: a process pays the 0.5 s of loading the
+    compiled kernel only once the numpy path has cost about as much, so no process pays more than twice the
+    best choice made in hindsight, and a first call on up to about 10^5 transforms takes milliseconds.  The
     environment variable ``DERIVATIONS_NUMERIC_BACKEND`` ("numba" or "numpy") chooses for every size.
 
     >>> backend() in ("numba", "numpy")
     True
+    >>> backend(10) if not _numba_dq_kernel.cache_info().currsize else "numpy"
+    'numpy'
     """
     choice = os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "")
     if choice not in ("", "numba", "numpy"):
         raise ValueError(f"DERIVATIONS_NUMERIC_BACKEND must be 'numba' or 'numpy'; got {choice!r}")
     if choice:
         return choice  # type: ignore[return-value]
-    if _numba_available() and (n is None or n > _BLOCK or _numba_dq_kernel.cache_info().currsize):
+    if not _numba_available():
+        return "numpy"
+    if _numba_dq_kernel.cache_info().currsize or n is None or _numpy_elements + n >= NUMBA_BREAK_EVEN:
         return "numba"
     return "numpy"
 
@@ -571,6 +583,8 @@ def _dq_pass(flat: FloatArray, out: FloatArray, tol: float) -> _Pass:
         if backend(flat.shape[0]) == "numba":
             _numba_dq_kernel()(flat, out, tol, status)
         else:
+            global _numpy_elements
+            _numpy_elements += flat.shape[0]
             with np.errstate(all="ignore"):  # NaN/inf/overflow are detected and reported element by element
                 _dq_blocks(flat, out, tol, status)
     else:
