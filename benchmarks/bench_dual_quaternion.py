@@ -26,6 +26,7 @@ import pytransform3d  # noqa: E402
 import pytransform3d.trajectories as ptr  # noqa: E402
 from _timing import best_of_interleaved  # noqa: E402
 
+from derivations.core.cayley_steps import sign_distance  # noqa: E402
 from derivations.numeric import dual_quaternion_from_homogeneous, random_transforms  # noqa: E402
 from derivations.numeric.dual_quaternion import (  # noqa: E402
     dual_quaternion_apply,
@@ -38,7 +39,7 @@ from derivations.numeric.dual_quaternion import (  # noqa: E402
 def up_to_sign(a: np.ndarray, b: np.ndarray) -> float:
     if a.shape[-1] != 8:
         return float(np.abs(a - b).max())
-    return float(np.minimum(np.abs(a - b).max(axis=-1), np.abs(a + b).max(axis=-1)).max())
+    return float(sign_distance(a, b).max())
 
 
 def main() -> None:

@@ -43,6 +43,7 @@ from _timing import best_of_interleaved  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
 from derivations import numeric as nm  # noqa: E402
+from derivations.core.cayley_steps import sign_distance  # noqa: E402
 
 HAVE_QUATERNION = importlib.util.find_spec("quaternion") is not None
 if HAVE_QUATERNION:
@@ -78,7 +79,7 @@ def ours_numpy(T: np.ndarray) -> np.ndarray:
 
 
 def up_to_sign(a: np.ndarray, b: np.ndarray) -> float:
-    return float(np.minimum(np.abs(a - b).max(axis=-1), np.abs(a + b).max(axis=-1)).max())
+    return float(sign_distance(a, b).max())
 
 
 FRESH = """

@@ -22,7 +22,14 @@ from derivations import (
     truncate,
 )
 from derivations.core.algebra import left_coefficients, quaternion_product, right_coefficients
-from derivations.core.cayley import cayley_w, cayley_w_matrix, check_rotation4d, factors_equal_up_to_sign
+from derivations.core.cayley import (
+    cayley_w,
+    cayley_w_matrix,
+    check_rotation4d,
+    common_sign,
+    factors_equal_up_to_sign,
+)
+from derivations.core.cayley_steps import sign_distance
 from derivations.core.dual import Dual, DualMatrix, dacos, datan2, dcos, dsin, dsqrt, dual_product, split_dual
 from derivations.core.motions import (
     half_angle,
@@ -175,8 +182,13 @@ def test_every_valid_pivot_gives_the_same_factorization_up_to_sign(pivot):
             cayley_factor(s, pivot)
         return
     lq, rq = cayley_factor(s, pivot)
-    assert factors_equal_up_to_sign(lq, L_EX) and factors_equal_up_to_sign(rq, R_EX)
+    assert common_sign((*lq, *rq), (*L_EX, *R_EX)) == (1 if L_EX[pivot[0] - 1] > 0 else -1)  # one sign for both
     assert lq[pivot[0] - 1] > 0
+
+
+def test_the_double_cover_comparison_can_fail():
+    assert common_sign((1, 2), (1, 2)) == 1 and common_sign((1, 2), (-1, -2)) == -1
+    assert common_sign((1, 2), (1, -2)) == 0 and not factors_equal_up_to_sign((1, 2), (-1, 2))
 
 
 def test_cayley_dual_reproduces_48_49_and_float_agrees():
@@ -199,8 +211,7 @@ def test_float_factorization_round_trip():
         s = np.array(left_isoclinic(lq) * right_isoclinic(rq), dtype=float)
         gl, gr = cayley_factor(s)
         assert np.allclose(np.array(left_isoclinic(gl) * right_isoclinic(gr), dtype=float), s, atol=1e-12)
-        sign = np.sign(gl @ lq)
-        assert np.allclose(gl, sign * lq) and np.allclose(gr, sign * rq)
+        assert sign_distance(np.concatenate([gl, gr]), np.concatenate([lq, rq])) < 1e-12  # one sign for both
 
 
 def test_w_matrix_is_derived_and_linear():

@@ -24,8 +24,10 @@ ALLOWED = {
     "cli": {"core", "proof", "paper", "claims", "render", "cli"},
     "top": {"core", "proof", "paper", "claims", "render", "numeric", "cli", "top"},
 }
-#: the numeric modules a process runs: numpy (and numba) only, never sympy or another layer.
+#: the numeric modules a process runs: numpy (and numba) only, never sympy or another layer ...
 NUMERIC_RUNTIME = {"derivations.numeric", "derivations.numeric._generated", "derivations.numeric.dual_quaternion"}
+#: ... but for the core's sympy-free modules: the steps (62)-(65) of Cayley's factorization, which the batch runs.
+SYMPY_FREE_CORE = {"derivations.core.cayley_steps"}
 
 
 def module_name(path: Path) -> str:
@@ -92,9 +94,18 @@ def test_the_numeric_runtime_imports_no_sympy_and_no_other_layer(module: str) ->
     bad = [
         f"line {line}: {mod}"
         for line, mod in module_level_imports(path)
-        if mod.split(".")[0] == "sympy" or (mod.split(".")[0] == "derivations" and layer(mod) != "numeric")
+        if mod.split(".")[0] == "sympy"
+        or (mod.split(".")[0] == "derivations" and layer(mod) != "numeric" and mod not in SYMPY_FREE_CORE)
     ]
     assert not bad, f"{module} imports, when imported, {bad}"
+
+
+@pytest.mark.parametrize("module", sorted(SYMPY_FREE_CORE))
+def test_the_sympy_free_core_imports_no_sympy_and_nothing_of_the_package(module: str) -> None:
+    """What the numeric runtime may import of the core imports, anywhere in it, neither sympy nor derivations."""
+    path = next(p for p in FILES if module_name(p) == module)
+    bad = [f"line {line}: {mod}" for line, mod in imports(path) if mod.split(".")[0] in ("sympy", "derivations")]
+    assert not bad, f"{module} imports {bad}"
 
 
 def upward(path: Path, source: str | None = None) -> list[str]:

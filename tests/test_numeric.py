@@ -17,10 +17,11 @@ import sympy as sp
 from derivations import numeric as nm
 from derivations.core.algebra import left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor, cayley_w
+from derivations.core.cayley_steps import DEFAULT_FLOAT_TOL, sign_distance
 from derivations.core.dual import DualMatrix, split_dual, truncate
 from derivations.core.motions import homogeneous, rotation3_from_unit_quaternion, rotation4d_from_homogeneous
 from derivations.numeric import (
-    cayley_factor_batch,
+    cayley_factors_from_rotation4d,
     dual_quaternion_from_homogeneous,
     dual_quaternion_normalize,
     homogeneous_from_dual_quaternion,
@@ -78,9 +79,7 @@ def dual_to_float(coeffs: tuple[sp.Expr, ...]) -> np.ndarray:
 
 def equal_up_to_sign(a: np.ndarray, b: np.ndarray, tol: float) -> np.ndarray:
     """Per element (last axis) a == b or a == -b within tol."""
-    same = np.abs(a - b).max(axis=-1)
-    opposite = np.abs(a + b).max(axis=-1)
-    return np.minimum(same, opposite) <= tol
+    return sign_distance(a, b) <= tol
 
 
 # --------------------------------------------------------------------------- (a) tie to the exact core
@@ -103,11 +102,11 @@ def test_dual_quaternion_equals_exact_cayley_factor(p: tuple[int, ...], t: tuple
 
 @pytest.mark.parametrize("lq", RATIONAL_UNIT)
 @pytest.mark.parametrize("rq", RATIONAL_UNIT[1:5])
-def test_cayley_factor_batch_equals_exact(lq: tuple[int, ...], rq: tuple[int, ...]) -> None:
+def test_cayley_factors_from_rotation4d_equals_exact(lq: tuple[int, ...], rq: tuple[int, ...]) -> None:
     lv = [sp.Rational(x, NORMS[lq]) for x in lq]
     rv = [sp.Rational(x, NORMS[rq]) for x in rq]
     s = left_isoclinic(lv) * right_isoclinic(rv)  # an exact 4D rotation, (60)
-    l_num, r_num = cayley_factor_batch(s)
+    l_num, r_num = cayley_factors_from_rotation4d(s)
     l_ex, r_ex = cayley_factor(s)
     both_num = np.concatenate([l_num, r_num])
     both_ex = np.array([float(v) for v in (*l_ex, *r_ex)])
@@ -120,7 +119,7 @@ def test_cayley_factor_batch_equals_exact(lq: tuple[int, ...], rq: tuple[int, ..
     assert l_num[i] > 0
 
 
-def test_cayley_factor_batch_matches_float_core_and_rebuilds() -> None:
+def test_cayley_factors_from_rotation4d_matches_float_core_and_rebuilds() -> None:
     """Same pivots and signs as cayley.cayley_factor on floats (pivot 'largest'); S = R^L(l) R^R(r)."""
     rng = np.random.default_rng(5)
     q = rng.normal(size=(200, 2, 4))
@@ -128,7 +127,7 @@ def test_cayley_factor_batch_matches_float_core_and_rebuilds() -> None:
     ls = np.array([np.array(left_isoclinic(v[0]), dtype=float) for v in q])
     rs = np.array([np.array(right_isoclinic(v[1]), dtype=float) for v in q])
     s = ls @ rs
-    l_num, r_num = cayley_factor_batch(s)
+    l_num, r_num = cayley_factors_from_rotation4d(s)
     for k in range(0, 200, 7):
         l_core, r_core = cayley_factor(s[k])
         np.testing.assert_allclose(l_num[k], l_core, atol=1e-13)
@@ -281,7 +280,7 @@ def test_round_trips_and_shapes() -> None:
     assert dual_quaternion_from_homogeneous(t[0, 0]).shape == (8,)
     assert dual_quaternion_from_homogeneous(np.zeros((0, 4, 4))).shape == (0, 8)
     assert homogeneous_from_dual_quaternion(np.zeros((0, 8))).shape == (0, 4, 4)
-    l, r = cayley_factor_batch(np.eye(4)[None].repeat(3, axis=0).reshape(3, 1, 4, 4))
+    l, r = cayley_factors_from_rotation4d(np.eye(4)[None].repeat(3, axis=0).reshape(3, 1, 4, 4))
     assert l.shape == r.shape == (3, 1, 4)
     # integer input and lists
     np.testing.assert_allclose(dual_quaternion_from_homogeneous(PAPER_M.astype(int).tolist()), PAPER_R)
@@ -338,18 +337,40 @@ def test_drift_project_uses_nearest_rotation() -> None:
     np.testing.assert_allclose(np.linalg.norm(dq[:, :4], axis=1), 1, atol=1e-15)
 
 
-def test_cayley_factor_batch_drift_and_reflection() -> None:
+def test_the_old_name_of_the_batch_factorization_warns_and_is_the_same_function() -> None:
+    with pytest.warns(DeprecationWarning, match=r"^derivations\.numeric\.cayley_factor_batch is deprecated; use "):
+        old = nm.cayley_factor_batch
+    assert old is cayley_factors_from_rotation4d
+    with pytest.raises(AttributeError):
+        nm.cayley_factor_batches  # noqa: B018
+
+
+def test_one_default_tolerance_for_float_input() -> None:
+    """cayley_factor, check_rotation4d and every numeric function take the same default tol."""
+    import inspect
+
+    from derivations.core.cayley import check_rotation4d
+
+    fns = [cayley_factor, check_rotation4d, cayley_factors_from_rotation4d, dual_quaternion_from_homogeneous]
+    fns += [homogeneous_from_dual_quaternion, screw_parameters_from_dual_quaternion]
+    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {DEFAULT_FLOAT_TOL}
+    assert nm.DEFAULT_TOL is DEFAULT_FLOAT_TOL
+    fns = [nm.dual_quaternion_apply, nm.dual_quaternion_log, nm.pq_from_dual_quaternion]
+    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {DEFAULT_FLOAT_TOL}
+
+
+def test_cayley_factors_from_rotation4d_drift_and_reflection() -> None:
     s = np.eye(4)[None].repeat(3, axis=0)
     s[2] *= 1.001
     with pytest.raises(ValueError, match=r"max \|S\^T S - I\| = 0\.002 at batch index \(2,\)"):
-        cayley_factor_batch(s)
-    l, r = cayley_factor_batch(s, on_drift="project")
+        cayley_factors_from_rotation4d(s)
+    l, r = cayley_factors_from_rotation4d(s, on_drift="project")
     np.testing.assert_allclose(l, [[1, 0, 0, 0]] * 3, atol=1e-15)
     np.testing.assert_allclose(r, [[1, 0, 0, 0]] * 3, atol=1e-15)
     with pytest.raises(ValueError, match=r"det S = -1 at batch index \(\): a reflection"):
-        cayley_factor_batch(np.diag([1.0, 1.0, 1.0, -1.0]))
+        cayley_factors_from_rotation4d(np.diag([1.0, 1.0, 1.0, -1.0]))
     with pytest.raises(ValueError, match="reflection"):
-        cayley_factor_batch(np.diag([1.0, 1.0, 1.0, -1.0]), on_drift="project")
+        cayley_factors_from_rotation4d(np.diag([1.0, 1.0, 1.0, -1.0]), on_drift="project")
 
 
 def test_dual_quaternion_input_drift() -> None:
@@ -381,7 +402,7 @@ def test_bad_input_types_and_shapes(bad: object, error: type[Exception], match: 
     with pytest.raises(error, match=match):
         dual_quaternion_from_homogeneous(bad)
     with pytest.raises(error, match=match.replace("4, 4", "4, 4")):
-        cayley_factor_batch(bad)
+        cayley_factors_from_rotation4d(bad)
 
 
 def test_bad_values_name_their_index() -> None:
@@ -413,14 +434,14 @@ def test_bad_values_name_their_index() -> None:
     with pytest.raises(ValueError, match="NaN or infinite"):
         homogeneous_from_dual_quaternion([np.nan, 0, 0, 0, 0, 0, 0, 0])
     with pytest.raises(ValueError, match="NaN or infinite"):
-        cayley_factor_batch(np.full((4, 4), np.nan))
+        cayley_factors_from_rotation4d(np.full((4, 4), np.nan))
     with pytest.raises(ValueError, match=r"expected shape \(\.\.\., 8\)"):
         homogeneous_from_dual_quaternion(np.zeros(7))
 
 
 @pytest.mark.parametrize(("kwargs", "match"), [({"on_drift": "ignore"}, "on_drift must be"), ({"tol": -1}, "tol")])
 def test_bad_policy(kwargs: dict[str, object], match: str) -> None:
-    for fn in (dual_quaternion_from_homogeneous, cayley_factor_batch):
+    for fn in (dual_quaternion_from_homogeneous, cayley_factors_from_rotation4d):
         with pytest.raises(ValueError, match=match):
             fn(np.eye(4), **kwargs)
     with pytest.raises(ValueError, match=match):

@@ -20,7 +20,7 @@ import pytest
 
 from derivations import numeric as nm
 from derivations.numeric import (
-    cayley_factor_batch,
+    cayley_factors_from_rotation4d,
     dual_quaternion_from_homogeneous,
     dual_quaternion_normalize,
     homogeneous_from_dual_quaternion,
@@ -67,7 +67,7 @@ def test_no_public_function_writes_its_input() -> None:
         (homogeneous_from_dual_quaternion, dq_off, {"on_drift": "project"}),
         (screw_parameters_from_dual_quaternion, dq_off, {"on_drift": "project"}),
         (dual_quaternion_normalize, dq_off, {}),
-        (cayley_factor_batch, np.eye(4)[None].repeat(3, axis=0) * 1.001, {"on_drift": "project"}),
+        (cayley_factors_from_rotation4d, np.eye(4)[None].repeat(3, axis=0) * 1.001, {"on_drift": "project"}),
     ]:
         frozen = _frozen(arg)
         fn(frozen, **kwargs)  # a read-only array is accepted ...
@@ -147,7 +147,7 @@ def test_homogeneous_matrix_is_not_projected_as_a_4d_rotation() -> None:
     t[0, 3] = 5.0  # a translation: not a 4D rotation at all
     for policy in ("raise", "project"):
         with pytest.raises(ValueError, match=r"not a rotation: max \|S\^T S - I\| = 25 .*either on_drift policy"):
-            cayley_factor_batch(t, on_drift=policy)
+            cayley_factors_from_rotation4d(t, on_drift=policy)
 
 
 def test_dual_quaternion_far_from_unit_is_not_normalized_silently() -> None:

@@ -30,7 +30,7 @@ from derivations import (
     truncate,
 )
 from derivations.core.algebra import quaternion_product
-from derivations.core.cayley import check_rotation4d
+from derivations.core.cayley import check_rotation4d, common_sign
 from derivations.core.dual import Dual, DualMatrix, dcos, dsin, dsqrt, dual_product, split_dual
 from derivations.core.motions import rotation3_from_unit_quaternion, translation
 
@@ -69,10 +69,7 @@ pivots = st.tuples(st.integers(1, 4), st.integers(1, 4))
 def _same_up_to_common_sign(got, want) -> int:
     """+1 or -1 if (got_l, got_r) == sign * (want_l, want_r) exactly; 0 otherwise."""
     (gl, gr), (wl, wr) = got, want
-    for sign in (1, -1):
-        if all(sp.expand(a - sign * b) == 0 for a, b in zip((*gl, *gr), (*wl, *wr))):
-            return sign
-    return 0
+    return common_sign((*gl, *gr), (*wl, *wr))
 
 
 def _parts(q) -> tuple[list[sp.Expr], list[sp.Expr]]:
@@ -251,7 +248,7 @@ def test_exact_and_numeric_dual_quaternions_agree(t, p):
     sign = np.sign(float(np.dot(got[:4], want[:4])))
     assert np.allclose(got, sign * want, atol=1e-9)
     s = left_isoclinic(p) * right_isoclinic(r0)
-    bl, br = numeric.cayley_factor_batch(np.array(s, dtype=float))
+    bl, br = numeric.cayley_factors_from_rotation4d(np.array(s, dtype=float))
     fl, fr = cayley_factor(np.array(s, dtype=float), "largest")
     assert np.allclose(bl, fl, atol=1e-12) and np.allclose(br, fr, atol=1e-12)
 

@@ -40,6 +40,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from derivations.core.cayley_steps import equal_up_to_sign
 from derivations.paper import Item, Manuscript, UnreadError, read_manuscript, shipped
 from derivations.paper.forms import PrintedForms
 from derivations.proof import Proof, prove_equal
@@ -162,13 +163,10 @@ def up_to_sign(lhs: Any, rhs: Any, method: str, **options: Any) -> tuple[Proof, 
     >>> up_to_sign([x, 1], [-x, -1], "expand")[1]
     -1
     """
-    same = prove_equal(lhs, rhs, method, **options)
-    if same.holds:
-        return same, 1
-    opposite = prove_equal(lhs, _negate(rhs), method, **options)
-    if opposite.holds:
-        return replace(opposite, detail="equal with the opposite sign (the double cover)"), -1
-    return same, 1
+    sign, proof = equal_up_to_sign(lhs, rhs, lambda a, b: prove_equal(a, b, method, **options), _negate)
+    if sign == -1:
+        return replace(proof, detail="equal with the opposite sign (the double cover)"), -1
+    return proof, 1
 
 
 @dataclass(frozen=True)

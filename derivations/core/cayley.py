@@ -45,6 +45,15 @@ from ._inputs import warn_if_costly
 from .algebra import l as L_SYMS
 from .algebra import left_isoclinic, right_isoclinic
 from .algebra import r as R_SYMS
+from .cayley_steps import (
+    DEFAULT_FLOAT_TOL,
+    FLOAT_PIVOT_FLOOR,
+    FloatArithmetic,
+    HowToPivot,
+    appendix_pivot,
+    equal_up_to_sign,
+    factor_steps,
+)
 from .decide import is_provably_zero
 from .dual import Dual, DualMatrix, dsqrt, eps, has_eps
 from .motions import refuse_complex
@@ -63,13 +72,6 @@ __all__ = [
 
 #: s_11 .. s_44 of (60), row-major.
 S_SYMS: tuple[sp.Symbol, ...] = tuple(sp.Symbol(f"s_{i}{j}", real=True) for i in range(1, 5) for j in range(1, 5))
-
-DEFAULT_FLOAT_TOL = 1e-9
-
-#: Float input: the least pivot coefficient |l_{i-1}| (row, (63)) or |r_{j-1}| (column, (64)) divided by.
-#: The divisions of (64), (65) amplify rounding (and drift up to ``tol``) by 1 / pivot; below 1e-6 that
-#: exceeds 1e6.  Some row and some column always reach 1/2 (|l| = |r| = 1), so 'largest' never falls short.
-FLOAT_PIVOT_FLOOR = 1e-6
 
 Pivot = Union[None, str, tuple[int, int]]
 
@@ -330,9 +332,7 @@ def cayley_factor(
         _check_shape(np.asarray(s))
     how = _pivot_arg(pivot)
     if isinstance(s, sp.MatrixBase):
-        if has_eps(s):
-            return _factor_dual(DualMatrix.from_matrix(s), how, cons)
-        return _factor_exact(ImmutableMatrix(s), how, cons)
+        return _factor_symbolic(s, how, cons)
     return _factor_float(np.asarray(s, dtype=float), how)
 
 
@@ -402,107 +402,137 @@ def _trig_hint(s: Any) -> str:
     )
 
 
-def _factor_exact(s: ImmutableMatrix, how: tuple[int, int] | str, cons: tuple[sp.Expr, ...] = ()) -> CayleyFactors:
+class _Exact:
+    """The arithmetic of (62)-(65) for exact input: sympy expressions in lowest terms, pivots decided exactly.
+
+    The squares of (62) (and, with constraints, those of r_{j-1}) are reduced modulo the constraints and
+    decided by :func:`is_provably_zero`; the appendix's pivot is the first row, then column, provably nonzero.
+    """
+
+    def __init__(self, s: Any, cons: tuple[sp.Expr, ...]) -> None:
+        self.s, self.cons = s, cons
+
+    def tidy(self, x: Any) -> Any:
+        return _tidy(x)
+
+    def sqrt(self, x: Any) -> Any:
+        return sp.sqrt(x)
+
+    def row(self, p: Any, i: int) -> list[Any]:
+        return list(p[i])
+
+    def column(self, p: Any, j: int) -> list[Any]:
+        return [p[k][j] for k in range(4)]
+
+    def pick(self, xs: Sequence[Any], j: int) -> Any:
+        return xs[j]
+
+    def quotients(self, xs: Sequence[Any], d: Any, skip: int | None = None, keep: Any = None) -> list[Any]:
+        return [keep if k == skip else self.tidy(x / d) for k, x in enumerate(xs)]
+
+    def pivot_row(self, square: Any, how: HowToPivot) -> tuple[int, Any]:
+        explicit = isinstance(how, tuple)
+        squares: dict[int, Any] = {}
+
+        def is_zero(i: int) -> bool | None:
+            squares[i] = self.square(square(i))
+            return self.row_is_zero(squares[i])
+
+        rows = [how[0] - 1] if isinstance(how, tuple) else range(4)
+        i = appendix_pivot(rows, is_zero, self.refuse_row if explicit else None)
+        if i is None:  # no row provably nonzero: (4) forbids it for a numeric rotation; undecidable input lands here
+            raise ValueError("no row with l_{i-1} provably nonzero" + self.no_row_hint(squares[0]))
+        return i, squares[i]
+
+    def pivot_column(self, r: Sequence[Any], p_i: Sequence[Any], square: Any, how: HowToPivot) -> int:
+        explicit = isinstance(how, tuple)
+        cols = [how[1] - 1] if isinstance(how, tuple) else range(4)
+        refuse = self.refuse_column if explicit else None
+        j = appendix_pivot(cols, lambda j: self.column_is_zero(r, p_i, square, j), refuse)
+        return cols[-1] if j is None else j  # none provably nonzero: the last candidate
+
+    # what differs from the dual arithmetic
+    def square(self, x: Any) -> Any:
+        return _tidy(x, self.cons)
+
+    def row_is_zero(self, square: Any) -> bool | None:
+        return is_provably_zero(square, self.cons)
+
+    def column_is_zero(self, r: Sequence[Any], p_i: Sequence[Any], square: Any, j: int) -> bool | None:
+        # with constraints decided on r_{j-1}**2 = p_ij**2 / l_{i-1}**2, a rational function
+        return is_provably_zero(_tidy(p_i[j] ** 2 / square, self.cons) if self.cons else r[j])
+
+    def refuse_row(self, i: int, zero: bool | None) -> None:
+        raise ValueError(
+            f"pivot row i = {i + 1}: l_{i} is {'zero' if zero else 'not provably nonzero'}"
+            + ("" if zero else _trig_hint(self.s))
+        )
+
+    def refuse_column(self, j: int, zero: bool | None) -> None:
+        raise ValueError(f"pivot column j = {j + 1}: r_{j} is {'zero' if zero else 'not provably nonzero'}")
+
+    def no_row_hint(self, square0: Any) -> str:
+        return _no_pivot_hint(self.s, square0)
+
+    def output(self, x: Any) -> Any:
+        return _tidy_output(x, self.cons)
+
+
+class _DualArithmetic(_Exact):
+    """The arithmetic of (62)-(65) for dual input a + eps b (Section V): the decisions on the real parts."""
+
+    def tidy(self, x: Any) -> Any:
+        return Dual(_tidy(x.real), _tidy(x.dual))
+
+    def sqrt(self, x: Any) -> Any:
+        return dsqrt(x)
+
+    def square(self, x: Any) -> Any:
+        return self.tidy(x)
+
+    def row_is_zero(self, square: Any) -> bool | None:
+        return is_provably_zero(square.real, self.cons)
+
+    def column_is_zero(self, r: Sequence[Any], p_i: Sequence[Any], square: Any, j: int) -> bool | None:
+        return is_provably_zero(r[j].real, self.cons)
+
+    def refuse_row(self, i: int, zero: bool | None) -> None:
+        raise ValueError(f"pivot row i = {i + 1}: the real part of l_{i} is not provably nonzero")
+
+    def refuse_column(self, j: int, zero: bool | None) -> None:
+        raise ValueError(f"pivot column j = {j + 1}: the real part of r_{j} is not provably nonzero")
+
+    def no_row_hint(self, square0: Any) -> str:  # pragma: no cover - the real part is an exact rotation
+        return ""
+
+    def output(self, x: Any) -> Any:
+        return x.expr
+
+
+def _factor_symbolic(s: Any, how: HowToPivot, cons: tuple[sp.Expr, ...]) -> CayleyFactors:
+    """(62)-(65) for exact or dual input (a + eps b): the appendix's pivot, decided exactly."""
     if how == "largest":
         raise ValueError("pivot 'largest' compares magnitudes: use it with float input, or give (i, j)")
-    p = cayley_w(s) / 4  # p_ij = l_{i-1} r_{j-1}, (61)
-    rows = range(4) if not isinstance(how, tuple) else [how[0] - 1]
-    squares = []
-    for i in rows:
-        sq = _tidy(sum(p[i, j] ** 2 for j in range(4)), cons)  # (62) with (5)
-        squares.append(sq)
-        nz = is_provably_zero(sq, cons)
-        if nz is False:
-            break
-        if isinstance(how, tuple):
-            raise ValueError(
-                f"pivot row i = {i + 1}: l_{i} is {'zero' if nz else 'not provably nonzero'}"
-                + ("" if nz else _trig_hint(s))
-            )
-    else:  # no row provably nonzero: (4) forbids it for a numeric rotation, undecidable symbolic input lands here
-        raise ValueError("no row with l_{i-1} provably nonzero" + _no_pivot_hint(s, squares[0]))
-    li = _tidy(sp.sqrt(sq))  # (63), positive root
-    rr = [_tidy(p[i, j] / li) for j in range(4)]  # (64)
-    cols = range(4) if not isinstance(how, tuple) else [how[1] - 1]
-    for j in cols:  # r_{j-1} != 0; with constraints decided on r_{j-1}**2 = p_ij**2 / l_{i-1}**2, a rational function
-        nz = is_provably_zero(_tidy(p[i, j] ** 2 / sq, cons) if cons else rr[j])
-        if nz is False:
-            break
-        if isinstance(how, tuple):
-            raise ValueError(f"pivot column j = {j + 1}: r_{j} is {'zero' if nz else 'not provably nonzero'}")
-    ll = [li if k == i else _tidy(p[k, j] / rr[j]) for k in range(4)]  # (65)
-    return CayleyFactors(tuple(_tidy_output(x, cons) for x in ll), tuple(_tidy_output(x, cons) for x in rr))
-
-
-def _dual_tidy(d: Dual) -> Dual:
-    return Dual(_tidy(d.real), _tidy(d.dual))
-
-
-def _factor_dual(s: DualMatrix, how: tuple[int, int] | str, cons: tuple[sp.Expr, ...] = ()) -> CayleyFactors:
-    if how == "largest":
-        raise ValueError("pivot 'largest' compares magnitudes: use it with float input, or give (i, j)")
-    w = cayley_w(s)
-    p = [[Dual(w.real[i, j], w.dual[i, j]) * sp.Rational(1, 4) for j in range(4)] for i in range(4)]
-    rows = range(4) if not isinstance(how, tuple) else [how[0] - 1]
-    for i in rows:
-        sq = _dual_tidy(sum((p[i][j] * p[i][j] for j in range(4)), Dual(0)))
-        nz = is_provably_zero(sq.real, cons)
-        if nz is False:
-            break
-        if isinstance(how, tuple):
-            raise ValueError(f"pivot row i = {i + 1}: the real part of l_{i} is not provably nonzero")
-    else:  # pragma: no cover
-        raise ValueError("no row with l_{i-1} provably nonzero")
-    li = _dual_tidy(dsqrt(sq))
-    rr = [_dual_tidy(p[i][j] / li) for j in range(4)]
-    cols = range(4) if not isinstance(how, tuple) else [how[1] - 1]
-    for j in cols:
-        nz = is_provably_zero(rr[j].real, cons)
-        if nz is False:
-            break
-        if isinstance(how, tuple):
-            raise ValueError(f"pivot column j = {j + 1}: the real part of r_{j} is not provably nonzero")
-    ll = [li if k == i else _dual_tidy(p[k][j] / rr[j]) for k in range(4)]
-    return CayleyFactors(tuple(x.expr for x in ll), tuple(x.expr for x in rr))
-
-
-def _factor_float(s: np.ndarray, how: tuple[int, int] | str) -> CayleyFactors:
     if how == "default":
-        how = "largest"
-    p = cayley_w(s) / 4.0
-    norms = np.sqrt((p**2).sum(axis=1))
-    if how == "appendix":  # the first row at or above the floor: "nonzero" up to rounding
-        i = int(np.argmax(norms >= FLOAT_PIVOT_FLOOR))
-    elif how == "largest":
-        i = int(np.argmax(norms))
+        how = "appendix"
+    arith: _Exact
+    if has_eps(s):
+        w = cayley_w(DualMatrix.from_matrix(s))
+        p = [[Dual(w.real[i, j], w.dual[i, j]) * sp.Rational(1, 4) for j in range(4)] for i in range(4)]
+        arith = _DualArithmetic(s, cons)
     else:
-        assert isinstance(how, tuple)
-        i = how[0] - 1
-    li = norms[i]
-    if li < FLOAT_PIVOT_FLOOR:
-        raise ValueError(f"pivot row i = {i + 1}: l_{i} {_small(li)}")
-    rr = p[i] / li
-    if how == "appendix":
-        j = int(np.argmax(np.abs(rr) >= FLOAT_PIVOT_FLOOR))
-    elif how == "largest":
-        j = int(np.argmax(np.abs(rr)))
-    else:
-        assert isinstance(how, tuple)
-        j = how[1] - 1
-    if abs(rr[j]) < FLOAT_PIVOT_FLOOR:
-        raise ValueError(f"pivot column j = {j + 1}: r_{j} {_small(rr[j])}")
-    ll = p[:, j] / rr[j]
-    ll[i] = li
-    return CayleyFactors(ll, rr)
+        q = cayley_w(ImmutableMatrix(s)) / 4  # p_ij = l_{i-1} r_{j-1}, (61)
+        p = [[q[i, j] for j in range(4)] for i in range(4)]
+        arith = _Exact(s, cons)
+    ll, rr = factor_steps(p, arith, how)
+    return CayleyFactors(tuple(arith.output(x) for x in ll), tuple(arith.output(x) for x in rr))
 
 
-def _small(x: float) -> str:
-    if x == 0:
-        return "is zero"
-    return (
-        f"= {x:.3g} is zero up to rounding: below FLOAT_PIVOT_FLOOR = {FLOAT_PIVOT_FLOOR:g}, dividing by it in "
-        "(64)-(65) would lose the accuracy; use pivot='largest' (the default for floats) or another (i, j)"
-    )
+def _factor_float(s: np.ndarray, how: HowToPivot) -> CayleyFactors:
+    """(62)-(65) for one float matrix: the batch arithmetic on a batch of one; default pivot 'largest'."""
+    p = (cayley_w(s) / 4.0)[..., None]  # (61), with a batch axis of length 1
+    ll, rr = factor_steps(p, FloatArithmetic(), "largest" if how == "default" else how)
+    return CayleyFactors(ll[:, 0], rr[:, 0])
 
 
 def isoclinic_factors(s: Any, pivot: Pivot = None) -> tuple[ImmutableMatrix, ImmutableMatrix]:
@@ -517,15 +547,30 @@ def isoclinic_factors(s: Any, pivot: Pivot = None) -> tuple[ImmutableMatrix, Imm
     return left_isoclinic(lq), right_isoclinic(rq)
 
 
+def common_sign(a: Sequence[Any], b: Sequence[Any]) -> int:
+    """+1 if a == b, -1 if a == -b exactly (the double cover of the appendix's last paragraph), else 0.
+
+    >>> common_sign((1, 2), (-1, -2)), common_sign((1, 2), (1, 2)), common_sign((1, 2), (1, -2))
+    (-1, 1, 0)
+    """
+    return equal_up_to_sign(tuple(a), tuple(b), _exactly_equal, _negated)[0]
+
+
+def _exactly_equal(a: Sequence[Any], b: Sequence[Any]) -> bool:
+    return all(sp.expand(x - y) == 0 for x, y in zip(a, b))
+
+
+def _negated(a: Sequence[Any]) -> tuple[Any, ...]:
+    return tuple(-x for x in a)
+
+
 def factors_equal_up_to_sign(a: Sequence[Any], b: Sequence[Any]) -> bool:
     """True if a == b or a == -b exactly (the double cover of the appendix's last paragraph).
 
     >>> factors_equal_up_to_sign((1, 2), (-1, -2))
     True
     """
-    same = all(sp.expand(x - y) == 0 for x, y in zip(a, b))
-    opposite = all(sp.expand(x + y) == 0 for x, y in zip(a, b))
-    return same or opposite
+    return common_sign(a, b) != 0
 
 
-__all__ += ["isoclinic_factors", "factors_equal_up_to_sign", "eps"]
+__all__ += ["isoclinic_factors", "common_sign", "factors_equal_up_to_sign", "eps"]

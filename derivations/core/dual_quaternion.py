@@ -31,6 +31,7 @@ True
 
 from __future__ import annotations
 
+import operator
 from collections.abc import Callable, Sequence
 from typing import Any
 
@@ -40,6 +41,7 @@ from sympy.algebras.quaternion import Quaternion
 
 from .algebra import left_isoclinic, quaternion_product, right_isoclinic
 from .cayley import cayley_factor
+from .cayley_steps import equal_up_to_sign
 from .decide import is_provably_zero
 from .dual import Dual, DualMatrix, datan2, dsqrt, eps, split_dual
 from .motions import check_homogeneous, homogeneous, homogeneous_from_rotation4d, rotation4d_from_homogeneous
@@ -384,7 +386,7 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
 
     def equals_up_to_sign(self, other: DualQuaternion) -> bool:
         """r == other or r == -other: the same rigid motion (the double cover, (63))."""
-        return self == other or self == -other
+        return equal_up_to_sign(self, other, operator.eq)[0] != 0
 
     def simplify(self) -> DualQuaternion:
         """Each coefficient by sympy's radsimp then cancel (for display; equality never needs it)."""

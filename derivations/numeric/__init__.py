@@ -50,12 +50,15 @@ from __future__ import annotations
 
 import inspect
 import os
+import warnings
 from collections.abc import Callable
 from functools import cache
 from typing import Any, Literal, NamedTuple
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
+
+from derivations.core.cayley_steps import DEFAULT_FLOAT_TOL, FloatArithmetic, factor_steps, largest_of_four
 
 from . import _generated as _gen
 
@@ -65,7 +68,7 @@ __all__ = [
     "PROJECTION_LIMIT",
     "ScrewParameters",
     "backend",
-    "cayley_factor_batch",
+    "cayley_factors_from_rotation4d",
     "dual_quaternion_from_homogeneous",
     "homogeneous_from_dual_quaternion",
     "screw_parameters_from_dual_quaternion",
@@ -74,8 +77,8 @@ __all__ = [
 ]
 
 #: Default tolerance for float input: max |R^T R - I| (rotations), | |q|^2 - 1 | and |q . q_eps| / max(1, |q_eps|)
-#: (dual quaternions).
-DEFAULT_TOL = 1e-9
+#: (dual quaternions); the one default of the package (:data:`derivations.core.cayley_steps.DEFAULT_FLOAT_TOL`).
+DEFAULT_TOL = DEFAULT_FLOAT_TOL
 
 #: Largest drift that ``on_drift="project"`` repairs: max |R^T R - I| (or | |q|^2 - 1 | and the relative
 #: |q . q_eps| of a dual quaternion).  Beyond it the input is no drifted rotation (e.g. 1.5 I, or a
@@ -89,10 +92,18 @@ FloatArray = NDArray[np.float64]
 #: Elements per block of the numpy kernels (the temporaries of one block stay in the L2 cache).
 _BLOCK = 4096
 
+#: The float arithmetic of (62)-(65) for batches: pivots by largest magnitude, never below the floor.
+_BATCH = FloatArithmetic(refuse_small=False)
+
+
+#: Old names, still served with a DeprecationWarning: old -> new.
+_RENAMED = {"cayley_factor_batch": "cayley_factors_from_rotation4d"}
+
 
 def __getattr__(name: str) -> Any:
     """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use;
-    the dual-quaternion algebra of :mod:`derivations.numeric.dual_quaternion` (``dual_quaternion_product``, ...)."""
+    the dual-quaternion algebra of :mod:`derivations.numeric.dual_quaternion` (``dual_quaternion_product``, ...);
+    the old name ``cayley_factor_batch`` of :func:`cayley_factors_from_rotation4d`, with a DeprecationWarning."""
     if name.startswith(("dual_quaternion_", "pq_from_")) and name != "dual_quaternion_normalize":
         from . import dual_quaternion as numeric_dq
 
@@ -106,6 +117,10 @@ def __getattr__(name: str) -> Any:
         from derivations.core.dual import eps
 
         return eps
+    if name in _RENAMED:
+        new = _RENAMED[name]
+        warnings.warn(f"{__name__}.{name} is deprecated; use {__name__}.{new}", DeprecationWarning, stacklevel=2)
+        return globals()[new]
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
@@ -326,16 +341,6 @@ def _transpose_into(buf: FloatArray, x: FloatArray) -> FloatArray:
     return xt
 
 
-def _largest_of_four(a: FloatArray, b: FloatArray, c: FloatArray, d: FloatArray) -> NDArray[np.intp]:
-    """Per element index 0..3 of the largest of four arrays (the first one on ties, as numpy.argmax)."""
-    c1 = b > a
-    best = np.maximum(a, b)
-    c2 = c > best
-    np.maximum(best, c, out=best)
-    c3 = d > best
-    return np.where(c3, 3, np.where(c2, 2, c1))
-
-
 # --------------------------------------------------------------------------- dual normalization
 
 
@@ -398,7 +403,7 @@ def _refuse_overflow(bad: Any, batch: tuple[int, ...], what: str, quantity: str)
 # --------------------------------------------------------------------------- Cayley factorization (60)-(65)
 
 
-def cayley_factor_batch(
+def cayley_factors_from_rotation4d(
     S: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
 ) -> tuple[FloatArray, FloatArray]:
     """Cayley's factorization S = R^L(l) R^R(r) of a batch of 4D rotations, appendix (60)-(65).
@@ -435,7 +440,7 @@ def cayley_factor_batch(
     >>> import numpy as np
     >>> c, s = np.cos(0.3), np.sin(0.3)
     >>> S = np.array([[c, -s, 0, 0], [s, c, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]])   # R_z(0.3), (24)-like
-    >>> l, r = cayley_factor_batch(np.stack([S, np.eye(4)]))
+    >>> l, r = cayley_factors_from_rotation4d(np.stack([S, np.eye(4)]))
     >>> (np.round(l, 6) + 0.0).tolist(), (np.round(r, 6) + 0.0).tolist()
     ([[0.988771, 0.0, 0.0, 0.149438], [1.0, 0.0, 0.0, 0.0]], [[0.988771, 0.0, 0.0, 0.149438], [1.0, 0.0, 0.0, 0.0]])
     """
@@ -456,15 +461,14 @@ def cayley_factor_batch(
         if on_drift == "raise" or not err.max() <= PROJECTION_LIMIT:
             _raise_drift(err, batch, tol, "max |S^T S - I|")
         fixed = _nearest_rotation(flat[bad].reshape(-1, 4, 4))
-        l_out[bad], r_out[bad] = cayley_factor_batch(fixed, tol=np.inf)
+        l_out[bad], r_out[bad] = cayley_factors_from_rotation4d(fixed, tol=np.inf)
     return l_out.reshape(batch + (4,)), r_out.reshape(batch + (4,))
 
 
 def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: FloatArray, r_out: FloatArray) -> None:
     chk, wp = _rotation4d_check_program(), _w_program()
     buf = np.empty((16, _BLOCK))
-    cbuf, wbuf = chk.buffer(_BLOCK), wp.buffer(_BLOCK)
-    ar = np.arange(_BLOCK)
+    cbuf, wbuf, pbuf = chk.buffer(_BLOCK), wp.buffer(_BLOCK), np.empty((16, _BLOCK))
     for s in _blocks(flat.shape[0]):
         x = flat[s : s + _BLOCK]
         k = x.shape[0]
@@ -472,24 +476,9 @@ def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: Fl
         c = chk.fn(xt, cbuf[:, :k])
         det[s : s + k] = c[10]
         np.abs(c[:10], out=c[:10]).max(axis=0, out=err[s : s + k])  # max |S^T S - I|
-        p = wp.fn(xt, wbuf[:, :k])  # (61): w_ij = 4 l_{i-1} r_{j-1}
-        l_out[s : s + k], r_out[s : s + k] = _factor_block(p, ar[:k])
-
-
-def _factor_block(p: FloatArray, ar: NDArray[np.intp]) -> tuple[FloatArray, FloatArray]:
-    """(63)-(65) on a block: p (16, k) holds w_ij row-major, component-major."""
-    k = p.shape[1]
-    sq = p * p
-    norms = sq[0::4] + sq[1::4] + sq[2::4] + sq[3::4]  # sum_j w_ij**2, (4, k)
-    i = _largest_of_four(*norms)
-    li = np.sqrt(np.take_along_axis(norms, i[None, :], axis=0)[0])  # 4 l_{i-1} of (63), positive root
-    r = np.take_along_axis(p.reshape(4, 4, k), i[None, None, :], axis=0)[0] / li  # (64)
-    a = np.abs(r)
-    j = _largest_of_four(*a)
-    rj = np.take_along_axis(r, j[None, :], axis=0)[0]
-    l = np.take_along_axis(p.reshape(4, 4, k), j[None, None, :], axis=1)[:, 0, :] / (4 * rj)  # (65)
-    l[i, ar] = li / 4
-    return l.T, r.T
+        p = np.multiply(wp.fn(xt, wbuf[:, :k]), 0.25, out=pbuf[:, :k]).reshape(4, 4, k)  # (61): p = w / 4 = l r^T
+        l, r = factor_steps(p, _BATCH, "largest")  # (62)-(65), the algorithm of cayley_factor
+        l_out[s : s + k], r_out[s : s + k] = l.T, r.T
 
 
 # --------------------------------------------------------------------------- homogeneous <-> dual quaternion
@@ -635,7 +624,7 @@ def _dq_blocks(flat: FloatArray, out: FloatArray, tol: float, status: FloatArray
         k = x.shape[0]
         xt = _transpose_into(buf, x)
         prog.fn(xt, z[:, :k])  # W(F(M)) = P0 + eps P1, (33) + (61)
-        i = _largest_of_four(z[0, :k], z[5, :k], z[10, :k], z[15, :k])  # pivot row: largest P0_ii
+        i = largest_of_four(z[0, :k], z[5, :k], z[10, :k], z[15, :k])  # pivot row: largest P0_ii
         g = np.take(zflat, (i * (4 * _BLOCK) + ar[:k]) + offsets)  # (8, k): P0_i, P1_i
         o = out[s : s + k]
         _dual_normalize_into(g, o)  # (63)-(64): r = P_i / |P_i| (dual)

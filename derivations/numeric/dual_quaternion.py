@@ -29,8 +29,8 @@ from functools import cache
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from . import DEFAULT_TOL, real_array
 from . import _dq_kernels as K
-from . import real_array
 
 __all__ = [
     "DQ_TOL",
@@ -46,8 +46,8 @@ __all__ = [
     "pq_from_dual_quaternion",
 ]
 
-#: Default tolerance of the unit check (as derivations.numeric.DEFAULT_TOL).
-DQ_TOL = 1e-9
+#: Default tolerance of the unit check: derivations.numeric.DEFAULT_TOL, the package's one default.
+DQ_TOL = DEFAULT_TOL
 
 FloatArray = NDArray[np.float64]
 
