@@ -13,7 +13,8 @@ Sign convention: the square root of (63) is taken positive, so the returned
 ``l`` has its pivot coefficient l_{i-1} > 0; the other factorization is
 (-l, -r) (the double cover).
 
-Three kinds of input, one algorithm:
+Three kinds of input, one algorithm (:func:`derivations.core.cayley_steps.factor_steps`), each kind with
+its arithmetic (how values are tidied, the square root, how the pivots are decided):
 
 * exact sympy matrices (rationals, radicals, symbols such as t = tan(phi/2));
   default pivot: the appendix's, the first row i with l_{i-1} != 0, then the
@@ -431,25 +432,29 @@ class _Exact:
         return [keep if k == skip else self.tidy(x / d) for k, x in enumerate(xs)]
 
     def pivot_row(self, square: Any, how: HowToPivot) -> tuple[int, Any]:
-        explicit = isinstance(how, tuple)
         squares: dict[int, Any] = {}
 
         def is_zero(i: int) -> bool | None:
             squares[i] = self.square(square(i))
             return self.row_is_zero(squares[i])
 
-        rows = [how[0] - 1] if isinstance(how, tuple) else range(4)
-        i = appendix_pivot(rows, is_zero, self.refuse_row if explicit else None)
+        if isinstance(how, tuple):  # the caller's row, refused unless provably nonzero
+            i = appendix_pivot([how[0] - 1], is_zero, self.refuse_row)
+        else:
+            i = appendix_pivot(range(4), is_zero)
         if i is None:  # no row provably nonzero: (4) forbids it for a numeric rotation; undecidable input lands here
             raise ValueError("no row with l_{i-1} provably nonzero" + self.no_row_hint(squares[0]))
         return i, squares[i]
 
     def pivot_column(self, r: Sequence[Any], p_i: Sequence[Any], square: Any, how: HowToPivot) -> int:
-        explicit = isinstance(how, tuple)
-        cols = [how[1] - 1] if isinstance(how, tuple) else range(4)
-        refuse = self.refuse_column if explicit else None
-        j = appendix_pivot(cols, lambda j: self.column_is_zero(r, p_i, square, j), refuse)
-        return cols[-1] if j is None else j  # none provably nonzero: the last candidate
+        def is_zero(j: int) -> bool | None:
+            return self.column_is_zero(r, p_i, square, j)
+
+        if isinstance(how, tuple):
+            j = appendix_pivot([how[1] - 1], is_zero, self.refuse_column)
+        else:
+            j = appendix_pivot(range(4), is_zero)
+        return 3 if j is None else j  # none provably nonzero (undecidable input): the last column, r_3
 
     # what differs from the dual arithmetic
     def square(self, x: Any) -> Any:
@@ -502,7 +507,7 @@ class _DualArithmetic(_Exact):
     def refuse_column(self, j: int, zero: bool | None) -> None:
         raise ValueError(f"pivot column j = {j + 1}: the real part of r_{j} is not provably nonzero")
 
-    def no_row_hint(self, square0: Any) -> str:  # pragma: no cover - the real part is an exact rotation
+    def no_row_hint(self, square0: Any) -> str:  # reached only unchecked (check=False): no hint
         return ""
 
     def output(self, x: Any) -> Any:
