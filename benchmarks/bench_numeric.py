@@ -14,7 +14,10 @@ quaternions (real part, then dual part t q / 2, scalar first):
 Times: ns per transform, best of ``--repeat`` (each a loop of calls totalling >= 10^5 transforms: short, so that
 the best of them is one a loaded machine did not interrupt), the contenders taking turns; ratio = peer time / our
 time (> 1: we are faster).  Before the table: what a fresh process pays (``import derivations.numeric``, first
-calls, whether sympy is imported), each measured in a new interpreter.
+calls, whether sympy is imported), each measured in a new interpreter.  After it: Cayley's factorization of
+general 4D rotations, :func:`derivations.numeric.cayley_factors_from_rotation4d` (the steps (62)-(65) of
+``cayley_factor``, vectorized) beside ``cayley_factor`` called on each float matrix (the same code, a batch of
+one) and the copy floor.
 
 Run:  python benchmarks/bench_numeric.py   [--sizes 1000 10000 100000 1000000] [--repeat 9]
 """
@@ -43,6 +46,8 @@ from _timing import best_of_interleaved  # noqa: E402
 from scipy.spatial.transform import Rotation  # noqa: E402
 
 from derivations import numeric as nm  # noqa: E402
+from derivations.core.algebra import left_isoclinic, right_isoclinic  # noqa: E402
+from derivations.core.cayley import cayley_factor  # noqa: E402
 from derivations.core.cayley_steps import sign_distance  # noqa: E402
 
 HAVE_QUATERNION = importlib.util.find_spec("quaternion") is not None
@@ -141,6 +146,33 @@ def startup_report() -> None:
     print()
 
 
+def rotations4d(n: int, seed: int) -> np.ndarray:
+    """n random 4D rotations S = R^L(l) R^R(r) from two uniform unit quaternions each, (n, 4, 4)."""
+    rng = np.random.default_rng(seed)
+    lr = rng.normal(size=(2, n, 4))
+    lr /= np.linalg.norm(lr, axis=-1, keepdims=True)
+    lm = np.einsum("nk,kij->nij", lr[0], np.array([np.array(left_isoclinic(e), dtype=float) for e in np.eye(4)]))
+    rm = np.einsum("nk,kij->nij", lr[1], np.array([np.array(right_isoclinic(e), dtype=float) for e in np.eye(4)]))
+    return lm @ rm  # R^L and R^R are linear in l and r
+
+
+def cayley_report(sizes: list[int], repeat: int) -> None:
+    print(f"\nCayley's factorization of 4D rotations (60)-(65), ns per matrix, best of {repeat} (interleaved)")
+    head = f"{'n':>9} | {'batch':>12} | {'per matrix':>12} | {'copy floor':>12}"
+    print(head + "\n" + "-" * len(head))
+    for n in sizes:
+        S = rotations4d(n, seed=n)
+        fns = {
+            "batch": lambda S=S: nm.cayley_factors_from_rotation4d(S),
+            "loop": (lambda S=S: [cayley_factor(x) for x in S[:100]]),  # the first 100
+            "copy": lambda S=S: np.copy(S),
+        }
+        times = best_of_interleaved(fns, repeat, number=max(1, 10**5 // n))
+        per = {"batch": n, "loop": min(n, 100), "copy": n}
+        print(f"{n:>9} | " + " | ".join(f"{times[k] / per[k] * 1e9:>9.1f} ns" for k in fns))
+    print("batch: checks included (S^T S - I, det S, NaN/inf); per matrix: cayley_factor(S_k), its checks too")
+
+
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--sizes", type=int, nargs="+", default=[10**3, 10**4, 10**5, 10**6])
@@ -213,6 +245,7 @@ def main() -> None:
     print("\nagreement with ours (max abs difference, up to the common sign of a dual quaternion):")
     for n, acc in accuracy:
         print(f"{n:>9} | " + " | ".join(f"{names[k]} {v:.1e}" for k, v in acc.items()))
+    cayley_report(args.sizes, args.repeat)
 
 
 if __name__ == "__main__":

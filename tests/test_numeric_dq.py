@@ -19,6 +19,7 @@ import numpy as np
 import pytest
 import sympy as sp
 
+from derivations.core.cayley_steps import sign_distance
 from derivations.core.dual_quaternion import DualQuaternion, sclerp
 from derivations.numeric import _dq_kernels as K
 from derivations.numeric import dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion, random_transforms
@@ -60,6 +61,11 @@ def _close(a: np.ndarray, b: np.ndarray, tol: float = 1e-14) -> bool:
     return bool(np.max(np.abs(np.asarray(a) - np.asarray(b))) <= tol * max(1.0, float(np.max(np.abs(b)))))
 
 
+def _close_up_to_sign(a: np.ndarray, b: np.ndarray, tol: float) -> bool:
+    """Per element a = +-b (the double cover), within tol relative to the largest |b|."""
+    return bool(np.max(sign_distance(a, b)) <= tol * max(1.0, float(np.max(np.abs(b)))))
+
+
 # ---------------------------------------------------------------- (a) generated code is current
 
 
@@ -82,11 +88,13 @@ def test_numeric_dq_imports_no_sympy() -> None:
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
     assert done.stdout.split() == [
         "['derivations._compat',",
+        "'derivations.core',",
+        "'derivations.core.cayley_steps',",
         "'derivations.numeric',",
         "'derivations.numeric._dq_kernels',",
         "'derivations.numeric._generated',",
         "'derivations.numeric.dual_quaternion']",
-    ]  # numeric (its input check), no sympy
+    ]  # numeric (its input check) and the sympy-free core module it imports, no sympy
 
 
 # ---------------------------------------------------------------- (b) tied to the exact algebra
@@ -218,9 +226,9 @@ def test_large_translations() -> None:
     assert _close(dual_quaternion_apply(r, p), want, 1e-15)
     assert _close(pq_from_dual_quaternion(r)[:, :3], T[:, :3, 3], 1e-15)
     back = dual_quaternion_exp(dual_quaternion_log(r))
-    assert _close(back * np.sign(np.sum(back * r, axis=1))[:, None], r, 1e-14)
+    assert _close_up_to_sign(back, r, 1e-14)
     s = dual_quaternion_sclerp(r[:-1], r[1:], 1.0)
-    assert _close(s * np.sign(np.sum(s * r[1:], axis=1))[:, None], r[1:], 1e-13)
+    assert _close_up_to_sign(s, r[1:], 1e-13)
 
 
 def test_composition_agrees_with_matrices() -> None:

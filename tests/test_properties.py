@@ -31,6 +31,7 @@ from derivations import (
 )
 from derivations.core.algebra import quaternion_product
 from derivations.core.cayley import check_rotation4d, common_sign
+from derivations.core.cayley_steps import sign_distance
 from derivations.core.dual import Dual, DualMatrix, dcos, dsin, dsqrt, dual_product, split_dual
 from derivations.core.motions import rotation3_from_unit_quaternion, translation
 
@@ -231,9 +232,8 @@ def test_exact_and_float_factorizations_agree(lq, rq):
     assert np.allclose(same_pivot.l, [float(v) for v in exact.l], atol=1e-12)
     assert np.allclose(same_pivot.r, [float(v) for v in exact.r], atol=1e-12)
     largest = cayley_factor(f)  # the float default: largest magnitude, maybe the other sign
-    sign = np.sign(float(np.dot(largest.l, [float(v) for v in exact.l])))
-    assert np.allclose(largest.l, sign * np.array(exact.l, dtype=float), atol=1e-12)
-    assert np.allclose(largest.r, sign * np.array(exact.r, dtype=float), atol=1e-12)
+    want = np.array([*exact.l, *exact.r], dtype=float)
+    assert sign_distance(np.concatenate([largest.l, largest.r]), want) <= 1e-12  # one sign for l and r
 
 
 @FEW
@@ -245,8 +245,7 @@ def test_exact_and_numeric_dual_quaternions_agree(t, p):
     r0, r1 = _parts(rq)
     want = np.array([float(v) for v in (*r0, *r1)])
     got = numeric.dual_quaternion_from_homogeneous(np.array(m, dtype=float))
-    sign = np.sign(float(np.dot(got[:4], want[:4])))
-    assert np.allclose(got, sign * want, atol=1e-9)
+    assert sign_distance(got, want) <= 1e-9 * max(1.0, float(np.abs(want).max()))
     s = left_isoclinic(p) * right_isoclinic(r0)
     bl, br = numeric.cayley_factors_from_rotation4d(np.array(s, dtype=float))
     fl, fr = cayley_factor(np.array(s, dtype=float), "largest")

@@ -59,6 +59,9 @@ FLOAT_PIVOT_FLOOR = 1e-6
 #: or (i, j), numbered from 1 as in the paper.
 HowToPivot = Union[str, tuple[int, int]]
 
+#: The index of every row at once, for an arithmetic on arrays (``square(ALL_ROWS)`` in ``pivot_row``).
+ALL_ROWS = slice(None)
+
 T = TypeVar("T")
 V = TypeVar("V")
 
@@ -88,8 +91,11 @@ class Arithmetic(Protocol):
     def quotients(self, xs: Any, d: Any, skip: Any = None, keep: Any = None) -> Any:
         """tidy(x_k / d) for each k, except ``keep`` at k = ``skip`` (not divided)."""
 
-    def pivot_row(self, square: Callable[[int], Any], how: HowToPivot) -> tuple[Any, Any]:
-        """(i, l_{i-1}**2): the pivot row and its square (62) (tidied), from ``square(k)`` = sum_j p_kj**2."""
+    def pivot_row(self, square: Callable[[Any], Any], how: HowToPivot) -> tuple[Any, Any]:
+        """(i, l_{i-1}**2): the pivot row and its square (62) (tidied), from ``square(k)`` = sum_j p_kj**2.
+
+        k is a row (an int), or :data:`ALL_ROWS` for an arithmetic whose ``row`` reads every row at once.
+        """
 
     def pivot_column(self, r: Any, p_i: Any, square: Any, how: HowToPivot) -> Any:
         """j with r_{j-1} != 0, given r of (64), the pivot row p_i and l_{i-1}**2."""
@@ -174,13 +180,15 @@ class FloatArithmetic:
     def row(self, p: NDArray[np.float64], i: Any) -> NDArray[np.float64]:
         if isinstance(i, int):
             return p[i]
-        return np.take_along_axis(p, i[None, None, :], axis=0)[0]
+        if isinstance(i, slice):  # every row at once: the columns, each (4, n), to sum over j in (62)
+            return p[i].transpose(1, 0, 2)
+        return p[i, :, np.arange(p.shape[2])].T
 
     def column(self, p: NDArray[np.float64], j: NDArray[np.intp]) -> NDArray[np.float64]:
-        return np.take_along_axis(p, j[None, None, :], axis=1)[:, 0, :]
+        return p[:, j, np.arange(p.shape[2])]
 
     def pick(self, xs: NDArray[np.float64], j: NDArray[np.intp]) -> NDArray[np.float64]:
-        return np.take_along_axis(xs, j[None, :], axis=0)[0]
+        return xs[j, np.arange(xs.shape[1])]
 
     def quotients(self, xs: Any, d: Any, skip: Any = None, keep: Any = None) -> NDArray[np.float64]:
         out = xs / d
@@ -189,15 +197,15 @@ class FloatArithmetic:
         return out
 
     def _choose(self, magnitudes: NDArray[np.float64], how: HowToPivot, given: int) -> NDArray[np.intp]:
-        if how == "largest":
-            return largest_of_four(*magnitudes)
+        if how == "largest":  # the same index either way (the first on ties): argmax is slow on long axes 0
+            return largest_of_four(*magnitudes) if magnitudes.shape[1] > 64 else np.argmax(magnitudes, axis=0)
         if how == "appendix":
             return np.argmax(magnitudes >= FLOAT_PIVOT_FLOOR, axis=0)
         assert isinstance(how, tuple)
         return np.full(magnitudes.shape[1], how[given] - 1)
 
-    def pivot_row(self, square: Callable[[int], Any], how: HowToPivot) -> tuple[NDArray[np.intp], Any]:
-        squares = np.stack([square(k) for k in range(4)])
+    def pivot_row(self, square: Callable[[Any], Any], how: HowToPivot) -> tuple[NDArray[np.intp], Any]:
+        squares = square(ALL_ROWS)  # (4, n): the four sums of (62) in one
         i = self._choose(squares if how == "largest" else np.sqrt(squares), how, 0)  # the norm |l_{i-1}|
         sq = self.pick(squares, i)
         if self.refuse_small:

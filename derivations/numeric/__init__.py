@@ -468,7 +468,7 @@ def cayley_factors_from_rotation4d(
 def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: FloatArray, r_out: FloatArray) -> None:
     chk, wp = _rotation4d_check_program(), _w_program()
     buf = np.empty((16, _BLOCK))
-    cbuf, wbuf, pbuf = chk.buffer(_BLOCK), wp.buffer(_BLOCK), np.empty((16, _BLOCK))
+    cbuf, wbuf = chk.buffer(_BLOCK), wp.buffer(_BLOCK)
     for s in _blocks(flat.shape[0]):
         x = flat[s : s + _BLOCK]
         k = x.shape[0]
@@ -476,7 +476,7 @@ def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: Fl
         c = chk.fn(xt, cbuf[:, :k])
         det[s : s + k] = c[10]
         np.abs(c[:10], out=c[:10]).max(axis=0, out=err[s : s + k])  # max |S^T S - I|
-        p = np.multiply(wp.fn(xt, wbuf[:, :k]), 0.25, out=pbuf[:, :k]).reshape(4, 4, k)  # (61): p = w / 4 = l r^T
+        p = wp.fn(xt, wbuf[:, :k]).reshape(4, 4, k) * 0.25  # (61): p_ij = w_ij / 4 = l_{i-1} r_{j-1}
         l, r = factor_steps(p, _BATCH, "largest")  # (62)-(65), the algorithm of cayley_factor
         l_out[s : s + k], r_out[s : s + k] = l.T, r.T
 
