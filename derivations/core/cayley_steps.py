@@ -33,6 +33,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 __all__ = [
+    "ALL_ROWS",
     "DEFAULT_FLOAT_TOL",
     "FLOAT_PIVOT_FLOOR",
     "Arithmetic",
