@@ -1196,8 +1196,10 @@ def test_a_latex_error_leaves_every_output_as_it_was(previous, records, monkeypa
         pytest.skip("pdflatex not on PATH: cannot provoke a LaTeX error")
     out, snapshot = previous
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
-    real = build.fragments
-    monkeypatch.setattr(build, "fragments", lambda recs: {**real(recs), "errata.tex": "\\undefinedcommand\n"})
+    real = build.fragment
+    monkeypatch.setattr(
+        build, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
+    )
     assert main(["--out", str(out), "--quiet"]) == 1
     assert "pdflatex failed on paper_tables.tex" in capsys.readouterr().err
     _unchanged(out, snapshot)
