@@ -19,10 +19,11 @@ from __future__ import annotations
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import lru_cache
-from typing import Union
+from typing import Any, Union
 
 import sympy as sp
 from sympy import ImmutableMatrix
+from sympy.printing.precedence import PRECEDENCE
 
 from ._inputs import refuse_strings
 
@@ -231,7 +232,40 @@ class Dual:
         return sp.expand(self.real - o.real) == 0 and sp.expand(self.dual - o.dual) == 0
 
     def __hash__(self) -> int:
-        return hash((self.real, self.dual))
+        """The hash of the expanded parts: ``==`` compares the expanded parts, so equal duals hash alike
+        (a dual with zero dual part hashes as its expanded real part, which it also equals).
+
+        >>> x = sp.Symbol("x")
+        >>> Dual(x * (x + 1), 0) == Dual(x**2 + x, 0), hash(Dual(x * (x + 1), 0)) == hash(Dual(x**2 + x, 0))
+        (True, True)
+        """
+        real, dual = sp.expand(self.real), sp.expand(self.dual)
+        return hash(real) if dual == 0 else hash((real, dual))
+
+    def _latex(self, printer: Any) -> str:
+        r"""a + b eps with eps printed as everywhere in the package (``\varepsilon``), the sympy printer protocol.
+
+        >>> sp.latex(Dual(1, 4)), sp.latex(Dual(sp.Symbol("x"), -sp.Symbol("y") - 1)), sp.latex(Dual(0, 1))
+        ('1 + 4 \\varepsilon', 'x - \\left(y + 1\\right) \\varepsilon', '\\varepsilon')
+        """
+        unit = printer._print(eps)
+        if self.dual == 0:
+            return str(printer._print(self.real))
+        negative = self.dual.could_extract_minus_sign()
+        b = -self.dual if negative else self.dual
+        term = unit if b == 1 else f"{printer.parenthesize(b, PRECEDENCE['Mul'])} {unit}"
+        if self.real == 0:
+            return ("-" if negative else "") + term
+        return f"{printer._print(self.real)} {'-' if negative else '+'} {term}"
+
+    def subs(self, *args: Any, **kwargs: Any) -> Dual:
+        """``sympy.Basic.subs`` applied to both parts.
+
+        >>> x = sp.Symbol("x")
+        >>> Dual(x, x**2).subs(x, 3)
+        Dual(3, 9)
+        """
+        return Dual(self.real.subs(*args, **kwargs), self.dual.subs(*args, **kwargs))
 
     def apply(self, f: Callable[[sp.Expr], sp.Expr]) -> Dual:
         """f(a + eps b) = f(a) + eps b f'(a), the expansion quoted after (41).

@@ -35,7 +35,7 @@ False
 
 from __future__ import annotations
 
-from collections.abc import Iterable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 
 import sympy as sp
@@ -54,9 +54,16 @@ from derivations.core.dual import eps, split_dual  # noqa: F401 - eps is used by
 
 from .certificate import Certificate, UncertifiableError, certify
 
-__all__ = ["Proof", "prove_equal", "METHODS", "is_provably_zero", "residual_entries"]
-
-METHODS = ("expand", "cancel", "reduce", "half-angle", "trig-expand", "dual", "series", "decimal")
+__all__ = [
+    "Proof",
+    "prove_equal",
+    "METHODS",
+    "METHOD_TABLE",
+    "Method",
+    "Parameters",
+    "is_provably_zero",
+    "residual_entries",
+]
 
 
 @dataclass(frozen=True)
@@ -114,6 +121,99 @@ def _shape(x: object) -> object:
     return "scalar"
 
 
+@dataclass(frozen=True)
+class Parameters:
+    """The parameters a proof method may take (see :data:`METHOD_TABLE` for which method takes which)."""
+
+    constraints: tuple[sp.Expr, ...] = ()
+    angles: dict[sp.Symbol, sp.Symbol] | None = None
+    small: sp.Symbol | None = None
+    decimals: int | None = None
+
+    def given(self) -> tuple[str, ...]:
+        """The names of the parameters passed (an empty or None value counts as not passed)."""
+        return tuple(
+            name
+            for name, value in (
+                ("constraints", self.constraints),
+                ("angles", self.angles),
+                ("small", self.small),
+                ("decimals", self.decimals),
+            )
+            if value is not None and not (isinstance(value, (tuple, dict)) and not value)
+        )
+
+
+@dataclass(frozen=True)
+class Method:
+    """One proof method: its name, the parameters it ``needs`` and those it ``accepts`` besides, and
+    ``decide(residual_entry, parameters)``, the exact zero test of one entry of lhs - rhs."""
+
+    name: str
+    decide: Callable[[sp.Expr, Parameters], bool]
+    needs: tuple[str, ...] = ()
+    accepts: tuple[str, ...] = ()
+
+    def check_parameters(self, params: Parameters) -> None:
+        """ValueError naming the method and the parameter it does not use, or the one it is missing."""
+        for name in params.given():
+            if name not in self.needs and name not in self.accepts:
+                uses = ", ".join(self.needs + self.accepts) or "no parameters"
+                raise ValueError(f"method {self.name!r} does not use {name}= (it takes {uses})")
+        for name in self.needs:
+            if name not in params.given():
+                raise ValueError(f"method {self.name!r} needs {name}=")
+
+
+def _symbols_of(e: sp.Expr) -> list[sp.Symbol]:
+    return sorted(e.free_symbols, key=str)
+
+
+def _decide_expand(e: sp.Expr, _p: Parameters) -> bool:
+    fast = _zero_poly_or_none(e)
+    return fast if fast is not None else sp.expand(e) == 0
+
+
+def _decide_trig_expand(e: sp.Expr, p: Parameters) -> bool:
+    red = _sin_cos_reduce(e)
+    return _zero_cancel(red) or (bool(p.constraints) and _zero_reduce(red, p.constraints, _symbols_of(red)))
+
+
+def _decide_dual(e: sp.Expr, p: Parameters) -> bool:
+    a, b = _dual_parts(e)
+    if p.constraints:
+        return _zero_reduce(a, p.constraints, []) and _zero_reduce(b, p.constraints, [])
+    return _zero_cancel(a) and _zero_cancel(b)
+
+
+def _decide_series(e: sp.Expr, p: Parameters) -> bool:
+    e0 = e.subs(p.small, 0)
+    e1 = sp.diff(e, p.small).subs(p.small, 0)
+    return _zero_cancel(e0) and _zero_cancel(e1)
+
+
+def _decide_decimal(e: sp.Expr, _p: Parameters) -> bool:  # pragma: no cover - decimal compares whole entries
+    raise AssertionError("decimal is decided by _prove_decimal")
+
+
+#: The proof methods (see the module docstring), by name.
+METHOD_TABLE: dict[str, Method] = {
+    m.name: m
+    for m in (
+        Method("expand", _decide_expand),
+        Method("cancel", lambda e, _p: _zero_cancel(e)),
+        Method("reduce", lambda e, p: _zero_reduce(e, p.constraints, _symbols_of(e)), needs=("constraints",)),
+        Method("half-angle", lambda e, p: _zero_cancel(_half_angle(e, p.angles or {})), needs=("angles",)),
+        Method("trig-expand", _decide_trig_expand, accepts=("constraints",)),
+        Method("dual", _decide_dual, accepts=("constraints",)),
+        Method("series", _decide_series, needs=("small",)),
+        Method("decimal", _decide_decimal, needs=("decimals",)),
+    )
+}
+
+METHODS = tuple(METHOD_TABLE)
+
+
 def prove_equal(
     lhs: object,
     rhs: object,
@@ -134,46 +234,31 @@ def prove_equal(
     True
     >>> prove_equal(1 + 2 * eps, 1 + 3 * eps, "dual").residual
     -varepsilon
+
+    A parameter the method does not use is refused, not dropped, and so is a missing one:
+
+    >>> prove_equal(l0**2, 1 - l1**2, "cancel", constraints=[l0**2 + l1**2 - 1])
+    Traceback (most recent call last):
+    ...
+    ValueError: method 'cancel' does not use constraints= (it takes no parameters)
+    >>> prove_equal(l0**2, 1 - l1**2, "reduce")
+    Traceback (most recent call last):
+    ...
+    ValueError: method 'reduce' needs constraints=
     """
     refuse_strings("prove_equal", lhs, rhs)
-    if method not in METHODS:
+    if method not in METHOD_TABLE:
         raise ValueError(f"unknown proof method {method!r}; expected one of {', '.join(METHODS)}")
-    cons = tuple(sp.sympify(c) for c in constraints)
-    if method == "decimal":
-        if decimals is None:
-            raise ValueError("method 'decimal' needs decimals=")
-        return _prove_decimal(lhs, rhs, decimals)
+    m = METHOD_TABLE[method]
+    params = Parameters(tuple(sp.sympify(c) for c in constraints), angles, small, decimals)
+    m.check_parameters(params)
+    if params.decimals is not None:  # method "decimal" (the only one that takes decimals=)
+        return _prove_decimal(lhs, rhs, params.decimals)
     for where, e in residual_entries(lhs, rhs):
-        if method == "expand":
-            fast = _zero_poly_or_none(e)
-            ok = fast if fast is not None else sp.expand(e) == 0
-        elif method == "cancel":
-            ok = _zero_cancel(e)
-        elif method == "reduce":
-            ok = _zero_reduce(e, cons, sorted(e.free_symbols, key=str))
-        elif method == "half-angle":
-            if not angles:
-                raise ValueError("method 'half-angle' needs angles={phi: t}")
-            ok = _zero_cancel(_half_angle(e, angles))
-        elif method == "trig-expand":
-            red = _sin_cos_reduce(e)
-            ok = _zero_cancel(red) or (bool(cons) and _zero_reduce(red, cons, sorted(red.free_symbols, key=str)))
-        elif method == "dual":
-            a, b = _dual_parts(e)
-            if cons:
-                ok = _zero_reduce(a, cons, []) and _zero_reduce(b, cons, [])
-            else:
-                ok = _zero_cancel(a) and _zero_cancel(b)
-        else:  # series
-            if small is None:
-                raise ValueError("method 'series' needs small=<symbol>")
-            e0 = e.subs(small, 0)
-            e1 = sp.diff(e, small).subs(small, 0)
-            ok = _zero_cancel(e0) and _zero_cancel(e1)
-        if not ok:
+        if not m.decide(e, params):
             shown = sp.cancel(sp.expand(e)) if method != "dual" else sp.expand(e)
             return Proof(False, method, residual=shown, where=where)
-    return _certified(lhs, rhs, method, cons, angles, small)
+    return _certified(lhs, rhs, method, params.constraints, angles, small)
 
 
 def _certified(

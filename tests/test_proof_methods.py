@@ -1,0 +1,140 @@
+"""The proof methods as a table (each method with the parameters it uses), and Dual's hash, LaTeX and subs."""
+
+from __future__ import annotations
+
+import pytest
+import sympy as sp
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from derivations.core.dual import Dual, eps
+from derivations.proof import METHOD_TABLE, METHODS, prove_equal
+
+x, y, t, phi, h = sp.symbols("x y t phi h")
+UNIT = x**2 + y**2 - 1
+
+# every parameter with a value that counts as passed
+GIVEN = {"constraints": [UNIT], "angles": {phi: t}, "small": h, "decimals": 3}
+
+
+def test_methods_tuple_is_the_table_in_order() -> None:
+    assert METHODS == ("expand", "cancel", "reduce", "half-angle", "trig-expand", "dual", "series", "decimal")
+    assert tuple(METHOD_TABLE) == METHODS
+
+
+UNUSED = [
+    (name, param) for name, m in METHOD_TABLE.items() for param in sorted(GIVEN) if param not in m.needs + m.accepts
+]
+
+
+@pytest.mark.parametrize(("method", "param"), UNUSED)
+def test_a_parameter_the_method_does_not_use_is_refused(method: str, param: str) -> None:
+    m = METHOD_TABLE[method]
+    kwargs = {p: GIVEN[p] for p in m.needs}
+    kwargs[param] = GIVEN[param]
+    with pytest.raises(ValueError, match=rf"method '{method}' does not use {param}="):
+        prove_equal(x, x, method, **kwargs)
+
+
+def test_which_method_uses_which_parameter() -> None:
+    uses = {name: (m.needs, m.accepts) for name, m in METHOD_TABLE.items()}
+    assert uses == {
+        "expand": ((), ()),
+        "cancel": ((), ()),
+        "reduce": (("constraints",), ()),
+        "half-angle": (("angles",), ()),
+        "trig-expand": ((), ("constraints",)),
+        "dual": ((), ("constraints",)),
+        "series": (("small",), ()),
+        "decimal": (("decimals",), ()),
+    }
+
+
+@pytest.mark.parametrize("method", [m for m in METHODS if METHOD_TABLE[m].needs])
+def test_a_missing_parameter_is_refused(method: str) -> None:
+    (need,) = METHOD_TABLE[method].needs
+    with pytest.raises(ValueError, match=rf"method '{method}' needs {need}="):
+        prove_equal(x, x, method)
+
+
+def test_empty_values_count_as_not_passed() -> None:
+    assert prove_equal(x, x, "cancel", constraints=[], angles={}, small=None, decimals=None).holds
+    with pytest.raises(ValueError, match="needs constraints="):
+        prove_equal(x, x, "reduce", constraints=())
+
+
+def test_cancel_with_constraints_no_longer_says_false() -> None:
+    # once silently dropped (and the verdict False); now refused, and "reduce" proves it
+    with pytest.raises(ValueError, match="'cancel' does not use constraints="):
+        prove_equal(x**2, 1 - y**2, "cancel", constraints=[UNIT])
+    assert prove_equal(x**2, 1 - y**2, "reduce", constraints=[UNIT]).holds
+
+
+def test_the_methods_still_decide() -> None:
+    assert prove_equal((x + 1) ** 2, x**2 + 2 * x + 1, "expand").holds
+    assert not prove_equal(x, x + 1, "expand").holds
+    assert prove_equal(x / (x + 1) + 1 / (x + 1), 1, "cancel").holds
+    assert not prove_equal(x**2, 1 - y**2, "reduce", constraints=[x**2 + y**2 - 2]).holds
+    assert prove_equal(sp.sin(phi), 2 * t / (1 + t**2), "half-angle", angles={phi: t}).holds
+    assert prove_equal(sp.sin(2 * phi), 2 * sp.sin(phi) * sp.cos(phi), "trig-expand").holds
+    assert prove_equal(x + eps * x * (y + 1), x + eps * (x * y + x), "dual").holds
+    assert prove_equal(sp.sqrt(1 + h), 1 + h / 2, "series", small=h).holds
+    assert not prove_equal(sp.sqrt(1 + h), 1 + h / 3, "series", small=h).holds
+    assert prove_equal(sp.Rational(1, 3), sp.Float("0.333"), "decimal", decimals=3).holds
+
+
+# --- Dual: hash consistent with ==, LaTeX, subs ---------------------------------------------------------
+
+
+def test_hash_contract_on_the_example() -> None:
+    a, b = Dual(x * (x + 1), 0), Dual(x**2 + x, 0)
+    assert a == b
+    assert hash(a) == hash(b)
+    assert len({a, b}) == 1
+    c, d = Dual(1, (x + y) ** 2), Dual(1, x**2 + 2 * x * y + y**2)
+    assert c == d and hash(c) == hash(d)
+
+
+_small = st.integers(min_value=-3, max_value=3)
+
+
+@st.composite
+def _polynomials(draw: st.DrawFn) -> sp.Expr:
+    """A product of two linear factors in x, y with small integer coefficients (so expand changes its shape)."""
+    a, b, c, d, e, f = (draw(_small) for _ in range(6))
+    return (a * x + b * y + c) * (d * x + e * y + f)
+
+
+@settings(max_examples=60, deadline=None)
+@given(_polynomials(), _polynomials(), _small)
+def test_hash_contract_property(p: sp.Expr, q: sp.Expr, k: int) -> None:
+    # the same dual number written factored and expanded, and a possibly different one
+    same = Dual(sp.expand(p), sp.expand(q))
+    assert Dual(p, q) == same
+    assert hash(Dual(p, q)) == hash(same)
+    other = Dual(p + k, q)
+    if other == Dual(p, q):
+        assert hash(other) == hash(Dual(p, q))
+    else:
+        assert k != 0
+
+
+def test_a_real_dual_hashes_as_its_number() -> None:
+    assert Dual(2, 0) == 2 and hash(Dual(2, 0)) == hash(2)
+
+
+def test_latex_prints_a_plus_b_varepsilon() -> None:
+    assert sp.latex(eps) == r"\varepsilon"
+    assert sp.latex(Dual(1, 4)) == r"1 + 4 \varepsilon"
+    assert sp.latex(Dual(x, -2)) == r"x - 2 \varepsilon"
+    assert sp.latex(Dual(x, y + 1)) == r"x + \left(y + 1\right) \varepsilon"
+    assert sp.latex(Dual(0, 1)) == r"\varepsilon"
+    assert sp.latex(Dual(0, -x)) == r"-x \varepsilon"
+    assert sp.latex(Dual(sp.Rational(1, 2), 0)) == r"\frac{1}{2}"
+
+
+def test_subs_applies_to_both_parts() -> None:
+    d = Dual(x + y, x * y)
+    assert d.subs(x, 2) == Dual(2 + y, 2 * y)
+    assert d.subs({x: 1, y: 3}) == Dual(4, 3)
+    assert isinstance(d.subs(x, 0), Dual)
