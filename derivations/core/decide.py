@@ -15,8 +15,11 @@ substitution of Table I, sin**2 + cos**2 = 1).
 from __future__ import annotations
 
 from collections.abc import Sequence
+from functools import lru_cache
 
 import sympy as sp
+from sympy.polys.orderings import lex
+from sympy.polys.rings import PolyElement, PolyRing
 
 from ._inputs import refuse_strings
 from .dual import eps, split_dual
@@ -24,77 +27,28 @@ from .dual import eps, split_dual
 __all__ = ["is_provably_zero"]
 
 
-def _polynomial(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> sp.Poly | None:
-    """e as a polynomial over QQ in its symbols (``first`` leading), or None if it is not one."""
-    gens = list(first) + sorted(e.free_symbols - set(first), key=str)
-    if not gens:
-        gens = [sp.Dummy("x")]
+@lru_cache(maxsize=256)
+def _ring(gens: tuple[sp.Symbol, ...]) -> PolyRing:
+    """QQ[gens] with the lex order, gens in the order given (sparse polynomials: arithmetic without expression trees)."""
+    return PolyRing(gens or (sp.Dummy("x"),), sp.QQ, lex)
+
+
+def _ring_element(e: sp.Expr, gens: Sequence[sp.Symbol]) -> PolyElement | None:
+    """e as an element of QQ[gens] (sums and products multiplied out in the ring, not by ``expand``), or None
+    if it is not a polynomial over QQ in them (a float would be read as a rational: refused)."""
+    if not e.is_commutative or e.has(sp.Float):
+        return None
     try:
-        p = sp.Poly(e, *gens)
-    except sp.PolynomialError:
+        return _ring(tuple(gens)).from_expr(e)
+    except (ValueError, sp.polys.polyerrors.CoercionFailed):
         return None
-    if not (p.domain.is_QQ or p.domain.is_ZZ):
-        return None
-    return p
 
 
-def _poly_reduce(p: sp.Poly, constraints: Sequence[sp.Expr]) -> sp.Poly | None:
-    """Remainder of p modulo constraints that are monic squares in disjoint variables; None if not that case."""
-    cons = [sp.expand(c) for c in constraints]
-    leads = [_monic_square_variable(c) for c in cons]
-    if not all(v is not None for v in leads) or any(
-        leads[i] in cons[j].free_symbols for i in range(len(cons)) for j in range(len(cons)) if i != j
-    ):
-        return None
-    gens = list(dict.fromkeys(list(p.gens) + sorted(set().union(*(c.free_symbols for c in cons)), key=str)))
-    for c, v in zip(cons, leads):
-        order = [v] + [g for g in gens if g != v]
-        # lex order with v first: the leading monomial of c is v**2, so division leaves v-degree < 2
-        p = sp.Poly(p.as_expr(), *order) if set(p.gens) != set(order) else p.reorder(*order)
-        p = p.rem(sp.Poly(c, *order))
-        if p.is_zero:
-            return p
-    return p
+def _symbols(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> list[sp.Symbol]:
+    return list(first) + sorted(e.free_symbols - set(first), key=str)
 
 
-def _zero_poly_or_none(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | None:
-    """Fast exact zero test for polynomial residuals; None when e is not a polynomial over QQ."""
-    p = _polynomial(e)
-    if p is None:
-        return None
-    if p.is_zero:
-        return True
-    if not constraints:
-        return False
-    red = _poly_reduce(p, constraints)
-    if red is None:
-        return None
-    return red.is_zero
-
-
-def _zero_cancel(e: sp.Expr) -> bool:
-    fast = _zero_poly_or_none(e)
-    if fast is not None:
-        return fast
-    return sp.cancel(sp.expand(e)) == 0
-
-
-def _dual_parts(e: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
-    """(a, b) with e = a + eps b; ValueError on eps**2 terms (via the polynomial form when possible)."""
-    p = _polynomial(e, first=(eps,))
-    if p is None:
-        return split_dual(sp.expand(e))
-    if p.degree(eps) > 1:
-        return split_dual(p.as_expr())  # raises, naming the eps**2 term
-    d = p.as_dict()
-    rest = p.gens[1:]
-    if not rest:
-        return (sp.sympify(d.get((0,), 0)), sp.sympify(d.get((1,), 0)))
-    a = sp.Poly.from_dict({m[1:]: c for m, c in d.items() if m[0] == 0} or {(0,) * len(rest): 0}, *rest)
-    b = sp.Poly.from_dict({m[1:]: c for m, c in d.items() if m[0] == 1} or {(0,) * len(rest): 0}, *rest)
-    return a.as_expr(), b.as_expr()
-
-
+@lru_cache(maxsize=1024)
 def _monic_square_variable(c: sp.Expr) -> sp.Symbol | None:
     """A variable v with c = v**2 + (terms free of v), if there is one."""
     for v in sorted(c.free_symbols, key=str):
@@ -102,6 +56,116 @@ def _monic_square_variable(c: sp.Expr) -> sp.Symbol | None:
         if p.degree() == 2 and p.coeff_monomial(v**2) == 1 and p.coeff_monomial(v) == 0:
             return v
     return None
+
+
+@lru_cache(maxsize=256)
+def _disjoint_leads(cons: tuple[sp.Expr, ...]) -> tuple[sp.Symbol, ...] | None:
+    """The variables v_i with cons[i] = v_i**2 + (terms free of every v_j), or None if the constraints are not
+    monic squares in disjoint variables.  Then, in the lex order with the v_i first, the leading monomials
+    v_i**2 are coprime, so the constraints are a Groebner basis and division by them decides membership."""
+    leads = [_monic_square_variable(c) for c in cons]
+    if not all(v is not None for v in leads) or any(
+        leads[i] in cons[j].free_symbols for i in range(len(cons)) for j in range(len(cons)) if i != j
+    ):
+        return None
+    return tuple(v for v in leads if v is not None)
+
+
+def _reduction_ring(
+    e: sp.Expr, constraints: Sequence[sp.Expr], first: Sequence[sp.Symbol] = ()
+) -> tuple[PolyElement, list[PolyElement] | None] | None:
+    """(e, the constraints) in one ring QQ[first, leads, rest] (lex), the constraints None unless they are monic
+    squares in disjoint variables (or not polynomials over QQ); None if e is not a polynomial over QQ."""
+    cons = tuple(sp.expand(c) for c in constraints)
+    leads = _disjoint_leads(cons) if cons else ()
+    head = list(first) + [v for v in (leads or ()) if v not in first]
+    rest = (e.free_symbols | set().union(*(c.free_symbols for c in cons))) - set(head)
+    gens = head + sorted(rest, key=str)
+    p = _ring_element(e, gens)
+    if p is None:
+        return None
+    if leads is None:
+        return p, None
+    divisors = [_ring_element(c, gens) for c in cons]
+    if any(d is None for d in divisors):
+        return p, None
+    return p, [d for d in divisors if d is not None]
+
+
+def _zero_poly_or_none(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | None:
+    """Fast exact zero test for polynomial residuals (modulo constraints that are monic squares in disjoint
+    variables); None when e is not a polynomial over QQ, or the constraints are not of that kind."""
+    if not constraints:
+        p = _ring_element(e, _symbols(e))
+        return None if p is None else not p
+    both = _reduction_ring(e, constraints)
+    if both is None:
+        return None
+    p, divisors = both
+    if not p:
+        return True
+    if divisors is None:
+        return None
+    return not p.rem(divisors)
+
+
+def _zero_rational(e: sp.Expr) -> bool:
+    """True if e, a rational function over QQ in its symbols, is 0 (sparse fraction-field arithmetic);
+    False when it is not 0 or not such a rational function."""
+    if not e.is_commutative or e.has(sp.Float):
+        return False
+    gens = tuple(_symbols(e))
+    if not gens:
+        return False
+    try:
+        return not sp.polys.fields.field(gens, sp.QQ, lex)[0].from_expr(e)
+    except (ValueError, sp.polys.polyerrors.PolynomialError, sp.polys.polyerrors.CoercionFailed, ZeroDivisionError):
+        return False
+
+
+def _zero_cancel(e: sp.Expr) -> bool:
+    fast = _zero_poly_or_none(e)
+    if fast is not None:
+        return fast
+    if _zero_rational(e):
+        return True
+    return sp.cancel(sp.expand(e)) == 0
+
+
+def _dual_parts(e: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+    """(a, b) with e = a + eps b; ValueError on eps**2 terms (via the polynomial form when possible)."""
+    p = _ring_element(e, _symbols(e, (eps,)))
+    if p is None:
+        return split_dual(sp.expand(e))
+    a, b = _split_eps(p)
+    return a.as_expr(), b.as_expr()
+
+
+def _split_eps(p: PolyElement) -> tuple[PolyElement, PolyElement]:
+    """(a, b) with p = a + eps b, eps the first generator of p's ring; ValueError on an eps**2 term."""
+    if p.degree(0) > 1:
+        split_dual(p.as_expr())  # raises, naming the eps**2 term
+    ring = p.ring
+    a = ring({m: c for m, c in p.items() if m[0] == 0})
+    b = ring({(0, *m[1:]): c for m, c in p.items() if m[0] == 1})
+    return a, b
+
+
+def _zero_dual(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool | None:
+    """Both parts of e = a + eps b are 0 (modulo constraints that are monic squares in disjoint variables), by
+    sparse polynomials; None when e is not a polynomial over QQ or the constraints are not of that kind."""
+    both = _reduction_ring(e, constraints, first=(eps,))
+    if both is None:
+        return None
+    p, divisors = both
+    a, b = _split_eps(p)
+    if not a and not b:
+        return True
+    if not constraints:
+        return False
+    if divisors is None:
+        return None
+    return not a.rem(divisors) and not b.rem(divisors)
 
 
 def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr], gens: Sequence[sp.Symbol]) -> bool:
@@ -115,11 +179,8 @@ def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr], gens: Sequence[sp.S
     if not constraints:
         return False
     cons = [sp.expand(c) for c in constraints]
-    leads = [_monic_square_variable(c) for c in cons]
-    disjoint = all(v is not None for v in leads) and all(
-        leads[i] not in cons[j].free_symbols for i in range(len(cons)) for j in range(len(cons)) if i != j
-    )
-    if disjoint:
+    leads = _disjoint_leads(tuple(cons))
+    if leads is not None:
         # each constraint is monic in its own v**2 and no other constraint mentions v: the leading
         # monomials are coprime, so the constraints are a Groebner basis and successive division decides.
         for c, v in zip(cons, leads):

@@ -46,6 +46,7 @@ from derivations.core.decide import (
     _half_angle,
     _sin_cos_reduce,
     _zero_cancel,
+    _zero_dual,
     _zero_poly_or_none,
     _zero_reduce,
     is_provably_zero,
@@ -180,6 +181,9 @@ def _decide_trig_expand(e: sp.Expr, p: Parameters) -> bool:
 
 
 def _decide_dual(e: sp.Expr, p: Parameters) -> bool:
+    fast = _zero_dual(e, p.constraints)
+    if fast is not None:
+        return fast
     a, b = _dual_parts(e)
     if p.constraints:
         return _zero_reduce(a, p.constraints, []) and _zero_reduce(b, p.constraints, [])

@@ -31,6 +31,9 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import sympy as sp
+from sympy.polys.rings import PolyElement
+
+from derivations.core.decide import _ring, _ring_element, _symbols, _zero_rational
 
 __all__ = [
     "Fact",
@@ -349,14 +352,19 @@ def certify(
     return cert
 
 
-def _poly(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> sp.Poly | None:
-    """e as a polynomial over QQ (``first`` leading the generators), or None."""
-    gens = list(first) + sorted(e.free_symbols - set(first), key=str)
-    try:
-        p = sp.Poly(e, *(gens or [sp.Dummy("x")]))
-    except sp.PolynomialError:
-        return None
-    return p if (p.domain.is_QQ or p.domain.is_ZZ) else None
+def _poly(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> PolyElement | None:
+    """e as a sparse polynomial over QQ (lex, ``first`` leading the generators, then the others by name), or None."""
+    return _ring_element(e, _symbols(e, first))
+
+
+def _is_zero(z: sp.Expr) -> bool:
+    """z is 0 as a rational function (sparse polynomial or fraction arithmetic; together() otherwise)."""
+    p = _poly(z)
+    if p is not None:
+        return not p
+    if _zero_rational(z):
+        return True
+    return _numerator(z)[0] == 0
 
 
 def _has_denominator(e: sp.Expr) -> bool:
@@ -409,13 +417,12 @@ def _entry(
         p = _poly(num, [small])
         if p is None:
             raise UncertifiableError(f"entry {where}: the numerator is not a polynomial in {small}")
-        terms = p.as_dict()
+        terms = dict(p)
         if any(m[0] >= 2 for m in terms):
-            gens = p.gens
-            high = sp.Poly.from_dict({(m[0] - 2, *m[1:]): c for m, c in terms.items() if m[0] >= 2}, *gens)
+            high = p.ring({(m[0] - 2, *m[1:]): c for m, c in terms.items() if m[0] >= 2})
             low = {m: c for m, c in terms.items() if m[0] < 2}
             witness = high.as_expr() / den
-            num = sp.Poly.from_dict(low, *gens).as_expr() if low else sp.Integer(0)
+            num = p.ring(low).as_expr() if low else sp.Integer(0)
     e = num / den
     # substitutions (atom = value): cofactor (e - e|value) / (atom - value)
     for i, f in enumerate(substitutions):
@@ -436,16 +443,23 @@ def _entry(
     rest = _poly(num, [leads[used[0]]])
     if rest is None:
         raise UncertifiableError(f"entry {where}: numerator is not a polynomial")
-    gens = list(dict.fromkeys([*rest.gens, *sorted(set().union(*(polys[j].free_symbols for j in used)), key=str)]))
+    gens = list(
+        dict.fromkeys([*rest.ring.symbols, *sorted(set().union(*(polys[j].free_symbols for j in used)), key=str)])
+    )
     for j in used:
         v = leads[j]
-        order = [v] + [g for g in gens if g != v]
-        rest = rest.reorder(*order) if set(rest.gens) == set(order) else sp.Poly(rest.as_expr(), *order)
-        q, rest = rest.div(sp.Poly(polys[j], *order))
+        order = tuple([v] + [g for g in gens if g != v])
+        # lex order with v first: the leading monomial of the fact is v**2, so the quotient and the remainder
+        # (of v-degree < 2) are those of the division in v
+        rest = rest.set_ring(_ring(order))
+        fact = _ring_element(polys[j], order)
+        if fact is None:
+            raise UncertifiableError(f"entry {where}: the fact {polys[j]} is not a polynomial over QQ")
+        q, rest = rest.div(fact)
         cof[len(substitutions) + j] = q.as_expr() / den
-        if rest.is_zero:
+        if not rest:
             break
-    if not rest.is_zero:
+    if rest:
         raise UncertifiableError(f"entry {where}: remainder {rest.as_expr()} modulo the facts is not zero")
     return witness, cof
 
@@ -472,8 +486,7 @@ def check(cert: Certificate) -> bool:
         for c, f in zip(e.cofactors, cert.facts):
             if c != 0:
                 z -= c * f.residual
-        num, _ = _numerator(z)
-        if num != 0:
+        if not _is_zero(z):
             return False
     return True
 
