@@ -29,7 +29,7 @@ __all__ = ["is_provably_zero"]
 
 @lru_cache(maxsize=256)
 def _ring(gens: tuple[sp.Symbol, ...]) -> PolyRing:
-    """QQ[gens] with the lex order, gens in the order given (sparse polynomials: arithmetic without expression trees)."""
+    """QQ[gens], lex order, gens in the order given: sparse polynomials, arithmetic without expression trees."""
     return PolyRing(gens or (sp.Dummy("x"),), sp.QQ, lex)
 
 
