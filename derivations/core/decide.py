@@ -34,14 +34,18 @@ def _ring(gens: tuple[sp.Symbol, ...]) -> PolyRing:
 
 
 def _ring_element(e: sp.Expr, gens: Sequence[sp.Symbol]) -> PolyElement | None:
-    """e as an element of QQ[gens] (sums and products multiplied out in the ring, not by ``expand``), or None
-    if it is not a polynomial over QQ in them (a float would be read as a rational: refused)."""
-    if not e.is_commutative or e.has(sp.Float):
+    """e as an element of QQ[gens] (gens including e's symbols; sums and products multiplied out in the ring,
+    not by ``expand``), or None if it is not a polynomial over QQ (a float is not read as a rational)."""
+    p = _parsed(e)
+    return None if p is None else p.set_ring(_ring(tuple(gens)))
+
+
+@lru_cache(maxsize=4096)
+def _parsed(e: sp.Expr) -> PolyElement | None:
+    # cached: a proof's decision and its certificate's check read the same entries
+    if not e.is_commutative or _kind(e) != "polynomial":
         return None
-    try:
-        return _ring(tuple(gens)).from_expr(e)
-    except (ValueError, sp.polys.polyerrors.CoercionFailed):
-        return None
+    return _ring(tuple(_symbols(e))).from_expr(e)
 
 
 def _symbols(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> list[sp.Symbol]:
@@ -109,18 +113,110 @@ def _zero_poly_or_none(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool 
     return not p.rem(divisors)
 
 
+@lru_cache(maxsize=4096)
+def _kind(e: sp.Expr) -> str | None:
+    """``"polynomial"`` if e is built from symbols and rationals by +, * and powers with exponents >= 0,
+    ``"rational"`` if negative integer exponents occur too, None otherwise (floats, roots, functions)."""
+    seen: set[sp.Basic] = set()
+    todo = [e]
+    kind = "polynomial"
+    while todo:
+        x = todo.pop()
+        if x.is_Symbol or x.is_Rational or x in seen:
+            continue
+        seen.add(x)
+        if x.is_Add or x.is_Mul:
+            todo.extend(x.args)
+        elif x.is_Pow and x.exp.is_Integer:
+            if x.exp < 0:
+                kind = "rational"
+            todo.append(x.base)
+        else:
+            return None
+    return kind
+
+
+def _fraction(e: sp.Expr, ring: PolyRing) -> tuple[PolyElement, PolyElement]:
+    """(N, D) in ``ring`` with e = N / D, D != 0, for a rational function e (:func:`_kind`) in the ring's
+    symbols: numerators and denominators multiplied out without gcds (a zero test needs N alone).
+    ZeroDivisionError when e divides by 0."""
+    gen = dict(zip(ring.symbols, ring.gens))
+    memo: dict[sp.Basic, tuple[PolyElement, PolyElement]] = {}
+
+    def go(x: sp.Basic) -> tuple[PolyElement, PolyElement]:
+        hit = memo.get(x)
+        if hit is not None:
+            return hit
+        if x.is_Symbol:
+            out = (gen[x], ring.one)
+        elif x.is_Rational:
+            out = (ring.ground_new(ring.domain.from_sympy(x)), ring.one)
+        elif x.is_Add:
+            n, d = go(x.args[0])
+            for a in x.args[1:]:
+                na, da = go(a)
+                n, d = (n + na, d) if da == d else (n * da + na * d, d * da)
+        elif x.is_Mul:
+            n, d = ring.one, ring.one
+            for a in x.args:
+                na, da = go(a)
+                n, d = n * na, d * da
+        else:  # an integer power (checked by _kind)
+            n, d = go(x.base)
+            k = int(x.exp)
+            if k < 0:
+                if not n:
+                    raise ZeroDivisionError(f"{x} divides by 0")
+                n, d, k = d, n, -k
+            out = (n**k, d**k)
+            memo[x] = out
+            return out
+        out = (n, d) if x.is_Add or x.is_Mul else out
+        memo[x] = out
+        return out
+
+    return go(e)
+
+
+def _square_roots_abstracted(e: sp.Expr) -> tuple[sp.Expr, list[tuple[sp.Symbol, sp.Expr]]] | None:
+    """e with each B**(k/2) written s**k, s a new symbol standing for sqrt(B), and the pairs (s, B); None
+    unless each B is a polynomial over QQ and the rest of e a rational function."""
+    roots = [x for x in e.atoms(sp.Pow) if x.exp.is_Rational and x.exp.q == 2]
+    bases = sorted({x.base for x in roots}, key=sp.default_sort_key)
+    if any(_kind(b) != "polynomial" for b in bases):
+        return None
+    pairs = [(sp.Dummy(f"s{k}"), b) for k, b in enumerate(bases)]
+    sym = {b: s_ for s_, b in pairs}
+    out = e.xreplace({x: sym[x.base] ** int(2 * x.exp) for x in roots})
+    return (out, pairs) if _kind(out) is not None else None
+
+
+@lru_cache(maxsize=4096)
 def _zero_rational(e: sp.Expr) -> bool:
-    """True if e, a rational function over QQ in its symbols, is 0 (sparse fraction-field arithmetic);
-    False when it is not 0 or not such a rational function."""
-    if not e.is_commutative or e.has(sp.Float):
+    """True if e is 0 as a rational function over QQ in its symbols and square roots of polynomials (each
+    sqrt(B) a symbol s, the numerator reduced by s**2 = B: sound, s**2 - B vanishes at s = sqrt(B)); False
+    when it is not 0, or not such a function (the caller then decides by ``cancel``)."""
+    if not e.is_commutative:
         return False
-    gens = tuple(_symbols(e))
-    if not gens:
-        return False
+    pairs: list[tuple[sp.Symbol, sp.Expr]] = []
+    if _kind(e) is None:
+        abstracted = _square_roots_abstracted(e)
+        if abstracted is None:
+            return False
+        e, pairs = abstracted
+    roots = [s_ for s_, _ in pairs]
+    ring = _ring(tuple(_symbols(e, roots)))
     try:
-        return not sp.polys.fields.field(gens, sp.QQ, lex)[0].from_expr(e)
-    except (ValueError, sp.polys.polyerrors.PolynomialError, sp.polys.polyerrors.CoercionFailed, ZeroDivisionError):
+        num, _den = _fraction(e, ring)
+    except ZeroDivisionError:
         return False
+    if not num:
+        return True
+    if not pairs:
+        return False
+    # the roots first in the lex order: the leading monomials s_k**2 are coprime, so a Groebner basis
+    facts = [ring.from_expr(s_**2 - b) for s_, b in pairs]
+    return not num.rem(facts)
 
 
 def _zero_cancel(e: sp.Expr) -> bool:

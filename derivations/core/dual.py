@@ -411,10 +411,51 @@ def dual_product(*factors: sp.MatrixBase) -> ImmutableMatrix:
 @lru_cache(maxsize=256)
 def _dual_product(factors: tuple[ImmutableMatrix, ...]) -> ImmutableMatrix:
     # cached: a claim's derivation and its reading of the printed form multiply the same factors
+    sparse = _dual_product_sparse(factors)
+    if sparse is not None:
+        return sparse
     acc = DualMatrix.from_matrix(factors[0])
     for f in factors[1:]:
         acc = acc @ DualMatrix.from_matrix(f)
     return acc.applyfunc(sp.expand).to_matrix()
+
+
+def _dual_product_sparse(factors: tuple[ImmutableMatrix, ...]) -> ImmutableMatrix | None:
+    """The dual product by sparse polynomials over QQ (each entry the pair (a, b) of a + eps b, multiplied as
+    (a + eps b)(c + eps d) = ac + eps (ad + bc)); the same entries as expanding the sympy product, and None
+    when an entry is not a polynomial over QQ of degree <= 1 in eps (then the sympy product decides)."""
+    from .decide import _kind, _ring  # function level: decide imports this module
+
+    entries = [e for f in factors for e in f]
+    if any(not e.is_commutative or _kind(e) != "polynomial" for e in entries):
+        return None
+    ring = _ring((eps, *sorted(set().union(*(e.free_symbols for e in entries)) - {eps}, key=str)))
+    mats = []
+    for f in factors:
+        pairs = []
+        for e in f:
+            q = ring.from_expr(e)
+            if q.degree(0) > 1:
+                return None
+            a = ring({m: c for m, c in q.items() if m[0] == 0})
+            b = ring({(0, *m[1:]): c for m, c in q.items() if m[0] == 1})
+            pairs.append((a, b))
+        mats.append((f.shape, pairs))
+    (rows, inner), acc = mats[0]
+    for (r2, cols), right in mats[1:]:
+        if r2 != inner:
+            return None  # the sympy product names the shape error
+        out = []
+        for i in range(rows):
+            for j in range(cols):
+                a, b = ring.zero, ring.zero
+                for k in range(inner):
+                    (x0, x1), (y0, y1) = acc[i * inner + k], right[k * cols + j]
+                    a += x0 * y0
+                    b += x0 * y1 + x1 * y0
+                out.append((a, b))
+        acc, inner = out, cols
+    return ImmutableMatrix(rows, inner, [a.as_expr() if not b else a.as_expr() + eps * b.as_expr() for a, b in acc])
 
 
 __all__ += ["dual_product", "dsin", "dcos", "dsqrt", "datan2", "dacos"]
