@@ -3,7 +3,11 @@
 Usage: python benchmarks/bench_proofs.py
 
 Prints (figures, not assertions; no timed tests anywhere):
-- the wall time of verify_all() in a fresh process (imports included) and of the full build (LaTeX + PDF);
+- the wall time of verify_all() in a fresh process (imports included), best of 3, in one process
+  (``verify_all(jobs=1)``) and with the default worker pool (2 on Linux), each beside the fresh-process time of
+  ``python -c "import sympy"`` measured in the same run (the ratio says how many sympy start-ups a run costs),
+  with the load average (figures on a loaded machine are not comparable);
+- the wall time of the full build (LaTeX + PDF);
 - the ten slowest claims;
 - for a few identities of the paper, the time of derivations.proof.prove_equal (the method each claim
   records) side by side with the peer approach sympy.simplify(lhs - rhs) == 0, and their ratio.
@@ -11,6 +15,7 @@ Prints (figures, not assertions; no timed tests anywhere):
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 import tempfile
@@ -20,22 +25,36 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def fresh(code: str) -> float:
-    start = time.perf_counter()
-    subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True, capture_output=True)
-    return time.perf_counter() - start
+def fresh(code: str, repeat: int = 1) -> float:
+    """The best wall time of ``python -c code`` in a fresh process, over ``repeat`` runs."""
+    best = float("inf")
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    for _ in range(repeat):
+        start = time.perf_counter()
+        subprocess.run([sys.executable, "-c", code], cwd=ROOT, check=True, capture_output=True, env=env)
+        best = min(best, time.perf_counter() - start)
+    return best
 
 
 def main() -> None:
     import sympy as sp
 
-    t_verify = fresh("from derivations import verify_all; verify_all()")
+    load = os.getloadavg()[0] if hasattr(os, "getloadavg") else float("nan")
+    t_sympy = fresh("import sympy", 3)
+    t_jobs1 = fresh("from derivations import verify_all; verify_all(jobs=1)", 3)
+    t_verify = fresh("from derivations import verify_all; verify_all()", 3)
+    from derivations.claims import default_jobs, registry
+
+    workers = f"verify_all() ({default_jobs(len(registry()))} workers)"
+    print(f"load average (1 min) before the runs: {load:.2f} on {os.cpu_count()} cores; best of 3, fresh processes")
+    print(f"python -c 'import sympy'        : {t_sympy:6.2f} s")
+    print(f"verify_all(jobs=1)              : {t_jobs1:6.2f} s  ({t_jobs1 / t_sympy:5.1f}x import sympy)")
+    print(f"{workers:<32}: {t_verify:6.2f} s  ({t_verify / t_sympy:5.1f}x import sympy)")
     with tempfile.TemporaryDirectory() as tmp:
         start = time.perf_counter()
         subprocess.run([sys.executable, "build_paper_tables.py", "--quiet", "--out", tmp], cwd=ROOT, check=True)
         t_build = time.perf_counter() - start
         pdf = (Path(tmp) / "paper_tables.pdf").is_file()
-    print(f"verify_all() in a fresh process : {t_verify:6.2f} s")
     print(f"build_paper_tables.py (all)     : {t_build:6.2f} s  (PDF compiled: {pdf})")
 
     from derivations.claims import summary, verify_all
