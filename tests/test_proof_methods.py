@@ -138,3 +138,50 @@ def test_subs_applies_to_both_parts() -> None:
     assert d.subs(x, 2) == Dual(2 + y, 2 * y)
     assert d.subs({x: 1, y: 3}) == Dual(4, 3)
     assert isinstance(d.subs(x, 0), Dual)
+
+
+# --- the sparse zero tests behind the methods (exact, and they can fail) -----------------------------
+
+
+def test_polynomial_zero_test_modulo_disjoint_monic_squares() -> None:
+    from derivations.core.decide import _zero_poly_or_none
+
+    c, s = sp.symbols("c s")
+    cons = [UNIT, c**2 + s**2 - 1]
+    assert _zero_poly_or_none(x**3 + x * y**2 - x, cons) is True
+    assert _zero_poly_or_none((c**2 + s**2) * (x**2 + y**2) - 1, cons) is True
+    assert _zero_poly_or_none(x**3, cons) is False
+    assert _zero_poly_or_none(x * y - y * x, ()) is True
+    assert _zero_poly_or_none(x - y, ()) is False
+    # not that kind: constraints sharing their variable, a float, a root
+    assert _zero_poly_or_none(x**2 - 1, [x**2 - y, y**2 + x - 1]) is None
+    assert _zero_poly_or_none(sp.Float(0.5) * x + y) is None
+    assert _zero_poly_or_none(sp.sqrt(2) * x) is None
+
+
+def test_rational_zero_test_with_square_roots() -> None:
+    from derivations.core.decide import _zero_rational
+
+    b = x**2 + 1
+    r = 1 / sp.sqrt(b)
+    # written unexpanded, so that only s**2 = x**2 + 1 makes it vanish
+    assert _zero_rational((x * r + y * r) * (x * r) - (x + y) * x / b)
+    assert _zero_rational(sp.sqrt(b) ** 3 - b * sp.sqrt(b))
+    assert _zero_rational(x / (x + 1) + 1 / (x + 1) - 1)
+    assert not _zero_rational(sp.sqrt(b) - x - 1)
+    assert not _zero_rational(sp.sqrt(x**2) - x)  # false for x < 0: not proved
+    assert not _zero_rational(x / (x + 1) - 1)
+    assert not _zero_rational(sp.sin(x) ** 2 + sp.cos(x) ** 2 - 1)  # not a rational function: cancel decides
+
+
+def test_sparse_dual_product_is_the_expanded_sympy_product() -> None:
+    from derivations.core.dual import DualMatrix, _dual_product_sparse
+
+    a = sp.ImmutableMatrix([[1 + eps * x, y, 0], [eps, x**2, sp.Rational(1, 2)], [x * y, 1, eps * y]])
+    b = sp.ImmutableMatrix([[x, eps * y, 1], [sp.Rational(1, 3), 1, x - y], [0, eps, y**2]])
+    sparse = _dual_product_sparse((a, b, a))
+    acc = DualMatrix.from_matrix(a) @ DualMatrix.from_matrix(b) @ DualMatrix.from_matrix(a)
+    want = acc.applyfunc(sp.expand).to_matrix()
+    assert sparse is not None
+    assert [sp.srepr(e) for e in sparse] == [sp.srepr(e) for e in want]
+    assert _dual_product_sparse((sp.ImmutableMatrix([[sp.cos(x)]]), a[:1, :1])) is None
