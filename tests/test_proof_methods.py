@@ -169,6 +169,8 @@ def test_rational_zero_test_with_square_roots() -> None:
     assert _zero_rational(sp.sqrt(b) ** 3 - b * sp.sqrt(b))
     assert _zero_rational(x / (x + 1) + 1 / (x + 1) - 1)
     assert not _zero_rational(sp.sqrt(b) - x - 1)
+    assert not _zero_rational(sp.sqrt(b) - y)  # the root of a polynomial in a symbol found nowhere else
+    assert _zero_rational(sp.sqrt(b) ** 2 * y - (x**2 + 1) * y)
     assert not _zero_rational(sp.sqrt(x**2) - x)  # false for x < 0: not proved
     assert not _zero_rational(x / (x + 1) - 1)
     assert not _zero_rational(sp.sin(x) ** 2 + sp.cos(x) ** 2 - 1)  # not a rational function: cancel decides

@@ -205,7 +205,8 @@ def _zero_rational(e: sp.Expr) -> bool:
             return False
         e, pairs = abstracted
     roots = [s_ for s_, _ in pairs]
-    ring = _ring(tuple(_symbols(e, roots)))
+    others = e.free_symbols.union(*(b.free_symbols for _, b in pairs)) - set(roots)
+    ring = _ring((*roots, *sorted(others, key=str)))
     try:
         num, _den = _fraction(e, ring)
     except ZeroDivisionError:
