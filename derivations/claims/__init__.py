@@ -30,16 +30,15 @@ data, tables) changes a status and fails CI.
 from __future__ import annotations
 
 import importlib
-import multiprocessing
 import os
 import pkgutil
-import sys
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
+from derivations.core._parallel import default_jobs, fork_map
 from derivations.core.cayley_steps import equal_up_to_sign
 from derivations.paper import Item, Manuscript, UnreadError, read_manuscript, shipped
 from derivations.paper.forms import PrintedForms
@@ -479,35 +478,6 @@ def verify(label: str, paper: str | os.PathLike[str] | Manuscript | None = None)
     return [run_claim(c, m) for c in select([label])]
 
 
-_WORKER_MANUSCRIPT: Manuscript | None = None
-
-
-def _run_by_id(claim_id: str) -> Record:
-    return run_claim(_REGISTRY[claim_id], _WORKER_MANUSCRIPT)
-
-
-def default_jobs(n_claims: int) -> int:
-    """Worker processes for verify_all: $DERIVATIONS_JOBS, else up to 2 on Linux (fork), 1 for few claims."""
-    env = os.environ.get("DERIVATIONS_JOBS")
-    if env:
-        try:
-            jobs = int(env)
-        except ValueError:
-            raise ValueError(f"DERIVATIONS_JOBS must be an integer, got {env!r}") from None
-        return max(1, jobs)
-    if sys.platform != "linux" or n_claims < 20:
-        return 1
-    return max(1, min(2, os.cpu_count() or 1))
-
-
-def _worker_init() -> None:
-    """Pool workers leave Ctrl-C to the parent (which terminates them) and die on SIGTERM."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
-
-
 def verify_all(
     labels: str | Iterable[str] | None = None,
     progress: Callable[[Record], None] | None = None,
@@ -525,31 +495,14 @@ def verify_all(
     >>> sorted({r.status for r in verify_all("(23)")})  # (23) and its K_1..K_4, E_i R
     ['verified']
     """
-    global _WORKER_MANUSCRIPT
     claims = select(labels)
     m = manuscript_of(paper)
     jobs = default_jobs(len(claims)) if jobs is None else max(1, int(jobs))
     out: list[Record] = []
-    if jobs == 1:
-        for c in claims:
-            rec = run_claim(c, m)
-            if progress is not None:
-                progress(rec)
-            out.append(rec)
-        return out
-    _WORKER_MANUSCRIPT = m  # inherited by the forked workers
-    pool = multiprocessing.get_context("fork").Pool(jobs, initializer=_worker_init)
-    try:
-        for rec in pool.imap(_run_by_id, [c.id for c in claims], chunksize=1):
-            if progress is not None:
-                progress(rec)
-            out.append(rec)
-    except BaseException:
-        pool.terminate()  # SIGTERM to every worker, now: no waiting for the claims they hold
-        pool.join()
-        raise
-    pool.close()
-    pool.join()
+    for rec in fork_map(lambda cid: run_claim(_REGISTRY[cid], m), [c.id for c in claims], jobs=jobs):
+        if progress is not None:
+            progress(rec)
+        out.append(rec)
     return out
 
 
