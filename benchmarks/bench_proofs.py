@@ -67,7 +67,7 @@ def main() -> None:
         print(f"  {r.seconds * 1000:8.1f} ms  {r.label:>14}  {r.id}  [{r.method}]")
 
     from derivations.core.algebra import left_isoclinic, right_isoclinic
-    from derivations.core.motions import rotation3_from_unit_quaternion
+    from derivations.core.motions import homogeneous_from_unit_quaternion
     from derivations.proof import prove_equal
 
     l = sp.symbols("a0:4", real=True)
@@ -85,7 +85,7 @@ def main() -> None:
         (
             "(29) quaternion -> matrix, |p| = 1",
             left_isoclinic(p) * right_isoclinic(p),
-            rotation3_from_unit_quaternion(p),
+            homogeneous_from_unit_quaternion(p),
             dict(method="reduce", constraints=[unit]),
         ),
         (

@@ -22,7 +22,11 @@ _compat.install()
 #: Public name -> the module that defines it.  Imported on first use (PEP 562), so that ``import
 #: derivations.numeric`` pays no sympy: the numeric kernels are generated code over numpy.
 _EXPORTS = {
-    "A": "core.algebra",
+    "A_": "core.algebra",
+    "B_": "core.algebra",
+    "D_": "core.algebra",
+    "E_": "core.algebra",
+    "A": "core.algebra",  # deprecated (numbered from 0): A_ is numbered as in the paper
     "B": "core.algebra",
     "D": "core.algebra",
     "E": "core.algebra",
@@ -60,10 +64,10 @@ def __dir__() -> list[str]:
 __version__ = "0.1.0"
 
 __all__ = [
-    "A",
-    "B",
-    "D",
-    "E",
+    "A_",
+    "B_",
+    "D_",
+    "E_",
     "I4",
     "CayleyFactors",
     "Dual",

@@ -33,7 +33,7 @@ import sympy as sp
 from derivations import cli as build
 from derivations.claims import STATUSES, Record, select, summary, verify
 from derivations.cli import main
-from derivations.core.algebra import A, B, left_coefficients, left_isoclinic, quaternion_product, right_coefficients
+from derivations.core.algebra import A_, B_, left_coefficients, left_isoclinic, quaternion_product, right_coefficients
 from derivations.core.algebra import right_isoclinic as right_iso
 from derivations.core.cayley import cayley_factor
 from derivations.core.dual import Dual, DualMatrix, dacos, datan2, dsqrt, dual_product, eps, split_dual, truncate
@@ -138,14 +138,14 @@ CASES: list[Case] = [
     Case(
         "left-coeffs-of-B1",
         "`left_coefficients(B1)` (not in the span of I, A_i)",
-        lambda: left_coefficients(B[0]),
+        lambda: left_coefficients(B_[1]),
         ValueError,
         r"not a combination of I, A1, A2, A3 \(not left-isoclinic\)",
     ),
     Case(
         "right-coeffs-of-A1",
         "`right_coefficients(A1)`",
-        lambda: right_coefficients(A[0]),
+        lambda: right_coefficients(A_[1]),
         ValueError,
         r"not a combination of I, B1, B2, B3 \(not right-isoclinic\)",
     ),

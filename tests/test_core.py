@@ -8,11 +8,11 @@ import sympy as sp
 from sympy.algebras.quaternion import Quaternion
 
 from derivations import (
+    A_,
+    B_,
+    D_,
+    E_,
     I4,
-    A,
-    B,
-    D,
-    E,
     cayley_factor,
     eps,
     homogeneous_from_rotation4d,
@@ -34,7 +34,7 @@ from derivations.core.dual import Dual, DualMatrix, dacos, datan2, dcos, dsin, d
 from derivations.core.motions import (
     half_angle,
     homogeneous,
-    rotation3_from_unit_quaternion,
+    homogeneous_from_unit_quaternion,
     rotation_about_axis,
     rotation_x,
     rotation_y,
@@ -53,32 +53,32 @@ M46 = sp.Matrix([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])
 
 def test_bases_are_read_off_the_isoclinic_matrices():
     l = sp.symbols("x0:4")
-    assert left_isoclinic(l) == l[0] * I4 + sum((c * a for c, a in zip(l[1:], A)), sp.zeros(4))
-    assert right_isoclinic(l) == l[0] * I4 + sum((c * b for c, b in zip(l[1:], B)), sp.zeros(4))
+    assert left_isoclinic(l) == l[0] * I4 + sum((c * a for c, a in zip(l[1:], A_)), sp.zeros(4))
+    assert right_isoclinic(l) == l[0] * I4 + sum((c * b for c, b in zip(l[1:], B_)), sp.zeros(4))
 
 
 def test_quaternion_relations_and_commutation():
-    for units in (A, B):
+    for units in (A_, B_):
         for u in units:
             assert u * u == -I4
         assert units[0] * units[1] * units[2] == -I4
-    for a in A:
-        for b in B:
+    for a in A_:
+        for b in B_:
             assert a * b == b * a
 
 
 def test_d_and_e_units_from_their_definitions():
-    assert D[0] == sp.diag(-1, 1, 1, -1)
-    assert D[1] == sp.diag(-1, 1, -1, 1)  # -A2 B2^-1 (the paper prints its negative)
-    assert D[2] == sp.diag(1, 1, -1, -1)
-    assert [list(sp.Matrix(e).diagonal()) for e in E] == [[0, 0, 0, 1], [0, 0, 1, 0], [0, 1, 0, 0], [1, 0, 0, 0]]
+    assert D_[1] == sp.diag(-1, 1, 1, -1)
+    assert D_[2] == sp.diag(-1, 1, -1, 1)  # -A2 B2^-1 (the paper prints its negative)
+    assert D_[3] == sp.diag(1, 1, -1, -1)
+    assert [list(sp.Matrix(e).diagonal()) for e in E_] == [[0, 0, 0, 1], [0, 0, 1, 0], [0, 1, 0, 0], [1, 0, 0, 0]]
 
 
 def test_coefficients_round_trip_and_refuse_other_spans():
     assert left_coefficients(left_isoclinic((1, 2, 3, 4))) == (1, 2, 3, 4)
     assert right_coefficients(right_isoclinic((1, 2, 3, 4))) == (1, 2, 3, 4)
     with pytest.raises(ValueError, match="not left-isoclinic"):
-        left_coefficients(B[0])
+        left_coefficients(B_[1])
     with pytest.raises(ValueError, match="4 coefficients"):
         left_isoclinic((1, 2, 3))
 
@@ -99,7 +99,7 @@ def test_commutative_product_is_sympy_rotation_matrix():
         ours = (left_isoclinic(p) * right_isoclinic(p))[:3, :3]
         theirs = Quaternion(*p).to_rotation_matrix()
         assert (ours - theirs).applyfunc(sp.simplify) == sp.zeros(3)
-        assert rotation3_from_unit_quaternion(p)[:3, :3] == ours
+        assert homogeneous_from_unit_quaternion(p)[:3, :3] == ours
 
 
 # ----------------------------------------------------------------------------- dual numbers
@@ -254,8 +254,8 @@ def test_bad_pivots_are_refused():
 
 
 def test_f_homomorphism_and_inverse_on_exact_motions():
-    m1 = translation((1, 2, 3)) * rotation3_from_unit_quaternion((R(1, 2),) * 4)
-    m2 = translation((-2, 0, 5)) * rotation3_from_unit_quaternion((R(2, 7), R(3, 7), R(6, 7), 0))
+    m1 = translation((1, 2, 3)) * homogeneous_from_unit_quaternion((R(1, 2),) * 4)
+    m2 = translation((-2, 0, 5)) * homogeneous_from_unit_quaternion((R(2, 7), R(3, 7), R(6, 7), 0))
     assert rotation4d_from_homogeneous(m1 * m2) == truncate(
         rotation4d_from_homogeneous(m1) * rotation4d_from_homogeneous(m2)
     )

@@ -16,7 +16,7 @@ from derivations.core.dual_quaternion import DualQuaternion, sclerp
 from derivations.core.motions import (
     general_screw,
     homogeneous,
-    rotation3_from_unit_quaternion,
+    homogeneous_from_unit_quaternion,
     rotation4d_from_homogeneous,
     rotation_x,
     translation,
@@ -32,8 +32,8 @@ MOTIONS = [
     HALF_TURN_X,
     sp.eye(4),
     translation((5, -1, 2)),
-    homogeneous(rotation3_from_unit_quaternion([sp.Rational(x, 5) for x in (1, 2, 4, 2)])[:3, :3], (1, 0, -2)),
-    homogeneous(rotation3_from_unit_quaternion([sp.Rational(x, 7) for x in (2, 3, 6, 0)])[:3, :3], (0, 3, 1)),
+    homogeneous(homogeneous_from_unit_quaternion([sp.Rational(x, 5) for x in (1, 2, 4, 2)])[:3, :3], (1, 0, -2)),
+    homogeneous(homogeneous_from_unit_quaternion([sp.Rational(x, 7) for x in (2, 3, 6, 0)])[:3, :3], (0, 3, 1)),
 ]
 
 q = sp.symbols("q0:4", real=True)
@@ -48,7 +48,7 @@ def generic() -> DualQuaternion:
 
 
 def generic_matrix() -> sp.Matrix:
-    return homogeneous(rotation3_from_unit_quaternion(q)[:3, :3], tv)
+    return homogeneous(homogeneous_from_unit_quaternion(q)[:3, :3], tv)
 
 
 # ---------------------------------------------------------------- the algebra
@@ -88,7 +88,7 @@ def test_product_generic_agrees_with_matrices() -> None:
     q2 = sp.symbols("s0:4", real=True)
     t2 = sp.symbols("u0:3", real=True)
     r1, r2 = generic(), DualQuaternion.from_pq(t2, q2)
-    m1, m2 = generic_matrix(), homogeneous(rotation3_from_unit_quaternion(q2)[:3, :3], t2)
+    m1, m2 = generic_matrix(), homogeneous(homogeneous_from_unit_quaternion(q2)[:3, :3], t2)
     lhs = (r1 * r2).to_homogeneous(check=False)
     cons = [UNIT_Q, sum(x**2 for x in q2) - 1]
     assert prove_equal(lhs, m1 * m2, "reduce", constraints=cons)

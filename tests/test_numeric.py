@@ -19,7 +19,7 @@ from derivations.core.algebra import left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor, cayley_w
 from derivations.core.cayley_steps import DEFAULT_FLOAT_TOL, sign_distance
 from derivations.core.dual import DualMatrix, split_dual, truncate
-from derivations.core.motions import homogeneous, rotation3_from_unit_quaternion, rotation4d_from_homogeneous
+from derivations.core.motions import homogeneous, homogeneous_from_unit_quaternion, rotation4d_from_homogeneous
 from derivations.numeric import (
     cayley_factors_from_rotation4d,
     dual_quaternion_from_homogeneous,
@@ -68,7 +68,7 @@ PAPER_R = np.array([0.5, 0.5, 0.5, 0.5, -2.0, -1.5, 0.0, 3.5])  # (49): 1/2 - 2 
 
 def exact_transform(p: tuple[int, ...], t: tuple[object, ...]) -> sp.ImmutableMatrix:
     n = sp.sqrt(sum(x * x for x in p))
-    rot = rotation3_from_unit_quaternion([sp.Integer(x) / n for x in p])[:3, :3]
+    rot = homogeneous_from_unit_quaternion([sp.Integer(x) / n for x in p])[:3, :3]
     return homogeneous(rot, t)
 
 

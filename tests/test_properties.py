@@ -33,7 +33,7 @@ from derivations.core.algebra import quaternion_product
 from derivations.core.cayley import check_rotation4d, common_sign
 from derivations.core.cayley_steps import sign_distance
 from derivations.core.dual import Dual, DualMatrix, dcos, dsin, dsqrt, dual_product, split_dual
-from derivations.core.motions import rotation3_from_unit_quaternion, translation
+from derivations.core.motions import homogeneous_from_unit_quaternion, translation
 
 EXACT = settings(
     max_examples=40,
@@ -61,7 +61,7 @@ unit_quaternions = st.one_of(
     st.sampled_from(_UNITS).map(lambda q: tuple(sp.Integer(c) for c in q)),
 )
 vectors3 = st.tuples(rationals, rationals, rationals)
-rigid_motions = st.builds(lambda t, q: translation(t) * rotation3_from_unit_quaternion(q), vectors3, unit_quaternions)
+rigid_motions = st.builds(lambda t, q: translation(t) * homogeneous_from_unit_quaternion(q), vectors3, unit_quaternions)
 duals = st.builds(Dual, rationals, rationals)
 nonzero_duals = st.builds(Dual, nonzero_rationals, rationals)
 pivots = st.tuples(st.integers(1, 4), st.integers(1, 4))
@@ -149,7 +149,7 @@ def test_the_inverse_of_f_undoes_f(m):
 @given(vectors3, unit_quaternions)
 def test_dual_cayley_factors_of_f_are_the_dual_quaternion(t, p):
     """F(T(t) R(p)) = R^L(l) R^R(r) with r = +-(p + eps t p / 2) and l = r with the dual part negated (48)(49)."""
-    m = translation(t) * rotation3_from_unit_quaternion(p)
+    m = translation(t) * homogeneous_from_unit_quaternion(p)
     x = rotation4d_from_homogeneous(m)
     lq, rq = cayley_factor(x)
     assert truncate(left_isoclinic(lq) * right_isoclinic(rq)) == x
@@ -240,7 +240,7 @@ def test_exact_and_float_factorizations_agree(lq, rq):
 @given(vectors3, unit_quaternions)
 def test_exact_and_numeric_dual_quaternions_agree(t, p):
     numeric = pytest.importorskip("derivations.numeric")
-    m = translation(t) * rotation3_from_unit_quaternion(p)
+    m = translation(t) * homogeneous_from_unit_quaternion(p)
     _, rq = cayley_factor(rotation4d_from_homogeneous(m))
     r0, r1 = _parts(rq)
     want = np.array([float(v) for v in (*r0, *r1)])

@@ -295,20 +295,26 @@ def _algebra(src: _Source) -> Iterator[Mutant]:
     # the D_i definitions
     yield src.text_mutant(
         "algebra/D2/sign",
-        "ImmutableMatrix(-A[1] * B[1].inv())",
-        "ImmutableMatrix(A[1] * B[1].inv())",
+        "ImmutableMatrix(-A_[2] * B_[2].inv())",
+        "ImmutableMatrix(A_[2] * B_[2].inv())",
         "D2 = +A2 B2^-1 (drop the minus of the definition)",
     )
     yield src.text_mutant(
-        "algebra/D1/sign", "ImmutableMatrix(A[0] * B[0].inv())", "ImmutableMatrix(-A[0] * B[0].inv())", "D1 = -A1 B1^-1"
+        "algebra/D1/sign",
+        "ImmutableMatrix(A_[1] * B_[1].inv())",
+        "ImmutableMatrix(-A_[1] * B_[1].inv())",
+        "D1 = -A1 B1^-1",
     )
     yield src.text_mutant(
-        "algebra/D3/sign", "ImmutableMatrix(A[2] * B[2].inv())", "ImmutableMatrix(-A[2] * B[2].inv())", "D3 = -A3 B3^-1"
+        "algebra/D3/sign",
+        "ImmutableMatrix(A_[3] * B_[3].inv())",
+        "ImmutableMatrix(-A_[3] * B_[3].inv())",
+        "D3 = -A3 B3^-1",
     )
     yield src.text_mutant(
         "algebra/D1/B1*A1^-1",
-        "ImmutableMatrix(A[0] * B[0].inv())",
-        "ImmutableMatrix(B[0] * A[0].inv())",
+        "ImmutableMatrix(A_[1] * B_[1].inv())",
+        "ImmutableMatrix(B_[1] * A_[1].inv())",
         "D1 = B1 A1^-1 (roles of A1 and B1 exchanged)",
     )
     yield src.text_mutant(
@@ -833,7 +839,7 @@ def _motions(src: _Source) -> Iterator[Mutant]:
                     [(s_, e_, _negated(src.seg(e)))],
                     f"Rodrigues: flip the sign of [n]x entry ({i + 1}, {j + 1}) = {src.seg(e)}",
                 )
-    rq = _matrix_rows(_function(src.tree, "rotation3_from_unit_quaternion"), 3)
+    rq = _matrix_rows(_function(src.tree, "homogeneous_from_unit_quaternion"), 3)
     for i, r in enumerate(rq):
         for j, e in enumerate(r):
             inner = e.right if i != j else e  # 2 * (a -+ b) off the diagonal, 1 - 2 * (...) on it
@@ -844,14 +850,14 @@ def _motions(src: _Source) -> Iterator[Mutant]:
             yield src.mutant(
                 f"motions/quat-matrix[{i + 1},{j + 1}]/flip",
                 [(gap[0], gap[1], flipped)],
-                f"rotation3_from_unit_quaternion: {what} entry ({i + 1}, {j + 1})",
+                f"homogeneous_from_unit_quaternion: {what} entry ({i + 1}, {j + 1})",
             )
     for i, j in ((0, 1), (0, 2), (1, 2)):
         (a1, b1), (a2, b2) = src.span(rq[i][j]), src.span(rq[j][i])
         yield src.mutant(
             f"motions/quat-matrix/swap{i + 1}{j + 1}",
             [(a1, b1, src.seg(rq[j][i])), (a2, b2, src.seg(rq[i][j]))],
-            f"rotation3_from_unit_quaternion: swap entries ({i + 1}, {j + 1}) and ({j + 1}, {i + 1})",
+            f"homogeneous_from_unit_quaternion: swap entries ({i + 1}, {j + 1}) and ({j + 1}, {i + 1})",
         )
     yield t(
         "motions/half-angle/cos",

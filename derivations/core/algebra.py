@@ -10,28 +10,35 @@ and ``E_1 .. E_4`` from (19)-(22).  No basis matrix is typed in twice.
 Coefficients are scalar first: ``(q0, q1, q2, q3)`` means
 ``q0 I + q1 A1 + q2 A2 + q3 A3`` (left) or the same with ``B_i`` (right).
 
->>> from derivations.core.algebra import A, B, I4
->>> A[0] ** 2 == -I4 and A[0] * B[1] == B[1] * A[0]
+The units are numbered as in the paper: ``A_[1]`` is A_1 (``A_[0]`` is an IndexError), and so are
+``B_``, ``D_`` and ``E_``.  The coefficients of (2), (3) are ``L_SYMS`` = (l_0, .., l_3) and
+``R_SYMS`` = (r_0, .., r_3).
+
+>>> from derivations.core.algebra import A_, B_, I4
+>>> A_[1] ** 2 == -I4 and A_[1] * B_[2] == B_[2] * A_[1]
 True
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import warnings
+from collections.abc import Iterator, Sequence
 from functools import cache
+from typing import Any
 
 import sympy as sp
 from sympy import ImmutableMatrix, Rational
 
 __all__ = [
-    "l",
-    "r",
+    "L_SYMS",
+    "R_SYMS",
     "I4",
     "Z4",
-    "A",
-    "B",
-    "D",
-    "E",
+    "PaperIndexed",
+    "A_",
+    "B_",
+    "D_",
+    "E_",
     "left_isoclinic",
     "right_isoclinic",
     "left_from_coefficients",
@@ -45,12 +52,47 @@ __all__ = [
     "basis_by_name",
 ]
 
-#: Coefficients of the left- and right-isoclinic matrices (2), (3).
-l = sp.symbols("l_0:4", real=True)
-r = sp.symbols("r_0:4", real=True)
+#: Coefficients l_0..l_3 and r_0..r_3 of the left- and right-isoclinic matrices (2), (3).
+L_SYMS: tuple[sp.Symbol, ...] = sp.symbols("l_0:4", real=True)
+R_SYMS: tuple[sp.Symbol, ...] = sp.symbols("r_0:4", real=True)
 
 I4 = ImmutableMatrix(sp.eye(4))
 Z4 = ImmutableMatrix(sp.zeros(4, 4))
+
+
+class PaperIndexed(Sequence[ImmutableMatrix]):
+    """A family of units numbered as in the paper, from 1: ``A_[1]`` is A_1; ``A_[0]`` is an IndexError.
+
+    Iterates in the paper's order; ``tuple(A_)`` is (A_1, A_2, A_3).
+
+    >>> len(D_), D_[3] == D_[-1]
+    (3, True)
+    >>> A_[0]
+    Traceback (most recent call last):
+    ...
+    IndexError: the paper numbers A_1..A_3; there is no A_0
+    """
+
+    def __init__(self, letter: str, members: Sequence[ImmutableMatrix]) -> None:
+        self.letter = letter
+        self._members = tuple(members)
+
+    def __len__(self) -> int:
+        return len(self._members)
+
+    def __getitem__(self, i: Any) -> Any:
+        n = len(self._members)
+        if isinstance(i, slice) or not isinstance(i, int) or isinstance(i, bool):
+            raise TypeError(f"{self.letter}_ is indexed by the paper's number i of {self.letter}_i, got {i!r}")
+        if i == 0 or not -n <= i <= n:
+            raise IndexError(f"the paper numbers {self.letter}_1..{self.letter}_{n}; there is no {self.letter}_{i}")
+        return self._members[i - 1 if i > 0 else i]
+
+    def __iter__(self) -> Iterator[ImmutableMatrix]:
+        return iter(self._members)
+
+    def __repr__(self) -> str:
+        return f"PaperIndexed({self.letter!r}, {len(self)} units {self.letter}_1..{self.letter}_{len(self)})"
 
 
 def _four(q: Sequence[object], name: str) -> tuple[sp.Expr, ...]:
@@ -64,7 +106,7 @@ def left_isoclinic(q: Sequence[object]) -> ImmutableMatrix:
 
     >>> left_isoclinic((1, 0, 0, 0)) == I4
     True
-    >>> left_isoclinic(l)[0, :]
+    >>> left_isoclinic(L_SYMS)[0, :]
     Matrix([[l_0, -l_3, l_2, -l_1]])
     """
     q0, q1, q2, q3 = _four(q, "left_isoclinic coefficients")
@@ -81,7 +123,7 @@ def left_isoclinic(q: Sequence[object]) -> ImmutableMatrix:
 def right_isoclinic(q: Sequence[object]) -> ImmutableMatrix:
     """The right-isoclinic matrix R^R of (3).
 
-    >>> right_isoclinic(r)[3, :]
+    >>> right_isoclinic(R_SYMS)[3, :]
     Matrix([[-r_1, -r_2, -r_3, r_0]])
     """
     q0, q1, q2, q3 = _four(q, "right_isoclinic coefficients")
@@ -100,18 +142,23 @@ def _read_off(matrix: ImmutableMatrix, syms: Sequence[sp.Symbol]) -> tuple[Immut
 
 
 #: I, A1, A2, A3 of (7): the coefficient matrices of l_0..l_3 in (2).
-_A_all = _read_off(left_isoclinic(l), l)
+_A_all = _read_off(left_isoclinic(L_SYMS), L_SYMS)
 #: I, B1, B2, B3 of (8): the coefficient matrices of r_0..r_3 in (3).
-_B_all = _read_off(right_isoclinic(r), r)
+_B_all = _read_off(right_isoclinic(R_SYMS), R_SYMS)
 assert _A_all[0] == I4 and _B_all[0] == I4  # (7), (8) start with the identity
-A: tuple[ImmutableMatrix, ImmutableMatrix, ImmutableMatrix] = _A_all[1:]  # type: ignore[assignment]
-B: tuple[ImmutableMatrix, ImmutableMatrix, ImmutableMatrix] = _B_all[1:]  # type: ignore[assignment]
+#: A_1, A_2, A_3 of (7), numbered as in the paper.
+A_ = PaperIndexed("A", _A_all[1:])
+#: B_1, B_2, B_3 of (8), numbered as in the paper.
+B_ = PaperIndexed("B", _B_all[1:])
 
-#: D1, D2, D3 of Section III, from their definitions D1 = A1 B1^-1, D2 = -A2 B2^-1, D3 = A3 B3^-1.
-D: tuple[ImmutableMatrix, ImmutableMatrix, ImmutableMatrix] = (
-    ImmutableMatrix(A[0] * B[0].inv()),
-    ImmutableMatrix(-A[1] * B[1].inv()),
-    ImmutableMatrix(A[2] * B[2].inv()),
+#: D_1, D_2, D_3 of Section III, from their definitions D1 = A1 B1^-1, D2 = -A2 B2^-1, D3 = A3 B3^-1.
+D_ = PaperIndexed(
+    "D",
+    (
+        ImmutableMatrix(A_[1] * B_[1].inv()),
+        ImmutableMatrix(-A_[2] * B_[2].inv()),
+        ImmutableMatrix(A_[3] * B_[3].inv()),
+    ),
 )
 
 #: Signs of (I, D1, D2, D3) in (19)-(22): E_k = (1/4) sum_m sign[k][m] D_m (D_0 = I).
@@ -122,30 +169,49 @@ E_SIGNS: tuple[tuple[int, int, int, int], ...] = (
     (1, -1, -1, 1),  # (22)
 )
 
-#: E1..E4 of (19)-(22), computed from D_i.
-E: tuple[ImmutableMatrix, ...] = tuple(
-    ImmutableMatrix(Rational(1, 4) * (s[0] * I4 + s[1] * D[0] + s[2] * D[1] + s[3] * D[2])) for s in E_SIGNS
+#: E_1..E_4 of (19)-(22), computed from D_i, numbered as in the paper.
+E_ = PaperIndexed(
+    "E",
+    tuple(ImmutableMatrix(Rational(1, 4) * (s[0] * I4 + s[1] * D_[1] + s[2] * D_[2] + s[3] * D_[3])) for s in E_SIGNS),
 )
+
+#: Earlier names, numbered from 0 (``A[0]`` is A_1): kept, with a DeprecationWarning naming the new one.
+_DEPRECATED: dict[str, tuple[str, Any]] = {
+    "A": ("A_ (numbered as in the paper: A_[1] is A_1)", tuple(A_)),
+    "B": ("B_ (numbered as in the paper: B_[1] is B_1)", tuple(B_)),
+    "D": ("D_ (numbered as in the paper: D_[1] is D_1)", tuple(D_)),
+    "E": ("E_ (numbered as in the paper: E_[1] is E_1)", tuple(E_)),
+    "l": ("L_SYMS", L_SYMS),
+    "r": ("R_SYMS", R_SYMS),
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _DEPRECATED:
+        new, value = _DEPRECATED[name]
+        warnings.warn(f"{__name__}.{name} is deprecated; use {new}", DeprecationWarning, stacklevel=2)
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 def left_from_coefficients(q: Sequence[object]) -> ImmutableMatrix:
     """q0 I + q1 A1 + q2 A2 + q3 A3, eq. (7).
 
-    >>> left_from_coefficients(l) == left_isoclinic(l)
+    >>> left_from_coefficients(L_SYMS) == left_isoclinic(L_SYMS)
     True
     """
     q0, q1, q2, q3 = _four(q, "coefficients")
-    return ImmutableMatrix(q0 * I4 + q1 * A[0] + q2 * A[1] + q3 * A[2])
+    return ImmutableMatrix(q0 * I4 + q1 * A_[1] + q2 * A_[2] + q3 * A_[3])
 
 
 def right_from_coefficients(q: Sequence[object]) -> ImmutableMatrix:
     """q0 I + q1 B1 + q2 B2 + q3 B3, eq. (8).
 
-    >>> right_from_coefficients(r) == right_isoclinic(r)
+    >>> right_from_coefficients(R_SYMS) == right_isoclinic(R_SYMS)
     True
     """
     q0, q1, q2, q3 = _four(q, "coefficients")
-    return ImmutableMatrix(q0 * I4 + q1 * B[0] + q2 * B[1] + q3 * B[2])
+    return ImmutableMatrix(q0 * I4 + q1 * B_[1] + q2 * B_[2] + q3 * B_[3])
 
 
 def coefficients_in_basis(matrix: sp.MatrixBase, basis: Sequence[ImmutableMatrix]) -> tuple[sp.Expr, ...] | None:
@@ -155,9 +221,9 @@ def coefficients_in_basis(matrix: sp.MatrixBase, basis: Sequence[ImmutableMatrix
     inner product, so the coefficient of ``X`` is tr(X^T M) / tr(X^T X); the
     result is returned only if the combination rebuilds ``matrix`` exactly.
 
-    >>> coefficients_in_basis(2 * I4 + 3 * A[1], (I4,) + A)
+    >>> coefficients_in_basis(2 * I4 + 3 * A_[2], (I4, *A_))
     (2, 0, 3, 0)
-    >>> coefficients_in_basis(B[0], (I4,) + A) is None
+    >>> coefficients_in_basis(B_[1], (I4, *A_)) is None
     True
     """
     m = ImmutableMatrix(matrix)
@@ -177,7 +243,7 @@ def left_coefficients(matrix: sp.MatrixBase) -> tuple[sp.Expr, ...]:
     >>> left_coefficients(left_isoclinic((1, 2, 3, 4)))
     (1, 2, 3, 4)
     """
-    c = coefficients_in_basis(matrix, (I4,) + A)
+    c = coefficients_in_basis(matrix, (I4, *A_))
     if c is None:
         raise ValueError("matrix is not a combination of I, A1, A2, A3 (not left-isoclinic)")
     return c
@@ -189,7 +255,7 @@ def right_coefficients(matrix: sp.MatrixBase) -> tuple[sp.Expr, ...]:
     >>> right_coefficients(right_isoclinic((1, 2, 3, 4)))
     (1, 2, 3, 4)
     """
-    c = coefficients_in_basis(matrix, (I4,) + B)
+    c = coefficients_in_basis(matrix, (I4, *B_))
     if c is None:
         raise ValueError("matrix is not a combination of I, B1, B2, B3 (not right-isoclinic)")
     return c
@@ -225,13 +291,13 @@ def q_terms() -> tuple[ImmutableMatrix, ...]:
     definitions) into (8) gives R^R R^L = r0 R^L + sum_i r_i s_i D_i (A_i R^L),
     hence Q_i = r_i s_i A_i R^L.
 
-    >>> q_terms()[0] == (r[0] * left_isoclinic(l)).as_immutable()
+    >>> q_terms()[0] == (R_SYMS[0] * left_isoclinic(L_SYMS)).as_immutable()
     True
     """
-    signs = (1, -1, 1)
-    rl = left_isoclinic(l)
-    return (ImmutableMatrix(r[0] * rl),) + tuple(
-        ImmutableMatrix((r[i + 1] * signs[i] * A[i] * rl).expand()) for i in range(3)
+    signs = {1: 1, 2: -1, 3: 1}
+    rl = left_isoclinic(L_SYMS)
+    return (ImmutableMatrix(R_SYMS[0] * rl),) + tuple(
+        ImmutableMatrix((R_SYMS[i] * signs[i] * A_[i] * rl).expand()) for i in (1, 2, 3)
     )
 
 
@@ -242,7 +308,8 @@ def k_terms() -> tuple[ImmutableMatrix, ...]:
     With D_m = sum_k c[m][k] E_k (the inversion of (19)-(22)), (18) becomes
     sum_k E_k (sum_m c[m][k] Q_m), so K_k = sum_m c[m][k] Q_m.
 
-    >>> sum((e * k for e, k in zip(E, k_terms())), Z4).expand() == (left_isoclinic(l) * right_isoclinic(r)).expand()
+    >>> lr = left_isoclinic(L_SYMS) * right_isoclinic(R_SYMS)
+    >>> sum((e * k for e, k in zip(E_, k_terms())), Z4).expand() == lr.expand()
     True
     """
     inv = d_in_e_basis()
@@ -258,8 +325,8 @@ def d_in_e_basis() -> tuple[tuple[sp.Expr, ...], ...]:
     (1, 1, 1, 1)
     """
     rows = []
-    for dm in (I4,) + D:
-        c = coefficients_in_basis(dm, E)
+    for dm in (I4, *D_):
+        c = coefficients_in_basis(dm, tuple(E_))
         if c is None:  # pragma: no cover - would mean (19)-(22) is not a basis
             raise ArithmeticError("I, D_i are not in the span of E_1..E_4")
         rows.append(c)
@@ -273,7 +340,7 @@ def basis_by_name() -> dict[str, ImmutableMatrix]:
     ['0', 'A1', 'A2']
     """
     names: dict[str, ImmutableMatrix] = {"I": I4, "0": Z4}
-    for letter, mats in (("A", A), ("B", B), ("D", D), ("E", E)):
-        for i, m in enumerate(mats, start=1):
-            names[f"{letter}{i}"] = m
+    for family in (A_, B_, D_, E_):
+        for i, m in enumerate(family, start=1):
+            names[f"{family.letter}{i}"] = m
     return names

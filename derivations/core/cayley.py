@@ -43,9 +43,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from ._inputs import warn_if_costly
-from .algebra import l as L_SYMS
-from .algebra import left_isoclinic, right_isoclinic
-from .algebra import r as R_SYMS
+from .algebra import L_SYMS, R_SYMS, left_isoclinic, right_isoclinic
 from .cayley_steps import (
     DEFAULT_FLOAT_TOL,
     FLOAT_PIVOT_FLOOR,

@@ -15,7 +15,9 @@ Matrix([[-varepsilon, -2*varepsilon, -3*varepsilon, 1]])
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
+from typing import Any
 
 import sympy as sp
 from sympy import ImmutableMatrix
@@ -39,7 +41,7 @@ __all__ = [
     "homogeneous_from_rotation4d",
     "rotation4d_approximation",
     "check_homogeneous",
-    "rotation3_from_unit_quaternion",
+    "homogeneous_from_unit_quaternion",
     "refuse_complex",
 ]
 
@@ -121,15 +123,15 @@ def rotation_about_axis(n: Sequence[object], theta: object) -> ImmutableMatrix:
     return homogeneous((c * sp.eye(3) + s * cross + (1 - c) * nn * nn.T).applyfunc(sp.expand))
 
 
-def rotation3_from_unit_quaternion(p: Sequence[object]) -> ImmutableMatrix:
-    """The textbook quaternion-to-matrix formula ([7, p. 85]) for a unit p, as a 4x4 homogeneous matrix.
+def homogeneous_from_unit_quaternion(p: Sequence[object]) -> ImmutableMatrix:
+    """The 4x4 homogeneous matrix of the rotation of a unit quaternion p: the textbook formula ([7, p. 85]).
 
     Independent of the isoclinic matrices: the reference for (29).
 
-    >>> rotation3_from_unit_quaternion((1, 0, 0, 0)) == sp.eye(4)
+    >>> homogeneous_from_unit_quaternion((1, 0, 0, 0)) == sp.eye(4)
     True
     """
-    refuse_strings("rotation3_from_unit_quaternion", p, *p)
+    refuse_strings("homogeneous_from_unit_quaternion", p, *p)
     p0, p1, p2, p3 = (sp.sympify(x) for x in p)
     return homogeneous(
         sp.Matrix(
@@ -296,3 +298,15 @@ def rotation4d_approximation(m: sp.MatrixBase, delta: object) -> ImmutableMatrix
     """
     check_homogeneous(m)
     return ImmutableMatrix(rotation4d_from_homogeneous(m, check=False).subs(eps, 1 / sp.sympify(delta)))
+
+
+def __getattr__(name: str) -> Any:
+    if name == "rotation3_from_unit_quaternion":  # the earlier name: it returns the 4x4 homogeneous matrix
+        warnings.warn(
+            f"{__name__}.rotation3_from_unit_quaternion is deprecated; use homogeneous_from_unit_quaternion "
+            "(the same 4x4 homogeneous matrix)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return homogeneous_from_unit_quaternion
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -38,10 +38,9 @@ from sympy.parsing.sympy_parser import (
     standard_transformations,
 )
 
-from derivations.core.algebra import basis_by_name
-from derivations.core.algebra import l as L_SYMS
-from derivations.core.algebra import r as R_SYMS
+from derivations.core.algebra import L_SYMS, R_SYMS
 from derivations.core.dual import dual_product, eps, truncate
+from derivations.core.units import BOLD_UNIT, Unit, from_latex, units
 
 __all__ = [
     "real_symbol",
@@ -57,14 +56,11 @@ __all__ = [
     "pmatrices",
 ]
 
-#: Noncommutative placeholders for the bold units of the paper.
-UNITS: dict[str, sp.Symbol] = {name: sp.Symbol(name, commutative=False) for name in basis_by_name()}
-UNITS["Zero"] = UNITS.pop("0")
+#: The bold units of the paper with a constant matrix (I, 0, A_i, B_i, D_i, E_i), by symbol name.
+UNITS: dict[str, Unit] = {u.name: u for u in units()}
 
-#: Noncommutative names for the matrix-valued quantities Q_0..Q_3 of (18) and K_1..K_4 of (23).
-PLACEHOLDERS: dict[str, sp.Symbol] = {
-    n: sp.Symbol(n, commutative=False) for n in ("Q0", "Q1", "Q2", "Q3", "K1", "K2", "K3", "K4")
-}
+#: The bold names of the matrix-valued quantities Q_0..Q_3 of (18) and K_1..K_4 of (23).
+PLACEHOLDERS: dict[str, Unit] = {n: Unit(n) for n in ("Q0", "Q1", "Q2", "Q3", "K1", "K2", "K3", "K4")}
 
 _REAL = ("t", "phi", "theta", "d", "delta", "q", "alpha_1", "alpha_2", "h")
 #: Symbols shared with the derivations (same names and assumptions as the sections use).
@@ -103,9 +99,7 @@ def _to_python(latex: str) -> str:
     s = latex.strip().strip("$").strip().rstrip(".,").strip()
     s = s.replace(r"\left(", "(").replace(r"\right)", ")").replace(r"\left[", "(").replace(r"\right]", ")")
     s = s.replace(r"\Bigg", "").replace(r"\Big", "").replace(r"\,", " ").replace("[", "(").replace("]", ")")
-    s = re.sub(r"\\mathbf\{([ABDEKQ])\}_(\d)", r" \1\2 ", s)
-    s = re.sub(r"\\mathbf\{I\}", " I ", s)
-    s = re.sub(r"\\mathbf\{0\}", " Zero ", s)
+    s = BOLD_UNIT.sub(lambda m: f" {from_latex(m).name} ", s)
     # inline fractions: the paper writes d/2\delta for d/(2 delta); read it so
     s = re.sub(r"/(\d+)\s*\\delta(?![a-zA-Z])", r"/(\1 delta)", s)
     s = s.replace(r"\varepsilon", " varepsilon ")
@@ -298,8 +292,7 @@ def evaluate_units(
     >>> evaluate_units(read(r"\\mathbf{A}_1^2")) == -evaluate_units(read(r"\\mathbf{I}"))
     True
     """
-    mats = basis_by_name()
-    table = {UNITS[k if k != "0" else "Zero"]: v for k, v in mats.items()}
+    table: dict[sp.Symbol, Any] = {u: u.matrix for u in UNITS.values()}
     for name, value in (extra or {}).items():
         table[PLACEHOLDERS[name]] = value
     table.update(symbols or {})

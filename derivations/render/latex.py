@@ -5,9 +5,9 @@ Everything typeset here comes from the ``derived`` objects of the claim records
 matrix by its unit (``-A_3``), reading a left/right-isoclinic matrix as its
 quaternion, and factoring out a common scalar.
 
->>> from derivations.paper.formulas import UNITS
->>> derived_latex(2 * UNITS["A1"])
-'2 \\\\mathbf{A}_{1}'
+>>> from derivations.core.units import unit
+>>> derived_latex(2 * unit("A1"))
+'2 \\\\mathbf{A}_1'
 """
 
 from __future__ import annotations
@@ -16,24 +16,25 @@ import os
 import re
 import shutil
 import subprocess
+import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
 import sympy as sp
 
+from derivations.core.algebra import A_ as _A
+from derivations.core.algebra import B_ as _B
 from derivations.core.algebra import I4 as _I4
-from derivations.core.algebra import A as _A
-from derivations.core.algebra import B as _B
-from derivations.core.algebra import basis_by_name, coefficients_in_basis
-from derivations.paper.formulas import UNITS
+from derivations.core.algebra import coefficients_in_basis, left_coefficients, right_coefficients
+from derivations.core.units import signed_unit, unit
 
 __all__ = [
     "derived_latex",
     "fragment",
     "record_latex",
-    "unit_symbols_for_latex",
     "unit_name",
+    "unit_latex",
     "quaternion_latex",
     "matrix_latex",
     "escape",
@@ -52,18 +53,18 @@ __all__ = [
 _LATEX_SETTINGS = {"mat_delim": "", "mat_str": "pmatrix"}
 
 
-def unit_symbols_for_latex() -> dict[sp.Symbol, sp.Symbol]:
-    """Map each unit placeholder (A1, I, ...) to a symbol that prints as the paper's bold unit."""
-    out = {}
-    for name, sym in UNITS.items():
-        if name == "Zero":
-            tex = r"\mathbf{0}"
-        elif name == "I":
-            tex = r"\mathbf{I}"
-        else:
-            tex = rf"\mathbf{{{name[0]}}}_{{{name[1:]}}}"
-        out[sym] = sp.Symbol(tex, commutative=False)
-    return out
+def __getattr__(name: str) -> Any:
+    if name == "unit_symbols_for_latex":  # the earlier renaming of units before printing: units print by themselves
+        warnings.warn(
+            f"{__name__}.unit_symbols_for_latex is deprecated; units (derivations.core.units.Unit) print as the "
+            "paper's bold units by themselves",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        from derivations.core.units import units
+
+        return lambda: {u: u for u in units()}
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
 
 _TEX_CACHE: dict[Any, str] = {}
@@ -111,7 +112,7 @@ def derived_latex(obj: Any) -> str:
     if isinstance(obj, (bool, int, float)):
         return _tex(sp.sympify(obj))
     if isinstance(obj, sp.Basic):
-        return _tex(obj.xreplace(unit_symbols_for_latex()))
+        return _tex(obj)
     if isinstance(obj, sp.MatrixBase):
         return _tex(obj)
     if hasattr(obj, "expr"):  # a Dual
@@ -136,24 +137,40 @@ def escape(text: str) -> str:
     return "".join(rep.get(ch, ch) for ch in text)
 
 
+def unit_latex(m: sp.MatrixBase) -> str | None:
+    """The unit (or minus a unit) a matrix equals, as the paper prints it; None if there is none.
+
+    >>> from derivations.core.algebra import A_
+    >>> unit_latex(-A_[3]), unit_latex(sp.zeros(4, 4)), unit_latex(sp.ones(4, 4))
+    ('-\\\\mathbf{A}_3', '\\\\mathbf{0}', None)
+    """
+    found = signed_unit(m)
+    if found is None:
+        return None
+    sign, u = found
+    return ("-" if sign < 0 else "") + _tex(u)
+
+
 def unit_name(m: sp.MatrixBase) -> str:
-    """The signed unit a matrix equals, as the paper prints it (``-\\mathbf{A}_3``, ``\\mathbf{0}``)."""
-    for name, unit in basis_by_name().items():
-        bold = {"I": r"\mathbf{I}", "0": r"\mathbf{0}"}.get(name, rf"\mathbf{{{name[0]}}}_{name[1:]}")
-        if sp.ImmutableMatrix(m) == unit:
-            return bold
-        if name != "0" and sp.ImmutableMatrix(m) == -unit:
-            return "-" + bold
-    return matrix_latex(m)
+    """The signed unit a matrix equals, as the paper prints it (``-\\mathbf{A}_3``), else the matrix in full."""
+    return unit_latex(m) or matrix_latex(m)
 
 
-def _unit_tex(k: int, letter: str) -> str:
-    return r"\mathbf{I}" if k == 0 else rf"\mathbf{{{letter}}}_{k}"
+def quaternion_latex(q: Sequence[Any] | sp.MatrixBase, letter: str = "A") -> str:
+    """q0 I + q1 X1 + q2 X2 + q3 X3 with a common factor pulled out front (X = A or B), as in Tables I, II.
 
+    ``q`` is the four coefficients, or a matrix of the span of I, A_i (letter "A") or I, B_i (letter "B").
 
-def quaternion_latex(coeffs: Sequence[Any], letter: str) -> str:
-    """q0 I + q1 X1 + q2 X2 + q3 X3 with a common factor pulled out front (X = A or B), as in Tables I, II."""
-    cs = [sp.sympify(c) for c in coeffs]
+    >>> quaternion_latex((0, 1, 0, -2), "B")
+    '\\\\mathbf{B}_1 - 2 \\\\mathbf{B}_3'
+    >>> quaternion_latex(sp.eye(4) * sp.sqrt(2))
+    '\\\\sqrt{2} \\\\left(\\\\mathbf{I}\\\\right)'
+    """
+    if letter not in ("A", "B"):
+        raise ValueError(f"letter must be 'A' (left-isoclinic) or 'B' (right-isoclinic), got {letter!r}")
+    if isinstance(q, sp.MatrixBase):
+        q = left_coefficients(q) if letter == "A" else right_coefficients(q)
+    cs = [sp.sympify(c) for c in q]
     nonzero = [c for c in cs if c != 0]
     lead = nonzero[0] if nonzero else sp.Integer(1)
     factor = sp.Integer(1)
@@ -164,21 +181,23 @@ def quaternion_latex(coeffs: Sequence[Any], letter: str) -> str:
         if c == 0:
             continue
         r = sp.cancel(c / factor)
-        unit = _unit_tex(k, letter)
+        unit_tex = _tex(unit("I" if k == 0 else f"{letter}{k}"))
         if r == 1:
-            body = f"+ {unit}"
+            body = f"+ {unit_tex}"
         elif r == -1:
-            body = f"- {unit}"
+            body = f"- {unit_tex}"
         else:
             tex = _tex(r)
             neg = tex.startswith("-")
             if r.is_Add:
                 tex = rf"\left({tex}\right)"
                 neg = False
-            body = ("- " + tex[1:].strip() if neg else "+ " + tex) + " " + unit
+            body = ("- " + tex[1:].strip() if neg else "+ " + tex) + " " + unit_tex
         terms.append(body)
     s = " ".join(terms).strip()
     s = s[2:] if s.startswith("+ ") else "-" + s[2:] if s.startswith("- ") else s
+    if not s:
+        return "0"
     if factor != 1:
         return f"{_tex(factor)} \\left({s}\\right)"
     return s
@@ -626,8 +645,7 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
             out.append(("", [rf"\text{{the other {zeros} entries of the ${obj.rows}\times{obj.cols}$ matrix are }} 0"]))
         return out
     if isinstance(obj, sp.Basic):
-        tex_obj = obj.xreplace(unit_symbols_for_latex())
-        ls = _lines(_pieces(tex_obj, width), width)
+        ls = _lines(_pieces(obj, width), width)
         if marks is True:
             ls = [_mark(x, True) for x in ls]
         return [("", ls)]
@@ -775,8 +793,8 @@ def _table_rows(recs: dict[str, Any], table: str, letter_pair: tuple[str, str], 
         t = recs[f"{table} {name} transformation"]
         left = recs[f"{table} {name} left"]
         right = recs[f"{table} {name} right"]
-        lq = _coefficients(left.derived, (_I4,) + _A)
-        rq = _coefficients(right.derived, (_I4,) + _B)
+        lq = _coefficients(left.derived, (_I4, *_A))
+        rq = _coefficients(right.derived, (_I4, *_B))
         sym_name = name.replace("_", "_{", 1) + "}"
         arg = r"(\phi)" if table == "Table I" else r"\left(\frac{d}{\delta}\right)"
         cell = matrix_latex(t.derived)
@@ -825,7 +843,7 @@ def _table(recs: dict[str, Any], table: str, caption: str, names: Sequence[str])
 
 
 def _product_table(rec: Any, names: Sequence[str], caption: str) -> str:
-    bold = {n: (r"\mathbf{I}" if n == "I" else rf"\mathbf{{{n[0]}}}_{n[1:]}") for n in names}
+    bold = {n: _tex(unit(n)) for n in names}
     lines = [" & " + " & ".join(f"${bold[n]}$" for n in names) + r" \\", r"\midrule"]
     for a in names:
         cells = [f"${unit_name(rec.derived[a + b])}$" for b in names]
@@ -855,11 +873,11 @@ def _k_basis(recs: dict[str, Any]) -> str:
     lines = []
     for k in range(1, 5):
         rec = recs[f"K{k}"]
-        coeffs = _coefficients(rec.derived, (_I4,) + _A)
+        coeffs = _coefficients(rec.derived, (_I4, *_A))
         terms = []
-        for c, unit in zip(coeffs, (r"\mathbf{I}", r"\mathbf{A}_1", r"\mathbf{A}_2", r"\mathbf{A}_3")):
-            terms.append(rf"\left({_tex(c)}\right) {unit}")
-        lines.append(rf"\mathbf{{K}}_{k} &= " + r" \\ &\quad + ".join(terms))
+        for c, name in zip(coeffs, ("I", "A1", "A2", "A3")):
+            terms.append(rf"\left({_tex(c)}\right) {_tex(unit(name))}")
+        lines.append(rf"{_tex(unit(f'K{k}'))} &= " + r" \\ &\quad + ".join(terms))
     return (
         _header("The K_i of (23), as derived")
         + "\\paragraph{The quaternions $\\mathbf{K}_i$ of (23).}\n"
@@ -872,12 +890,16 @@ def _k_basis(recs: dict[str, Any]) -> str:
 
 def _d_e(recs: dict[str, Any]) -> str:
     d = recs["D_i"].derived
-    defs = (r"\mathbf{A}_1\mathbf{B}_1^{-1}", r"-\mathbf{A}_2\mathbf{B}_2^{-1}", r"\mathbf{A}_3\mathbf{B}_3^{-1}")
-    dl = [rf"\mathbf{{D}}_{k + 1} &= {defs[k]} = {matrix_latex(d[k])}" for k in range(3)]
+    signs = ("", "-", "")  # D1 = A1 B1^-1, D2 = -A2 B2^-1, D3 = A3 B3^-1
+    dl = [
+        rf"{_tex(unit(f'D{i}'))} &= {signs[i - 1]}{_tex(unit(f'A{i}'))}{_tex(unit(f'B{i}'))}^{{-1}} = "
+        + matrix_latex(d[i - 1])
+        for i in (1, 2, 3)
+    ]
     el = []
     for k in range(4):
         rec = recs[f"({19 + k})"]
-        el.append(rf"\mathbf{{E}}_{k + 1} &= {matrix_latex(rec.derived)}")
+        el.append(rf"{_tex(unit(f'E{k + 1}'))} &= {matrix_latex(rec.derived)}")
     return (
         _header("The units D_i and E_i of Section III, as derived")
         + "\\paragraph{The units $\\mathbf{D}_i$ and $\\mathbf{E}_i$ (Section III).}\n"

@@ -3,8 +3,8 @@ r"""Display helpers for the teaching notebooks: a claim's printed form beside it
 Used by every notebook in ``notebooks/`` (one place, instead of a helper cell copied into each).
 Nothing here derives anything: it shows records of :mod:`derivations.claims`.
 
->>> unit_tex("A1")
-'\\mathbf{A}_{1}'
+>>> unit_of(-basis_by_name()["A1"])
+'-\\mathbf{A}_1'
 >>> esc("a*b")
 'a\\*b'
 """
@@ -13,16 +13,19 @@ from __future__ import annotations
 
 import functools
 import re
+import warnings
 from collections.abc import Callable
 from typing import Any
 
 import sympy as sp
 
 from derivations.claims import registry, run_claim, verify
-from derivations.core.algebra import basis_by_name, left_coefficients, right_coefficients
+from derivations.core.algebra import basis_by_name
+from derivations.core.units import unit
 from derivations.paper.formulas import pieces
 
-from .latex import derived_latex, record_latex, text_segments
+from .latex import derived_latex, quaternion_latex, record_latex, text_segments
+from .latex import unit_latex as unit_of
 
 __all__ = [
     "VERDICTS",
@@ -30,7 +33,6 @@ __all__ = [
     "paper_tex",
     "esc",
     "md_text",
-    "unit_tex",
     "unit_of",
     "product_table",
     "claim_record",
@@ -40,7 +42,7 @@ __all__ = [
     "show_one",
     "eq",
     "verdict",
-    "quaternion_tex",
+    "quaternion_latex",
     "section_summary",
     "not_answered",
     "exercise",
@@ -110,26 +112,11 @@ def md_text(text: str) -> str:
     )
 
 
-def unit_tex(name: str) -> str:
-    """'A1' -> \\mathbf{A}_1, 'I' -> \\mathbf{I}, '0' -> \\mathbf{0}."""
-    return rf"\mathbf{{{name}}}" if len(name) == 1 else rf"\mathbf{{{name[0]}}}_{{{name[1:]}}}"
-
-
-def unit_of(m):
-    """The unit (or minus a unit) of the paper equal to the matrix m, as LaTeX; None if there is none."""
-    for name, u in basis_by_name().items():
-        if (m - u).is_zero_matrix:
-            return unit_tex(name)
-        if name != "0" and (m + u).is_zero_matrix:
-            return "-" + unit_tex(name)
-    return None
-
-
 def product_table(names):
     """The product table of the named units, each product computed with the matrices and named back."""
     units = basis_by_name()
-    head = " & ".join(unit_tex(n) for n in names)
-    rows = [unit_tex(a) + " & " + " & ".join(unit_of(units[a] * units[b]) for b in names) for a in names]
+    head = " & ".join(sp.latex(unit(n)) for n in names)
+    rows = [sp.latex(unit(a)) + " & " + " & ".join(unit_of(units[a] * units[b]) for b in names) for a in names]
     return rf"\begin{{array}}{{c|{'c' * len(names)}}} & {head} \\ \hline " + r" \\ ".join(rows) + r" \end{array}"
 
 
@@ -196,20 +183,6 @@ def verdict(ok, good="✓ Correct!", bad="✗ Not yet."):
     return bool(ok)
 
 
-def quaternion_tex(m, side="A"):
-    """A matrix of the span of I, A_i (side "A") or I, B_i (side "B"), or its four coefficients, as a quaternion."""
-    if isinstance(m, (tuple, list)):
-        coeffs = m
-    else:
-        coeffs = left_coefficients(m) if side == "A" else right_coefficients(m)
-    terms = []
-    for c, name in zip(coeffs, ["I", f"{side}1", f"{side}2", f"{side}3"]):
-        c = sp.factor(c)
-        if c != 0:
-            terms.append((rf"\left({sp.latex(c)}\right)" if c.is_Add else sp.latex(c)) + " " + unit_tex(name))
-    return " + ".join(terms).replace("+ -", "- ") or "0"
-
-
 def section_summary(section):
     """One line per claim of a section of the paper: label, claim, verdict."""
     Markdown, Math, display = _display()
@@ -253,3 +226,18 @@ def exercise(check: Callable[..., Any]) -> Callable[..., Any]:
             return False
 
     return run
+
+
+#: earlier names of the notebooks' helpers -> (the helper now, what it is)
+_DEPRECATED = {
+    "unit_tex": (lambda name: sp.latex(unit(name)), "sp.latex(derivations.core.units.unit(name))"),
+    "quaternion_tex": (quaternion_latex, "derivations.render.latex.quaternion_latex (the one the PDF uses)"),
+}
+
+
+def __getattr__(name: str) -> Any:
+    if name in _DEPRECATED:
+        value, new = _DEPRECATED[name]
+        warnings.warn(f"{__name__}.{name} is deprecated; use {new}", DeprecationWarning, stacklevel=2)
+        return value
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

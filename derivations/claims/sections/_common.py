@@ -8,7 +8,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Comparison, Outcome, all_of, compare, up_to_sign
-from derivations.core.algebra import l, r
+from derivations.core.algebra import L_SYMS, R_SYMS
 from derivations.paper.forms import PrintedForms
 from derivations.paper.formulas import evaluate_units
 from derivations.proof import Proof, prove_equal
@@ -22,8 +22,8 @@ __all__ = [
     "compare",
     "prove_equal",
     "up_to_sign",
-    "l",
-    "r",
+    "L_SYMS",
+    "R_SYMS",
     "unit_norm_l",
     "unit_norm_r",
     "sym",
@@ -32,8 +32,8 @@ __all__ = [
     "units",
 ]
 
-unit_norm_l = sum(x**2 for x in l) - 1  # (4)
-unit_norm_r = sum(x**2 for x in r) - 1  # (5)
+unit_norm_l = sum(x**2 for x in L_SYMS) - 1  # (4)
+unit_norm_r = sum(x**2 for x in R_SYMS) - 1  # (5)
 
 
 def sym(name: str) -> sp.Symbol:

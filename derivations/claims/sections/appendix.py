@@ -13,10 +13,10 @@ from derivations.core.cayley import S_SYMS, _bilinear_inverse, cayley_factor, ca
 from derivations.paper import UnreadError
 from derivations.paper.formulas import pmatrices
 
-from ._common import Outcome, PrintedForms, compare, l, prove_equal, r, unit_norm_r, up_to_sign
+from ._common import L_SYMS, R_SYMS, Outcome, PrintedForms, compare, prove_equal, unit_norm_r, up_to_sign
 
 SEC = "Appendix"
-S_GENERIC = ImmutableMatrix((left_isoclinic(l) * right_isoclinic(r)).expand())
+S_GENERIC = ImmutableMatrix((left_isoclinic(L_SYMS) * right_isoclinic(R_SYMS)).expand())
 W_OF_LR = cayley_w(S_GENERIC)  # (61) evaluated on S = R^L R^R
 
 
@@ -37,7 +37,7 @@ def _eq60(p: PrintedForms) -> Outcome:
         S_GENERIC,
         against_print=[
             compare(s_, ImmutableMatrix(4, 4, S_SYMS), "expand"),
-            compare([left, right], [left_isoclinic(l), right_isoclinic(r)], "expand"),
+            compare([left, right], [left_isoclinic(L_SYMS), right_isoclinic(R_SYMS)], "expand"),
         ],
         printed=(left, right),
         note="checked: the printed factors are (2) and (3)",
@@ -103,9 +103,9 @@ def _eq61(p: PrintedForms) -> Outcome:
     return Outcome(
         w,
         checks=[
-            prove_equal(cayley_w(S_GENERIC), 4 * ImmutableMatrix(4, 4, lambda i, j: l[i] * r[j]), "expand"),
+            prove_equal(cayley_w(S_GENERIC), 4 * ImmutableMatrix(4, 4, lambda i, j: L_SYMS[i] * R_SYMS[j]), "expand"),
         ],
-        against_print=[compare(lhs, ImmutableMatrix(4, 4, lambda i, j: l[i] * r[j]), "expand"), cmp],
+        against_print=[compare(lhs, ImmutableMatrix(4, 4, lambda i, j: L_SYMS[i] * R_SYMS[j]), "expand"), cmp],
         printed=ImmutableMatrix(8, 2, printed),
         note="w = 4 l r^T derived by inverting the bilinear map (l, r) -> R^L R^R of (60); the extraction shows the "
         "4x4 matrix as 8 rows of 2, so printed and derived entries are compared as multisets (the layout is not "
@@ -214,8 +214,8 @@ def _read_instance(p: PrintedForms, index: int, values: dict[str, int]) -> sp.Ex
     printed="(62)",
 )
 def _eq62(p: PrintedForms) -> Outcome:
-    norm_r = sum(x**2 for x in r)
-    lhs = [l[i] ** 2 * norm_r for i in range(4)]
+    norm_r = sum(x**2 for x in R_SYMS)
+    lhs = [L_SYMS[i] ** 2 * norm_r for i in range(4)]
     rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
     printed = [[_read_instance(p, k, {"i": i + 1}) for k in range(2)] for i in range(4)]
     return Outcome(
@@ -230,7 +230,7 @@ def _eq62(p: PrintedForms) -> Outcome:
 
 @claim("(63)", label="(63)", section=SEC, title="l_{i-1} = +-sqrt(sum_j w_ij^2 / 16), using (5)", printed="(63)")
 def _eq63(p: PrintedForms) -> Outcome:
-    lhs = [l[i] ** 2 for i in range(4)]
+    lhs = [L_SYMS[i] ** 2 for i in range(4)]
     rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
     ms = p.members()
     if len(ms) != 2 or not ms[1].lstrip().startswith(r"\pm"):
@@ -268,17 +268,19 @@ def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
             values = {"i": a, "j": b} if solve_r else {"k": a, "j": b}
             lhs, rhs = _read_instance(p, 0, values), _read_instance(p, 1, values)
             printed.append([lhs, rhs])
-            target = r[b - 1] if solve_r else l[a - 1]
+            target = R_SYMS[b - 1] if solve_r else L_SYMS[a - 1]
             targets.append([target, target])
     derived = (
-        [W_OF_LR[0, j] / (4 * l[0]) for j in range(4)] if solve_r else [W_OF_LR[k, 0] / (4 * r[0]) for k in range(4)]
+        [W_OF_LR[0, j] / (4 * L_SYMS[0]) for j in range(4)]
+        if solve_r
+        else [W_OF_LR[k, 0] / (4 * R_SYMS[0]) for k in range(4)]
     )
     old = p.members()[1].rstrip(". ")
     denominator = r"l_{i-1}" if solve_r else r"r_{j-1}"
     new = old.replace("}{" + denominator + "}", "}{4 " + denominator + "}")
     return Outcome(
         derived,
-        checks=[prove_equal(derived, list(r) if solve_r else list(l), "cancel")],
+        checks=[prove_equal(derived, list(R_SYMS) if solve_r else list(L_SYMS), "cancel")],
         against_print=compare(printed, targets, "cancel"),
         fixes=[Fix(old=old, new=new)] if new != old else [],
         printed=[rhs for _, rhs in (printed[:4] if solve_r else printed[0::4])],
@@ -312,7 +314,9 @@ def _eq65(p: PrintedForms) -> Outcome:
     no_print="a statement of the text after (65)",
 )
 def _uniqueness(p: PrintedForms) -> Outcome:
-    neg = cayley_w(ImmutableMatrix((left_isoclinic([-x for x in l]) * right_isoclinic([-x for x in r])).expand()))
+    neg = cayley_w(
+        ImmutableMatrix((left_isoclinic([-x for x in L_SYMS]) * right_isoclinic([-x for x in R_SYMS])).expand())
+    )
     det = _bilinear_inverse().det()
     # S determines l r^T (the 16 x 16 system is invertible); l r^T = l' r'^T with |l| = |l'| = 1 forces l' = +-l.
     return Outcome(

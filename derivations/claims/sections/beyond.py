@@ -15,7 +15,7 @@ from sympy import ImmutableMatrix
 from derivations.claims import claim
 from derivations.core.algebra import quaternion_product
 from derivations.core.dual_quaternion import DualQuaternion
-from derivations.core.motions import homogeneous, rotation3_from_unit_quaternion
+from derivations.core.motions import homogeneous, homogeneous_from_unit_quaternion
 from derivations.core.motions import rotation4d_from_homogeneous as F
 
 from ._common import Outcome, PrintedForms, prove_equal, syms
@@ -31,7 +31,7 @@ UNIT = [sum(x**2 for x in Q1) - 1, sum(x**2 for x in Q2) - 1]
 def generic_motions() -> tuple[ImmutableMatrix, ImmutableMatrix]:
     """M_i = (R(q_i) t_i; 0 1), R the textbook matrix of a unit quaternion ([7]), independent of (2), (3)."""
     return tuple(  # type: ignore[return-value]
-        homogeneous(rotation3_from_unit_quaternion(q)[:3, :3], t) for q, t in ((Q1, T1), (Q2, T2))
+        homogeneous(homogeneous_from_unit_quaternion(q)[:3, :3], t) for q, t in ((Q1, T1), (Q2, T2))
     )
 
 
@@ -54,7 +54,7 @@ def _f_product(p: PrintedForms) -> Outcome:
     r1, r2 = DualQuaternion.from_pq(T1, Q1), DualQuaternion.from_pq(T2, Q2)
     q12 = quaternion_product(Q1, Q2)
     t12 = list(m1 * sp.Matrix([*T2, 1]))[:3]
-    m12 = homogeneous(rotation3_from_unit_quaternion(q12)[:3, :3], t12)
+    m12 = homogeneous(homogeneous_from_unit_quaternion(q12)[:3, :3], t12)
     r12, rp = DualQuaternion.from_pq(t12, q12), r1 * r2
     return Outcome(
         rp.to_expr(),

@@ -7,13 +7,13 @@ from sympy import ImmutableMatrix
 
 from derivations.claims import Fix, claim
 from derivations.core.algebra import (
+    A_,
+    B_,
+    D_,
+    E_,
     E_SIGNS,
     I4,
     Z4,
-    A,
-    B,
-    D,
-    E,
     d_in_e_basis,
     k_terms,
     left_isoclinic,
@@ -45,13 +45,13 @@ def _d_matrices(p: PrintedForms) -> Outcome:
     formulas = [evaluate_units(p.parse(st[1])) for st in sts]
     printed = [ImmutableMatrix(p.parse(st[2])) for st in sts]
     derived = [
-        ImmutableMatrix(A[0] * B[0].inv()),
-        ImmutableMatrix(-A[1] * B[1].inv()),
-        ImmutableMatrix(A[2] * B[2].inv()),
+        ImmutableMatrix(A_[1] * B_[1].inv()),
+        ImmutableMatrix(-A_[2] * B_[2].inv()),
+        ImmutableMatrix(A_[3] * B_[3].inv()),
     ]
     return Outcome(
-        list(D),
-        checks=[prove_equal(derived, list(D), "expand")],
+        list(D_),
+        checks=[prove_equal(derived, list(D_), "expand")],
         against_print=[compare(formulas, derived, "expand"), compare(printed, derived, "expand")],
         printed=printed,
         note="the defining products (printed) computed from A_i, B_i give D1 = diag(-1,1,1,-1), "
@@ -65,7 +65,7 @@ def _d_matrices(p: PrintedForms) -> Outcome:
 @claim("(16)", label="(16)", section=SEC, title="D1^2 = D2^2 = D3^2 = D1 D2 D3 = I", printed="(16)")
 def _eq16(p: PrintedForms) -> Outcome:
     vals = [p.read(k) for k in range(len(p.members()))]
-    derived = ImmutableMatrix(D[0] * D[1] * D[2])
+    derived = ImmutableMatrix(D_[1] * D_[2] * D_[3])
     return Outcome(
         derived,
         against_print=compare(vals, [derived] * len(vals), "expand"),
@@ -78,7 +78,7 @@ def _eq16(p: PrintedForms) -> Outcome:
 def _eq17(p: PrintedForms) -> Outcome:
     table = p.table()
     names = ["I", "D1", "D2", "D3"]
-    mats = dict(zip(names, (I4,) + D))
+    mats = dict(zip(names, (I4, *D_)))
     keys = [(a, b) for a in names for b in names]
     if set(keys) != set(table):
         raise UnreadError(f"(17): the table has entries {sorted(table)}, expected {sorted(keys)}")
@@ -93,16 +93,16 @@ def _eq17(p: PrintedForms) -> Outcome:
 
 @claim("D_i inverse", label="D1-D3 (Sec. III)", section=SEC, title="D_i = D_i^{-1}", printed="D inverse")
 def _d_inverse(p: PrintedForms) -> Outcome:
-    inverses = [ImmutableMatrix(d.inv()) for d in D]
+    inverses = [ImmutableMatrix(d.inv()) for d in D_]
     lhs, rhs = [], []
     for i in (1, 2, 3):
-        names = {r"\mathbf{D}_i^{-1}": inverses[i - 1], r"\mathbf{D}_i": D[i - 1]}
+        names = {r"\mathbf{D}_i^{-1}": inverses[i - 1], r"\mathbf{D}_i": D_[i]}
         lhs.append(p.read_with(0, names))
         rhs.append(p.read_with(1, names))
     return Outcome(
         inverses,
-        checks=[prove_equal([d * d for d in D], [I4] * 3, "expand")],
-        against_print=compare([lhs, rhs], [list(D), inverses], "expand"),
+        checks=[prove_equal([d * d for d in D_], [I4] * 3, "expand")],
+        against_print=compare([lhs, rhs], [list(D_), inverses], "expand"),
         printed=rhs,
         note="read for i = 1, 2, 3 with the derived D_i and their inverses",
     )
@@ -132,7 +132,7 @@ def _eq18(p: PrintedForms) -> Outcome:
     derived = q_terms()
     return Outcome(
         dict(zip(("Q0", "Q1", "Q2", "Q3"), derived)),
-        checks=[prove_equal(sum((dd * q for dd, q in zip((I4,) + D, derived)), Z4), R_FULL, "expand")],
+        checks=[prove_equal(sum((dd * q for dd, q in zip((I4, *D_), derived)), Z4), R_FULL, "expand")],
         against_print=compare([rhs] + [pq[k] for k in ("Q0", "Q1", "Q2", "Q3")], [R_FULL] + list(derived), "expand"),
         printed=pq,
         note="Q_i = s_i r_i A_i R^L with s = (+1, -1, +1) from B_i = s_i D_i A_i; the printed Q_i rebuild R",
@@ -143,14 +143,14 @@ def _e_claim(p: PrintedForms, k: int) -> Outcome:
     formula = p.read(1)
     printed = ImmutableMatrix(p.read(2))
     return Outcome(
-        E[k],
-        against_print=[compare(formula, E[k], "expand"), compare(printed, E[k], "expand")],
+        E_[k + 1],
+        against_print=[compare(formula, E_[k + 1], "expand"), compare(printed, E_[k + 1], "expand")],
         printed=printed,
         note=f"E_{k + 1} = (1/4)(I {'+-'[E_SIGNS[k][1] < 0]} D1 {'+-'[E_SIGNS[k][2] < 0]} D2 "
         f"{'+-'[E_SIGNS[k][3] < 0]} D3) with the derived D_i",
         correction=f"E_{k + 1} is the projector onto coordinate {4 - k} (the printed matrix is that of E_{4 - k}); "
         "the E basis table, the inversion and (23) hold for the derived E_i",
-        fixes=[Fix(matrix=0, derived=E[k])],
+        fixes=[Fix(matrix=0, derived=E_[k + 1])],
     )
 
 
@@ -172,7 +172,7 @@ def _e_table(p: PrintedForms) -> Outcome:
     keys = [(a, b) for a in names for b in names]
     if set(keys) != set(table):
         raise UnreadError(f"E table: the table has entries {sorted(table)}, expected {sorted(keys)}")
-    mats = dict(zip(names, E))
+    mats = dict(zip(names, E_))
     derived = [mats[a] * mats[b] for a, b in keys]
     return Outcome(
         {f"{a}{b}": m for (a, b), m in zip(keys, derived)},
@@ -196,10 +196,10 @@ def _inversion(p: PrintedForms) -> Outcome:
     else:
         rights = [st[1] for st in sts]
     printed = [evaluate_units(p.parse(rhs.split(r"\mathbf{D}")[0])) for rhs in rights]
-    derived = [sum((c * e for c, e in zip(row, E)), Z4) for row in d_in_e_basis()]
+    derived = [sum((c * e for c, e in zip(row, E_)), Z4) for row in d_in_e_basis()]
     return Outcome(
         derived,
-        checks=[prove_equal(derived, [I4, *D], "expand")],
+        checks=[prove_equal(derived, [I4, *D_], "expand")],
         against_print=compare(printed, derived, "expand"),
         printed=printed,
     )
@@ -239,7 +239,7 @@ def _eq23(p: PrintedForms) -> Outcome:
     ks = k_terms()
     return Outcome(
         rhs,
-        checks=[prove_equal(sum((e * k for e, k in zip(E, ks)), Z4), R_FULL, "expand")],
+        checks=[prove_equal(sum((e * k for e, k in zip(E_, ks)), Z4), R_FULL, "expand")],
         against_print=compare(rhs, R_FULL, "expand"),
         note="with the printed K_i expansions and the derived E_i",
     )
@@ -254,9 +254,9 @@ def _eq23(p: PrintedForms) -> Outcome:
 )
 def _ei_r(p: PrintedForms) -> Outcome:
     ks = k_terms()
-    lhs = [e * R_FULL for e in E]
-    rhs = [e * k for e, k in zip(E, ks)]
+    lhs = [e * R_FULL for e in E_]
+    rhs = [e * k for e, k in zip(E_, ks)]
     return Outcome(rhs, checks=prove_equal(lhs, rhs, "expand"))
 
 
-__all__: list[str] = ["A", "B"]
+__all__: list[str] = ["A_", "B_"]

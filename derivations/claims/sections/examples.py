@@ -10,12 +10,12 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Fix, claim
-from derivations.core.algebra import I4, A, B, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
+from derivations.core.algebra import A_, B_, I4, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from derivations.core.cayley import cayley_factor
 from derivations.core.dual import Dual, dacos, dcos, dsin, dual_product, eps, split_dual, truncate
 from derivations.core.motions import (
     general_screw,
-    rotation3_from_unit_quaternion,
+    homogeneous_from_unit_quaternion,
     rotation4d_approximation,
     rotation_about_axis,
     rotation_y,
@@ -47,7 +47,7 @@ def _rodrigues(axis: tuple, cos_: sp.Expr, sin_: sp.Expr) -> ImmutableMatrix:
 
 @claim("(43)", label="(43)", section=SEC, title="R_q(theta) = C R_p(theta) C^T for q = C p", printed="(43)")
 def _eq43(p: PrintedForms) -> Outcome:
-    cmat = rotation3_from_unit_quaternion(cq)
+    cmat = homogeneous_from_unit_quaternion(cq)
     qv = tuple(sp.expand(x) for x in (ImmutableMatrix(cmat[:3, :3]) * sp.Matrix(pv)))
     rq, rp = _rodrigues(qv, C_, S_), _rodrigues(pv, C_, S_)
     names = {
@@ -70,9 +70,9 @@ def _eq43(p: PrintedForms) -> Outcome:
 
 def _sandwich(p: PrintedForms, left: bool) -> Outcome:
     lq = left_isoclinic(cq) if left else right_isoclinic(cq)
-    cmat = rotation3_from_unit_quaternion(cq)
+    cmat = homogeneous_from_unit_quaternion(cq)
     qv = [sp.expand(x) for x in (ImmutableMatrix(cmat[:3, :3]) * sp.Matrix(pv))]
-    units = A if left else B
+    units = A_ if left else B_
     ms = p.members()
     if len(ms) != 2 or "(" not in ms[1]:
         raise UnreadError(f"{p[0].key}: expected (q.X) = C (p.X) C^T")
@@ -318,8 +318,8 @@ def _eq53(p: PrintedForms) -> Outcome:
     )
 
 
-NB = nv[0] * B[0] + nv[1] * B[1] + nv[2] * B[2]
-PB = pv[0] * B[0] + pv[1] * B[1] + pv[2] * B[2]
+NB = nv[0] * B_[1] + nv[1] * B_[2] + nv[2] * B_[3]
+PB = pv[0] * B_[1] + pv[1] * B_[2] + pv[2] * B_[3]
 
 
 @cache

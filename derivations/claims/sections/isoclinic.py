@@ -6,11 +6,20 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Fix, claim
-from derivations.core.algebra import I4, A, B, left_isoclinic, quaternion_product, right_coefficients, right_isoclinic
+from derivations.core.algebra import (
+    A_,
+    B_,
+    I4,
+    PaperIndexed,
+    left_isoclinic,
+    quaternion_product,
+    right_coefficients,
+    right_isoclinic,
+)
 from derivations.paper import UnreadError
 from derivations.paper.formulas import evaluate_units
 
-from ._common import Outcome, PrintedForms, compare, l, prove_equal, r, sym, unit_norm_l, unit_norm_r
+from ._common import L_SYMS, R_SYMS, Outcome, PrintedForms, compare, prove_equal, sym, unit_norm_l, unit_norm_r
 
 SEC = "II"
 a1, a2 = sym("alpha_1"), sym("alpha_2")
@@ -52,8 +61,8 @@ def _eq1_isoclinic(p: PrintedForms) -> Outcome:
     return Outcome(
         derived,
         checks=[
-            prove_equal(left, sp.cos(a1) * I4 + sp.sin(a1) * A[2], "expand"),
-            prove_equal(right, sp.cos(a1) * I4 + sp.sin(a1) * B[2], "expand"),
+            prove_equal(left, sp.cos(a1) * I4 + sp.sin(a1) * A_[3], "expand"),
+            prove_equal(right, sp.cos(a1) * I4 + sp.sin(a1) * B_[3], "expand"),
         ],
         against_print=compare(m.subs({a1: u + v, a2: u - v}), derived, "trig-expand"),
         printed=m,
@@ -82,7 +91,7 @@ def _isoclinic_definition(p: PrintedForms, core: ImmutableMatrix, norm: sp.Expr)
     kind="definition",
 )
 def _eq2(p: PrintedForms) -> Outcome:
-    return _isoclinic_definition(p, left_isoclinic(l), unit_norm_l)
+    return _isoclinic_definition(p, left_isoclinic(L_SYMS), unit_norm_l)
 
 
 @claim(
@@ -94,7 +103,7 @@ def _eq2(p: PrintedForms) -> Outcome:
     kind="definition",
 )
 def _eq3(p: PrintedForms) -> Outcome:
-    return _isoclinic_definition(p, right_isoclinic(r), unit_norm_r)
+    return _isoclinic_definition(p, right_isoclinic(R_SYMS), unit_norm_r)
 
 
 def _unit_rows(p: PrintedForms, m: ImmutableMatrix, coeffs: tuple) -> Outcome:
@@ -115,17 +124,17 @@ def _unit_rows(p: PrintedForms, m: ImmutableMatrix, coeffs: tuple) -> Outcome:
 
 @claim("(4)", label="(4)", section=SEC, title="Unit norm of the left coefficients", printed="(4)")
 def _eq4(p: PrintedForms) -> Outcome:
-    return _unit_rows(p, left_isoclinic(l), l)
+    return _unit_rows(p, left_isoclinic(L_SYMS), L_SYMS)
 
 
 @claim("(5)", label="(5)", section=SEC, title="Unit norm of the right coefficients", printed="(5)")
 def _eq5(p: PrintedForms) -> Outcome:
-    return _unit_rows(p, right_isoclinic(r), r)
+    return _unit_rows(p, right_isoclinic(R_SYMS), R_SYMS)
 
 
 @claim("(6)", label="(6)", section=SEC, title="R = R^L R^R = R^R R^L", printed="(6)")
 def _eq6(p: PrintedForms) -> Outcome:
-    RL, RR = left_isoclinic(l), right_isoclinic(r)
+    RL, RR = left_isoclinic(L_SYMS), right_isoclinic(R_SYMS)
     lr = RL * RR
     names = {r"\mathbf{R}^L": RL, r"\mathbf{R}^R": RR, r"\mathbf{R}": lr}
     members = [p.read_with(k, names) for k in range(3)]
@@ -150,12 +159,12 @@ def _basis_combination(p: PrintedForms, core: ImmutableMatrix) -> Outcome:
 
 @claim("(7)", label="(7)", section=SEC, title="R^L = l0 I + l1 A1 + l2 A2 + l3 A3", printed="(7)")
 def _eq7(p: PrintedForms) -> Outcome:
-    return _basis_combination(p, left_isoclinic(l))
+    return _basis_combination(p, left_isoclinic(L_SYMS))
 
 
 @claim("(8)", label="(8)", section=SEC, title="R^R = r0 I + r1 B1 + r2 B2 + r3 B3", printed="(8)")
 def _eq8(p: PrintedForms) -> Outcome:
-    return _basis_combination(p, right_isoclinic(r))
+    return _basis_combination(p, right_isoclinic(R_SYMS))
 
 
 @claim(
@@ -175,12 +184,12 @@ def _bases(p: PrintedForms) -> Outcome:
         if m[cut:].strip(" ,."):
             names.append(m[cut:].strip(" ,."))
     derived = {
-        r"\mathbf{A}_1": A[0],
-        r"\mathbf{A}_2": A[1],
-        r"\mathbf{A}_3": A[2],
-        r"\mathbf{B}_1": B[0],
-        r"\mathbf{B}_2": B[1],
-        r"\mathbf{B}_3": B[2],
+        r"\mathbf{A}_1": A_[1],
+        r"\mathbf{A}_2": A_[2],
+        r"\mathbf{A}_3": A_[3],
+        r"\mathbf{B}_1": B_[1],
+        r"\mathbf{B}_2": B_[2],
+        r"\mathbf{B}_3": B_[3],
     }
     printed = dict(zip(names, mats))
     if set(printed) != set(derived):
@@ -208,12 +217,12 @@ def _chain(p: PrintedForms, product: ImmutableMatrix) -> Outcome:
 
 @claim("(9)", label="(9)", section=SEC, title="A1^2 = A2^2 = A3^2 = A1 A2 A3 = -I", printed="(9)")
 def _eq9(p: PrintedForms) -> Outcome:
-    return _chain(p, ImmutableMatrix(A[0] * A[1] * A[2]))
+    return _chain(p, ImmutableMatrix(A_[1] * A_[2] * A_[3]))
 
 
 @claim("(10)", label="(10)", section=SEC, title="B1^2 = B2^2 = B3^2 = B1 B2 B3 = -I", printed="(10)")
 def _eq10(p: PrintedForms) -> Outcome:
-    return _chain(p, ImmutableMatrix(B[0] * B[1] * B[2]))
+    return _chain(p, ImmutableMatrix(B_[1] * B_[2] * B_[3]))
 
 
 @claim("(11)", label="(11)", section=SEC, title="The products A_i A_j", printed="(11)")
@@ -233,10 +242,10 @@ def _eq11(p: PrintedForms) -> Outcome:
     )
 
 
-def _product_table(p: PrintedForms, units: tuple, prefix: str) -> Outcome:
+def _product_table(p: PrintedForms, units: PaperIndexed, prefix: str) -> Outcome:
     table = p.table()
     names = ["I"] + [f"{prefix}{i}" for i in (1, 2, 3)]
-    mats = dict(zip(names, (I4,) + units))
+    mats = dict(zip(names, (I4, *units)))
     derived = {(a, b): mats[a] * mats[b] for a in names for b in names}
     keys = sorted(derived)
     if set(table) != set(derived):
@@ -251,12 +260,12 @@ def _product_table(p: PrintedForms, units: tuple, prefix: str) -> Outcome:
 
 @claim("(12)", label="(12)", section=SEC, title="Product table of I, A1, A2, A3", printed="(12)")
 def _eq12(p: PrintedForms) -> Outcome:
-    return _product_table(p, A, "A")
+    return _product_table(p, A_, "A")
 
 
 @claim("(13)", label="(13)", section=SEC, title="Product table of I, B1, B2, B3", printed="(13)")
 def _eq13(p: PrintedForms) -> Outcome:
-    return _product_table(p, B, "B")
+    return _product_table(p, B_, "B")
 
 
 @claim("(14)", label="(14)", section=SEC, title="A_i B_j = B_j A_i", printed="(14)")
@@ -264,13 +273,13 @@ def _eq14(p: PrintedForms) -> Outcome:
     lhs, rhs = [], []
     for i in (1, 2, 3):
         for j in (1, 2, 3):
-            names = {r"\mathbf{A}_i": A[i - 1], r"\mathbf{B}_j": B[j - 1]}
+            names = {r"\mathbf{A}_i": A_[i], r"\mathbf{B}_j": B_[j]}
             lhs.append(p.read_with(0, names))
             rhs.append(p.read_with(1, names))
-    products = [A[i] * B[j] for i in range(3) for j in range(3)]
+    products = [A_[i] * B_[j] for i in (1, 2, 3) for j in (1, 2, 3)]
     return Outcome(
         lhs,
-        checks=[prove_equal(products, [B[j] * A[i] for i in range(3) for j in range(3)], "expand")],
+        checks=[prove_equal(products, [B_[j] * A_[i] for i in (1, 2, 3) for j in (1, 2, 3)], "expand")],
         against_print=compare([lhs, rhs], [products, products], "expand"),
         printed=rhs,
         note="both members read for all nine pairs (i, j) and computed with the matrices",
@@ -346,7 +355,7 @@ def _prop2(p: PrintedForms) -> Outcome:
     no_print="a property stated in words",
 )
 def _prop3(p: PrintedForms) -> Outcome:
-    gens = list(A) + list(B)
+    gens = list(A_) + list(B_)
     skew = [prove_equal(g.T, -g, "expand") for g in gens]
     rank = sp.Matrix([list(g) for g in gens]).rank()
     # the image of (l, r) -> R^L R^R is a compact connected subgroup of SO(4) whose Lie algebra

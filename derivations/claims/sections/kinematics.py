@@ -9,12 +9,12 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Comparison, claim
-from derivations.core.algebra import I4, B, left_isoclinic, right_isoclinic
+from derivations.core.algebra import B_, I4, left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor, isoclinic_factors
 from derivations.core.dual import Dual, dcos, dsin, dual_product, eps, split_dual, truncate
 from derivations.core.motions import (
     homogeneous,
-    rotation3_from_unit_quaternion,
+    homogeneous_from_unit_quaternion,
     rotation_about_axis,
     translation,
     translation_along,
@@ -42,7 +42,7 @@ CHAIN_NOTE = (
 
 def rational_rotation(q: tuple[int, int, int, int]) -> ImmutableMatrix:
     norm = sp.sqrt(sum(x**2 for x in q))
-    return rotation3_from_unit_quaternion([sp.Integer(x) / norm for x in q])
+    return homogeneous_from_unit_quaternion([sp.Integer(x) / norm for x in q])
 
 
 @cache
@@ -226,7 +226,7 @@ def _eq40(p: PrintedForms) -> Outcome:
     )
 
 
-NB = n[0] * B[0] + n[1] * B[1] + n[2] * B[2]
+NB = n[0] * B_[1] + n[1] * B_[2] + n[2] * B_[3]
 
 
 @cache

@@ -8,11 +8,11 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Fix, claim
-from derivations.core.algebra import I4, A, B, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
+from derivations.core.algebra import A_, B_, I4, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from derivations.core.cayley import cayley_factor, isoclinic_factors
 from derivations.core.motions import (
     half_angle,
-    rotation3_from_unit_quaternion,
+    homogeneous_from_unit_quaternion,
     rotation_about_axis,
     rotation_x,
     rotation_y,
@@ -138,7 +138,7 @@ def _table_i(p: PrintedForms, axis: str, column: str) -> Outcome:
         )
     if column in ("left", "right"):
         derived = left if column == "left" else right
-        unit = (A if column == "left" else B)[k]
+        unit = (A_ if column == "left" else B_)[k + 1]
         return Outcome(
             derived,
             checks=[prove_equal(derived, (I4 + t * unit) / sp.sqrt(t**2 + 1), "cancel")],
@@ -204,8 +204,8 @@ def _cardan(p: PrintedForms) -> Outcome:
 @cache
 def _cardan_quaternions() -> tuple[ImmutableMatrix, ImmutableMatrix]:
     norm = 1 / sp.sqrt((t1**2 + 1) * (t2**2 + 1) * (t3**2 + 1))
-    q1 = norm * (I4 + t1 * A[0]) * (I4 + t2 * A[1]) * (I4 + t3 * A[2])
-    q2 = norm * (I4 + t1 * B[0]) * (I4 + t2 * B[1]) * (I4 + t3 * B[2])
+    q1 = norm * (I4 + t1 * A_[1]) * (I4 + t2 * A_[2]) * (I4 + t3 * A_[3])
+    q2 = norm * (I4 + t1 * B_[1]) * (I4 + t2 * B_[2]) * (I4 + t3 * B_[3])
     return ImmutableMatrix(q1.expand()), ImmutableMatrix(q2.expand())
 
 
@@ -248,7 +248,7 @@ def _eq29(p: PrintedForms) -> Outcome:
     unit = sum(x**2 for x in pq) - 1
     product = ImmutableMatrix((left_isoclinic(pq) * right_isoclinic(pq)).expand())
     # shown in the printed shape: the product reduced with p0^2 + p1^2 + p2^2 + p3^2 = 1
-    derived = ImmutableMatrix(rotation3_from_unit_quaternion(pq)).applyfunc(sp.expand)
+    derived = ImmutableMatrix(homogeneous_from_unit_quaternion(pq)).applyfunc(sp.expand)
     printed = [p.read(k) for k in range(len(p.members()))]
     return Outcome(
         derived,

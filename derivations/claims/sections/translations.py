@@ -13,13 +13,13 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Fix, claim
-from derivations.core.algebra import I4, A, B, left_isoclinic, right_isoclinic
+from derivations.core.algebra import A_, B_, I4, left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor
 from derivations.core.dual import DualMatrix, dual_product, eps, truncate
 from derivations.core.motions import (
     homogeneous,
     homogeneous_from_rotation4d,
-    rotation3_from_unit_quaternion,
+    homogeneous_from_unit_quaternion,
     translation,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
@@ -190,7 +190,7 @@ def _table_ii(p: PrintedForms, axis: str, column: str) -> Outcome:
         (left, right),
         checks=[
             first_order(left * right, approx),
-            prove_equal([left, right], [I4 - d / (4 * delta) * A[k], I4 + d / (4 * delta) * B[k]], "cancel"),
+            prove_equal([left, right], [I4 - d / (4 * delta) * A_[k + 1], I4 + d / (4 * delta) * B_[k + 1]], "cancel"),
         ],
         against_print=compare([parts["dq_left"], parts["dq_right"]], [left, right], "cancel"),
         printed=(parts["dq_left"], parts["dq_right"]),
@@ -327,7 +327,7 @@ UNIT = [sum(v**2 for v in q1) - 1, sum(v**2 for v in q2) - 1]
 
 def generic_motion(q: tuple, t: tuple) -> ImmutableMatrix:
     """T(t) R(q) with R from the unit quaternion q (|q| = 1 is imposed by reduction, never assumed)."""
-    return ImmutableMatrix(translation(t) * rotation3_from_unit_quaternion(q))
+    return ImmutableMatrix(translation(t) * homogeneous_from_unit_quaternion(q))
 
 
 @claim(
@@ -339,7 +339,7 @@ def generic_motion(q: tuple, t: tuple) -> ImmutableMatrix:
     kind="definition",
 )
 def _eq33(p: PrintedForms) -> Outcome:
-    rot = rotation3_from_unit_quaternion(q1)
+    rot = homogeneous_from_unit_quaternion(q1)
     t = translation(s1)
     m = ImmutableMatrix(t * rot)
     image = F(m, check=False)
@@ -442,4 +442,4 @@ def _eq34(p: PrintedForms) -> Outcome:
     )
 
 
-__all__: list[str] = ["first_order", "small", "generic_motion", "nearest_rotation_first_order", "B"]
+__all__: list[str] = ["first_order", "small", "generic_motion", "nearest_rotation_first_order", "B_"]
