@@ -61,7 +61,7 @@ def test_quaternion_relations_and_commutation():
     for units in (A_, B_):
         for u in units:
             assert u * u == -I4
-        assert units[0] * units[1] * units[2] == -I4
+        assert units[1] * units[2] * units[3] == -I4  # A_1 A_2 A_3 = -I of (9), B_1 B_2 B_3 = -I of (10)
     for a in A_:
         for b in B_:
             assert a * b == b * a

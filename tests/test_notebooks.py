@@ -1,9 +1,10 @@
-"""The teaching notebooks (issue 4): committed without outputs, and each one runs top to bottom.
+"""The teaching notebooks: committed without outputs, and each one runs top to bottom.
 
-Each notebook is executed in a fresh ``python3`` kernel with nbclient, from the ``notebooks`` folder, with the
-repository root first on ``PYTHONPATH`` so that the checked-out ``derivations`` is the one imported.  Any cell
-that raises fails the test (nbclient's CellExecutionError names the cell).  Per-cell timeout: 120 s.  The
-notebooks run two at a time (``NOTEBOOK_WORKERS`` to change it): each kernel is a separate process.
+Each notebook is executed by :func:`derivations.render.notebooks.execute_notebook` (the runner of
+``tools/render_notebooks.py`` too): a fresh ``python3`` kernel, from the ``notebooks`` folder, with the checked-out
+``derivations`` first on ``PYTHONPATH``.  Any cell that raises fails the test (nbclient's CellExecutionError names
+the cell).  Per-cell timeout: 120 s.  The notebooks run two at a time (``NOTEBOOK_WORKERS`` to change it): each
+kernel is a separate process.
 
 Skipped, with the reason, when nbclient or the ``python3`` kernel is not installed.
 """
@@ -26,6 +27,8 @@ from pathlib import Path
 from typing import Any
 
 import pytest
+
+from derivations.render.notebooks import execute_notebook
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOK_DIR = ROOT / "notebooks"
@@ -91,29 +94,13 @@ print("probed:", sorted(_checks))
 
 
 def _execute(path: Path, replace: dict[str, str] | None = None) -> tuple[float, Any]:
-    """Run one notebook in a fresh kernel from the notebooks folder; (wall time in seconds, executed notebook).
+    """Run one notebook with the probe cell (``PROBE``) appended; (wall time in seconds, executed notebook).
 
-    ``replace`` maps a cell tag to new source for the cells so tagged (another input for an exercise); the
-    probe cell (``PROBE``) is appended.
+    ``replace`` maps a cell tag to new source for the cells so tagged (another input for an exercise).
     """
-    import nbformat
-    from nbclient import NotebookClient
-
-    nb = nbformat.read(path, as_version=4)
-    for cell in nb.cells:
-        for tag, source in (replace or {}).items():
-            if tag in cell.metadata.get("tags", []):
-                cell.source = source
-    nb.cells.append(nbformat.v4.new_code_cell(PROBE))
-    client = NotebookClient(
-        nb,
-        timeout=CELL_TIMEOUT,
-        kernel_name="python3",
-        allow_errors=False,
-        resources={"metadata": {"path": str(NOTEBOOK_DIR)}},
-    )
     start = time.perf_counter()
-    client.execute()  # raises CellExecutionError, naming the cell and the error, on any error
+    # raises CellExecutionError, naming the cell and the error, on any error
+    nb = execute_notebook(path, timeout=CELL_TIMEOUT, replace=replace, append=[PROBE])
     seconds = time.perf_counter() - start
     errors = [o for c in nb.cells if c.cell_type == "code" for o in c.outputs if o.output_type == "error"]
     assert not errors, f"{path.name}: error outputs {errors}"
@@ -124,18 +111,8 @@ def _execute(path: Path, replace: dict[str, str] | None = None) -> tuple[float, 
 def executions() -> Iterator[dict[Path, Future[tuple[float, Any]]]]:
     """Start every notebook at once, WORKERS kernels at a time (each kernel is its own process)."""
     _kernel_or_skip()
-    saved = {k: os.environ.get(k) for k in ("PYTHONPATH", "MPLBACKEND")}
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([saved["PYTHONPATH"]] if saved["PYTHONPATH"] else []))
-    os.environ["MPLBACKEND"] = "Agg"
-    try:
-        with ThreadPoolExecutor(max_workers=WORKERS) as pool:
-            yield {path: pool.submit(_execute, path) for path in NOTEBOOKS}
-    finally:
-        for k, v in saved.items():
-            if v is None:
-                os.environ.pop(k, None)
-            else:
-                os.environ[k] = v
+    with ThreadPoolExecutor(max_workers=WORKERS) as pool:
+        yield {path: pool.submit(_execute, path) for path in NOTEBOOKS}
 
 
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
@@ -196,15 +173,7 @@ def test_notebook_07_works_for_other_matrices(name: str) -> None:
         "from derivations.core.motions import (rotation4d_from_homogeneous, rotation_about_axis, rotation_x,\n"
         "    translation)\n"
     )
-    saved = os.environ.get("PYTHONPATH")
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([saved] if saved else []))
-    try:
-        _, nb = _execute(path, replace={"choose-matrix": imports + OTHER_MATRICES[name] + "\nS = sp.Matrix(S)\nS"})
-    finally:
-        if saved is None:
-            os.environ.pop("PYTHONPATH", None)
-        else:
-            os.environ["PYTHONPATH"] = saved
+    _, nb = _execute(path, replace={"choose-matrix": imports + OTHER_MATRICES[name] + "\nS = sp.Matrix(S)\nS"})
     chosen = next(c for c in nb.cells if "choose-matrix" in c.metadata.get("tags", []))
     assert OTHER_MATRICES[name] in chosen.source
 

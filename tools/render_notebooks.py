@@ -16,12 +16,12 @@ Options (all optional)::
                         file:///usr/share/javascript/mathjax/MathJax.js?config=TeX-AMS_CHTML-full,Safe
     NAME ...            only these notebooks (stem or file name, e.g. 03_rotations_IV)
 
-Every notebook under ``notebooks/`` is executed in a fresh ``python3`` kernel, from the notebooks folder, with
-the repository root first on ``PYTHONPATH`` (so the checked-out ``derivations`` is the one imported), and
-written to ``<out>/<name>.html`` with nbconvert's ``HTMLExporter``.  Links from one notebook to another
-(``02_digression_III.ipynb``) are rewritten to the rendered pages (``02_digression_III.html``), and the input
-of cells tagged ``hide-input`` (the helper cell of each notebook) is left out of the pages.  The committed
-notebooks are not modified.
+Every notebook under ``notebooks/`` is executed by :func:`derivations.render.notebooks.execute_notebook` (the
+runner the tests use: a fresh ``python3`` kernel, from the notebooks folder, with the checked-out ``derivations``
+first on ``PYTHONPATH``), and written to ``<out>/<name>.html`` with nbconvert's ``HTMLExporter``.  Links from one
+notebook to another (``02_digression_III.ipynb``) are rewritten to the rendered pages (``02_digression_III.html``),
+and the input of cells tagged ``hide-input`` (the helper cell of each notebook) is left out of the pages.  The
+committed notebooks are not modified.
 
 With ``--site`` the pages load nothing from the web: MathJax comes from the folder, nbconvert's require.js (used
 only by widgets, which these notebooks do not have) is left out, and every figure carries the ``alt`` text of its
@@ -36,7 +36,6 @@ from __future__ import annotations
 import argparse
 import html
 import json
-import os
 import re
 import shutil
 import sys
@@ -45,6 +44,10 @@ from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 NOTEBOOKS = ROOT / "notebooks"
+if str(ROOT) not in sys.path:  # run as a script from a checkout: import the checked-out package
+    sys.path.insert(0, str(ROOT))
+
+from derivations.render.notebooks import execute_notebook  # noqa: E402
 
 
 def notebook_paths(names: list[str] | None = None) -> list[Path]:
@@ -60,34 +63,6 @@ def notebook_paths(names: list[str] | None = None) -> list[Path]:
             raise ValueError(f"no notebook {name!r} in {NOTEBOOKS} (have: {', '.join(sorted(by_stem))})")
         out.append(by_stem[stem])
     return out
-
-
-def execute(path: Path, timeout: int = 120):  # noqa: ANN201 - returns an nbformat NotebookNode
-    """Execute one notebook in a fresh kernel from its folder; return the executed notebook node.
-
-    Raises nbclient's CellExecutionError (naming the cell and the error) if a cell fails.
-    """
-    import nbformat
-    from nbclient import NotebookClient
-
-    env_path = os.environ.get("PYTHONPATH", "")
-    os.environ["PYTHONPATH"] = os.pathsep.join([str(ROOT)] + ([env_path] if env_path else []))
-    try:
-        nb = nbformat.read(path, as_version=4)
-        client = NotebookClient(
-            nb,
-            timeout=timeout,
-            kernel_name="python3",
-            allow_errors=False,
-            resources={"metadata": {"path": str(path.parent)}},
-        )
-        client.execute()
-    finally:
-        if env_path:
-            os.environ["PYTHONPATH"] = env_path
-        else:
-            os.environ.pop("PYTHONPATH", None)
-    return nb
 
 
 #: cells tagged so (each notebook's helper cell) show their outputs only in the pages
@@ -245,8 +220,6 @@ by part; every matrix in them comes from the <code>derivations</code> toolkit.</
 def write_site(site: Path, executed: list[tuple[Path, object]], mathjax: Path) -> int:
     """The offline site from executed notebooks: their pages, the paper's outputs (build_paper_tables.py, in
     site/paper), MathJax and index.html; the exit status of the paper's build."""
-    if str(ROOT) not in sys.path:
-        sys.path.insert(0, str(ROOT))
     from derivations.cli import main as build_main
 
     site.mkdir(parents=True, exist_ok=True)
@@ -267,7 +240,7 @@ def build_site(site: Path, paths: list[Path], timeout: int, mathjax: Path) -> in
     for path in paths:
         start = time.perf_counter()
         try:
-            executed.append((path, execute(path, timeout=timeout)))
+            executed.append((path, execute_notebook(path, timeout=timeout)))
         except Exception as exc:  # nbclient's CellExecutionError, a dead kernel, a timeout
             failed.append(path.name)
             print(f"FAILED  {path.name}: {type(exc).__name__}: {_ANSI.sub('', str(exc))}", file=sys.stderr)
@@ -317,7 +290,7 @@ def main(argv: list[str] | None = None) -> int:
     for path in paths:
         start = time.perf_counter()
         try:
-            nb = execute(path, timeout=args.timeout)
+            nb = execute_notebook(path, timeout=args.timeout)
         except Exception as exc:  # nbclient's CellExecutionError, a dead kernel, a timeout
             seconds = time.perf_counter() - start
             failed.append(path.name)
