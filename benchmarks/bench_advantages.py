@@ -1,4 +1,4 @@
-"""Issue 6, item 5: the three advantages Section IV claims for the quaternion form, measured.
+"""The three advantages Section IV claims for the quaternion form, measured.
 
 (1) "more compact expressions ... increase speed and reduce storage for ... long sequences of rotations":
     sympy ``count_ops`` and term counts of an expanded chain of n = 1..8 rotations as 3x3 matrices versus

@@ -1,4 +1,4 @@
-"""Property tests (hypothesis) over exact random rotations and rigid motions (issue 5, items 2 and 4).
+"""Property tests (hypothesis) over exact random rotations and rigid motions.
 
 No floats enter the exact tests: unit quaternions are rational points of S^3, from the inverse stereographic
 projection of a rational point x of R^3,
