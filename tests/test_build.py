@@ -64,8 +64,9 @@ def test_report_srepr_rebuilds_the_sympy_objects(files, records):
 
     by_id = {c["id"]: c for c in json.loads(files["report.json"])["claims"]}
     from derivations.core.dual import DualUnit
+    from derivations.core.units import Unit
 
-    namespace = {**vars(sympy), "DualUnit": DualUnit}  # the dual unit eps is a Symbol subclass
+    namespace = {**vars(sympy), "DualUnit": DualUnit, "Unit": Unit}  # eps and the bold units are Symbol subclasses
     checked = 0
     for rec in records.values():
         for side in ("printed", "derived"):

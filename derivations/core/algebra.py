@@ -21,13 +21,14 @@ True
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Iterator, Sequence
-from functools import cache
+from functools import cache, partial
 from typing import Any
 
 import sympy as sp
 from sympy import ImmutableMatrix, Rational
+
+from ._deprecated import deprecated_names
 
 __all__ = [
     "L_SYMS",
@@ -176,22 +177,15 @@ E_ = PaperIndexed(
 )
 
 #: Earlier names, numbered from 0 (``A[0]`` is A_1): kept, with a DeprecationWarning naming the new one.
-_DEPRECATED: dict[str, tuple[str, Any]] = {
-    "A": ("A_ (numbered as in the paper: A_[1] is A_1)", tuple(A_)),
-    "B": ("B_ (numbered as in the paper: B_[1] is B_1)", tuple(B_)),
-    "D": ("D_ (numbered as in the paper: D_[1] is D_1)", tuple(D_)),
-    "E": ("E_ (numbered as in the paper: E_[1] is E_1)", tuple(E_)),
-    "l": ("L_SYMS", L_SYMS),
-    "r": ("R_SYMS", R_SYMS),
-}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _DEPRECATED:
-        new, value = _DEPRECATED[name]
-        warnings.warn(f"{__name__}.{name} is deprecated; use {new}", DeprecationWarning, stacklevel=2)
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+_ZERO_BASED: dict[str, tuple[ImmutableMatrix, ...]] = {f.letter: tuple(f) for f in (A_, B_, D_, E_)}
+__getattr__ = deprecated_names(
+    __name__,
+    {
+        **{x: (f"{x}_ (numbered as in the paper: {x}_[1] is {x}_1)", partial(_ZERO_BASED.get, x)) for x in _ZERO_BASED},
+        "l": ("L_SYMS", lambda: L_SYMS),
+        "r": ("R_SYMS", lambda: R_SYMS),
+    },
+)
 
 
 def left_from_coefficients(q: Sequence[object]) -> ImmutableMatrix:

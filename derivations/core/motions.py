@@ -15,13 +15,12 @@ Matrix([[-varepsilon, -2*varepsilon, -3*varepsilon, 1]])
 
 from __future__ import annotations
 
-import warnings
 from collections.abc import Sequence
-from typing import Any
 
 import sympy as sp
 from sympy import ImmutableMatrix
 
+from ._deprecated import deprecated_names
 from ._inputs import refuse_strings, warn_if_costly
 from .decide import is_provably_zero
 from .dual import DualMatrix, eps, has_eps
@@ -300,13 +299,8 @@ def rotation4d_approximation(m: sp.MatrixBase, delta: object) -> ImmutableMatrix
     return ImmutableMatrix(rotation4d_from_homogeneous(m, check=False).subs(eps, 1 / sp.sympify(delta)))
 
 
-def __getattr__(name: str) -> Any:
-    if name == "rotation3_from_unit_quaternion":  # the earlier name: it returns the 4x4 homogeneous matrix
-        warnings.warn(
-            f"{__name__}.rotation3_from_unit_quaternion is deprecated; use homogeneous_from_unit_quaternion "
-            "(the same 4x4 homogeneous matrix)",
-            DeprecationWarning,
-            stacklevel=2,
-        )
-        return homogeneous_from_unit_quaternion
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+#: the earlier name of homogeneous_from_unit_quaternion (it returns the 4x4 homogeneous matrix, not a 3x3 one)
+__getattr__ = deprecated_names(
+    __name__,
+    {"rotation3_from_unit_quaternion": ("homogeneous_from_unit_quaternion", lambda: homogeneous_from_unit_quaternion)},
+)

@@ -16,18 +16,18 @@ import os
 import re
 import shutil
 import subprocess
-import warnings
 from collections.abc import Iterable, Sequence
 from pathlib import Path
 from typing import Any
 
 import sympy as sp
 
+from derivations.core._deprecated import deprecated_names
 from derivations.core.algebra import A_ as _A
 from derivations.core.algebra import B_ as _B
 from derivations.core.algebra import I4 as _I4
 from derivations.core.algebra import coefficients_in_basis, left_coefficients, right_coefficients
-from derivations.core.units import signed_unit, unit
+from derivations.core.units import signed_unit, unit, units
 
 __all__ = [
     "derived_latex",
@@ -53,18 +53,16 @@ __all__ = [
 _LATEX_SETTINGS = {"mat_delim": "", "mat_str": "pmatrix"}
 
 
-def __getattr__(name: str) -> Any:
-    if name == "unit_symbols_for_latex":  # the earlier renaming of units before printing: units print by themselves
-        warnings.warn(
-            f"{__name__}.unit_symbols_for_latex is deprecated; units (derivations.core.units.Unit) print as the "
-            "paper's bold units by themselves",
-            DeprecationWarning,
-            stacklevel=2,
+#: the earlier renaming of the units before printing (units print as the paper's bold units by themselves now)
+__getattr__ = deprecated_names(
+    __name__,
+    {
+        "unit_symbols_for_latex": (
+            "the units themselves (derivations.core.units.Unit prints as the paper's bold unit)",
+            lambda: lambda: {u: u for u in units()},
         )
-        from derivations.core.units import units
-
-        return lambda: {u: u for u in units()}
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+    },
+)
 
 
 _TEX_CACHE: dict[Any, str] = {}

@@ -13,13 +13,13 @@ from __future__ import annotations
 
 import functools
 import re
-import warnings
 from collections.abc import Callable
 from typing import Any
 
 import sympy as sp
 
 from derivations.claims import registry, run_claim, verify
+from derivations.core._deprecated import deprecated_names
 from derivations.core.algebra import basis_by_name
 from derivations.core.units import unit
 from derivations.paper.formulas import pieces
@@ -228,16 +228,11 @@ def exercise(check: Callable[..., Any]) -> Callable[..., Any]:
     return run
 
 
-#: earlier names of the notebooks' helpers -> (the helper now, what it is)
-_DEPRECATED = {
-    "unit_tex": (lambda name: sp.latex(unit(name)), "sp.latex(derivations.core.units.unit(name))"),
-    "quaternion_tex": (quaternion_latex, "derivations.render.latex.quaternion_latex (the one the PDF uses)"),
-}
-
-
-def __getattr__(name: str) -> Any:
-    if name in _DEPRECATED:
-        value, new = _DEPRECATED[name]
-        warnings.warn(f"{__name__}.{name} is deprecated; use {new}", DeprecationWarning, stacklevel=2)
-        return value
-    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+#: earlier names of the notebooks' helpers
+__getattr__ = deprecated_names(
+    __name__,
+    {
+        "unit_tex": ("sp.latex(derivations.core.units.unit(name))", lambda: lambda name: sp.latex(unit(name))),
+        "quaternion_tex": ("derivations.render.latex.quaternion_latex (the PDF's)", lambda: quaternion_latex),
+    },
+)
