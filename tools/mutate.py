@@ -271,17 +271,19 @@ def _algebra(src: _Source) -> Iterator[Mutant]:
         e = src.span(rrow[-1])[1]
         edits.append((s, e, ", ".join(src.seg(x) for x in lrow)))
     yield src.mutant("algebra/right_isoclinic/=left", edits, "B = A: right_isoclinic (3) returns the matrix of (2)")
-    a = src.find("_A_all = _read_off(left_isoclinic(l), l)")
-    b = src.find("_B_all = _read_off(right_isoclinic(r), r)")
+    a = src.find("_A_all = _read_off(left_isoclinic(L_SYMS), L_SYMS)")
+    b = src.find("_B_all = _read_off(right_isoclinic(R_SYMS), R_SYMS)")
     yield src.mutant(
         "algebra/A<->B",
         [
-            (a[0], a[1], "_A_all = _read_off(right_isoclinic(l), l)"),
-            (b[0], b[1], "_B_all = _read_off(left_isoclinic(r), r)"),
+            (a[0], a[1], "_A_all = _read_off(right_isoclinic(L_SYMS), L_SYMS)"),
+            (b[0], b[1], "_B_all = _read_off(left_isoclinic(R_SYMS), R_SYMS)"),
         ],
         "exchange A_i and B_i: A_i read off (3), B_i read off (2)",
     )
-    yield src.text_mutant("algebra/B=A", "_B_all[1:]  # type", "_A_all[1:]  # type", "B = A: B_i are the A_i")
+    yield src.text_mutant(
+        "algebra/B=A", 'PaperIndexed("B", _B_all[1:])', 'PaperIndexed("B", _A_all[1:])', "B = A: B_i are the A_i"
+    )
     # E_SIGNS
     table = _assigned(src.tree, "E_SIGNS")
     for k, row in enumerate(table.elts):  # type: ignore[attr-defined]

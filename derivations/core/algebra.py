@@ -288,10 +288,10 @@ def q_terms() -> tuple[ImmutableMatrix, ...]:
     >>> q_terms()[0] == (R_SYMS[0] * left_isoclinic(L_SYMS)).as_immutable()
     True
     """
-    signs = {1: 1, 2: -1, 3: 1}
+    signs = (1, -1, 1)  # s_1, s_2, s_3
     rl = left_isoclinic(L_SYMS)
     return (ImmutableMatrix(R_SYMS[0] * rl),) + tuple(
-        ImmutableMatrix((R_SYMS[i] * signs[i] * A_[i] * rl).expand()) for i in (1, 2, 3)
+        ImmutableMatrix((R_SYMS[i] * signs[i - 1] * A_[i] * rl).expand()) for i in (1, 2, 3)
     )
 
 
