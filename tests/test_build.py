@@ -137,8 +137,10 @@ def test_a_latex_error_leaves_outputs(tmp_path, records, monkeypatch):
     out.mkdir()
     (out / "table_I.tex").write_text("previous")
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _fake_records(records, fail=False))
-    real = build.fragments
-    monkeypatch.setattr(build, "fragments", lambda recs: {**real(recs), "errata.tex": "\\undefinedcommand\n"})
+    real = build.fragment
+    monkeypatch.setattr(
+        build, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
+    )
     assert main(["--out", str(out), "--quiet"]) == 1
     assert (out / "table_I.tex").read_text() == "previous"
 
