@@ -1,50 +1,66 @@
-"""A focused mutation harness: seed errors into the core and the transcribed paper, check the tests catch them.
+"""A mutation harness: seed errors into the core, the proofs, the manuscript reader, the numeric kernels and the
+transcribed paper, and check that the tests catch them.
 
 Usage::
 
-    python tools/mutate.py                 # every mutant, 2 workers; prints killed/total and the survivors
-    python tools/mutate.py --list          # the mutants only (id, file, what is changed), nothing is run
-    python tools/mutate.py --only cayley   # mutants whose id or description contains the substring
+    python tools/mutate.py                    # the default selection, 2 workers; killed/total and the survivors
+    python tools/mutate.py --list             # the mutants only (id, file, what is changed), nothing is run
+    python tools/mutate.py --only cayley      # mutants whose id or description contains the substring
+    python tools/mutate.py --cap 0 --sample 1 # every mutant (hours), instead of the default selection
     python tools/mutate.py --jobs 1 --timeout 600 --paper --report mutation.json
 
-Each mutant is a textual edit ``(file, exact original snippet, replacement, description)`` generated from the
-current sources: sign flips and entry swaps in the isoclinic matrices (2)(3) and the derived units, E_SIGNS,
-the D_i definitions, the Hamilton product, the dual arithmetic, Cayley's factorization (60)-(65), the map F of
-(33) and the motions, and the printed tables and displays (``derivations/printed.py``).  The original snippet
-is the smallest run of whole lines around the edit that occurs exactly once in its file; every mutated file is
-compiled before it is used, so no mutant is "killed" by a syntax error of the harness.
+Two kinds of mutants:
+
+* **Generic AST mutants** of the Python targets (``TARGETS``).  Each module is parsed; every function (and the
+  module body) is walked, and each operator site gives a mutant of its class (``OPERATORS``): ``+``/``-`` and
+  ``*``/``/`` exchanged, ``**`` made ``*``, ``&``/``|``; a comparison flipped (``<``/``<=``, ``==``/``!=``,
+  ``is``/``is not``, ``in``/``not in``); ``and``/``or``; ``not`` dropped; a unary minus dropped; an integer or
+  float constant changed by one; ``True``/``False``; ``return x`` made ``return None``; an ``if``/``while``/
+  conditional expression's test negated (the branches exchanged); a ``raise`` (a refusal) made ``pass``; in
+  the generated numeric code, the numpy ufunc exchanged (``np.add``/``np.subtract``,
+  ``np.multiply``/``np.divide``, ``np.negative`` dropped).  The edit is made at the node's exact span
+  (``lineno``/``col_offset``/``end_*``), found afresh in the current source, so a refactor that moves code
+  does not break a mutant.  Not mutated: docstrings and every string (messages), f-strings, the arguments of
+  ``raise`` and of ``warnings.warn``/``print``/logging calls, type annotations, ``assert`` statements, code
+  under ``if TYPE_CHECKING:``.
+* **Paper-data mutants** (kept from the first harness): the sign of each entry of the isoclinic matrices (2)
+  and (3), a swap of two entries per row, B = A; each entry of ``E_SIGNS`` (19)-(22); the signs of
+  ``q_terms`` (18); and in ``derivations/paper/transcription.md`` the first one-character changes
+  (``derivations.paper.one_character_changes``) of every printed form a claim reads.
+
+Ids are deterministic and independent of line numbers: ``module/qualname/operator#k`` with k the index of that
+operator's sites in the function, in source order (``cayley/cayley_factor/cmp#2``); paper data
+``algebra/left_isoclinic[1,2]/flip``, ``manuscript/(23)/14``.
+
+Selection (so that a run stays runnable): at most ``--cap`` mutants per *group* (a function, a data table, a
+printed form), chosen by the SHA-1 of their ids (so the choice of one mutant does not depend on the others),
+then a fraction ``--sample`` of all, again by the SHA-1 of the id.  Both are deterministic: the same sources
+give the same mutants.
 
 Each mutant runs in its own temporary copy of the repository (``derivations/``, ``tests/``, ``pyproject.toml``,
-``build_paper_tables.py``, taken once from the working tree when the run starts; the real files are never
-written), with::
+``build_paper_tables.py``, ``tools/``, copied once from the working tree when the run starts; the real files
+are never written).  The tests run are those of its target (``TESTS``: the numeric tests for the numeric
+kernels, the manuscript and claims tests for the reader, the core, claims and killer tests for the core, ...)
+with ``-x -m "not slow"``; every mutated file is compiled before it is used.  A mutant is *killed* when a test
+fails, or when the package does not import with it (pytest reports the error while collecting); a timeout is
+reported separately (counted killed); anything else (pytest itself crashing) is an *error*, never a kill, and
+fails the run.  For each test command the unmutated copy runs first and must pass.
 
-    python -m pytest -x -q -p no:cacheprovider -rfE tests/test_claims.py tests/test_core.py
-        tests/test_printed.py tests/test_properties.py tests/test_bad_input.py [tests/test_mutation_killers.py]
-        tests/test_build.py::test_every_fragment_matches_its_golden
-        --deselect tests/test_properties.py::test_report_json_is_identical_across_hash_seeds_and_runs
+The paper text is *not* visible to the copies unless ``--paper`` is given: the verbatim check of the
+transcription would otherwise kill every manuscript mutant by a string comparison.  For the same reason the
+two checks that ``_generated.py`` equals what the generator writes are deselected for the numeric mutants.
 
-(the deselected test checks determinism with two fresh processes; a mutant cannot make the build
-non-deterministic, and it would add 30 s to each mutant).  A mutant is *killed* when that command fails (or
-exceeds ``--timeout``, reported separately); the first failing test is shown.  The unmutated copy is run
-first and must pass.
-
-The paper text is *not* visible to the copies unless ``--paper`` is given: ``tests/test_printed.py``'s
-verbatim check would otherwise kill every mutant of ``printed.py`` by a plain string comparison, and the point
-is to see whether the claims' proofs (and the goldens) catch a wrong printed sign.
-
-Survivors are listed with their description; a survivor in ``EQUIVALENT`` is printed with the reason it is
-equivalent (a listed mutant that is killed is reported as a wrong explanation and fails the run).  Exit status
-0 when killed / total >= 95 % and every survivor is explained, 1 otherwise, 2 for bad arguments.
-
-Expected run time here (2 cores, 2 workers): 316 mutants in about 27 minutes (median 9 s per mutant, up to
-~45 s for one that survives until the golden comparison; a mutant that stops the package from importing dies
-in ~1 s); the unmutated baseline takes ~16 s.  ``--only`` runs a subset.  Figures: docs/mutation.md.
+Survivors are listed with their description and diff; a survivor in ``EQUIVALENT`` is printed with the reason
+it is equivalent (a listed mutant that is killed is reported as a wrong explanation and fails the run).  Exit
+status 0 when killed / total >= 95 % and every survivor is explained, 1 otherwise, 2 for bad arguments.
+Figures and run time: docs/mutation.md.
 """
 
 from __future__ import annotations
 
 import argparse
 import ast
+import hashlib
 import json
 import os
 import re
@@ -54,38 +70,75 @@ import sys
 import tempfile
 import threading
 import time
-from collections.abc import Callable, Iterator
+from collections.abc import Iterator
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import dataclass, replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
 PAPER = ROOT.parent / "shared" / "paper" / "000_a42d5af4fc59ebc4.txt"
-COPIED = ("derivations", "tests", "pyproject.toml", "build_paper_tables.py")
+COPIED = ("derivations", "tests", "tools", "pyproject.toml", "build_paper_tables.py")
 IGNORED = shutil.ignore_patterns("__pycache__", "*.pyc", ".hypothesis", ".pytest_cache", ".ipynb_checkpoints")
-
-TEST_FILES = (
-    "tests/test_claims.py",
-    "tests/test_core.py",
-    "tests/test_printed.py",
-    "tests/test_properties.py",
-    "tests/test_bad_input.py",
-)
-KILLERS = "tests/test_mutation_killers.py"
-GOLDEN = "tests/test_build.py::test_every_fragment_matches_its_golden"
-DESELECTED = ("tests/test_properties.py::test_report_json_is_identical_across_hash_seeds_and_runs",)
 TARGET = 0.95
+
+KILLERS = "tests/test_mutation_killers.py"
+#: The tests run for a mutant, by the kind of its target (in this order; ``-x`` stops at the first failure).
+TESTS: dict[str, tuple[str, ...]] = {
+    "core": ("tests/test_core.py", KILLERS, "tests/test_claims.py", "tests/test_properties.py"),
+    "proof": ("tests/test_core.py", KILLERS, "tests/test_claims.py", "tests/test_certificates.py"),
+    "paper": (KILLERS, "tests/test_manuscript.py", "tests/test_claims.py"),
+    "numeric": (
+        "tests/test_numeric_hardening.py",
+        "tests/test_numeric_generated.py",
+        "tests/test_numeric.py",
+        "tests/test_numeric_dq.py",
+        KILLERS,
+    ),
+    "manuscript": ("tests/test_claims.py", "tests/test_manuscript.py"),
+}
+#: Tests left out per kind: the generated module compared with what the generator writes (a string
+#: comparison that kills every mutant of it, like the verbatim check of the transcription).
+DESELECTED: dict[str, tuple[str, ...]] = {
+    "numeric": (
+        "tests/test_numeric_generated.py::test_generated_module_is_current",
+        "tests/test_numeric_generated.py::test_gen_numeric_check_mode",
+    ),
+}
+#: The Python targets of the generic AST mutator and the kind of tests each one runs.
+TARGETS: dict[str, str] = {
+    "derivations/core/algebra.py": "core",
+    "derivations/core/dual.py": "core",
+    "derivations/core/motions.py": "core",
+    "derivations/core/cayley.py": "core",
+    "derivations/core/decide.py": "core",
+    "derivations/proof/__init__.py": "proof",
+    "derivations/paper/__init__.py": "paper",
+    "derivations/paper/formulas.py": "paper",
+    "derivations/numeric/_generated.py": "numeric",
+    "derivations/numeric/__init__.py": "numeric",
+}
+MANUSCRIPT = "derivations/paper/transcription.md"
+DEFAULT_CAP = 2
+DEFAULT_SAMPLE = 0.25
+#: Mutants per printed form in the default selection (each one proves every claim: ~30 s).
+MANUSCRIPT_CAP = 1
 
 
 @dataclass(frozen=True)
 class Mutant:
-    """One seeded error: replace ``original`` (occurring exactly once in ``file``) by ``replacement``."""
+    """One seeded error: replace ``original`` (occurring exactly once in ``file``) by ``replacement``.
+
+    ``group`` is what ``--cap`` counts in (a function, a data table, a printed form), ``kind`` selects the
+    tests (``TESTS``).
+    """
 
     id: str
     file: str
     original: str
     replacement: str
     description: str
+    group: str = ""
+    kind: str = "core"
 
     def apply(self, text: str) -> str:
         n = text.count(self.original)
@@ -108,22 +161,7 @@ class Mutant:
 
 
 #: Mutants that no test can kill because they do not change what the code computes, with the reason.
-EQUIVALENT: dict[str, str] = {
-    "algebra/D1/B1*A1^-1": (
-        "B1 A1^-1 = (A1 B1^-1)^-1 = D1^-1 = D1: A_i and B_j commute (14), and D1^2 = I (16); concretely "
-        "A1^-1 = -A1 and B1^-1 = -B1, so both products are -A1 B1 = -B1 A1, the same matrix entry for entry."
-    ),
-    "cayley/exact/(65)-at-pivot-row": (
-        "At the pivot row k = i, (65) gives w_ij / (4 r_{j-1}) with r_{j-1} = w_ij / (4 l_{i-1}) from (64): "
-        "l_{i-1} itself, for every input.  The exact path tidies both with cancel, which returns the same "
-        "canonical expression (checked on rational and radical inputs, e.g. sqrt(sqrt(3) + 2)/2), so using "
-        "(65) for every k instead of keeping the root of (63) at k = i changes no output."
-    ),
-    "cayley/float/(65)-at-pivot-row": (
-        "As for the exact path: ll[i] = p[i, j] / (p[i, j] / l_i) = l_i up to one rounding (|error| <= 2 ulp), "
-        "far below every float tolerance (1e-9 .. 1e-12) of the tests; the mutant only drops the overwrite."
-    ),
-}
+EQUIVALENT: dict[str, str] = {}
 
 
 # ----------------------------------------------------------------------------- building mutants from spans
@@ -242,685 +280,364 @@ def _assigned(tree: ast.AST, name: str) -> ast.expr:
 
 # ----------------------------------------------------------------------------- the mutants, file by file
 
+# ----------------------------------------------------------------------------- the generic AST mutator
 
-def _algebra(src: _Source) -> Iterator[Mutant]:
+#: Binary operators (also in ``x op= y``): the operator's token and what it becomes.
+_BINOPS: dict[type, tuple[str, str, str]] = {
+    ast.Add: (r"\+", "-", "+ -> -"),
+    ast.Sub: (r"-", "+", "- -> +"),
+    ast.Mult: (r"(?<!\*)\*(?!\*)", "/", "* -> /"),
+    ast.Div: (r"(?<!/)/(?!/)", "*", "/ -> *"),
+    ast.FloorDiv: (r"//", "*", "// -> *"),
+    ast.Pow: (r"\*\*", "*", "** -> *"),
+    ast.BitAnd: (r"&", "|", "& -> |"),
+    ast.BitOr: (r"\|", "&", "| -> &"),
+}
+_CMPOPS: dict[type, tuple[str, str, str]] = {
+    ast.Lt: (r"<(?!=)", "<=", "< -> <="),
+    ast.LtE: (r"<=", "<", "<= -> <"),
+    ast.Gt: (r">(?!=)", ">=", "> -> >="),
+    ast.GtE: (r">=", ">", ">= -> >"),
+    ast.Eq: (r"==", "!=", "== -> !="),
+    ast.NotEq: (r"!=", "==", "!= -> =="),
+    ast.Is: (r"\bis\b", "is not", "is -> is not"),
+    ast.IsNot: (r"\bis\s+not\b", "is", "is not -> is"),
+    ast.In: (r"\bin\b", "not in", "in -> not in"),
+    ast.NotIn: (r"\bnot\s+in\b", "in", "not in -> in"),
+}
+#: numpy / math functions exchanged (the generated kernels compute with ufuncs, not operators).
+_UFUNCS = {
+    "add": "subtract",
+    "subtract": "add",
+    "multiply": "divide",
+    "divide": "multiply",
+    "negative": "positive",
+    "maximum": "minimum",
+    "minimum": "maximum",
+    "sin": "cos",
+    "cos": "sin",
+}
+_UFUNC_MODULES = ("np", "numpy", "math")
+#: Calls whose arguments are messages, not computation.
+_MESSAGE_CALLS = ("print", "warn", "debug", "info", "warning", "error", "exception", "critical")
+_SKIPPED_FUNCTIONS = ("__repr__", "__str__")
+
+#: The operator classes, as they appear in the ids, with what each does.
+OPERATORS = {
+    "binop": "a binary operator exchanged: + and -, * and /, ** made *, // made *, & and |",
+    "augop": "the operator of an augmented assignment exchanged (+= and -=, ...)",
+    "cmp": "a comparison flipped: < and <=, > and >=, == and !=, is and is not, in and not in",
+    "bool": "and and or exchanged",
+    "not": "a not dropped",
+    "neg": "a unary minus dropped",
+    "const": "an integer constant plus one, a float constant negated (0.0 made 1.0)",
+    "truth": "True and False exchanged",
+    "return": "return x made return None",
+    "cond": "the test of an if, while or conditional expression negated (the branches exchanged)",
+    "raise": "a raise (a refusal) made pass",
+    "ufunc": "a numpy/math function exchanged: add and subtract, multiply and divide, negative made positive, ...",
+}
+
+
+@dataclass(frozen=True)
+class _Site:
+    group: str  # qualified name of the enclosing function (or class, or <module>)
+    op: str
+    start: int
+    end: int
+    new: str
+    what: str
+    line: int
+
+
+def _blank_comments(gap: str) -> str:
+    """The text between two nodes with its comments blanked out (same length, so offsets stay valid)."""
+    return re.sub(r"#[^\n]*", lambda m: " " * len(m.group()), gap)
+
+
+def _is_type_checking(test: ast.expr) -> bool:
+    return (isinstance(test, ast.Name) and test.id == "TYPE_CHECKING") or (
+        isinstance(test, ast.Attribute) and test.attr == "TYPE_CHECKING"
+    )
+
+
+def _is_main_guard(test: ast.expr) -> bool:
+    return isinstance(test, ast.Compare) and isinstance(test.left, ast.Name) and test.left.id == "__name__"
+
+
+def _assigns_all(node: ast.stmt) -> bool:
+    targets = node.targets if isinstance(node, ast.Assign) else [getattr(node, "target", None)]
+    return any(isinstance(t, ast.Name) and t.id == "__all__" for t in targets)
+
+
+def _none_or_text(v: ast.expr) -> bool:
+    """None, a string or an f-string: returning None instead changes nothing, or only a message."""
+    return isinstance(v, ast.JoinedStr) or (
+        isinstance(v, ast.Constant) and (v.value is None or isinstance(v.value, str))
+    )
+
+
+def _call_name(node: ast.Call) -> str:
+    f = node.func
+    return f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else ""
+
+
+class _Walker:
+    """Collect the mutation sites of one module, each at its node's exact span, in the function it is in."""
+
+    def __init__(self, src: _Source) -> None:
+        self.src = src
+        self.sites: list[_Site] = []
+
+    def site(self, group: str, op: str, start: int, end: int, new: str, what: str) -> None:
+        line = self.src._line_of(start) + 1
+        self.sites.append(_Site(group, op, start, end, new, what, line))
+
+    def token(self, group: str, op: str, a: int, b: int, pattern: str, new: str, what: str) -> None:
+        """The operator token between offsets a and b (outside comments) replaced by new."""
+        m = re.search(pattern, _blank_comments(self.src.text[a:b]))
+        if m:
+            self.site(group, op, a + m.start(), a + m.end(), new, what)
+
+    def body(self, stmts: list[ast.stmt], group: str) -> None:
+        for s in stmts:
+            self.stmt(s, group)
+
+    def stmt(self, node: ast.stmt, group: str) -> None:
+        src = self.src
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef)):
+            if node.name in _SKIPPED_FUNCTIONS:
+                return
+            inner = node.name if group == "<module>" else f"{group}.{node.name}"
+            for d in node.args.defaults + [d for d in node.args.kw_defaults if d is not None]:
+                self.expr(d, inner)
+            self.body(node.body, inner)
+            return
+        if isinstance(node, ast.ClassDef):
+            self.body(node.body, node.name if group == "<module>" else f"{group}.{node.name}")
+            return
+        if isinstance(node, ast.Expr) and isinstance(node.value, ast.Constant):
+            return  # a docstring
+        if isinstance(node, (ast.Assert, ast.Import, ast.ImportFrom, ast.Global, ast.Nonlocal)):
+            return
+        if isinstance(node, ast.Raise):
+            a, b = src.span(node)
+            self.site(group, "raise", a, b, "pass", "raise made pass")
+            return
+        if _assigns_all(node):
+            return  # the export list
+        if isinstance(node, ast.Return):
+            if node.value is not None and not _none_or_text(node.value):
+                a, b = src.span(node.value)
+                self.site(group, "return", a, b, "None", "return None")
+                self.expr(node.value, group)
+            return
+        if isinstance(node, (ast.If, ast.While)):
+            if _is_type_checking(node.test) or _is_main_guard(node.test):
+                return
+            self.cond(node.test, group)
+            self.expr(node.test, group)
+            self.body(node.body, group)
+            self.body(node.orelse, group)
+            return
+        if isinstance(node, ast.AnnAssign):
+            if node.value is not None:
+                self.expr(node.value, group)
+            return
+        if isinstance(node, ast.AugAssign):
+            if type(node.op) in _BINOPS:
+                pattern, new, what = _BINOPS[type(node.op)]
+                a, b = src.span(node.target)[1], src.span(node.value)[0]
+                self.token(group, "augop", a, b, f"(?:{pattern})(?==)", new, f"augmented {what}")
+            self.expr(node.value, group)
+            return
+        for _, value in ast.iter_fields(node):
+            if isinstance(value, list):
+                for v in value:
+                    if isinstance(v, ast.stmt):
+                        self.stmt(v, group)
+                    elif isinstance(v, ast.expr):
+                        self.expr(v, group)
+                    elif isinstance(v, ast.AST):  # excepthandler, withitem, match_case, ...
+                        self.other(v, group)
+            elif isinstance(value, ast.expr):
+                self.expr(value, group)
+
+    def other(self, node: ast.AST, group: str) -> None:
+        for _, value in ast.iter_fields(node):
+            items = value if isinstance(value, list) else [value]
+            for v in items:
+                if isinstance(v, ast.stmt):
+                    self.stmt(v, group)
+                elif isinstance(v, ast.expr) and not isinstance(node, ast.arg):
+                    self.expr(v, group)
+
+    def cond(self, test: ast.expr, group: str) -> None:
+        a, b = self.src.span(test)
+        self.site(group, "cond", a, b, f"not ({self.src.text[a:b]})", "test negated")
+
+    def expr(self, node: ast.expr, group: str) -> None:
+        src = self.src
+        if isinstance(node, ast.JoinedStr):
+            return  # f-strings are messages
+        if isinstance(node, ast.Call) and _call_name(node) in _MESSAGE_CALLS:
+            return
+        if isinstance(node, ast.BinOp) and type(node.op) in _BINOPS:
+            pattern, new, what = _BINOPS[type(node.op)]
+            self.token(group, "binop", src.span(node.left)[1], src.span(node.right)[0], pattern, new, what)
+        elif isinstance(node, ast.Compare):
+            left = node.left
+            for op, right in zip(node.ops, node.comparators):
+                pattern, new, what = _CMPOPS[type(op)]
+                self.token(group, "cmp", src.span(left)[1], src.span(right)[0], pattern, new, what)
+                left = right
+        elif isinstance(node, ast.BoolOp):
+            word, new = ("and", "or") if isinstance(node.op, ast.And) else ("or", "and")
+            self.token(
+                group,
+                "bool",
+                src.span(node.values[0])[1],
+                src.span(node.values[1])[0],
+                rf"\b{word}\b",
+                new,
+                f"{word} -> {new}",
+            )
+        elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
+            a = src.span(node)[0]
+            self.site(group, "neg", a, a + 1, "", "unary minus dropped")
+        elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
+            a = src.span(node)[0]
+            self.site(group, "not", a, a + 3, "", "not dropped")
+        elif isinstance(node, ast.IfExp):
+            self.cond(node.test, group)
+        elif isinstance(node, ast.Constant):
+            v = node.value
+            a, b = src.span(node)
+            if isinstance(v, bool):
+                self.site(group, "truth", a, b, str(not v), f"{v} -> {not v}")
+            elif isinstance(v, int):
+                self.site(group, "const", a, b, str(v + 1), f"{v} -> {v + 1}")
+            elif isinstance(v, float):
+                self.site(group, "const", a, b, repr(-v if v else 1.0), f"{v!r} -> {-v if v else 1.0!r}")
+            return
+        elif isinstance(node, ast.Call):
+            f = node.func
+            if (
+                isinstance(f, ast.Attribute)
+                and f.attr in _UFUNCS
+                and isinstance(f.value, ast.Name)
+                and f.value.id in _UFUNC_MODULES
+            ):
+                b = src.span(f)[1]
+                new = _UFUNCS[f.attr]
+                self.site(group, "ufunc", b - len(f.attr), b, new, f"{f.value.id}.{f.attr} -> {f.value.id}.{new}")
+        for _, value in ast.iter_fields(node):
+            items = value if isinstance(value, list) else [value]
+            for v in items:
+                if isinstance(v, ast.expr):
+                    self.expr(v, group)
+                elif isinstance(v, ast.AST) and not isinstance(v, (ast.expr_context, ast.operator, ast.cmpop)):
+                    self.other(v, group)
+
+
+def _module_tag(rel: str) -> str:
+    p = Path(rel)
+    return p.parent.name if p.stem == "__init__" else p.stem.lstrip("_")
+
+
+def _rank(mid: str, salt: str = "cap") -> int:
+    """A number in [0, 2**64) fixed by the id (independent for the cap and the sample)."""
+    return int.from_bytes(hashlib.sha1(f"{salt}:{mid}".encode()).digest()[:8], "big")
+
+
+def _capped(ids: list[str], cap: int) -> set[str]:
+    """At most cap of the ids (all for cap 0), the smallest SHA-1s: the choice of one does not depend on the rest."""
+    return set(ids) if cap <= 0 else set(sorted(ids, key=_rank)[:cap])
+
+
+def ast_mutants(src: _Source, kind: str, cap: int) -> Iterator[Mutant]:
+    """The generic mutants of one Python module: every site, at most cap per function (0: all)."""
+    w = _Walker(src)
+    w.body(src.tree.body, "<module>")
+    tag = _module_tag(src.rel)
+    by_group: dict[str, list[_Site]] = {}
+    for s in sorted(w.sites, key=lambda s: (s.start, s.op)):
+        by_group.setdefault(s.group, []).append(s)
+    for group, sites in by_group.items():
+        count: dict[str, int] = {}
+        named = []
+        for s in sites:
+            k = count[s.op] = count.get(s.op, 0) + 1
+            named.append((f"{tag}/{group}/{s.op}#{k}", s))
+        keep = _capped([mid for mid, _ in named], cap)
+        for mid, s in named:
+            if mid in keep:
+                yield replace(
+                    src.mutant(mid, [(s.start, s.end, s.new)], f"{group}: {s.what} (line {s.line})"),
+                    group=f"{tag}/{group}",
+                    kind=kind,
+                )
+
+
+# ----------------------------------------------------------------------------- the paper's data
+
+
+def data_mutants(src: _Source) -> Iterator[Mutant]:
+    """The isoclinic matrices (2), (3): each entry's sign, a swap per row, B = A; E_SIGNS (19)-(22); q_terms (18)."""
+
+    def mutant(mid: str, edits: list[tuple[int, int, str]], description: str, group: str) -> Mutant:
+        return replace(src.mutant(mid, edits, description), group=group, kind="core")
+
     for fname, tag in (("left_isoclinic", "(2)"), ("right_isoclinic", "(3)")):
         rows = _matrix_rows(_function(src.tree, fname), 4)
         for i, row in enumerate(rows):
             for j, entry in enumerate(row):
                 s, e = src.span(entry)
-                yield src.mutant(
+                yield mutant(
                     f"algebra/{fname}[{i + 1},{j + 1}]/flip",
                     [(s, e, _negated(src.seg(entry)))],
                     f"{fname} {tag}: flip the sign of entry ({i + 1}, {j + 1}) = {src.seg(entry)}",
+                    f"algebra/{fname}[{i + 1}]",
                 )
-        for i, row in enumerate(rows):  # swap the two off-diagonal entries (i, i+1), (i, i+2) of each row
-            j1, j2 = (i + 1) % 4, (i + 2) % 4
+            j1, j2 = (i + 1) % 4, (i + 2) % 4  # swap the two off-diagonal entries (i, i+1), (i, i+2)
             (s1, e1), (s2, e2) = src.span(row[j1]), src.span(row[j2])
-            yield src.mutant(
+            yield mutant(
                 f"algebra/{fname}[{i + 1}]/swap{j1 + 1}{j2 + 1}",
                 [(s1, e1, src.seg(row[j2])), (s2, e2, src.seg(row[j1]))],
                 f"{fname} {tag}: swap entries ({i + 1}, {j1 + 1}) and ({i + 1}, {j2 + 1}) of row {i + 1}",
+                f"algebra/{fname}[{i + 1}]",
             )
-    # exchange A_i and B_i
     left_rows = _matrix_rows(_function(src.tree, "left_isoclinic"), 4)
     right_rows = _matrix_rows(_function(src.tree, "right_isoclinic"), 4)
-    edits = []
-    for lrow, rrow in zip(left_rows, right_rows):
-        s = src.span(rrow[0])[0]
-        e = src.span(rrow[-1])[1]
-        edits.append((s, e, ", ".join(src.seg(x) for x in lrow)))
-    yield src.mutant("algebra/right_isoclinic/=left", edits, "B = A: right_isoclinic (3) returns the matrix of (2)")
-    a = src.find("_A_all = _read_off(left_isoclinic(L_SYMS), L_SYMS)")
-    b = src.find("_B_all = _read_off(right_isoclinic(R_SYMS), R_SYMS)")
-    yield src.mutant(
-        "algebra/A<->B",
-        [
-            (a[0], a[1], "_A_all = _read_off(right_isoclinic(L_SYMS), L_SYMS)"),
-            (b[0], b[1], "_B_all = _read_off(left_isoclinic(R_SYMS), R_SYMS)"),
-        ],
-        "exchange A_i and B_i: A_i read off (3), B_i read off (2)",
+    edits = [
+        (src.span(r[0])[0], src.span(r[-1])[1], ", ".join(src.seg(x) for x in lrow))
+        for lrow, r in zip(left_rows, right_rows)
+    ]
+    yield mutant(
+        "algebra/right_isoclinic/=left", edits, "B = A: right_isoclinic (3) returns the matrix of (2)", "algebra/B=A"
     )
-    yield src.text_mutant(
-        "algebra/B=A", 'PaperIndexed("B", _B_all[1:])', 'PaperIndexed("B", _A_all[1:])', "B = A: B_i are the A_i"
-    )
-    # E_SIGNS
     table = _assigned(src.tree, "E_SIGNS")
     for k, row in enumerate(table.elts):  # type: ignore[attr-defined]
         for m, entry in enumerate(row.elts):
             s, e = src.span(entry)
-            yield src.mutant(
+            yield mutant(
                 f"algebra/E_SIGNS[{k + 1}][{m}]/flip",
                 [(s, e, _negated(src.seg(entry)))],
                 f"E_SIGNS: flip the sign of {['I', 'D1', 'D2', 'D3'][m]} in E_{k + 1} ({19 + k})",
+                f"algebra/E_SIGNS[{k + 1}]",
             )
-    # the D_i definitions
-    yield src.text_mutant(
-        "algebra/D2/sign",
-        "ImmutableMatrix(-A_[2] * B_[2].inv())",
-        "ImmutableMatrix(A_[2] * B_[2].inv())",
-        "D2 = +A2 B2^-1 (drop the minus of the definition)",
-    )
-    yield src.text_mutant(
-        "algebra/D1/sign",
-        "ImmutableMatrix(A_[1] * B_[1].inv())",
-        "ImmutableMatrix(-A_[1] * B_[1].inv())",
-        "D1 = -A1 B1^-1",
-    )
-    yield src.text_mutant(
-        "algebra/D3/sign",
-        "ImmutableMatrix(A_[3] * B_[3].inv())",
-        "ImmutableMatrix(-A_[3] * B_[3].inv())",
-        "D3 = -A3 B3^-1",
-    )
-    yield src.text_mutant(
-        "algebra/D1/B1*A1^-1",
-        "ImmutableMatrix(A_[1] * B_[1].inv())",
-        "ImmutableMatrix(B_[1] * A_[1].inv())",
-        "D1 = B1 A1^-1 (roles of A1 and B1 exchanged)",
-    )
-    yield src.text_mutant(
-        "algebra/E/quarter",
-        "Rational(1, 4) * (s[0]",
-        "Rational(1, 2) * (s[0]",
-        "E_k = (1/2)(...) instead of (1/4)(...)",
-    )
     q_signs = _assigned(_function(src.tree, "q_terms"), "signs")
     for k, entry in enumerate(q_signs.elts):  # type: ignore[attr-defined]
         s, e = src.span(entry)
-        yield src.mutant(
+        yield mutant(
             f"algebra/q_terms/sign{k + 1}",
             [(s, e, _negated(src.seg(entry)))],
             f"q_terms (18): flip the sign s_{k + 1} of Q_{k + 1}",
-        )
-    # the Hamilton product
-    qp = _function(src.tree, "quaternion_product")
-    comps = next(
-        n
-        for n in ast.walk(qp)
-        if isinstance(n, ast.Tuple) and len(n.elts) == 4 and all(isinstance(x, ast.BinOp) for x in n.elts)
-    )
-    for c, comp in enumerate(comps.elts):
-        terms: list[ast.expr] = []
-        node = comp
-        while isinstance(node, ast.BinOp) and isinstance(node.op, (ast.Add, ast.Sub)):
-            terms.insert(0, node.right)
-            node = node.left
-        terms.insert(0, node)
-        for k in range(1, 4):
-            gap = (src.span(terms[k - 1])[1], src.span(terms[k])[0])
-            op = src.text[gap[0] : gap[1]]
-            flipped = op.replace("-", "+") if "-" in op else op.replace("+", "-")
-            if k in ((c % 3) + 1, ((c + 1) % 3) + 1):  # two sign flips per component
-                yield src.mutant(
-                    f"algebra/quaternion_product[{c}]/flip{k}",
-                    [(gap[0], gap[1], flipped)],
-                    f"Hamilton product: flip the sign of term {k + 1} of component {c}",
-                )
-        last = 3 - (c % 3)
-        yield src.mutant(
-            f"algebra/quaternion_product[{c}]/drop{last}",
-            [(src.span(terms[last - 1])[1], src.span(terms[last])[1], "")],
-            f"Hamilton product: drop term {last + 1} of component {c}",
+            f"algebra/q_terms[{k // 4}]",
         )
 
 
-def _dual(src: _Source) -> Iterator[Mutant]:
-    t = src.text_mutant
-    yield t(
-        "dual/mul/dual-sign",
-        "self.real * o.dual + self.dual * o.real)",
-        "self.real * o.dual - self.dual * o.real)",
-        "Dual.__mul__: dual part a d - b c",
-    )
-    yield t(
-        "dual/mul/drop-ad",
-        "Dual(self.real * o.real, self.real * o.dual + self.dual * o.real)",
-        "Dual(self.real * o.real, self.dual * o.real)",
-        "Dual.__mul__: drop a d from the dual part",
-    )
-    yield t(
-        "dual/mul/drop-bc",
-        "Dual(self.real * o.real, self.real * o.dual + self.dual * o.real)",
-        "Dual(self.real * o.real, self.real * o.dual)",
-        "Dual.__mul__: drop b c from the dual part",
-    )
-    yield t(
-        "dual/mul/eps2=1",
-        "Dual(self.real * o.real, self.real",
-        "Dual(self.real * o.real + self.dual * o.dual, self.real",
-        "Dual.__mul__: eps**2 = 1 (real part a c + b d)",
-    )
-    yield t(
-        "dual/inverse/sign",
-        "Dual(1 / self.real, -self.dual / self.real**2)",
-        "Dual(1 / self.real, self.dual / self.real**2)",
-        "Dual.inverse: +b/a**2",
-    )
-    yield t(
-        "dual/inverse/power",
-        "Dual(1 / self.real, -self.dual / self.real**2)",
-        "Dual(1 / self.real, -self.dual / self.real)",
-        "Dual.inverse: -b/a instead of -b/a**2",
-    )
-    yield t(
-        "dual/inverse/no-check",
-        "if not _is_nonzero(self.real):\n            raise ZeroDivisionError",
-        "if False:\n            raise ZeroDivisionError",
-        "Dual.inverse: no zero check",
-    )
-    yield t(
-        "dual/pow/drop-n",
-        "n * self.real ** (n - 1) * self.dual",
-        "self.real ** (n - 1) * self.dual",
-        "Dual.__pow__: dual part a**(n-1) b (drop n)",
-    )
-    yield t(
-        "dual/pow/exponent",
-        "n * self.real ** (n - 1) * self.dual",
-        "n * self.real**n * self.dual",
-        "Dual.__pow__: dual part n a**n b",
-    )
-    yield t("dual/pow/negative", "return (self ** (-n)).inverse()", "return self ** (-n)", "Dual.__pow__: x**-n = x**n")
-    yield t(
-        "dual/dsqrt/half",
-        "Dual(root, d.dual / (2 * root))",
-        "Dual(root, d.dual / root)",
-        "dsqrt: b / sqrt(a) (drop the 1/2)",
-    )
-    yield t(
-        "dual/dsqrt/sign",
-        "Dual(root, d.dual / (2 * root))",
-        "Dual(root, -d.dual / (2 * root))",
-        "dsqrt: dual part negated",
-    )
-    yield t(
-        "dual/dsqrt/root",
-        "Dual(root, d.dual / (2 * root))",
-        "Dual(-root, d.dual / (2 * root))",
-        "dsqrt: the negative root",
-    )
-    yield t(
-        "dual/apply/sign",
-        "self.dual * sp.diff(fx, x).subs(x, self.real)",
-        "-self.dual * sp.diff(fx, x).subs(x, self.real)",
-        "Dual.apply: f(a) - eps b f'(a)",
-    )
-    yield t(
-        "dual/apply/no-derivative",
-        "self.dual * sp.diff(fx, x).subs(x, self.real)",
-        "self.dual * fx.subs(x, self.real)",
-        "Dual.apply: f(a) + eps b f(a)",
-    )
-    yield t(
-        "dual/dsin/cos", "return Dual.lift(x).apply(sp.sin)", "return Dual.lift(x).apply(sp.cos)", "dsin computes cos"
-    )
-    yield t(
-        "dual/dcos/sin", "return Dual.lift(x).apply(sp.cos)", "return Dual.lift(x).apply(sp.sin)", "dcos computes sin"
-    )
-    yield t(
-        "dual/datan2/sign",
-        "(xx.real * yy.dual - yy.real * xx.dual) / den",
-        "(xx.real * yy.dual + yy.real * xx.dual) / den",
-        "datan2: dual part with + instead of -",
-    )
-    yield t(
-        "dual/dacos/sign",
-        "sp.radsimp(-d.dual / sp.sqrt(den))",
-        "sp.radsimp(d.dual / sp.sqrt(den))",
-        "dacos: +b/sqrt(1-a**2)",
-    )
-    yield t(
-        "dual/truncate/sign",
-        "poly.coeff_monomial(1) + eps * poly.coeff_monomial(eps))",
-        "poly.coeff_monomial(1) - eps * poly.coeff_monomial(eps))",
-        "truncate: a - eps b",
-    )
-    yield t(
-        "dual/truncate/drop-eps",
-        "sp.expand(poly.coeff_monomial(1) + eps * poly.coeff_monomial(eps))",
-        "sp.expand(poly.coeff_monomial(1))",
-        "truncate: drop the eps term",
-    )
-    yield t(
-        "dual/truncate/swap",
-        "poly.coeff_monomial(1) + eps * poly.coeff_monomial(eps))",
-        "poly.coeff_monomial(eps) + eps * poly.coeff_monomial(1))",
-        "truncate: real and dual parts exchanged",
-    )
-    yield t(
-        "dual/split/degree",
-        "if poly.degree() > 1:",
-        "if poly.degree() > 2:",
-        "split_dual: accepts eps**2 terms (and drops them)",
-    )
-    yield t(
-        "dual/split/sign",
-        "b = poly.coeff_monomial(eps)",
-        "b = -poly.coeff_monomial(eps)",
-        "split_dual: dual part negated",
-    )
-    yield t(
-        "dual/expr/sign",
-        "sp.expand(self.real) + eps * sp.expand(self.dual)",
-        "sp.expand(self.real) - eps * sp.expand(self.dual)",
-        "Dual.expr: a - eps b",
-    )
-    yield t("dual/sub", "return self + (-Dual.lift(other))", "return self + Dual.lift(other)", "Dual.__sub__ adds")
-    yield t(
-        "dual/neg", "Dual(-self.real, -self.dual)", "Dual(-self.real, self.dual)", "Dual.__neg__ keeps the dual part"
-    )
-    yield t(
-        "dual/rsub",
-        "return Dual.lift(other) - self",
-        "return self - Dual.lift(other)",
-        "Dual.__rsub__: x - y instead of y - x",
-    )
-    yield t(
-        "dual/eq/ignores-dual",
-        "sp.expand(self.real - o.real) == 0 and sp.expand(self.dual - o.dual) == 0",
-        "sp.expand(self.real - o.real) == 0",
-        "Dual.__eq__ ignores the dual part",
-    )
-    yield t(
-        "dual/is_nonzero",
-        "return z.is_zero is False",
-        "return z.is_zero is not True",
-        "_is_nonzero: undecidable counts as nonzero",
-    )
-    yield t(
-        "dual/matmul/sign",
-        "self.real * other.dual + self.dual * other.real)",
-        "self.real * other.dual - self.dual * other.real)",
-        "DualMatrix @: dual part A0 B1 - A1 B0",
-    )
-    yield t(
-        "dual/matmul/drop-A0B1",
-        "ImmutableMatrix(self.real * other.dual + self.dual * other.real)",
-        "ImmutableMatrix(self.dual * other.real)",
-        "DualMatrix @: drop A0 B1",
-    )
-    yield t(
-        "dual/matmul/drop-A1B0",
-        "ImmutableMatrix(self.real * other.dual + self.dual * other.real)",
-        "ImmutableMatrix(self.real * other.dual)",
-        "DualMatrix @: drop A1 B0",
-    )
-    yield t(
-        "dual/matmul/order",
-        "ImmutableMatrix(self.real * other.real),",
-        "ImmutableMatrix(other.real * self.real),",
-        "DualMatrix @: real part B0 A0",
-    )
-    yield t(
-        "dual/matrix-add",
-        "ImmutableMatrix(self.dual + other.dual))",
-        "ImmutableMatrix(self.dual - other.dual))",
-        "DualMatrix +: dual parts subtracted",
-    )
-    yield t(
-        "dual/matrix-sub",
-        "ImmutableMatrix(self.dual - other.dual))",
-        "ImmutableMatrix(self.dual + other.dual))",
-        "DualMatrix -: dual parts added",
-    )
-    yield t(
-        "dual/matrix-T",
-        "DualMatrix(self.real.T, self.dual.T)",
-        "DualMatrix(self.real.T, self.dual)",
-        "DualMatrix.T: dual part not transposed",
-    )
-    yield t(
-        "dual/dual_product/order",
-        "acc = acc @ DualMatrix.from_matrix(f)",
-        "acc = DualMatrix.from_matrix(f) @ acc",
-        "dual_product multiplies in reverse order",
-    )
-
-
-def _cayley(src: _Source) -> Iterator[Mutant]:
-    t = src.text_mutant
-    yield t(
-        "cayley/exact/root-sign", "li = _tidy(sp.sqrt(sq))", "li = _tidy(-sp.sqrt(sq))", "(63) exact: the negative root"
-    )
-    yield t(
-        "cayley/dual/root-sign",
-        "li = _dual_tidy(dsqrt(sq))",
-        "li = _dual_tidy(-dsqrt(sq))",
-        "(63) dual: the negative root",
-    )
-    yield t("cayley/float/root-sign", "li = norms[i]", "li = -norms[i]", "(63) float: the negative root")
-    yield t(
-        "cayley/exact/(63)-square",
-        "sum(p[i, j] ** 2 for j in range(4))",
-        "sum(p[i, j] for j in range(4))",
-        "(62)(63) exact: sum of w_ij instead of w_ij**2",
-    )
-    yield t(
-        "cayley/exact/(64)-ratio",
-        "rr = [_tidy(p[i, j] / li) for j",
-        "rr = [_tidy(p[i, j] * li) for j",
-        "(64) exact: w_ij l instead of w_ij / l",
-    )
-    yield t(
-        "cayley/exact/(64)-index",
-        "rr = [_tidy(p[i, j] / li) for j",
-        "rr = [_tidy(p[j, i] / li) for j",
-        "(64) exact: w_ji instead of w_ij",
-    )
-    yield t(
-        "cayley/dual/(64)-ratio",
-        "rr = [_dual_tidy(p[i][j] / li) for j",
-        "rr = [_dual_tidy(p[i][j] * li) for j",
-        "(64) dual: w_ij l instead of w_ij / l",
-    )
-    yield t("cayley/float/(64)-ratio", "rr = p[i] / li", "rr = p[i] * li", "(64) float: w_ij l instead of w_ij / l")
-    yield t(
-        "cayley/exact/(65)-index",
-        "else _tidy(p[k, j] / rr[j])",
-        "else _tidy(p[j, k] / rr[j])",
-        "(65) exact: w_jk instead of w_kj",
-    )
-    yield t(
-        "cayley/exact/(65)-ratio",
-        "else _tidy(p[k, j] / rr[j])",
-        "else _tidy(p[k, j] * rr[j])",
-        "(65) exact: w_kj r instead of w_kj / r",
-    )
-    yield t(
-        "cayley/dual/(65)-index",
-        "else _dual_tidy(p[k][j] / rr[j])",
-        "else _dual_tidy(p[j][k] / rr[j])",
-        "(65) dual: w_jk instead of w_kj",
-    )
-    yield t(
-        "cayley/float/(65)-index", "ll = p[:, j] / rr[j]", "ll = p[j, :] / rr[j]", "(65) float: w_jk instead of w_kj"
-    )
-    yield t(
-        "cayley/exact/(65)-at-pivot-row",
-        "ll = [li if k == i else _tidy(p[k, j] / rr[j])",
-        "ll = [_tidy(p[k, j] / rr[j])",
-        "(65) exact: also at the pivot row k = i (drop the root of (63) there)",
-    )
-    yield t(
-        "cayley/float/(65)-at-pivot-row", "    ll[i] = li\n", "", "(65) float: also at the pivot row (drop ll[i] = l_i)"
-    )
-    row_line = "rows = range(4) if not isinstance(how, tuple) else [how[0] - 1]"
-    col_line = "cols = range(4) if not isinstance(how, tuple) else [how[1] - 1]"
-    for k, path in enumerate(("exact", "dual")):
-        yield t(
-            f"cayley/{path}/pivot-row",
-            row_line,
-            row_line.replace("how[0] - 1", "how[1] - 1"),
-            f"pivot ({path}): row i taken from the column index",
-            occurrence=k,
-        )
-        yield t(
-            f"cayley/{path}/pivot-col",
-            col_line,
-            col_line.replace("how[1] - 1", "how[0] - 1"),
-            f"pivot ({path}): column j taken from the row index",
-            occurrence=k,
-        )
-    yield t(
-        "cayley/float/pivot-row", "i = how[0] - 1", "i = how[1] - 1", "pivot (float): row i taken from the column index"
-    )
-    yield t(
-        "cayley/float/pivot-col", "j = how[1] - 1", "j = how[0] - 1", "pivot (float): column j taken from the row index"
-    )
-    yield t(
-        "cayley/float/appendix-row",
-        "i = int(np.argmax(norms > 1e-12))",
-        "i = int(np.argmax(norms))",
-        "pivot 'appendix' (float): the largest row instead of the first nonzero",
-    )
-    yield t(
-        "cayley/float/largest-col",
-        "j = int(np.argmax(np.abs(rr)))",
-        "j = int(np.argmin(np.abs(rr)))",
-        "pivot 'largest' (float): the smallest |r_j|",
-    )
-    yield t(
-        "cayley/exact/pivot-first-row",
-        "        if nz is False:\n            break\n        if isinstance(how, tuple):\n"
-        '            raise ValueError(f"pivot row i',
-        "        if nz is not True:\n            break\n        if isinstance(how, tuple):\n"
-        '            raise ValueError(f"pivot row i',
-        "pivot (exact): stop at the first row not provably zero (undecidable accepted)",
-    )
-    yield t(
-        "cayley/w/scale",
-        "n = _bilinear_inverse() * 4",
-        "n = _bilinear_inverse() * 2",
-        "(61): the integer matrix scaled by 2 instead of 4",
-    )
-    yield t(
-        "cayley/exact/scale", "p = cayley_w(s) / 4  #", "p = cayley_w(s) / 2  #", "(61) exact: w / 2 instead of w / 4"
-    )
-    yield t(
-        "cayley/dual/scale",
-        "* sp.Rational(1, 4) for j",
-        "* sp.Rational(1, 2) for j",
-        "(61) dual: w / 2 instead of w / 4",
-    )
-    yield t(
-        "cayley/float/scale", "p = cayley_w(s) / 4.0", "p = cayley_w(s) / 2.0", "(61) float: w / 2 instead of w / 4"
-    )
-    yield t(
-        "cayley/w/monomial-order",
-        "monomials = [a * b for a in L_SYMS for b in R_SYMS]",
-        "monomials = [a * b for b in R_SYMS for a in L_SYMS]",
-        "(61): the products l_i r_j in column-major order (w transposed)",
-    )
-    yield t(
-        "cayley/check/det-exact",
-        "z = is_provably_zero(det0 + 1)",
-        "z = is_provably_zero(det0 - 1)",
-        "check_rotation4d (exact): refuses det +1 instead of det -1",
-    )
-    yield t(
-        "cayley/check/det-float",
-        "if np.linalg.det(arr) < 0:",
-        "if np.linalg.det(arr) > 2:",
-        "check_rotation4d (float): no determinant check",
-    )
-    yield t(
-        "cayley/check/finite",
-        "if not np.all(np.isfinite(arr)):",
-        "if False:",
-        "check_rotation4d (float): no NaN / inf check",
-    )
-    yield t(
-        "cayley/check/eps-part",
-        '("eps part", gram.dual)',
-        '("eps part", gram.dual * 0)',
-        "check_rotation4d (dual): the eps part of S^T S - I is not checked",
-    )
-    yield t(
-        "cayley/check/undecidable",
-        'if z is None:\n                    raise ValueError(\n                        f"cannot decide',
-        'if z is None and False:\n                    raise ValueError(\n                        f"cannot decide',
-        "check_rotation4d (exact): undecidable entries accepted",
-    )
-    yield t(
-        "cayley/up-to-sign/or", "return same or opposite", "return same", "factors_equal_up_to_sign: only the same sign"
-    )
-    yield t(
-        "cayley/up-to-sign/opposite",
-        "opposite = all(sp.expand(x + y) == 0",
-        "opposite = all(sp.expand(x - y) == 0",
-        "factors_equal_up_to_sign: 'opposite' tests equality",
-    )
-
-
-def _motions(src: _Source) -> Iterator[Mutant]:
-    t = src.text_mutant
-    yield t(
-        "motions/F/last-row-sign",
-        "out[3, :3] = (-eps * t.T * rot)",
-        "out[3, :3] = (eps * t.T * rot)",
-        "F (33): last row +eps t^T R",
-    )
-    yield t(
-        "motions/F/last-row-no-R",
-        "out[3, :3] = (-eps * t.T * rot)",
-        "out[3, :3] = (-eps * t.T)",
-        "F (33): last row -eps t^T (drop R)",
-    )
-    yield t(
-        "motions/F/last-row-Rt",
-        "out[3, :3] = (-eps * t.T * rot)",
-        "out[3, :3] = (-eps * (rot * t).T)",
-        "F (33): last row -eps (R t)^T",
-    )
-    yield t(
-        "motions/F/last-row-RT",
-        "out[3, :3] = (-eps * t.T * rot)",
-        "out[3, :3] = (-eps * t.T * rot.T)",
-        "F (33): last row -eps t^T R^T",
-    )
-    yield t("motions/F/column-sign", "out[:3, 3] = eps * t", "out[:3, 3] = -eps * t", "F (33): column -eps t")
-    yield t("motions/F/column-Rt", "out[:3, 3] = eps * t", "out[:3, 3] = eps * rot * t", "F (33): column eps R t")
-    yield t("motions/F/corner", "out[3, 3] = 1\n", "out[3, 3] = 1 + eps\n", "F (33): entry (4, 4) = 1 + eps")
-    yield t("motions/Finv/sign", "want = -t.T * rot", "want = t.T * rot", "F^-1: expects +eps t^T R in the last row")
-    yield t(
-        "motions/Finv/t-sign",
-        "t = sp.Matrix(d.dual[:3, 3])",
-        "t = -sp.Matrix(d.dual[:3, 3])",
-        "F^-1: t = -(eps part of the column)",
-    )
-    yield t("motions/Finv/R^T", "m = homogeneous(rot, list(t))", "m = homogeneous(rot.T, list(t))", "F^-1: returns R^T")
-    for fname, axis in (("rotation_x", "x"), ("rotation_y", "y"), ("rotation_z", "z")):
-        rows = _matrix_rows(_function(src.tree, fname), 3)
-        sin_entries = [(i, j, e) for i, r in enumerate(rows) for j, e in enumerate(r) if "s" == src.seg(e).lstrip("-")]
-        for i, j, e in sin_entries:
-            s_, e_ = src.span(e)
-            yield src.mutant(
-                f"motions/{fname}[{i + 1},{j + 1}]/flip",
-                [(s_, e_, _negated(src.seg(e)))],
-                f"R_{axis}: flip the sign of entry ({i + 1}, {j + 1}) = {src.seg(e)}",
-            )
-        (i1, j1, e1), (i2, j2, e2) = sin_entries
-        (a1, b1), (a2, b2) = src.span(e1), src.span(e2)
-        yield src.mutant(
-            f"motions/{fname}/transpose",
-            [(a1, b1, src.seg(e2)), (a2, b2, src.seg(e1))],
-            f"R_{axis}(phi) replaced by R_{axis}(-phi) (swap the two sine entries)",
-        )
-    yield t(
-        "motions/rodrigues/sin-sign",
-        "c * sp.eye(3) + s * cross + (1 - c) * nn * nn.T",
-        "c * sp.eye(3) - s * cross + (1 - c) * nn * nn.T",
-        "Rodrigues: -sin(theta) [n]x",
-    )
-    yield t(
-        "motions/rodrigues/1+c",
-        "c * sp.eye(3) + s * cross + (1 - c) * nn * nn.T",
-        "c * sp.eye(3) + s * cross + (1 + c) * nn * nn.T",
-        "Rodrigues: (1 + cos) n n^T",
-    )
-    yield t(
-        "motions/rodrigues/drop-nn",
-        "c * sp.eye(3) + s * cross + (1 - c) * nn * nn.T",
-        "c * sp.eye(3) + s * cross",
-        "Rodrigues: drop (1 - cos) n n^T",
-    )
-    yield t(
-        "motions/rodrigues/drop-c",
-        "c * sp.eye(3) + s * cross + (1 - c) * nn * nn.T",
-        "sp.eye(3) + s * cross + (1 - c) * nn * nn.T",
-        "Rodrigues: I instead of cos(theta) I",
-    )
-    cross = _matrix_rows(_assigned(_function(src.tree, "rotation_about_axis"), "cross"), 3)
-    for i, r in enumerate(cross):
-        for j, e in enumerate(r):
-            if src.seg(e) != "0":
-                s_, e_ = src.span(e)
-                yield src.mutant(
-                    f"motions/rodrigues/cross[{i + 1},{j + 1}]/flip",
-                    [(s_, e_, _negated(src.seg(e)))],
-                    f"Rodrigues: flip the sign of [n]x entry ({i + 1}, {j + 1}) = {src.seg(e)}",
-                )
-    rq = _matrix_rows(_function(src.tree, "homogeneous_from_unit_quaternion"), 3)
-    for i, r in enumerate(rq):
-        for j, e in enumerate(r):
-            inner = e.right if i != j else e  # 2 * (a -+ b) off the diagonal, 1 - 2 * (...) on it
-            gap = (src.span(inner.left)[1], src.span(inner.right)[0])
-            op = src.text[gap[0] : gap[1]]
-            flipped = op.replace("-", "+") if "-" in op else op.replace("+", "-")
-            what = "the sign inside" if i != j else "1 - 2(...) -> 1 + 2(...) in"
-            yield src.mutant(
-                f"motions/quat-matrix[{i + 1},{j + 1}]/flip",
-                [(gap[0], gap[1], flipped)],
-                f"homogeneous_from_unit_quaternion: {what} entry ({i + 1}, {j + 1})",
-            )
-    for i, j in ((0, 1), (0, 2), (1, 2)):
-        (a1, b1), (a2, b2) = src.span(rq[i][j]), src.span(rq[j][i])
-        yield src.mutant(
-            f"motions/quat-matrix/swap{i + 1}{j + 1}",
-            [(a1, b1, src.seg(rq[j][i])), (a2, b2, src.seg(rq[i][j]))],
-            f"homogeneous_from_unit_quaternion: swap entries ({i + 1}, {j + 1}) and ({j + 1}, {i + 1})",
-        )
-    yield t(
-        "motions/half-angle/cos",
-        "sp.cos(phi): (1 - t**2) / (t**2 + 1)",
-        "sp.cos(phi): (t**2 - 1) / (t**2 + 1)",
-        "half_angle: cos = (t^2 - 1)/(t^2 + 1)",
-    )
-    yield t(
-        "motions/half-angle/sin",
-        "sp.sin(phi): 2 * t / (t**2 + 1)",
-        "sp.sin(phi): -2 * t / (t**2 + 1)",
-        "half_angle: sin = -2t/(t^2 + 1)",
-    )
-    yield t(
-        "motions/homogeneous/swap-t",
-        "m[:3, 3] = sp.Matrix([tx, ty, tz])",
-        "m[:3, 3] = sp.Matrix([ty, tx, tz])",
-        "homogeneous: t_x and t_y exchanged",
-    )
-    yield t(
-        "motions/translation_along/sign",
-        "return translation((d * nx, d * ny, d * nz))",
-        "return translation((-d * nx, -d * ny, -d * nz))",
-        "T_n(d) translates by -d n",
-    )
-    yield t(
-        "motions/general_screw/q-sign",
-        "translation_along(p, q) * screw_motion(n, theta, d) * translation_along(p, -q)",
-        "translation_along(p, -q) * screw_motion(n, theta, d) * translation_along(p, q)",
-        "(53): T_p(-q) S T_p(q)",
-    )
-    yield t(
-        "motions/screw_motion/T*R",
-        "ImmutableMatrix(rotation_about_axis(n, theta) * translation_along(n, d))",
-        "ImmutableMatrix(translation_along(n, d) * rotation_about_axis(n, theta))",
-        "(40): T_n(d) R_n(theta) instead of R_n(theta) T_n(d)",
-    )
-    yield t(
-        "motions/check/det",
-        "if is_provably_zero(rot.det() - 1, constraints) is not True:",
-        "if False:",
-        "check_homogeneous: no det R = 1 check (reflections accepted)",
-    )
-    yield t(
-        "motions/check/last-row",
-        '        if z is not True:\n            raise ValueError(\n                f"last row',
-        '        if z is False and False:\n            raise ValueError(\n                f"last row',
-        "check_homogeneous: last row not checked",
-    )
-    yield t(
-        "motions/approximation/delta",
-        "subs(eps, 1 / sp.sympify(delta))",
-        "subs(eps, 2 / sp.sympify(delta))",
-        "(50): eps -> 2/delta",
-    )
-
-
-# ----------------------------------------------------------------------------- the manuscript
-
-
-def _manuscript(src: _Source) -> Iterator[Mutant]:
+def manuscript_mutants(src: _Source) -> Iterator[Mutant]:
     """The first three one-character changes of every printed form a claim reads (see
     derivations.paper.one_character_changes): each must change that claim's status."""
     from derivations.claims import registry
@@ -939,45 +656,53 @@ def _manuscript(src: _Source) -> Iterator[Mutant]:
             if n == 3:
                 break
             at = item.span[0] + pos
-            yield src.mutant(
-                f"manuscript/{key}/{pos}",
-                [(at, at + 1, new)],
-                f"{key}: {text[pos]!r} -> {new!r} at offset {pos}",
+            yield replace(
+                src.mutant(
+                    f"manuscript/{key}/{pos}", [(at, at + 1, new)], f"{key}: {text[pos]!r} -> {new!r} at offset {pos}"
+                ),
+                group=f"manuscript/{key}",
+                kind="manuscript",
             )
 
 
-GENERATORS: tuple[tuple[str, Callable[[_Source], Iterator[Mutant]]], ...] = (
-    ("derivations/core/algebra.py", _algebra),
-    ("derivations/core/dual.py", _dual),
-    ("derivations/core/cayley.py", _cayley),
-    ("derivations/core/motions.py", _motions),
-    ("derivations/paper/transcription.md", _manuscript),
-)
+def generate(
+    base: Path, cap: int = DEFAULT_CAP, sample: float = DEFAULT_SAMPLE, manuscript_cap: int = MANUSCRIPT_CAP
+) -> tuple[list[Mutant], list[str]]:
+    """The selected mutants, in a deterministic order, and the problems met (a target that is gone, a duplicate id).
 
-
-def generate(base: Path) -> tuple[list[Mutant], list[str]]:
-    """Every mutant, in a deterministic order, and the problems met (a fragment that is gone, a duplicate id)."""
+    At most ``cap`` per group (0: all), then the fraction ``sample`` of them, both chosen by the SHA-1 of the id.
+    """
     mutants: list[Mutant] = []
     problems: list[str] = []
-    for rel, gen in GENERATORS:
-        src = _Source(base, rel)
-        it = gen(src)
-        while True:
-            try:
-                mutants.append(next(it))
-            except StopIteration:
-                break
-            except (LookupError, ValueError, SyntaxError) as exc:
-                problems.append(f"{rel}: {exc}")
-                break
+
+    def collect(rel: str, it: Iterator[Mutant]) -> None:
+        try:
+            mutants.extend(it)
+        except (LookupError, ValueError, SyntaxError, OSError) as exc:
+            problems.append(f"{rel}: {exc}")
+
+    def capped(it: Iterator[Mutant], cap: int = cap) -> Iterator[Mutant]:
+        groups: dict[str, list[Mutant]] = {}
+        for m in it:
+            groups.setdefault(m.group, []).append(m)
+        for ms in groups.values():
+            keep = _capped([m.id for m in ms], cap)
+            yield from (m for m in ms if m.id in keep)
+
+    collect("algebra data", capped(data_mutants(_Source(base, "derivations/core/algebra.py"))))
+    for rel, kind in TARGETS.items():
+        if not (base / rel).is_file():
+            problems.append(f"{rel}: the target is gone")
+            continue
+        collect(rel, ast_mutants(_Source(base, rel), kind, cap))
+    collect(MANUSCRIPT, capped(manuscript_mutants(_Source(base, MANUSCRIPT)), manuscript_cap))
+    if sample < 1:
+        mutants = [m for m in mutants if _rank(m.id, "sample") < sample * 2**64]
     seen: set[str] = set()
     for m in mutants:
         if m.id in seen:
             problems.append(f"duplicate mutant id {m.id}")
         seen.add(m.id)
-    for mid in EQUIVALENT:
-        if mid not in seen:
-            problems.append(f"EQUIVALENT names {mid}, which is not generated")
     return mutants, problems
 
 
@@ -997,10 +722,10 @@ def snapshot(dest: Path) -> Path:
     return repo
 
 
-def pytest_command(repo: Path) -> list[str]:
-    files = list(TEST_FILES) + ([KILLERS] if (repo / KILLERS).is_file() else [])
-    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-rfE", *files, GOLDEN]
-    for d in DESELECTED:
+def pytest_command(repo: Path, kind: str) -> list[str]:
+    files = [f for f in TESTS[kind] if (repo / f).is_file()]
+    cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-rfE", "-m", "not slow", *files]
+    for d in DESELECTED.get(kind, ()):
         cmd += ["--deselect", d]
     return cmd
 
@@ -1014,10 +739,28 @@ class Result:
 
 
 _FAILED = re.compile(r"^(FAILED|ERROR) (.+?)(?: - |$)", re.M)
+#: pytest's words when a test module (or conftest) does not import: the mutated package failed at import.
+_IMPORT_FAILED = re.compile(r"ERROR collecting|ImportError while loading conftest|while loading conftest|Traceback")
 
 
-def run_one(base: Path, mutant: Mutant | None, *, timeout: float, paper: bool) -> Result:
-    """Copy base, apply the mutant, run the tests there; the temporary copy is removed afterwards."""
+def classify(returncode: int, stdout: str, stderr: str) -> tuple[str, str]:
+    """(outcome, by): killed only when a test failed or the package did not import; else an error of pytest."""
+    if returncode == 0:
+        return "survived", ""
+    m = _FAILED.search(stdout)
+    if returncode == 1 and m:
+        return "killed", m.group(2)
+    out = stdout + stderr
+    if returncode in (1, 2, 4) and _IMPORT_FAILED.search(out):
+        tail = [ln.strip() for ln in out.splitlines() if ln.strip()]
+        errs = [ln for ln in tail if re.match(r"^E?\s*\w*(Error|Exception)\b", ln)]
+        where = m.group(2) if m else f"exit {returncode}"
+        return "killed", f"{where} (import): " + (errs[-1] if errs else tail[-1])
+    return "error", f"exit {returncode}: " + (out.strip().splitlines() or ["no output"])[-1]
+
+
+def run_one(base: Path, mutant: Mutant | None, kind: str, *, timeout: float, paper: bool) -> Result:
+    """Copy base, apply the mutant, run the tests of its kind there; the temporary copy is removed afterwards."""
     start = time.perf_counter()
     tmp = Path(tempfile.mkdtemp(prefix="mutant-"))
     try:
@@ -1027,28 +770,19 @@ def run_one(base: Path, mutant: Mutant | None, *, timeout: float, paper: bool) -
             target = repo / mutant.file
             target.write_text(mutant.apply(target.read_text(encoding="utf-8")), encoding="utf-8")
         env = {k: v for k, v in os.environ.items() if k not in ("DERIVATIONS_PAPER", "PYTHONPATH")}
-        env.update(PYTHONPATH=str(repo), PYTHONDONTWRITEBYTECODE="1", PYTHONHASHSEED="0")
+        env.update(PYTHONPATH=str(repo), PYTHONDONTWRITEBYTECODE="1", PYTHONHASHSEED="0", DERIVATIONS_JOBS="1")
         if paper and PAPER.is_file():
             env["DERIVATIONS_PAPER"] = str(PAPER)
         try:
             proc = subprocess.run(
-                pytest_command(repo), cwd=repo, env=env, capture_output=True, text=True, timeout=timeout
+                pytest_command(repo, kind), cwd=repo, env=env, capture_output=True, text=True, timeout=timeout
             )
         except subprocess.TimeoutExpired:
             return Result(mutant, "timeout", time.perf_counter() - start, f"> {timeout:.0f} s")
-        seconds = time.perf_counter() - start
-        if proc.returncode == 0:
-            return Result(mutant, "survived", seconds)
-        m = _FAILED.search(proc.stdout)
-        if m:
-            by = m.group(2)
-        else:  # nothing collected: the package or a conftest does not even import
-            tail = [ln.strip() for ln in (proc.stderr + proc.stdout).splitlines() if ln.strip()]
-            errs = [ln for ln in tail if re.match(r"^E?\s*\w*(Error|Exception)\b", ln)]
-            by = f"exit {proc.returncode} (import): " + (errs[-1] if errs else tail[-1] if tail else "no output")
-        if mutant is None:
+        outcome, by = classify(proc.returncode, proc.stdout, proc.stderr)
+        if mutant is None and outcome != "survived":
             by += "\n" + proc.stdout[-4000:] + proc.stderr[-2000:]
-        return Result(mutant, "killed" if proc.returncode in (1, 2, 3, 4) else "error", seconds, by)
+        return Result(mutant, outcome, time.perf_counter() - start, by)
     finally:
         shutil.rmtree(tmp, ignore_errors=True)
 
@@ -1063,42 +797,71 @@ def main(argv: list[str] | None = None) -> int:
     p.add_argument("--timeout", type=float, default=600.0, metavar="S", help="per-mutant timeout (default 600 s)")
     p.add_argument("--paper", action="store_true", help="let the copies see the paper text (verbatim checks run)")
     p.add_argument("--report", metavar="PATH", help="also write the results as JSON")
+    p.add_argument(
+        "--cap", type=int, default=DEFAULT_CAP, metavar="N", help=f"mutants per group, 0: all (default {DEFAULT_CAP})"
+    )
+    p.add_argument(
+        "--sample",
+        type=float,
+        default=DEFAULT_SAMPLE,
+        metavar="F",
+        help=f"fraction of the capped mutants kept, by SHA-1 of the id (default {DEFAULT_SAMPLE})",
+    )
+    p.add_argument(
+        "--manuscript-cap",
+        type=int,
+        default=MANUSCRIPT_CAP,
+        metavar="N",
+        help=f"mutants per printed form, 0: all three (default {MANUSCRIPT_CAP})",
+    )
     args = p.parse_args(argv)
     if args.jobs < 1:
         p.error("--jobs must be at least 1")
+    if not 0 < args.sample <= 1:
+        p.error("--sample must be in (0, 1]")
 
     work = Path(tempfile.mkdtemp(prefix="mutation-"))
     try:
         base = snapshot(work)
-        mutants, problems = generate(base)
+        mutants, problems = generate(base, args.cap, args.sample, args.manuscript_cap)
+        everything = {m.id for m in generate(base, 0, 1.0, 0)[0]} if EQUIVALENT else set()
+        problems += [f"EQUIVALENT names {mid}, which is not generated" for mid in EQUIVALENT if mid not in everything]
         for prob in problems:
             print(f"warning: {prob}", file=sys.stderr)
         if args.only:
             mutants = [m for m in mutants if any(o in m.id or o in m.description for o in args.only)]
         if args.list:
             for k, m in enumerate(mutants, 1):
-                print(f"{k:4d}  {m.id:<46} {m.file}\n      {m.description}\n      {m.diff()}")
-            print(f"{len(mutants)} mutants")
+                print(f"{k:4d}  {m.id:<52} {m.file}\n      {m.description}\n      {m.diff()}")
+            print(f"{len(mutants)} mutants; " + ", ".join(f"{f} {n}" for f, n in _per_file(mutants).items()))
             return 0
         if not mutants:
             print("no mutants selected", file=sys.stderr)
             return 2
         t0 = time.perf_counter()
+        kinds = list(dict.fromkeys(m.kind for m in mutants))
         print(
-            f"{len(mutants)} mutants, {args.jobs} worker(s), timeout {args.timeout:.0f} s, paper text "
-            f"{'visible' if args.paper else 'hidden'}; command:\n  {' '.join(pytest_command(base)[1:])}",
+            f"{len(mutants)} mutants (cap {args.cap} per group, {args.manuscript_cap} per printed form, "
+            f"sample {args.sample:g}), {args.jobs} worker(s), "
+            f"timeout {args.timeout:.0f} s, paper text {'visible' if args.paper else 'hidden'}; commands:",
             flush=True,
         )
-        baseline = run_one(base, None, timeout=args.timeout, paper=args.paper)
-        if baseline.outcome != "survived":
-            print(f"the unmutated copy fails ({baseline.outcome}, {baseline.by}); fix the tests first", file=sys.stderr)
-            return 1
-        print(f"baseline (no mutant): all tests pass in {baseline.seconds:.1f} s", flush=True)
+        for kind in kinds:
+            print(f"  {kind}: {' '.join(pytest_command(base, kind)[1:])}", flush=True)
+        with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+            baselines = list(pool.map(lambda k: run_one(base, None, k, timeout=args.timeout, paper=args.paper), kinds))
+        for kind, b in zip(kinds, baselines):
+            if b.outcome != "survived":
+                print(
+                    f"the unmutated copy fails the {kind} tests ({b.outcome}, {b.by}); fix them first", file=sys.stderr
+                )
+                return 1
+            print(f"baseline (no mutant), {kind} tests: pass in {b.seconds:.1f} s", flush=True)
 
-        lock, done, results = threading.Lock(), [0], []
+        lock, done = threading.Lock(), [0]
 
         def work_on(m: Mutant) -> Result:
-            r = run_one(base, m, timeout=args.timeout, paper=args.paper)
+            r = run_one(base, m, m.kind, timeout=args.timeout, paper=args.paper)
             with lock:
                 done[0] += 1
                 tag = {"killed": "KILLED", "timeout": "TIMEOUT", "survived": "SURVIVED", "error": "ERROR"}[r.outcome]
@@ -1111,6 +874,13 @@ def main(argv: list[str] | None = None) -> int:
         return summarize(results, time.perf_counter() - t0, args.report)
     finally:
         shutil.rmtree(work, ignore_errors=True)
+
+
+def _per_file(mutants: list[Mutant]) -> dict[str, int]:
+    out: dict[str, int] = {}
+    for m in mutants:
+        out[m.file] = out.get(m.file, 0) + 1
+    return out
 
 
 def summarize(results: list[Result], seconds: float, report: str | None) -> int:
