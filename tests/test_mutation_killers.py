@@ -9,7 +9,9 @@ import pytest
 import sympy as sp
 
 from derivations import cayley_factor, left_isoclinic
-from derivations.core.dual import Dual
+from derivations.core.decide import is_provably_zero
+from derivations.core.dual import Dual, eps
+from derivations.proof import prove_equal
 
 
 def test_reflected_dual_operators():
@@ -142,3 +144,50 @@ def test_every_expected_erratum_but_61_is_pinned_entry_by_entry():
     from derivations.claims import registry
 
     assert {c.id for c in registry() if c.expect == "erratum"} - {"(61)"} == set(ERRATUM_ENTRIES)
+
+
+# --------------------------------------------------------------------- survivors of the generic AST mutator
+
+
+def test_zero_test_modulo_constraints_that_share_a_variable():
+    """Kills decide/_zero_reduce/cond#4 (the Groebner route and the successive division exchanged).
+
+    x^2 + y^2 = 1 and x^2 = y^2 both lead with x^2, so dividing by one after the other cannot see that
+    2y^2 - 1 = (x^2 + y^2 - 1) - (x^2 - y^2) lies in their ideal; the Groebner basis does.  A rational
+    residual (not a polynomial) takes this route rather than the polynomial fast path.
+    """
+    x, y = sp.symbols("x y")
+    cons = [x**2 + y**2 - 1, x**2 - y**2]
+    assert is_provably_zero((2 * y**2 - 1) / (1 + x**2), cons) is True
+    assert is_provably_zero((2 * y**2 - 3) / (1 + x**2), cons) is not True
+
+
+def test_dual_proof_of_parts_that_are_not_polynomials():
+    """Kills decide/_dual_parts/cmp#1: eps parts with sin(a) are split without the polynomial form."""
+    a, b = sp.symbols("a b", real=True)
+    assert prove_equal(sp.sin(a) * (1 + eps * b), sp.sin(a) + eps * b * sp.sin(a), "dual").holds
+    wrong = prove_equal(sp.sin(a) + eps * b * sp.cos(a), sp.sin(a) - eps * b * sp.cos(a), "dual")
+    assert not wrong.holds
+    assert sp.expand(wrong.residual - 2 * eps * b * sp.cos(a)) == 0
+
+
+def test_a_decimal_that_rounds_differently_is_refused_at_its_entry():
+    """Kills proof/_prove_decimal/return#1: the failing decimal comparison names the entry and the roundings."""
+    wrong = prove_equal((1.0, sp.pi), (1.0, 3.15), "decimal", decimals=2)
+    assert not wrong.holds
+    assert wrong.where == (1,)
+    assert abs(float(wrong.residual) + 0.01) < 1e-12
+    assert "rounds to 3.14, printed 3.15" in wrong.detail
+    assert prove_equal((1.0, sp.pi), (1.0, 3.14), "decimal", decimals=2).holds
+
+
+def test_units_are_multiplied_exactly_unless_dual_is_asked_for():
+    """Kills formulas/evaluate_units/truth#1 (dual=True by default): eps**2 = 0 only with dual=True."""
+    from derivations.core.algebra import A, I4
+    from derivations.paper.formulas import evaluate_units, read
+
+    e = read(r"(\mathbf{I} + \varepsilon \mathbf{A}_1)(\mathbf{I} + \varepsilon \mathbf{A}_2)")
+    exact = (I4 + eps * A[0]) * (I4 + eps * A[1])
+    assert (evaluate_units(e) - exact).applyfunc(sp.expand) == sp.zeros(4, 4)
+    truncated = I4 + eps * (A[0] + A[1])
+    assert (evaluate_units(e, dual=True) - truncated).applyfunc(sp.expand) == sp.zeros(4, 4)

@@ -39,9 +39,10 @@ give the same mutants.
 
 Each mutant runs in its own temporary copy of the repository (``derivations/``, ``tests/``, ``pyproject.toml``,
 ``build_paper_tables.py``, ``tools/``, copied once from the working tree when the run starts; the real files
-are never written).  The tests run are those of its target (``TESTS``: the numeric tests for the numeric
-kernels, the manuscript and claims tests for the reader, the core, claims and killer tests for the core, ...)
-with ``-x -m "not slow"``; every mutated file is compiled before it is used.  A mutant is *killed* when a test
+are never written).  The tests run are the doctests of the mutated module, then those of its kind (``TESTS``:
+the numeric tests for the numeric kernels, the manuscript and claims tests for the reader, the core, claims,
+refusal and killer tests for the core, ...) with ``-x -m "not slow"``; every mutated file is compiled before
+it is used.  A mutant is *killed* when a test
 fails, or when the package does not import with it (pytest reports the error while collecting); a timeout is
 reported separately (counted killed); anything else (pytest itself crashing) is an *error*, never a kill, and
 fails the run.  For each test command the unmutated copy runs first and must pass.
@@ -82,10 +83,16 @@ IGNORED = shutil.ignore_patterns("__pycache__", "*.pyc", ".hypothesis", ".pytest
 TARGET = 0.95
 
 KILLERS = "tests/test_mutation_killers.py"
+#: From test_bad_input.py (whose rest is mostly the CLI, slow): the table of refused inputs with their messages,
+#: and the factorization with constraints.
+REFUSALS = (
+    "tests/test_bad_input.py::test_refused",
+    "tests/test_bad_input.py::test_constraints_for_a_symbolic_unit_axis",
+)
 #: The tests run for a mutant, by the kind of its target (in this order; ``-x`` stops at the first failure).
 TESTS: dict[str, tuple[str, ...]] = {
-    "core": ("tests/test_core.py", KILLERS, "tests/test_claims.py", "tests/test_properties.py"),
-    "proof": ("tests/test_core.py", KILLERS, "tests/test_claims.py", "tests/test_certificates.py"),
+    "core": ("tests/test_core.py", KILLERS, "tests/test_claims.py", *REFUSALS, "tests/test_properties.py"),
+    "proof": ("tests/test_core.py", KILLERS, "tests/test_claims.py", *REFUSALS, "tests/test_certificates.py"),
     "paper": (KILLERS, "tests/test_manuscript.py", "tests/test_claims.py"),
     "numeric": (
         "tests/test_numeric_hardening.py",
@@ -722,8 +729,9 @@ def snapshot(dest: Path) -> Path:
     return repo
 
 
-def pytest_command(repo: Path, kind: str) -> list[str]:
-    files = [f for f in TESTS[kind] if (repo / f).is_file()]
+def pytest_command(repo: Path, kind: str, modules: tuple[str, ...] = ()) -> list[str]:
+    """The tests of a kind, after the doctests of ``modules`` (the mutated module: its examples are tests too)."""
+    files = [*modules, *(f for f in TESTS[kind] if (repo / f.split("::")[0]).is_file())]
     cmd = [sys.executable, "-m", "pytest", "-x", "-q", "-p", "no:cacheprovider", "-rfE", "-m", "not slow", *files]
     for d in DESELECTED.get(kind, ()):
         cmd += ["--deselect", d]
@@ -774,8 +782,12 @@ def run_one(base: Path, mutant: Mutant | None, kind: str, *, timeout: float, pap
         if paper and PAPER.is_file():
             env["DERIVATIONS_PAPER"] = str(PAPER)
         try:
+            if mutant is None:
+                modules = tuple(f for f, k in TARGETS.items() if k == kind)
+            else:
+                modules = (mutant.file,) if mutant.file.endswith(".py") else ()
             proc = subprocess.run(
-                pytest_command(repo, kind), cwd=repo, env=env, capture_output=True, text=True, timeout=timeout
+                pytest_command(repo, kind, modules), cwd=repo, env=env, capture_output=True, text=True, timeout=timeout
             )
         except subprocess.TimeoutExpired:
             return Result(mutant, "timeout", time.perf_counter() - start, f"> {timeout:.0f} s")
@@ -847,7 +859,7 @@ def main(argv: list[str] | None = None) -> int:
             flush=True,
         )
         for kind in kinds:
-            print(f"  {kind}: {' '.join(pytest_command(base, kind)[1:])}", flush=True)
+            print(f"  {kind}: {' '.join(pytest_command(base, kind, ('<the mutated module>',))[1:])}", flush=True)
         with ThreadPoolExecutor(max_workers=args.jobs) as pool:
             baselines = list(pool.map(lambda k: run_one(base, None, k, timeout=args.timeout, paper=args.paper), kinds))
         for kind, b in zip(kinds, baselines):
