@@ -183,7 +183,7 @@ def test_a_decimal_that_rounds_differently_is_refused_at_its_entry():
 
 def test_units_are_multiplied_exactly_unless_dual_is_asked_for():
     """Kills formulas/evaluate_units/truth#1 (dual=True by default): eps**2 = 0 only with dual=True."""
-    from derivations.core.algebra import A, I4
+    from derivations.core.algebra import I4, A
     from derivations.paper.formulas import evaluate_units, read
 
     e = read(r"(\mathbf{I} + \varepsilon \mathbf{A}_1)(\mathbf{I} + \varepsilon \mathbf{A}_2)")
