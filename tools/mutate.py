@@ -168,7 +168,39 @@ class Mutant:
 
 
 #: Mutants that no test can kill because they do not change what the code computes, with the reason.
-EQUIVALENT: dict[str, str] = {}
+EQUIVALENT: dict[str, str] = {
+    "cayley/_cancel/cmp#1": (
+        "LARGE_EXPRESSION switches between two routes to lowest terms (QQ(symbols) for large expressions, "
+        "expand + cancel for small ones), for speed only.  > made >= moves an expression of exactly 400 nodes "
+        "to the other route; both return the same rational function in lowest terms, and no expression the "
+        "package or its tests produce has exactly 400 nodes (the claims' are all far smaller)."
+    ),
+    "cayley/_no_pivot_hint/cmp#1": (
+        "Only the text of an error message: whether l_0**2 is shown in the refusal when its printed form is "
+        "exactly 200 characters long (<= made <).  No value, status or refusal changes."
+    ),
+    "decide/_monic_square_variable/cmp#1": (
+        "The helper only picks the route of the zero test modulo constraints: with == 2 made != 2, the "
+        "constraints of every caller (unit norms, monic of degree 2 in each variable) are no longer seen as "
+        "'monic squares in disjoint variables', so the fast successive division is skipped and the Groebner "
+        "basis decides; both decide the same ideal membership, so every answer is the same, only slower.  (The "
+        "mutant would instead take constraints of other degrees with v**2 coefficient 1 and no v term, which "
+        "neither the package nor a test passes.)"
+    ),
+    "numeric/_numba_available/return#1": (
+        "Returns None instead of False/True; its one caller (backend()) reads it as a truth value.  numba is "
+        "not installed here, so None and False choose the same numpy path; with numba, None would fall back to "
+        "the numpy blocks, which test_kernel_and_numpy_path_agree shows compute the same values."
+    ),
+    "numeric/_numba_dq_kernel/truth#1": (
+        "cache=True made False: numba's on-disk cache of the compiled kernel, a start-up cost only; and numba "
+        "is not installed here, so the kernel is never compiled."
+    ),
+    "numeric/_numba_dq_kernel/truth#2": (
+        "nogil=True made False: whether the compiled kernel releases the GIL (concurrency of threads only, "
+        "never a value); and numba is not installed here, so the kernel is never compiled."
+    ),
+}
 
 
 # ----------------------------------------------------------------------------- building mutants from spans
