@@ -191,3 +191,35 @@ def test_units_are_multiplied_exactly_unless_dual_is_asked_for():
     assert (evaluate_units(e) - exact).applyfunc(sp.expand) == sp.zeros(4, 4)
     truncated = I4 + eps * (A[0] + A[1])
     assert (evaluate_units(e, dual=True) - truncated).applyfunc(sp.expand) == sp.zeros(4, 4)
+
+
+def test_a_nan_is_named_at_its_batch_index():
+    """Kills numeric/_check_finite/binop#1 (offset - k): the refusal names the first element with a NaN."""
+    import numpy as np
+
+    import derivations.numeric as nm
+
+    q = np.zeros((2, 3, 8))
+    q[..., 0] = 1.0
+    q[1, 2, 5] = np.nan
+    with pytest.raises(ValueError, match=r"NaN or infinite entries at batch index \(1, 2\)"):
+        nm.dual_quaternion_normalize(q)
+
+
+def test_drift_is_projected_beyond_the_first_block():
+    """Kills numeric/_drifted/const#2: with more elements than one block, a drifted element after the first
+    block is projected like the same element alone (R replaced by the nearest rotation U V^T)."""
+    import numpy as np
+
+    import derivations.numeric as nm
+
+    bent = np.eye(4)
+    bent[:3, 3] = (1.0, 2.0, 3.0)
+    bent[0, 1] = 1e-3
+    n = nm._BLOCK + 10
+    batch = np.tile(np.eye(4), (n, 1, 1))
+    batch[n - 3] = bent
+    alone = nm.dual_quaternion_from_homogeneous(bent, on_drift="project")
+    out = nm.dual_quaternion_from_homogeneous(batch, on_drift="project")
+    assert np.allclose(out[n - 3], alone, rtol=0, atol=1e-12)
+    assert np.allclose(out[: n - 3], [1, 0, 0, 0, 0, 0, 0, 0], rtol=0, atol=0)

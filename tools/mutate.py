@@ -187,6 +187,10 @@ EQUIVALENT: dict[str, str] = {
         "mutant would instead take constraints of other degrees with v**2 coefficient 1 and no v term, which "
         "neither the package nor a test passes.)"
     ),
+    "numeric/_as_batch/const#1": (
+        "reshape(-1, n) made reshape(-2, n): numpy (2.4 here) reads any negative size as the one unknown "
+        "dimension, so the same array results."
+    ),
     "numeric/_numba_available/return#1": (
         "Returns None instead of False/True; its one caller (backend()) reads it as a truth value.  numba is "
         "not installed here, so None and False choose the same numpy path; with numba, None would fall back to "
