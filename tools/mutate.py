@@ -187,6 +187,11 @@ EQUIVALENT: dict[str, str] = {
         "mutant would instead take constraints of other degrees with v**2 coefficient 1 and no v term, which "
         "neither the package nor a test passes.)"
     ),
+    "manuscript/(33)/524": (
+        "Not read: the change is in the label of an arrow of (33), \\xrightarrow[F^{-1}]{F} made F^{1}.  The "
+        "claim of (33) reads the six matrices of the display (its block matrices), and proves F and its "
+        "inverse from their definitions; the arrows' labels only name the maps, so no status can change."
+    ),
     "numeric/_as_batch/const#1": (
         "reshape(-1, n) made reshape(-2, n): numpy (2.4 here) reads any negative size as the one unknown "
         "dimension, so the same array results."
