@@ -223,3 +223,14 @@ def test_drift_is_projected_beyond_the_first_block():
     out = nm.dual_quaternion_from_homogeneous(batch, on_drift="project")
     assert np.allclose(out[n - 3], alone, rtol=0, atol=1e-12)
     assert np.allclose(out[: n - 3], [1, 0, 0, 0, 0, 0, 0, 0], rtol=0, atol=0)
+
+
+def test_a_zero_tolerance_is_accepted():
+    """Kills numeric/_check_policy/cmp#2 (tol > 0): tol must be >= 0, and 0 admits exact input only."""
+    import numpy as np
+
+    import derivations.numeric as nm
+
+    assert nm.dual_quaternion_from_homogeneous(np.eye(4), tol=0.0).tolist() == [1, 0, 0, 0, 0, 0, 0, 0]
+    with pytest.raises(ValueError, match="tol must be a number >= 0"):
+        nm.dual_quaternion_from_homogeneous(np.eye(4), tol=-1e-9)

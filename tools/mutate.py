@@ -192,6 +192,21 @@ EQUIVALENT: dict[str, str] = {
         "claim of (33) reads the six matrices of the display (its block matrices), and proves F and its "
         "inverse from their definitions; the arrows' labels only name the maps, so no status can change."
     ),
+    "manuscript/(16)/11": (
+        "D_1^2 = D_2^2 = D_3^2 = I made D_2^2 = D_2^2 = D_3^2 = I: the mutated display still states true "
+        "equations, so the claim verifies it.  What is lost is that the print asserts D_1^2 = I; the claim "
+        "proves every equation the display states, not that it names each of D_1, D_2, D_3."
+    ),
+    "manuscript/(46)/55": (
+        "Not read: T_x(4) made T_x(5) in the product on the left of (46).  The claim of (46) reads the printed "
+        "matrix M (the display's matrix) and compares it with M derived from the parameters 4, -3, 7, pi/2, "
+        "pi/2 of its own definition; the product written to the left of the matrix is not parsed."
+    ),
+    "manuscript/screw moment (57)-(59)/39": (
+        "The printed moment of (57)-(59) is an erratum in all three entries (tests/test_mutation_killers.py "
+        "pins the set {(0,), (1,), (2,)}); dropping the minus of the first keeps it different from the "
+        "derived -13 sqrt(3)/9, so neither the status (erratum) nor the set of differing entries changes."
+    ),
     "numeric/_as_batch/const#1": (
         "reshape(-1, n) made reshape(-2, n): numpy (2.4 here) reads any negative size as the one unknown "
         "dimension, so the same array results."
