@@ -183,13 +183,13 @@ def test_a_decimal_that_rounds_differently_is_refused_at_its_entry():
 
 def test_units_are_multiplied_exactly_unless_dual_is_asked_for():
     """Kills formulas/evaluate_units/truth#1 (dual=True by default): eps**2 = 0 only with dual=True."""
-    from derivations.core.algebra import I4, A
+    from derivations.core.algebra import A_, I4
     from derivations.paper.formulas import evaluate_units, read
 
     e = read(r"(\mathbf{I} + \varepsilon \mathbf{A}_1)(\mathbf{I} + \varepsilon \mathbf{A}_2)")
-    exact = (I4 + eps * A[0]) * (I4 + eps * A[1])
+    exact = (I4 + eps * A_[1]) * (I4 + eps * A_[2])
     assert (evaluate_units(e) - exact).applyfunc(sp.expand) == sp.zeros(4, 4)
-    truncated = I4 + eps * (A[0] + A[1])
+    truncated = I4 + eps * (A_[1] + A_[2])
     assert (evaluate_units(e, dual=True) - truncated).applyfunc(sp.expand) == sp.zeros(4, 4)
 
 
