@@ -12,7 +12,17 @@ import pytest
 from derivations.claims import verify_all
 
 #: Substrings of test node ids that are slow although their files carry no marker.
-SLOW_BY_NAME = ("test_notebook_executes", "test_rendered_page", "browser", "chromium")
+SLOW_BY_NAME = (
+    "test_notebook_executes",
+    "test_rendered_page",
+    "browser",
+    "chromium",
+    "test_every_notebook_has_its_exercises_probed",  # executes every notebook
+    "test_notebook_07_works_for_other_matrices",  # executes a notebook
+    "test_offline_site",  # renders the site, opens it in Chromium
+    "test_every_exported_file_compiles",  # coqc on every certificate
+    "during_pdflatex",  # real builds interrupted while pdflatex runs
+)
 
 
 @pytest.hookimpl(tryfirst=True)  # before -m deselects by marker
