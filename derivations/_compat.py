@@ -71,6 +71,14 @@ class _MovedFinder(importlib.abc.MetaPathFinder, importlib.abc.Loader):
         self._spec = module.__spec__
         return module
 
+    def get_code(self, fullname: str) -> object:
+        """The new module's code, for ``python -m derivations.build`` (runpy runs it as ``__main__``)."""
+        new = MOVED[fullname]
+        print(f"note: python -m {fullname} is now python -m {new}", file=sys.stderr)
+        spec = importlib.util.find_spec(new)
+        assert spec is not None and spec.loader is not None
+        return spec.loader.get_code(new)  # type: ignore[attr-defined]
+
     def exec_module(self, module: ModuleType) -> None:
         module.__spec__ = self._spec  # the import system set the old name's spec; the module keeps its own
 

@@ -213,3 +213,12 @@ def test_paper_tables_compiles(tmp_path):
     )
     assert proc.returncode == 0, proc.stdout[-3000:]
     assert (tmp_path / "paper_tables.pdf").stat().st_size > 10_000
+
+
+@pytest.mark.parametrize("module", ["derivations", "derivations.cli", "derivations.build"])
+def test_the_build_runs_as_a_module(module: str) -> None:
+    """python -m derivations (and the module path of earlier releases, with a note naming the new one)."""
+    done = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True, text=True, cwd=ROOT)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout.startswith("usage: build_paper_tables.py")
+    assert ("is now python -m derivations.cli" in done.stderr) == (module == "derivations.build")
