@@ -130,18 +130,17 @@ def render(
     manuscript.  The files are independent, so ``jobs`` forked workers share them (default as for the
     claims); the bytes are the same for any ``jobs``."""
     m = manuscript if manuscript is not None else shipped()
-    sections = coq_sections(records)
-    names = ["report.json", *(section_file(s) for s in sections), *FRAGMENT_ORDER]
+    sections = {section_file(s): s for s in coq_sections(records)}  # proofs/section_II.v -> "II"
+    names = ["report.json", *sections, *FRAGMENT_ORDER]
 
     def one(name: str) -> bytes:
         if name == "report.json":
             return report_json(records, manuscript=m, total_seconds=total_seconds, paper=PAPER)
         if name.startswith(PROOFS_DIR + "/"):
-            return coq_section(records, sections[[section_file(s) for s in sections].index(name)])
+            return coq_section(records, sections[name])
         return fragment(records, name).encode("utf-8")
 
-    n = default_jobs(len(records)) if jobs is None else max(1, int(jobs))
-    built = dict(zip(names, fork_map(one, names, jobs=n)))
+    built = dict(zip(names, fork_map(one, names, jobs=default_jobs(len(records), jobs))))
     files = {name: built[name] for name in FRAGMENT_ORDER}
     files["paper_tables.tex"] = document(PAPER).encode("utf-8")
     corrected, uncorrected = corrected_manuscript(m, records)
@@ -150,8 +149,8 @@ def render(
     header = "".join(f"# not corrected: {u}\n" for u in uncorrected)
     files["paper_corrected.diff"] = (header + unified_diff(m.source, corrected, f"paper{ext}")).encode("utf-8")
     files["report.json"] = built["report.json"]
-    files.update({section_file(s): built[section_file(s)] for s in sections})  # proofs/: derivations.render.coq
-    files.update(coq_project(sections))
+    files.update({name: built[name] for name in sections})  # proofs/: derivations.render.coq
+    files.update(coq_project(list(sections.values())))
     return files
 
 

@@ -37,9 +37,7 @@ def module_name(path: Path) -> str:
 
 def layer(module: str) -> str:
     parts = module.split(".")
-    if len(parts) == 1 or parts[1] in ("_compat",):
-        return "top"
-    return parts[1] if parts[1] in ALLOWED else "top"
+    return parts[1] if len(parts) > 1 and parts[1] in ALLOWED else "top"
 
 
 def imports(path: Path, source: str | None = None) -> list[tuple[int, str]]:

@@ -497,7 +497,7 @@ def verify_all(
     """
     claims = select(labels)
     m = manuscript_of(paper)
-    jobs = default_jobs(len(claims)) if jobs is None else max(1, int(jobs))
+    jobs = default_jobs(len(claims), jobs)
     out: list[Record] = []
     for rec in fork_map(lambda cid: run_claim(_REGISTRY[cid], m), [c.id for c in claims], jobs=jobs):
         if progress is not None:

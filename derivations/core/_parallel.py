@@ -19,8 +19,15 @@ R = TypeVar("R")
 _TASK: list[Callable[[Any], Any]] = []  # the function of the running map, inherited by the forked workers
 
 
-def default_jobs(n_items: int, *, at_least: int = 20) -> int:
-    """Worker processes: $DERIVATIONS_JOBS, else up to 2 on Linux (fork), 1 for fewer than ``at_least`` items."""
+def default_jobs(n_items: int, jobs: int | None = None, *, at_least: int = 20) -> int:
+    """Worker processes: ``jobs`` when given (at least 1), else $DERIVATIONS_JOBS, else up to 2 on Linux (fork),
+    1 for fewer than ``at_least`` items.
+
+    >>> default_jobs(100, 0), default_jobs(100, 3)
+    (1, 3)
+    """
+    if jobs is not None:
+        return max(1, int(jobs))
     env = os.environ.get("DERIVATIONS_JOBS")
     if env:
         try:
