@@ -200,5 +200,56 @@ def test_table_i_ry_counterexample_is_checkable_by_hand(records):
     assert (cex["printed"], cex["derived"]) == ("-24/25", "24/25")  # -2t/(t^2+1) and 2t/(t^2+1) at t = 3/4
 
 
+def test_screw_moment_counterexample_is_checkable_by_hand(records):
+    """The moment printed after (59), (-(6 sqrt 3 - 1)/6, -1/6, (14 sqrt 3 - 1)/6), is wrong in every entry, so a
+    second misprint keeps the status: the counterexample names the first entry, as printed and as derived.
+
+    By hand: the screw axis of (46) passes through c = (7/3, -10/3, 1) with direction n = (1, 1, 1)/sqrt 3
+    (M c = c + d n), so its moment is c x n = (-10/3 - 1, 1 - 7/3, 7/3 + 10/3)/sqrt 3, first entry
+    -13/(3 sqrt 3) = -13 sqrt(3)/9.
+    """
+    cex = records["screw moment"].counterexample
+    assert cex["where"] == [0]
+    assert (cex["printed"], cex["derived"]) == ("1/6 - sqrt(3)", "-13*sqrt(3)/9")
+
+
+def _with_display(key: str, old: str, new: str):
+    """The shipped manuscript with ``old`` replaced by ``new`` in the display ``key``."""
+    m = shipped()
+    item = m.resolve(key)
+    assert old in item.text, (key, old)
+    return read_manuscript(m.source[: item.span[0]] + item.text.replace(old, new, 1) + m.source[item.span[1] :])
+
+
+def _claim(cid: str):
+    (c,) = [c for c in CLAIMS if c.id == cid]
+    return c
+
+
+def test_the_product_written_in_46_is_read():
+    """(46) prints M both as a product of the motions of Table I and as a matrix; each is compared with M."""
+    rec = run_claim(_claim("(46)"), _with_display("(46)", r"\mathbf{T}_{\mathbf{x}}(4)", r"\mathbf{T}_{\mathbf{x}}(5)"))
+    assert rec.status == "erratum"
+    assert (rec.counterexample["where"], rec.counterexample["printed"], rec.counterexample["derived"]) == (
+        [0, 3],  # the first comparison (the product), entry (1, 4): the x of the translation
+        "5",
+        "4",
+    )
+    assert rec.fixes == []  # a wrong factor is not corrected cell by cell
+    rec = run_claim(_claim("(46)"), _with_display("(46)", r"\mathbf{R}_{\mathbf{y}}", r"\mathbf{R}_{\mathbf{w}}"))
+    assert rec.status == "unread" and "not a product of T_x(a), ..., R_z(phi)" in rec.residual
+
+
+def test_the_arrow_labels_of_33_are_read():
+    """The arrow of (33) says F maps M to F(M) and F^{-1} maps it back; another label is an erratum or unread."""
+    rec = run_claim(_claim("(33)"), _with_display("(33)", r"\mathcal{F}^{-1}", r"\mathcal{F}^{1}"))
+    assert rec.status == "erratum" and rec.counterexample["where"][0] == 1  # the comparison along the arrow
+    rec = run_claim(_claim("(33)"), _with_display("(33)", r"\mathcal{F}^{-1}", r"\mathcal{G}"))
+    assert rec.status == "unread" and "only F and F^{-1} are defined" in rec.residual
+    swapped = _with_display("(33)", r"[\mathcal{F}^{-1}]{\mathcal{F}}", r"[\mathcal{F}]{\mathcal{F}^{-1}}")
+    rec = run_claim(_claim("(33)"), swapped)
+    assert rec.status == "unread" and "does not apply" in rec.residual
+
+
 def test_shipped_file_is_the_one_read():
     assert shipped().name == str(SHIPPED)

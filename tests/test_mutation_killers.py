@@ -234,3 +234,46 @@ def test_a_zero_tolerance_is_accepted():
     assert nm.dual_quaternion_from_homogeneous(np.eye(4), tol=0.0).tolist() == [1, 0, 0, 0, 0, 0, 0, 0]
     with pytest.raises(ValueError, match="tol must be a number >= 0"):
         nm.dual_quaternion_from_homogeneous(np.eye(4), tol=-1e-9)
+
+
+def test_expand_proves_identities_with_roots():
+    """Kills proof/_decide_expand/cond#1: a residual with a root is no polynomial over QQ, so the fast ring test
+    cannot decide it and expand must (sqrt(3) appears throughout (55)-(59))."""
+    x = sp.Symbol("x")
+    assert prove_equal(sp.sqrt(3) * (x + 1), sp.sqrt(3) * x + sp.sqrt(3), "expand").holds
+    assert not prove_equal(sp.sqrt(3) * (x + 1), sp.sqrt(3) * x + sp.sqrt(2), "expand").holds
+
+
+def test_reduce_modulo_constraints_that_share_a_variable():
+    """The Groebner route of method 'reduce' through prove_equal (both constraints lead with x^2)."""
+    x, y = sp.symbols("x y")
+    cons = [x**2 + y**2 - 1, x**2 - y**2]
+    assert prove_equal(2 * y**2, 1, "reduce", constraints=cons).holds
+    assert not prove_equal(2 * y**2, 2, "reduce", constraints=cons).holds
+
+
+def test_a_method_has_a_zero_test_or_a_proof_not_both():
+    from derivations.proof import Method
+
+    with pytest.raises(ValueError, match="exactly one of decide= and prove="):
+        Method("nothing", None)
+    with pytest.raises(ValueError, match="exactly one of decide= and prove="):
+        Method("both", lambda e, p: True, prove=lambda a, b, p: None)  # type: ignore[arg-type,return-value]
+
+
+def test_numba_availability_is_a_bool():
+    """Kills numeric/_numba_available/return#1 (None for False): the backend choice reads a bool."""
+    from derivations import numeric
+
+    assert isinstance(numeric._numba_available(), bool)
+
+
+def test_the_numba_kernel_is_cached_on_disk_and_releases_the_gil():
+    """Kills numeric/_numba_dq_kernel/truth#1 and truth#2 (cache=True, nogil=True made False)."""
+    from derivations import numeric
+
+    if not numeric._numba_available():
+        pytest.skip("numba is not installed: the numpy block path runs")
+    kernel = numeric._numba_dq_kernel()
+    assert kernel.stats.cache_path is not None  # compiled code is written to and read from disk
+    assert kernel.targetoptions["nogil"] is True

@@ -77,6 +77,8 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
+if str(ROOT) not in sys.path:  # the manuscript mutants are read with this checkout's package, installed or not
+    sys.path.insert(0, str(ROOT))
 PAPER = ROOT.parent / "shared" / "paper" / "000_a42d5af4fc59ebc4.txt"
 COPIED = ("derivations", "tests", "tools", "pyproject.toml", "build_paper_tables.py")
 IGNORED = shutil.ignore_patterns("__pycache__", "*.pyc", ".hypothesis", ".pytest_cache", ".ipynb_checkpoints")
@@ -169,60 +171,16 @@ class Mutant:
 
 #: Mutants that no test can kill because they do not change what the code computes, with the reason.
 EQUIVALENT: dict[str, str] = {
-    "cayley/_cancel/cmp#1": (
-        "LARGE_EXPRESSION switches between two routes to lowest terms (QQ(symbols) for large expressions, "
-        "expand + cancel for small ones), for speed only.  > made >= moves an expression of exactly 400 nodes "
-        "to the other route; both return the same rational function in lowest terms, and no expression the "
-        "package or its tests produce has exactly 400 nodes (the claims' are all far smaller)."
-    ),
-    "cayley/_no_pivot_hint/cmp#1": (
-        "Only the text of an error message: whether l_0**2 is shown in the refusal when its printed form is "
-        "exactly 200 characters long (<= made <).  No value, status or refusal changes."
-    ),
-    "decide/_monic_square_variable/cmp#1": (
-        "The helper only picks the route of the zero test modulo constraints: with == 2 made != 2, the "
-        "constraints of every caller (unit norms, monic of degree 2 in each variable) are no longer seen as "
-        "'monic squares in disjoint variables', so the fast successive division is skipped and the Groebner "
-        "basis decides; both decide the same ideal membership, so every answer is the same, only slower.  (The "
-        "mutant would instead take constraints of other degrees with v**2 coefficient 1 and no v term, which "
-        "neither the package nor a test passes.)"
-    ),
-    "manuscript/(33)/524": (
-        "Not read: the change is in the label of an arrow of (33), \\xrightarrow[F^{-1}]{F} made F^{1}.  The "
-        "claim of (33) reads the six matrices of the display (its block matrices), and proves F and its "
-        "inverse from their definitions; the arrows' labels only name the maps, so no status can change."
+    "cayley/_Exact.column_is_zero/binop#1": (
+        "p_ij**2 / l**2 made p_ij * 2 / l**2 in the zero test of a pivot column modulo constraints: both vanish "
+        "exactly when p_ij lies in the ideal of the constraints, as long as that ideal is radical (p**2 in I only "
+        "if p in I).  Every caller's constraints are the unit norms (4), (5) or sums of squares minus one, "
+        "which generate prime ideals, so no column choice changes."
     ),
     "manuscript/(16)/11": (
         "D_1^2 = D_2^2 = D_3^2 = I made D_2^2 = D_2^2 = D_3^2 = I: the mutated display still states true "
         "equations, so the claim verifies it.  What is lost is that the print asserts D_1^2 = I; the claim "
         "proves every equation the display states, not that it names each of D_1, D_2, D_3."
-    ),
-    "manuscript/(46)/55": (
-        "Not read: T_x(4) made T_x(5) in the product on the left of (46).  The claim of (46) reads the printed "
-        "matrix M (the display's matrix) and compares it with M derived from the parameters 4, -3, 7, pi/2, "
-        "pi/2 of its own definition; the product written to the left of the matrix is not parsed."
-    ),
-    "manuscript/screw moment (57)-(59)/39": (
-        "The printed moment of (57)-(59) is an erratum in all three entries (tests/test_mutation_killers.py "
-        "pins the set {(0,), (1,), (2,)}); dropping the minus of the first keeps it different from the "
-        "derived -13 sqrt(3)/9, so neither the status (erratum) nor the set of differing entries changes."
-    ),
-    "numeric/_as_batch/const#1": (
-        "reshape(-1, n) made reshape(-2, n): numpy (2.4 here) reads any negative size as the one unknown "
-        "dimension, so the same array results."
-    ),
-    "numeric/_numba_available/return#1": (
-        "Returns None instead of False/True; its one caller (backend()) reads it as a truth value.  numba is "
-        "not installed here, so None and False choose the same numpy path; with numba, None would fall back to "
-        "the numpy blocks, which test_kernel_and_numpy_path_agree shows compute the same values."
-    ),
-    "numeric/_numba_dq_kernel/truth#1": (
-        "cache=True made False: numba's on-disk cache of the compiled kernel, a start-up cost only; and numba "
-        "is not installed here, so the kernel is never compiled."
-    ),
-    "numeric/_numba_dq_kernel/truth#2": (
-        "nogil=True made False: whether the compiled kernel releases the GIL (concurrency of threads only, "
-        "never a value); and numba is not installed here, so the kernel is never compiled."
     ),
 }
 
@@ -393,7 +351,7 @@ OPERATORS = {
     "bool": "and and or exchanged",
     "not": "a not dropped",
     "neg": "a unary minus dropped",
-    "const": "an integer constant plus one, a float constant negated (0.0 made 1.0)",
+    "const": "an integer constant plus one (-1 made 0), a float constant negated (0.0 made 1.0)",
     "truth": "True and False exchanged",
     "return": "return x made return None",
     "cond": "the test of an if, while or conditional expression negated (the branches exchanged)",
@@ -568,6 +526,14 @@ class _Walker:
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.USub):
             a = src.span(node)[0]
             self.site(group, "neg", a, a + 1, "", "unary minus dropped")
+            v = node.operand.value if isinstance(node.operand, ast.Constant) else None
+            if isinstance(v, (int, float)) and not isinstance(v, bool):
+                # a negative literal is one constant: -k plus one is 1 - k (-1 -> 0), not -(k + 1); for a
+                # float, negating it is what dropping the minus already does
+                if isinstance(v, int):
+                    b = src.span(node)[1]
+                    self.site(group, "const", a, b, str(1 - v), f"{-v} -> {1 - v}")
+                return
         elif isinstance(node, ast.UnaryOp) and isinstance(node.op, ast.Not):
             a = src.span(node)[0]
             self.site(group, "not", a, a + 3, "", "not dropped")

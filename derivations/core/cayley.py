@@ -342,6 +342,16 @@ LARGE_EXPRESSION = 400
 
 
 def _cancel(e: sp.Expr) -> sp.Expr:
+    """e in lowest terms: by expand + cancel up to LARGE_EXPRESSION nodes, in QQ(symbols) above.
+
+    Both routes give the same rational function; only its printed form tells them apart, here at the threshold:
+
+    >>> e = sum(2 * s for s in sp.symbols("x1:134"))
+    >>> sum(1 for _ in sp.preorder_traversal(e)) == LARGE_EXPRESSION
+    True
+    >>> _cancel(e).is_Add, _cancel(e + 2 * sp.Symbol("x134")).is_Mul  # 2*x1 + ... + 2*x133, 2*(x1 + ... + x134)
+    (True, True)
+    """
     e = sp.sympify(e)
     if sum(1 for _ in sp.preorder_traversal(e)) > LARGE_EXPRESSION and e.free_symbols:
         syms = sorted(e.free_symbols, key=str)
@@ -379,7 +389,13 @@ _PRODUCT_ADVICE = (
 
 
 def _no_pivot_hint(s: Any, sq0: sp.Expr) -> str:
-    """Why no row qualifies: each l_{i-1}**2 vanishes somewhere (shown for the first row), and what to do."""
+    """Why no row qualifies: each l_{i-1}**2 vanishes somewhere (shown for the first row, up to 200
+    characters), and what to do.
+
+    >>> s, long = sp.Matrix([[1]]), sp.Symbol("x" * 200)
+    >>> "l_0**2 = x" in _no_pivot_hint(s, long), "l_0**2 = x" in _no_pivot_hint(s, sp.Symbol("x" * 201))
+    (True, False)
+    """
     trig = _trig_hint(s)
     if trig:
         return trig

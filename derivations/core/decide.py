@@ -54,7 +54,14 @@ def _symbols(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> list[sp.Symbol]:
 
 @lru_cache(maxsize=1024)
 def _monic_square_variable(c: sp.Expr) -> sp.Symbol | None:
-    """A variable v with c = v**2 + (terms free of v), if there is one."""
+    """A variable v with c = v**2 + (terms free of v), if there is one.
+
+    >>> x, y = sp.symbols("x y")
+    >>> _monic_square_variable(x**2 + y - 1), _monic_square_variable(x**2 + x), _monic_square_variable(x**3 - 1)
+    (x, None, None)
+    >>> _monic_square_variable(2 * x**2 + y**2 - 1)
+    y
+    """
     for v in sorted(c.free_symbols, key=str):
         p = sp.Poly(c, v)
         if p.degree() == 2 and p.coeff_monomial(v**2) == 1 and p.coeff_monomial(v) == 0:
@@ -265,7 +272,9 @@ def _zero_dual(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool | None:
     return not a.rem(divisors) and not b.rem(divisors)
 
 
-def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr], gens: Sequence[sp.Symbol]) -> bool:
+def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool:
+    """e = 0 modulo the ideal of ``constraints`` (each = 0): the fast ring test, else successive division or a
+    Groebner basis over the symbols of e's numerator and of the constraints."""
     fast = _zero_poly_or_none(e, constraints)
     if fast is not None:
         return fast
@@ -285,7 +294,7 @@ def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr], gens: Sequence[sp.S
             if num == 0:
                 return True
         return False
-    all_gens = sorted(set(gens) | set().union(*(c.free_symbols for c in cons)) | num.free_symbols, key=str)
+    all_gens = sorted(set().union(*(c.free_symbols for c in cons)) | num.free_symbols, key=str)
     g = sp.groebner(cons, *all_gens, order="grevlex")
     _, rem = g.reduce(num)
     return sp.expand(rem) == 0
@@ -323,7 +332,7 @@ def is_provably_zero(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | 
     c = sp.cancel(sp.expand(e))
     if c == 0:
         return True
-    if constraints and _zero_reduce(c, constraints, sorted(c.free_symbols, key=str)):
+    if constraints and _zero_reduce(c, constraints):
         return True
     if c.is_number:
         if c.has(sp.nan, sp.zoo, sp.oo, -sp.oo):

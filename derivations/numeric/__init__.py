@@ -226,7 +226,8 @@ def _numba_available() -> bool:
 
 @cache
 def _numba_dq_kernel() -> Callable[[FloatArray, FloatArray, float, FloatArray], None]:
-    """The generated per-element loop, compiled by numba (cached on disk beside the generated module)."""
+    """The generated per-element loop, compiled by numba: cached on disk beside the generated module (a new
+    process loads it rather than compiling), and releasing the GIL (threads may convert batches in parallel)."""
     import numba
 
     return numba.njit(cache=True, nogil=True, error_model="numpy")(_gen.dq_from_homogeneous_kernel)

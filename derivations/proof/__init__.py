@@ -147,13 +147,19 @@ class Parameters:
 
 @dataclass(frozen=True)
 class Method:
-    """One proof method: its name, the parameters it ``needs`` and those it ``accepts`` besides, and
-    ``decide(residual_entry, parameters)``, the exact zero test of one entry of lhs - rhs."""
+    """One proof method: its name, the parameters it ``needs`` and those it ``accepts`` besides, and either
+    ``decide(residual_entry, parameters)``, the exact zero test of one entry of lhs - rhs, or (for a method
+    that compares whole entries, not residuals: ``decimal``) ``prove(lhs, rhs, parameters)``, the proof."""
 
     name: str
-    decide: Callable[[sp.Expr, Parameters], bool]
+    decide: Callable[[sp.Expr, Parameters], bool] | None
     needs: tuple[str, ...] = ()
     accepts: tuple[str, ...] = ()
+    prove: Callable[[object, object, Parameters], Proof] | None = None
+
+    def __post_init__(self) -> None:
+        if (self.decide is None) == (self.prove is None):
+            raise ValueError(f"method {self.name!r}: give exactly one of decide= and prove=")
 
     def check_parameters(self, params: Parameters) -> None:
         """ValueError naming the method and the parameter it does not use, or the one it is missing."""
@@ -166,10 +172,6 @@ class Method:
                 raise ValueError(f"method {self.name!r} needs {name}=")
 
 
-def _symbols_of(e: sp.Expr) -> list[sp.Symbol]:
-    return sorted(e.free_symbols, key=str)
-
-
 def _decide_expand(e: sp.Expr, _p: Parameters) -> bool:
     fast = _zero_poly_or_none(e)
     return fast if fast is not None else sp.expand(e) == 0
@@ -177,7 +179,7 @@ def _decide_expand(e: sp.Expr, _p: Parameters) -> bool:
 
 def _decide_trig_expand(e: sp.Expr, p: Parameters) -> bool:
     red = _sin_cos_reduce(e)
-    return _zero_cancel(red) or (bool(p.constraints) and _zero_reduce(red, p.constraints, _symbols_of(red)))
+    return _zero_cancel(red) or (bool(p.constraints) and _zero_reduce(red, p.constraints))
 
 
 def _decide_dual(e: sp.Expr, p: Parameters) -> bool:
@@ -186,7 +188,7 @@ def _decide_dual(e: sp.Expr, p: Parameters) -> bool:
         return fast
     a, b = _dual_parts(e)
     if p.constraints:
-        return _zero_reduce(a, p.constraints, []) and _zero_reduce(b, p.constraints, [])
+        return _zero_reduce(a, p.constraints) and _zero_reduce(b, p.constraints)
     return _zero_cancel(a) and _zero_cancel(b)
 
 
@@ -196,8 +198,28 @@ def _decide_series(e: sp.Expr, p: Parameters) -> bool:
     return _zero_cancel(e0) and _zero_cancel(e1)
 
 
-def _decide_decimal(e: sp.Expr, _p: Parameters) -> bool:  # pragma: no cover - decimal compares whole entries
-    raise AssertionError("decimal is decided by _prove_decimal")
+def _prove_decimal(lhs: object, rhs: object, p: Parameters) -> Proof:
+    decimals = p.decimals
+    assert decimals is not None  # "decimal" needs decimals=
+    residual_entries(lhs, rhs)  # the shape check
+    la, ra = _entries(lhs), _entries(rhs)
+    for (where, a), (_, b) in zip(la, ra):
+        a_r = round(float(a), decimals)
+        b_r = round(float(b), decimals)
+        if abs(a_r - b_r) > 0.5 * 10.0 ** (-decimals):
+            return Proof(
+                False,
+                "decimal",
+                residual=sp.Float(a_r - b_r),
+                where=where,
+                detail=f"derived {float(a):.{decimals + 2}f} rounds to {a_r}, printed {b_r}",
+            )
+    return Proof(
+        True,
+        "decimal",
+        detail=f"every entry agrees to {decimals} decimals",
+        uncertified="decimal: computed with floats",
+    )
 
 
 #: The proof methods (see the module docstring), by name.
@@ -206,12 +228,12 @@ METHOD_TABLE: dict[str, Method] = {
     for m in (
         Method("expand", _decide_expand),
         Method("cancel", lambda e, _p: _zero_cancel(e)),
-        Method("reduce", lambda e, p: _zero_reduce(e, p.constraints, _symbols_of(e)), needs=("constraints",)),
+        Method("reduce", lambda e, p: _zero_reduce(e, p.constraints), needs=("constraints",)),
         Method("half-angle", lambda e, p: _zero_cancel(_half_angle(e, p.angles or {})), needs=("angles",)),
         Method("trig-expand", _decide_trig_expand, accepts=("constraints",)),
         Method("dual", _decide_dual, accepts=("constraints",)),
         Method("series", _decide_series, needs=("small",)),
-        Method("decimal", _decide_decimal, needs=("decimals",)),
+        Method("decimal", None, needs=("decimals",), prove=_prove_decimal),
     )
 }
 
@@ -256,8 +278,9 @@ def prove_equal(
     m = METHOD_TABLE[method]
     params = Parameters(tuple(sp.sympify(c) for c in constraints), angles, small, decimals)
     m.check_parameters(params)
-    if params.decimals is not None:  # method "decimal" (the only one that takes decimals=)
-        return _prove_decimal(lhs, rhs, params.decimals)
+    if m.prove is not None:  # a method that compares whole entries ("decimal"), not residuals
+        return m.prove(lhs, rhs, params)
+    assert m.decide is not None  # a method has one or the other
     for where, e in residual_entries(lhs, rhs):
         if not m.decide(e, params):
             shown = sp.cancel(sp.expand(e)) if method != "dual" else sp.expand(e)
@@ -283,25 +306,3 @@ def _certified(
     except UncertifiableError as exc:
         return Proof(True, method, uncertified=str(exc))
     return Proof(True, method, certificate=cert)
-
-
-def _prove_decimal(lhs: object, rhs: object, decimals: int) -> Proof:
-    residual_entries(lhs, rhs)  # the shape check
-    la, ra = _entries(lhs), _entries(rhs)
-    for (where, a), (_, b) in zip(la, ra):
-        a_r = round(float(a), decimals)
-        b_r = round(float(b), decimals)
-        if abs(a_r - b_r) > 0.5 * 10.0 ** (-decimals):
-            return Proof(
-                False,
-                "decimal",
-                residual=sp.Float(a_r - b_r),
-                where=where,
-                detail=f"derived {float(a):.{decimals + 2}f} rounds to {a_r}, printed {b_r}",
-            )
-    return Proof(
-        True,
-        "decimal",
-        detail=f"every entry agrees to {decimals} decimals",
-        uncertified="decimal: computed with floats",
-    )

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import re
 from functools import cache
 from typing import Any
 
@@ -18,6 +19,7 @@ from derivations.core.motions import (
     homogeneous_from_unit_quaternion,
     rotation4d_approximation,
     rotation_about_axis,
+    rotation_x,
     rotation_y,
     rotation_z,
     translation,
@@ -113,13 +115,64 @@ def example_m() -> ImmutableMatrix:
     return ImmutableMatrix(translation((4, -3, 7)) * rotation_y(sp.pi / 2) * rotation_z(sp.pi / 2))
 
 
+#: The elementary motions of Table I a product of (46) is written in: T_x(a), ..., R_z(phi).
+ELEMENTARY_MOTIONS: dict[str, Any] = {
+    "T_x": lambda a: translation((a, 0, 0)),
+    "T_y": lambda a: translation((0, a, 0)),
+    "T_z": lambda a: translation((0, 0, a)),
+    "R_x": rotation_x,
+    "R_y": rotation_y,
+    "R_z": rotation_z,
+}
+
+_ELEMENTARY = re.compile(
+    r"\\mathbf\{(?P<kind>[TR])\}_\{\\mathbf\{(?P<axis>[xyz])\}\}\s*"
+    r"(?:\\left\((?P<big>.+?)\\right\)|\((?P<small>[^()]*)\))\s*"
+)
+
+
+def printed_motion_product(p: PrintedForms, index: int) -> tuple[list[str], ImmutableMatrix]:
+    r"""Member ``index`` of ``p`` read as a product of the elementary motions of Table I, as in (46):
+    the factors as printed and their product (with the right-handed R_y of :func:`rotation_y`).
+
+    >>> from derivations.paper import shipped
+    >>> p = PrintedForms(("(46)",), (shipped().resolve("(46)"),))
+    >>> names, m = printed_motion_product(p, 1)
+    >>> names
+    ['T_x(4)', 'T_y(-3)', 'T_z(7)', 'R_y(pi/2)', 'R_z(pi/2)']
+    >>> m == example_m()
+    True
+    """
+    text = p[0].member_text(index).strip()
+    names: list[str] = []
+    product = ImmutableMatrix(sp.eye(4))
+    pos = 0
+    while pos < len(text):
+        m = _ELEMENTARY.match(text, pos)
+        if m is None:
+            raise UnreadError(
+                f"{p[0].key}: member {index} is not a product of T_x(a), ..., R_z(phi) from {text[pos:]!r} on"
+            )
+        arg = p.parse(m["big"] if m["big"] is not None else m["small"])
+        key = f"{m['kind']}_{m['axis']}"
+        names.append(f"{key}({arg})")
+        product = ImmutableMatrix(product * ELEMENTARY_MOTIONS[key](arg))
+        pos = m.end()
+    if not names:
+        raise UnreadError(f"{p[0].key}: member {index} is empty, expected a product of elementary motions")
+    return names, product
+
+
 @claim("(46)", label="(46)", section=SEC, title="M = T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)", printed="(46)")
 def _eq46(p: PrintedForms) -> Outcome:
     printed = ImmutableMatrix(p.read(2))
+    _, product = printed_motion_product(p, 1)
+    as_written = compare(product, example_m(), "expand")
     return Outcome(
         example_m(),
-        against_print=compare(printed, example_m(), "expand"),
-        fixes=[Fix(matrix=0, derived=example_m())],
+        against_print=[as_written, compare(printed, example_m(), "expand")],
+        # the printed matrix can be corrected cell by cell; a wrong factor of the product cannot
+        fixes=[Fix(matrix=0, derived=example_m())] if as_written.holds else [],
         printed=printed,
         note="with the right-handed R_y (+sin at (1,3)); Table I's printed R_y would give another matrix",
     )

@@ -7,7 +7,9 @@ x = 1/delta (method ``series``); statements with eps are checked modulo eps**2
 
 from __future__ import annotations
 
+import re
 from functools import cache
+from typing import Any
 
 import sympy as sp
 from sympy import ImmutableMatrix
@@ -330,6 +332,54 @@ def generic_motion(q: tuple, t: tuple) -> ImmutableMatrix:
     return ImmutableMatrix(translation(t) * homogeneous_from_unit_quaternion(q))
 
 
+def _braced(text: str, start: int) -> tuple[str, int]:
+    """The group ``{...}`` opening at ``text[start]`` (nested braces kept) and the index after it."""
+    if start >= len(text) or text[start] != "{":
+        raise UnreadError(f"expected '{{' at {text[start : start + 20]!r}")
+    depth = 0
+    for k in range(start, len(text)):
+        depth += {"{": 1, "}": -1}.get(text[k], 0)
+        if depth == 0:
+            return text[start + 1 : k], k + 1
+    raise UnreadError(f"unbalanced braces in {text[start : start + 40]!r}")
+
+
+_MAP_LABEL = re.compile(r"\\mathcal\{F\}(?:\^\{(?P<power>[^{}]*)\}|\^(?P<digit>\d))?")
+
+
+def map_of_label(label: str) -> tuple[str, Any]:
+    r"""The map an arrow label of (33) names: ``\mathcal{F}`` is F, ``\mathcal{F}^{-1}`` its inverse.
+
+    >>> map_of_label(r"\mathcal{F}^{-1}")[0]
+    'F^-1'
+    >>> map_of_label(r"\mathcal{G}")
+    Traceback (most recent call last):
+    ...
+    derivations.paper.UnreadError: an arrow label of (33) names the map \mathcal{G}; only F and F^{-1} are defined
+    """
+    m = _MAP_LABEL.fullmatch(label.strip())
+    power = None if m is None else (m["power"] if m["power"] is not None else m["digit"] or "1")
+    if power is None or power.strip() not in ("1", "-1"):
+        raise UnreadError(f"an arrow label of (33) names the map {label.strip()}; only F and F^{{-1}} are defined")
+    if power.strip() == "1":
+        return "F", lambda x: F(x, check=False)
+    return "F^-1", lambda x: homogeneous_from_rotation4d(x, constraints=UNIT[:1])
+
+
+def arrow_maps(text: str) -> tuple[tuple[str, Any], tuple[str, Any]]:
+    r"""The maps of the arrow ``\xrightarrow[below]{above}`` of (33): (above, left to right), (below, back)."""
+    key = r"\xrightarrow["
+    at = text.find(key)
+    if at < 0 or text.find(key, at + 1) >= 0:
+        raise UnreadError(r"(33): expected exactly one \xrightarrow[...]{...} between M and F(M)")
+    close = text.find("]", at)
+    if close < 0:
+        raise UnreadError(r"(33): the \xrightarrow label below the arrow is not closed")
+    below = text[at + len(key) : close]
+    above, _ = _braced(text, close + 1)
+    return map_of_label(above), map_of_label(below)
+
+
 @claim(
     "(33)",
     label="(33)",
@@ -354,9 +404,18 @@ def _eq33(p: PrintedForms) -> Outcome:
         mats[4],  # (R t; 0 1)
         mats[5],  # F of it
     ]
+    (_, forth), (_, back) = arrow_maps(p.text)
+    try:
+        # the arrow: its upper label maps M to F(M), its lower label maps F(M) back to M
+        along_arrow = [truncate(ImmutableMatrix(f(x))) for f, x in ((forth, mats[4]), (back, mats[5]))]
+    except ValueError as exc:
+        raise UnreadError(f"(33): a map named on the arrow does not apply to its matrix: {exc}") from None
     return Outcome(
         image,
-        against_print=compare(printed, [m, dual_product(f_t, f_r), m, image], "dual", constraints=UNIT[:1]),
+        against_print=[
+            compare(printed, [m, dual_product(f_t, f_r), m, image], "dual", constraints=UNIT[:1]),
+            compare(along_arrow, [mats[5], mats[4]], "dual", constraints=UNIT[:1]),
+        ],
         printed=mats[5],
         checks=[
             prove_equal(dual_product(F(t), F(rot, check=False)), image, "dual", constraints=UNIT[:1]),
