@@ -26,6 +26,7 @@ _EXPORTS = {
     "B_": "core.algebra",
     "D_": "core.algebra",
     "E_": "core.algebra",
+    "K_": "core.algebra",
     "A": "core.algebra",  # deprecated (numbered from 0): A_ is numbered as in the paper
     "B": "core.algebra",
     "D": "core.algebra",
@@ -68,6 +69,7 @@ __all__ = [
     "B_",
     "D_",
     "E_",
+    "K_",
     "I4",
     "CayleyFactors",
     "Dual",

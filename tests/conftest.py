@@ -7,6 +7,11 @@ notebook and browser tests, whose files other work owns, are marked here by name
 
 from __future__ import annotations
 
+import subprocess
+import sys
+from collections.abc import Callable
+from pathlib import Path
+
 import pytest
 
 from derivations.claims import verify_all
@@ -35,3 +40,19 @@ def pytest_collection_modifyitems(config: pytest.Config, items: list[pytest.Item
 @pytest.fixture(scope="session")
 def records():
     return {rec.id: rec for rec in verify_all()}
+
+
+@pytest.fixture
+def modules_loaded_by() -> Callable[[str], list[str]]:
+    """Run ``code`` in a fresh Python process; return the sympy and derivations modules it loaded, sorted."""
+
+    def run(code: str) -> list[str]:
+        script = (
+            "import sys\n" + code + "\nprint(*sorted(m for m in sys.modules if m == 'sympy' or "
+            "m.startswith(('sympy.', 'derivations.'))))\n"
+        )
+        root = Path(__file__).resolve().parents[1]
+        done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, cwd=root, check=True)
+        return done.stdout.split()
+
+    return run

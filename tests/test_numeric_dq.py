@@ -11,8 +11,6 @@ The peers (pytransform3d, dqrobotics) are in tests/test_pytransform3d_adapted.py
 from __future__ import annotations
 
 import importlib.util
-import subprocess
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -78,22 +76,20 @@ def test_generated_kernels_are_current() -> None:
     )
 
 
-def test_numeric_dq_imports_no_sympy() -> None:
+def test_numeric_dq_imports_no_sympy(modules_loaded_by) -> None:
     code = (
-        "import sys, numpy as np\n"
+        "import numpy as np\n"
         "import derivations.numeric.dual_quaternion as d\n"
         "r = np.eye(8)[0]; d.dual_quaternion_sclerp(r, r, 0.5); d.dual_quaternion_conjugate(r, 'combined')\n"
-        "print(sorted(m for m in sys.modules if m == 'sympy' or m.startswith(('sympy.', 'derivations.'))))\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    assert done.stdout.split() == [
-        "['derivations._compat',",
-        "'derivations.core',",
-        "'derivations.core.cayley_steps',",
-        "'derivations.numeric',",
-        "'derivations.numeric._dq_kernels',",
-        "'derivations.numeric._generated',",
-        "'derivations.numeric.dual_quaternion']",
+    assert modules_loaded_by(code) == [
+        "derivations._compat",
+        "derivations.core",
+        "derivations.core.cayley_steps",
+        "derivations.numeric",
+        "derivations.numeric._dq_kernels",
+        "derivations.numeric._generated",
+        "derivations.numeric.dual_quaternion",
     ]  # numeric (its input check) and the sympy-free core module it imports, no sympy
 
 

@@ -36,21 +36,19 @@ def test_gen_numeric_check_mode() -> None:
     assert "is current" in done.stdout
 
 
-def test_numeric_imports_no_sympy() -> None:
+def test_numeric_imports_no_sympy(modules_loaded_by) -> None:
     code = (
-        "import sys, numpy as np\n"
+        "import numpy as np\n"
         "import derivations.numeric as nm\n"
         "nm.dual_quaternion_from_homogeneous(np.eye(4)); nm.homogeneous_from_dual_quaternion(np.eye(8)[0])\n"
         "nm.cayley_factors_from_rotation4d(np.eye(4)); nm.screw_parameters_from_dual_quaternion(np.eye(8)[0])\n"
-        "print(sorted(m for m in sys.modules if m == 'sympy' or m.startswith(('sympy.', 'derivations.'))))\n"
     )
-    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, cwd=ROOT, check=True)
-    assert done.stdout.split() == [
-        "['derivations._compat',",
-        "'derivations.core',",
-        "'derivations.core.cayley_steps',",
-        "'derivations.numeric',",
-        "'derivations.numeric._generated']",
+    assert modules_loaded_by(code) == [
+        "derivations._compat",
+        "derivations.core",
+        "derivations.core.cayley_steps",
+        "derivations.numeric",
+        "derivations.numeric._generated",
     ]
 
 

@@ -8,7 +8,20 @@ import re
 import pytest
 import sympy as sp
 
-from derivations.core.algebra import A_, B_, D_, E_, I4, L_SYMS, R_SYMS, Z4, left_isoclinic, right_isoclinic
+from derivations.core.algebra import (
+    A_,
+    B_,
+    D_,
+    E_,
+    I4,
+    K_,
+    L_SYMS,
+    R_SYMS,
+    Z4,
+    k_terms,
+    left_isoclinic,
+    right_isoclinic,
+)
 from derivations.core.motions import homogeneous_from_unit_quaternion
 from derivations.core.units import Unit, signed_unit, unit, units
 from derivations.paper.formulas import PLACEHOLDERS, UNITS, evaluate_units, read
@@ -109,7 +122,15 @@ def test_d_i_follow_their_definitions_in_the_papers_numbering() -> None:
     assert tuple(A_) == (A_[1], A_[2], A_[3]) and A_[-1] == A_[3]
 
 
-@pytest.mark.parametrize("family", [A_, B_, D_, E_], ids=lambda f: f.letter)
+def test_k_i_are_numbered_as_in_23_and_derived_on_first_use() -> None:
+    """K_1..K_4 of (23): K_[i] is the i-th, the same matrices as k_terms() (numbered from 0)."""
+    assert len(K_) == 4 and tuple(K_) == k_terms() and K_[1] == k_terms()[0] and K_[4] == k_terms()[3]
+    # (23) with the E basis of (19)-(22): E_i K_i is the part of R^L R^R that E_i projects out
+    lr = left_isoclinic(L_SYMS) * right_isoclinic(R_SYMS)
+    assert all((E_[i] * K_[i] - E_[i] * lr).expand() == sp.zeros(4, 4) for i in range(1, 5))
+
+
+@pytest.mark.parametrize("family", [A_, B_, D_, E_, K_], ids=lambda f: f.letter)
 def test_index_0_and_past_the_end_say_how_the_paper_numbers(family) -> None:
     n = len(family)
     for bad in (0, n + 1, -n - 1):

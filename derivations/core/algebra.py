@@ -21,7 +21,7 @@ True
 
 from __future__ import annotations
 
-from collections.abc import Iterator, Sequence
+from collections.abc import Callable, Iterator, Sequence
 from functools import cache, partial
 from typing import Any
 
@@ -40,6 +40,7 @@ __all__ = [
     "B_",
     "D_",
     "E_",
+    "K_",
     "left_isoclinic",
     "right_isoclinic",
     "left_from_coefficients",
@@ -74,9 +75,19 @@ class PaperIndexed(Sequence[ImmutableMatrix]):
     IndexError: the paper numbers A_1..A_3; there is no A_0
     """
 
-    def __init__(self, letter: str, members: Sequence[ImmutableMatrix]) -> None:
+    def __init__(
+        self, letter: str, members: Sequence[ImmutableMatrix] | Callable[[], Sequence[ImmutableMatrix]]
+    ) -> None:
+        """``members`` in the paper's order, or a function that derives them (called on first use)."""
         self.letter = letter
-        self._members = tuple(members)
+        self._source = members
+        self._derived: tuple[ImmutableMatrix, ...] | None = None
+
+    @property
+    def _members(self) -> tuple[ImmutableMatrix, ...]:
+        if self._derived is None:
+            self._derived = tuple(self._source() if callable(self._source) else self._source)
+        return self._derived
 
     def __len__(self) -> int:
         return len(self._members)
@@ -297,7 +308,8 @@ def q_terms() -> tuple[ImmutableMatrix, ...]:
 
 @cache
 def k_terms() -> tuple[ImmutableMatrix, ...]:
-    """K1..K4 of (23), derived from (18) by rewriting I, D_i in the E basis.
+    """K1..K4 of (23), derived from (18) by rewriting I, D_i in the E basis; ``k_terms()[0]`` is K_1 (for the
+    paper's numbering, use :data:`K_`: ``K_[1]``).
 
     With D_m = sum_k c[m][k] E_k (the inversion of (19)-(22)), (18) becomes
     sum_k E_k (sum_m c[m][k] Q_m), so K_k = sum_m c[m][k] Q_m.
@@ -309,6 +321,10 @@ def k_terms() -> tuple[ImmutableMatrix, ...]:
     inv = d_in_e_basis()
     qs = q_terms()
     return tuple(ImmutableMatrix(sum((inv[m][k] * qs[m] for m in range(4)), Z4).expand()) for k in range(4))
+
+
+#: K_1..K_4 of (23), numbered as in the paper (``K_[1]`` is K_1), derived on first use by :func:`k_terms`.
+K_ = PaperIndexed("K", lambda: k_terms())
 
 
 @cache

@@ -13,9 +13,9 @@ from derivations.core.algebra import (
     E_,
     E_SIGNS,
     I4,
+    K_,
     Z4,
     d_in_e_basis,
-    k_terms,
     left_isoclinic,
     q_terms,
     right_isoclinic,
@@ -215,7 +215,7 @@ for _k in range(1, 5):
 
     def _k_claim(p: PrintedForms, k: int = _k) -> Outcome:
         as_q, expanded = _printed_k(p, k)
-        derived = k_terms()[k - 1]
+        derived = K_[k]
         return Outcome(
             derived,
             against_print=[compare(as_q, derived, "expand"), compare(expanded, derived, "expand")],
@@ -236,10 +236,9 @@ for _k in range(1, 5):
 def _eq23(p: PrintedForms) -> Outcome:
     expanded = {f"K{k}": p[k].read(2) for k in range(1, 5)}
     rhs = p.read(1, extra=expanded)
-    ks = k_terms()
     return Outcome(
         rhs,
-        checks=[prove_equal(sum((e * k for e, k in zip(E_, ks)), Z4), R_FULL, "expand")],
+        checks=[prove_equal(sum((e * k for e, k in zip(E_, K_)), Z4), R_FULL, "expand")],
         against_print=compare(rhs, R_FULL, "expand"),
         note="with the printed K_i expansions and the derived E_i",
     )
@@ -253,9 +252,8 @@ def _eq23(p: PrintedForms) -> Outcome:
     no_print="a statement of the text (the K_i operate independently), not a display",
 )
 def _ei_r(p: PrintedForms) -> Outcome:
-    ks = k_terms()
     lhs = [e * R_FULL for e in E_]
-    rhs = [e * k for e, k in zip(E_, ks)]
+    rhs = [e * k for e, k in zip(E_, K_)]
     return Outcome(rhs, checks=prove_equal(lhs, rhs, "expand"))
 
 
