@@ -15,7 +15,7 @@ from pathlib import Path
 import pytest
 
 from derivations.claims import registry, run_claim, summary, verify_all
-from derivations.paper import LOCATORS, SHIPPED, one_character_changes, read_manuscript, shipped, to_latex
+from derivations.paper import LOCATORS, SHIPPED, UnreadError, one_character_changes, read_manuscript, shipped, to_latex
 
 ROOT = Path(__file__).resolve().parents[1]
 CLAIMS = registry()
@@ -66,6 +66,69 @@ def test_full_paper_resolves_as_the_shipped_transcription():
     for key in KEYS:
         a, b = shipped().resolve(key), full.resolve(key)
         assert (a.text, a.cells, a.number) == (b.text, b.cells, b.number), key
+
+
+def test_latex_manuscript_resolves_as_the_shipped_transcription():
+    """The LaTeX written from the transcription reads back to the same displays and table cells."""
+    latex = read_manuscript(to_latex(shipped()), format="latex")
+    for key in KEYS:
+        a, b = shipped().resolve(key), latex.resolve(key)
+
+        def cells(it):  # the markdown writes a cell's formula in $...$, the LaTeX table does not
+            return tuple(tuple(c.strip("$") for c in row) for row in it.cells)
+
+        assert (a.kind, cells(a)) == (b.kind, cells(b)), key
+        if a.kind != "table":  # the same text but for the markdown's number tag and line breaks
+            assert re.sub(r"\\quad\s*\(\d+\)", " ", a.text).split() == b.text.split(), key
+
+
+def test_latex_manuscript_numbers_what_the_transcription_numbers():
+    """Numbered displays are written as equation with their tag, the others as equation*, so reading the LaTeX
+    back numbers exactly the same displays (no counter number given to an unnumbered one)."""
+    latex = read_manuscript(to_latex(shipped()), format="latex")
+    assert [it.number for it in latex.items if it.kind != "inline"] == [
+        it.number for it in shipped().items if it.kind != "inline"
+    ]
+
+
+def test_an_empty_latex_display_is_read_as_an_empty_item():
+    m = read_manuscript("\\begin{equation}\\end{equation}\n\\begin{equation} a = 1 \\end{equation}\n", format="latex")
+    assert [(it.number, it.text) for it in m.items] == [("(1)", ""), ("(2)", "a = 1")]
+
+
+def test_a_missing_named_form_is_unread():
+    """A form found by its locator (here the displays of D_1, D_2, D_3 after (15)) that is not there."""
+    m = shipped()
+    item = m.resolve("D matrices")
+    cut = read_manuscript(_without(m.source, item.span[0] - 2, item.span[1] + 2))
+    with pytest.raises(UnreadError, match=r"D matrices not found in the manuscript \(no display after \(15\)"):
+        cut.resolve("D matrices")
+
+
+def test_a_locator_without_after_searches_from_the_first_item(monkeypatch):
+    from derivations.paper import Locator
+
+    monkeypatch.setitem(LOCATORS, "first display", Locator("display", None, r"a=1"))
+    m = read_manuscript("$$a = 1$$\n\n$$b = 2$$\n")
+    assert m.resolve("first display").text == "a = 1"
+
+
+@pytest.mark.parametrize("fmt", ["markdown", "latex"])
+def test_every_item_points_at_its_own_text(fmt):
+    """What the corrected manuscript and the messages rely on: an item's span holds its text, each table cell's
+    span holds that cell, and ``line`` is the source line on which the item starts."""
+    m = shipped() if fmt == "markdown" else read_manuscript(to_latex(shipped()), format="latex")
+    lines = m.source.split("\n")
+    for it in m.items:
+        a, b = it.span
+        assert 0 <= a < b <= len(m.source), it
+        held = m.source[a:b]
+        first = held.lstrip().split("\n")[0][:30]
+        blank_lines = held[: len(held) - len(held.lstrip())].count("\n")
+        assert first and first in lines[it.line - 1 + blank_lines], (it.number, it.line, first)
+        for row, row_spans in zip(it.cells, it.cell_spans, strict=True):
+            for cell, (ca, cb) in zip(row, row_spans, strict=True):
+                assert m.source[ca:cb] == cell, (it.number, cell)
 
 
 def _statuses(records) -> dict[str, str]:

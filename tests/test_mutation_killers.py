@@ -277,3 +277,98 @@ def test_the_numba_kernel_is_cached_on_disk_and_releases_the_gil():
     kernel = numeric._numba_dq_kernel()
     assert kernel.stats.cache_path is not None  # compiled code is written to and read from disk
     assert kernel.targetoptions["nogil"] is True
+
+
+# ----------------------------------------------------------- the fast exact zero tests of derivations.core.decide
+# They decide polynomial and rational residuals (and square roots of polynomials) in sparse rings and hand
+# anything else to cancel / Groebner.  A wrong fast answer is unsound; a fast test that gives up where it
+# should decide is only slower, so those are pinned on the helpers themselves.
+
+
+def test_fast_zero_tests_never_call_a_nonzero_sum_of_fractions_zero():
+    """Kills decide/_fraction.go/binop#1: two fractions over the same denominator are added, not subtracted
+    (the numerators are equal polynomials in other forms, so a difference would vanish)."""
+    x, y, z = sp.symbols("x y z")
+    assert not prove_equal(x * (z + 1) / (y + 1) + (x * z + x) / (y + 1), 0, "cancel").holds
+    assert prove_equal(x * (z + 1) / (y + 1) + (x * z + x) / (y + 1), 2 * x * (z + 1) / (y + 1), "cancel").holds
+
+
+def test_fast_zero_tests_read_only_square_roots_as_roots():
+    """Kills decide/_square_roots_abstracted/bool#1 and binop#1: a cube root is no square root, and
+    x**(3/2) is sqrt(x)**3, not 3 sqrt(x)."""
+    x = sp.Symbol("x", positive=True)
+    assert not prove_equal(sp.cbrt(x), 1, "cancel").holds
+    assert not prove_equal(x ** sp.Rational(3, 2), 3 * sp.sqrt(x), "cancel").holds
+    assert prove_equal((sp.sqrt(x) + 1) * (sp.sqrt(x) - 1), x - 1, "cancel").holds
+
+
+def test_a_residual_that_needs_cancel_is_decided_by_cancel():
+    """Kills decide/_zero_cancel/return#3: what no fast test reads (a sine) is decided by cancel."""
+    x = sp.Symbol("x")
+    assert prove_equal(sp.sin(x) * (1 + x), sp.sin(x) + x * sp.sin(x), "cancel").holds
+
+
+def test_reduce_modulo_a_constraint_that_is_no_monic_square():
+    """Kills decide/_disjoint_leads/not#1: 2 x**2 - 1 is not monic, so it is no 'monic square in its own
+    variable' and the division shortcut must not be taken with an empty divisor list."""
+    x = sp.Symbol("x")
+    assert prove_equal(4 * x**2, 2, "reduce", constraints=[2 * x**2 - 1]).holds
+
+
+def test_reduce_modulo_monic_squares_whose_variables_sort_late():
+    """Kills decide/_reduction_ring/cmp#1: the lead variables z, w of z**2 + a b - 1 and w**2 + a - 1 must come
+    first in the lex order; with a, b first the leading monomials a b and a share a, the constraints are no
+    Groebner basis, and b c_1 - c_0 = b w**2 - b - z**2 + 1 would not reduce to 0."""
+    a, b, w, z = sp.symbols("a b w z")
+    cons = [z**2 + a * b - 1, w**2 + a - 1]
+    assert prove_equal(b * w**2 - b - z**2 + 1, 0, "reduce", constraints=cons).holds
+
+
+def test_the_polynomial_fast_test_decides_a_zero_polynomial_whatever_the_constraints():
+    """Kills decide/_reduction_ring/return#1 (a zero polynomial with non-monic constraints handed over)."""
+    from derivations.core.decide import _zero_poly_or_none
+
+    x, y = sp.symbols("x y")
+    assert _zero_poly_or_none(x * (y + 1) - x * y - x, [2 * x**2 - 1]) is True
+    assert _zero_poly_or_none(x * (y + 1) - x * y, [2 * x**2 - 1]) is None  # nonzero: for the Groebner route
+
+
+def test_the_rational_fast_test_decides_what_it_reads():
+    """Kills decide/_kind/cond#3, decide/_fraction.go/cond#8 and decide/_zero_rational/return#6: rational
+    functions and square roots of polynomials are decided in the ring, without handing over to cancel."""
+    from derivations.core.decide import _kind, _zero_rational
+
+    x, y = sp.symbols("x y")
+    assert (_kind(x + y), _kind(1 / x + y), _kind(sp.sqrt(x))) == ("polynomial", "rational", None)
+    assert _zero_rational(x / (x * y + x) - 1 / (y + 1)) is True
+    assert _zero_rational((sp.sqrt(2) + 1) * (sp.sqrt(2) - 1) - 1) is True
+    assert _zero_rational(1 / (x + 1)) is False
+
+
+def test_trig_expand_with_constraints_still_needs_the_reduction():
+    """Kills proof/_decide_trig_expand/bool#2: with constraints, a residual cancel cannot clear is zero only if
+    it reduces to 0 modulo them."""
+    x, y = sp.symbols("x y")
+    assert not prove_equal(sp.sin(x), sp.cos(x), "trig-expand", constraints=[y**2 - 1]).holds
+    assert prove_equal(sp.sin(x) * y**2, sp.sin(x), "trig-expand", constraints=[y**2 - 1]).holds
+
+
+def test_a_shape_mismatch_names_both_shapes():
+    """Kills proof/_shape/return#2: the refusal names the lengths of two lists."""
+    x, y = sp.symbols("x y")
+    with pytest.raises(ValueError, match=r"different shapes: \(2,\) vs \(1,\)"):
+        prove_equal([x, y], [x], "expand")
+
+
+def test_proofs_compare_and_print_by_verdict_not_by_certificate_or_parts():
+    """Kills proof/Proof/truth#2 and truth#5: a proof prints and compares by what it says (holds, method,
+    residual, where, detail); its certificate and the parts it was made of are neither printed nor compared."""
+    from derivations.claims import all_of
+    from derivations.proof import Proof
+
+    x = sp.Symbol("x")
+    p = prove_equal(x, x, "expand")
+    assert p.certificate is not None
+    assert repr(p) == "Proof(holds=True, method='expand', residual=None, where=None, detail='')"
+    both = all_of(p, p)
+    assert both.parts and both == Proof(True, "expand", detail="all 2 parts hold (expand)")

@@ -136,8 +136,9 @@ def test_index_0_and_past_the_end_say_how_the_paper_numbers(family) -> None:
     for bad in (0, n + 1, -n - 1):
         with pytest.raises(IndexError, match=re.escape(f"the paper numbers {family.letter}_1..{family.letter}_{n}")):
             family[bad]
-    with pytest.raises(TypeError, match="paper's number"):
-        family[1:2]
+    for bad in (slice(1, 2), "1", 1.0, None, True):
+        with pytest.raises(TypeError, match="paper's number"):
+            family[bad]
 
 
 # ----------------------------------------------------------------------------- earlier names

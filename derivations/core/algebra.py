@@ -337,8 +337,7 @@ def d_in_e_basis() -> tuple[tuple[sp.Expr, ...], ...]:
     rows = []
     for dm in (I4, *D_):
         c = coefficients_in_basis(dm, tuple(E_))
-        if c is None:  # pragma: no cover - would mean (19)-(22) is not a basis
-            raise ArithmeticError("I, D_i are not in the span of E_1..E_4")
+        assert c is not None, "I, D_i are not in the span of E_1..E_4: (19)-(22) would not be a basis"
         rows.append(c)
     return tuple(rows)
 

@@ -179,6 +179,12 @@ class Dual:
         return sp.expand(self.real) + eps * sp.expand(self.dual) if self.dual != 0 else self.real
 
     def expand(self) -> Dual:
+        """Both parts multiplied out.
+
+        >>> x = sp.Symbol("x")
+        >>> Dual(x * (x + 1), 2 * (x + 1)).expand()
+        Dual(x**2 + x, 2*x + 2)
+        """
         return Dual(sp.expand(self.real), sp.expand(self.dual))
 
     def __add__(self, other: DualLike) -> Dual:
@@ -226,6 +232,12 @@ class Dual:
         return Dual(self.real**n, n * self.real ** (n - 1) * self.dual if n else 0)
 
     def __eq__(self, other: object) -> bool:
+        """Equal expanded parts; a number or sympy expression is the dual with zero dual part; anything else is
+        not equal (Python's fallback, by NotImplemented).
+
+        >>> Dual(2, 0) == 2, Dual(2, 1) == 2, Dual(2, 0) == "2"
+        (True, False, False)
+        """
         if not isinstance(other, (Dual, int, float, sp.Basic)):
             return NotImplemented
         o = Dual.lift(other)
@@ -237,6 +249,8 @@ class Dual:
 
         >>> x = sp.Symbol("x")
         >>> Dual(x * (x + 1), 0) == Dual(x**2 + x, 0), hash(Dual(x * (x + 1), 0)) == hash(Dual(x**2 + x, 0))
+        (True, True)
+        >>> Dual(x * (x + 1), 0) == x**2 + x, hash(Dual(x * (x + 1), 0)) == hash(x**2 + x)
         (True, True)
         """
         real, dual = sp.expand(self.real), sp.expand(self.dual)
@@ -367,6 +381,11 @@ class DualMatrix:
         )
 
     def to_matrix(self) -> ImmutableMatrix:
+        """The matrix M0 + eps M1, of any shape.
+
+        >>> DualMatrix.from_matrix(sp.Matrix([[1, 2 + eps, 3 * eps]])).to_matrix()
+        Matrix([[1, varepsilon + 2, 3*varepsilon]])
+        """
         return ImmutableMatrix(
             self.real.shape[0], self.real.shape[1], [Dual(a, b).expr for a, b in zip(self.real, self.dual)]
         )
@@ -388,6 +407,11 @@ class DualMatrix:
         return DualMatrix(self.real.T, self.dual.T)
 
     def entry(self, i: int, j: int) -> Dual:
+        """Entry (i, j), numbered from 0, as a :class:`Dual`.
+
+        >>> DualMatrix.from_matrix(sp.Matrix([[1, 2 + eps]])).entry(0, 1)
+        Dual(2, 1)
+        """
         return Dual(self.real[i, j], self.dual[i, j])
 
     def applyfunc(self, f: Callable[[sp.Expr], sp.Expr]) -> DualMatrix:

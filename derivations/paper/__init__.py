@@ -201,22 +201,18 @@ def _markdown_items(src: str) -> list[Item]:
         table.clear()
 
     lines = src.split("\n")
-    pending_table_end = False
     for line in lines:
         off = pos
         pos += len(line) + 1
         stripped = line.strip()
         if "\t" in line and not stripped.startswith("$$"):
             table.append((off, line))
-            pending_table_end = False
             continue
         if table:
             if not stripped:
-                pending_table_end = True
                 continue
             m = re.fullmatch(r"\((\d+)\)", stripped)
             flush_table(f"({m.group(1)})" if m else None)
-            pending_table_end = False
             if m:
                 continue
         if not stripped:
@@ -231,7 +227,6 @@ def _markdown_items(src: str) -> list[Item]:
         for m in re.finditer(r"(?<![\\$])\$([^$]+?)\$", rest):
             start = off + m.start()
             items.append(Item("inline", m.group(0), None, (start, off + m.end()), _line_of(src, start)))
-    del pending_table_end
     flush_table(None)
     return items
 

@@ -145,6 +145,10 @@ def read(latex: str, _placeholders: dict[str, sp.Symbol] | None = None) -> Any:
     Traceback (most recent call last):
     ...
     ValueError: cannot read printed LaTeX: unknown command '\\unknown' in '\\unknown{x}'
+    >>> read("1 +")
+    Traceback (most recent call last):
+    ...
+    ValueError: cannot read printed LaTeX '1 +' (as '1 +'): invalid syntax (<string>, line 1)
     """
     py = _to_python(latex)
     local: dict[str, Any] = {"Matrix": sp.Matrix, "sqrt": sp.sqrt, "cos": sp.cos, "sin": sp.sin, "pi": sp.pi}
@@ -291,6 +295,9 @@ def evaluate_units(
 
     >>> evaluate_units(read(r"\\mathbf{A}_1^2")) == -evaluate_units(read(r"\\mathbf{I}"))
     True
+    >>> x = sp.Symbol("X", commutative=False)  # a name standing for a scalar, in a matrix's cell
+    >>> evaluate_units(sp.Matrix([[x, 1]]), symbols={x: 2})
+    Matrix([[2, 1]])
     """
     table: dict[sp.Symbol, Any] = {u: u.matrix for u in UNITS.values()}
     for name, value in (extra or {}).items():
