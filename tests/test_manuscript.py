@@ -276,6 +276,35 @@ def test_screw_moment_counterexample_is_checkable_by_hand(records):
     assert (cex["printed"], cex["derived"]) == ("1/6 - sqrt(3)", "-13*sqrt(3)/9")
 
 
+@pytest.mark.parametrize(
+    "key, where, printed, derived",
+    [("(19)", [0, 0], "1", "0"), ("(20)", [1, 1], "1", "0"), ("(21)", [1, 1], "0", "1"), ("(22)", [0, 0], "0", "1")],
+)
+def test_e_basis_counterexamples_are_checkable_by_hand(records, key, where, printed, derived):
+    """(19)-(22) print the right combination of I, D_1, D_2, D_3 but the matrix of E_{5-k} for E_k: derived,
+    E_1..E_4 project onto coordinates 4, 3, 2, 1, printed onto 1, 2, 3, 4.  The combination agrees, so the
+    counterexample is the matrix's first differing entry (a misprint in the combination would come first)."""
+    cex = records[key].counterexample
+    assert (cex["where"], cex["printed"], cex["derived"]) == (where, printed, derived)
+
+
+@pytest.mark.parametrize(
+    "key, point",
+    [
+        (
+            "(64)",
+            {"r_0": "3/4"},
+        ),
+        ("(65)", {"l_0": "3/4"}),
+    ],
+)
+def test_ratio_counterexamples_are_checkable_by_hand(records, key, point):
+    """(64) and (65) print r_{j-1} = w_{i,j} / l_{i-1} and l_{k-1} = w_{k,j} / r_{j-1}; with w = 4 l r (the
+    normalization of (62)) each ratio is 4 times the coefficient, so at the value 3/4 the print gives 3."""
+    cex = records[key].counterexample
+    assert (cex["point"], cex["printed"], cex["derived"]) == (point, "3", "3/4")
+
+
 def _with_display(key: str, old: str, new: str):
     """The shipped manuscript with ``old`` replaced by ``new`` in the display ``key``."""
     m = shipped()

@@ -5,6 +5,7 @@ Each test names the mutant(s) it kills (``tools/mutate.py --only <id>`` re-runs 
 
 from __future__ import annotations
 
+import numpy as np
 import pytest
 import sympy as sp
 
@@ -372,3 +373,80 @@ def test_proofs_compare_and_print_by_verdict_not_by_certificate_or_parts():
     assert repr(p) == "Proof(holds=True, method='expand', residual=None, where=None, detail='')"
     both = all_of(p, p)
     assert both.parts and both == Proof(True, "expand", detail="all 2 parts hold (expand)")
+
+
+# ------------------------------------------------------------------------ the numeric backends and refusals
+
+
+def test_the_ski_rental_rule_as_documented():
+    """Kills numeric/<module>/const#4 and const#5, numeric/backend/not#1 and binop#1, numeric/_numba_available/
+    cmp#1: in a fresh process (kernel not loaded), a batch takes the numba kernel once it, added to what the
+    numpy path has already done there, reaches 2**20 elements (the README's figure); smaller ones take numpy."""
+    import os
+    import subprocess
+    import sys
+
+    code = (
+        "import numpy as np, derivations.numeric as nm\n"
+        "print(nm.NUMBA_BREAK_EVEN == 2**20, nm.backend(2**20 - 1), nm.backend(2**20), nm.backend())\n"
+        "nm.dual_quaternion_from_homogeneous(np.broadcast_to(np.eye(4), (1000, 4, 4)))\n"
+        "print(nm.backend(2**20 - 1000 - 1), nm.backend(2**20 - 1000))\n"
+    )
+    env = {k: v for k, v in os.environ.items() if k != "DERIVATIONS_NUMERIC_BACKEND"}
+    done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
+    from derivations import numeric
+
+    if numeric._numba_available():
+        assert done.stdout.split() == ["True", "numpy", "numba", "numba", "numpy", "numba"]
+    else:
+        assert done.stdout.split() == ["True", "numpy", "numpy", "numpy", "numpy", "numpy"]
+
+
+def test_a_nan_in_a_4d_rotation_batch_is_named_at_its_index():
+    """Kills numeric/_refuse_nonfinite/const#1 (the default offset): the first element is index 0."""
+    from derivations import numeric
+
+    S = np.stack([np.eye(4), np.eye(4)])
+    S[0, 1, 1] = np.nan
+    with pytest.raises(ValueError, match=r"NaN or infinite entries at batch index \(0,\)"):
+        numeric.cayley_factors_from_rotation4d(S)
+
+
+def test_drift_counts_only_the_elements_beyond_tol():
+    """Kills numeric/_raise_drift/cmp#1: with tol = 0 an exact rotation (error exactly 0) is not beyond tol."""
+    from derivations import numeric
+
+    S = np.stack([np.eye(4), np.eye(4)])
+    S[1, 0, 1] = 0.01
+    with pytest.raises(ValueError, match=r"\(1 element\(s\) beyond tol\)"):
+        numeric.cayley_factors_from_rotation4d(S, tol=0)
+
+
+def test_drift_exactly_at_the_projection_limit_is_still_drift():
+    """Kills numeric/_raise_drift_at/cmp#1: max |R^T R - I| = 0.1 = PROJECTION_LIMIT exactly (R = I but for
+    R[0, 1] = 0.1: R^T R - I has entries 0.1 and 0.01) is drift, projected on request, not refused."""
+    from derivations import numeric
+
+    T = np.eye(4)
+    T[0, 1] = numeric.PROJECTION_LIMIT
+    with pytest.raises(ValueError, match="drift from a rotation: max"):
+        numeric.dual_quaternion_from_homogeneous(T)
+    assert np.isfinite(numeric.dual_quaternion_from_homogeneous(T, on_drift="project")).all()
+
+
+def test_an_overflow_is_reported_as_overflow_even_when_a_later_element_is_nan():
+    """Kills numeric/_refuse_fault/const#2: the faulty element is checked alone."""
+    from derivations import numeric
+
+    T = np.stack([np.eye(4) * 1e200, np.full((4, 4), np.nan)])
+    T[0, 3, 3] = 1
+    with pytest.raises(ValueError, match=r"overflow \(entries too large for float64 arithmetic\)"):
+        numeric.dual_quaternion_from_homogeneous(T)
+
+
+def test_an_eps_squared_term_is_refused_by_the_polynomial_dual_test():
+    """Kills decide/_split_eps/cond#1: an eps**2 term in a polynomial residual is refused, never dropped."""
+    x, y = sp.symbols("x y")
+    with pytest.raises(ValueError, match=r"eps\*\*2 term in varepsilon\*\*2\*y"):
+        prove_equal(x + eps**2 * y, x, "dual")
+    assert prove_equal(x + eps * y, x + y * eps, "dual").holds

@@ -470,12 +470,21 @@ def screw_parameters() -> dict[str, Any]:
     return {"theta_hat": thetahat, "n": n_dir, "moment": moment, "theta": thetahat.real, "d": thetahat.dual}
 
 
+#: The coefficients of I, B_1, B_2, B_3 in (55), S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat . B): what
+#: the left-hand sides of (56)-(59) name.
+_THETA_HAT = sym("thetahat")
+COEFFICIENTS_55 = (sp.cos(_THETA_HAT / 2), *(sym(f"nhat_{a}") * sp.sin(_THETA_HAT / 2) for a in "xyz"))
+
+
 def _identification(p: PrintedForms, k: int) -> Outcome:
     _, rq = example_factors()
     printed = p.read(1)
     return Outcome(
         rq[k],
-        against_print=compare(printed, rq[k], "dual"),
+        against_print=[
+            compare(p.read(0), COEFFICIENTS_55[k], "dual"),  # the left-hand side names coefficient k of (55)
+            compare(printed, rq[k], "dual"),
+        ],
         printed=printed,
         note="the coefficient of " + ("I" if k == 0 else f"B_{k}") + " in (49), identified with (55)",
     )

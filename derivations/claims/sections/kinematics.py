@@ -255,9 +255,17 @@ def _eq41(p: PrintedForms) -> Outcome:
     rhs = p[0].member_text(1)
     printed = ImmutableMatrix(evaluate_units(p.parse(_first_rows_of_brackets(rhs)))).applyfunc(_cs)
     derived = right_factor_screw()
+    brackets = re.findall(r"\\begin\{bmatrix\}(.*?)\\\\(.*?)\\end\{bmatrix\}", rhs, flags=re.S)
+    if len(brackets) != 2:
+        raise UnreadError(f"(41): expected two two-line brackets, found {len(brackets)}")
+    (first_1, second_1), (first_2, second_2) = ([_cs(p.parse(x)) for x in b] for b in brackets)
     return Outcome(
         derived,
-        against_print=compare(printed, derived, "dual", constraints=[UNIT_N]),
+        against_print=[
+            compare(printed, derived, "dual", constraints=[UNIT_N]),
+            # the reading of the layout: each bracket's second line repeats the other bracket's first line
+            compare([second_1, second_2], [first_2, first_1], "dual"),
+        ],
         printed=printed,
         note="c = cos(theta/2), s = sin(theta/2), |n| = 1; "
         "layout reconstructed: the extraction shows each coefficient as a two-line bracket whose second line "
