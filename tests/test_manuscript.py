@@ -123,6 +123,8 @@ def test_every_item_points_at_its_own_text(fmt):
         a, b = it.span
         assert 0 <= a < b <= len(m.source), it
         held = m.source[a:b]
+        if fmt == "markdown":  # a display without its $$, a table's lines as they stand
+            assert held == it.text, (it.number, it.line)
         first = held.lstrip().split("\n")[0][:30]
         blank_lines = held[: len(held) - len(held.lstrip())].count("\n")
         assert first and first in lines[it.line - 1 + blank_lines], (it.number, it.line, first)

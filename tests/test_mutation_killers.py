@@ -271,9 +271,11 @@ def test_numba_availability_is_a_bool():
 
 def test_the_numba_kernel_is_cached_on_disk_and_releases_the_gil():
     """Kills numeric/_numba_dq_kernel/truth#1 and truth#2 (cache=True, nogil=True made False)."""
+    import importlib.util
+
     from derivations import numeric
 
-    if not numeric._numba_available():
+    if importlib.util.find_spec("numba") is None:
         pytest.skip("numba is not installed: the numpy block path runs")
     kernel = numeric._numba_dq_kernel()
     assert kernel.stats.cache_path is not None  # compiled code is written to and read from disk
@@ -394,9 +396,9 @@ def test_the_ski_rental_rule_as_documented():
     )
     env = {k: v for k, v in os.environ.items() if k != "DERIVATIONS_NUMERIC_BACKEND"}
     done = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=env, check=True)
-    from derivations import numeric
+    import importlib.util
 
-    if numeric._numba_available():
+    if importlib.util.find_spec("numba") is not None:  # decided here, not by the code under test
         assert done.stdout.split() == ["True", "numpy", "numba", "numba", "numpy", "numba"]
     else:
         assert done.stdout.split() == ["True", "numpy", "numpy", "numpy", "numpy", "numpy"]

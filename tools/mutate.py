@@ -93,7 +93,14 @@ REFUSALS = (
 )
 #: The tests run for a mutant, by the kind of its target (in this order; ``-x`` stops at the first failure).
 TESTS: dict[str, tuple[str, ...]] = {
-    "core": ("tests/test_core.py", KILLERS, "tests/test_claims.py", *REFUSALS, "tests/test_properties.py"),
+    "core": (
+        "tests/test_core.py",
+        "tests/test_units.py",
+        KILLERS,
+        "tests/test_claims.py",
+        *REFUSALS,
+        "tests/test_properties.py",
+    ),
     "proof": ("tests/test_core.py", KILLERS, "tests/test_claims.py", *REFUSALS, "tests/test_certificates.py"),
     "paper": (KILLERS, "tests/test_manuscript.py", "tests/test_claims.py"),
     "numeric": (
