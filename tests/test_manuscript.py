@@ -177,6 +177,19 @@ def _without(text: str, start: int, end: int) -> str:
     return text[:start] + text[end:]
 
 
+def _with_display(key: str, old: str, new: str):
+    """The shipped manuscript with ``old`` replaced by ``new`` in the display ``key``."""
+    m = shipped()
+    item = m.resolve(key)
+    assert old in item.text, (key, old)
+    return read_manuscript(m.source[: item.span[0]] + item.text.replace(old, new, 1) + m.source[item.span[1] :])
+
+
+def _claim(cid: str):
+    (c,) = [c for c in CLAIMS if c.id == cid]
+    return c
+
+
 def test_a_missing_display_makes_its_claims_unread():
     m = shipped()
     item = m.resolve("(38)")
@@ -189,11 +202,7 @@ def test_a_missing_display_makes_its_claims_unread():
 
 
 def test_an_unreadable_display_is_unread_not_failed():
-    m = shipped()
-    item = m.resolve("(9)")
-    broken = m.source[: item.span[0]] + item.text.replace(r"-\mathbf{I}", r"-\unknown{I}") + m.source[item.span[1] :]
-    (c,) = [c for c in CLAIMS if c.id == "(9)"]
-    rec = run_claim(c, read_manuscript(broken))
+    rec = run_claim(_claim("(9)"), _with_display("(9)", r"-\mathbf{I}", r"-\unknown{I}"))
     assert rec.status == "unread" and "unknown command" in rec.residual
 
 
@@ -240,15 +249,10 @@ def test_a_planted_sign_error_flags_exactly_that_claim(records):
 
 
 def test_a_corrected_erratum_verifies():
-    m = shipped()
-    item = m.resolve("(29)")
-    fixed = item.text.replace(r"1 - p_1^2 - p_2^2 & 0", r"1 - 2p_1^2 - 2p_2^2 & 0")
-    assert fixed != item.text
-    (c,) = [c for c in CLAIMS if c.id == "(29)"]
+    c = _claim("(29)")
     assert run_claim(c).status == "erratum"
-    assert run_claim(c, read_manuscript(m.source[: item.span[0]] + fixed + m.source[item.span[1] :])).status == (
-        "verified"
-    )
+    fixed = _with_display("(29)", r"1 - p_1^2 - p_2^2 & 0", r"1 - 2p_1^2 - 2p_2^2 & 0")
+    assert run_claim(c, fixed).status == "verified"
 
 
 def test_every_erratum_carries_an_exact_counterexample(records):
@@ -305,19 +309,6 @@ def test_ratio_counterexamples_are_checkable_by_hand(records, key, point):
     normalization of (62)) each ratio is 4 times the coefficient, so at the value 3/4 the print gives 3."""
     cex = records[key].counterexample
     assert (cex["point"], cex["printed"], cex["derived"]) == (point, "3", "3/4")
-
-
-def _with_display(key: str, old: str, new: str):
-    """The shipped manuscript with ``old`` replaced by ``new`` in the display ``key``."""
-    m = shipped()
-    item = m.resolve(key)
-    assert old in item.text, (key, old)
-    return read_manuscript(m.source[: item.span[0]] + item.text.replace(old, new, 1) + m.source[item.span[1] :])
-
-
-def _claim(cid: str):
-    (c,) = [c for c in CLAIMS if c.id == cid]
-    return c
 
 
 def test_the_product_written_in_46_is_read():

@@ -15,7 +15,7 @@ Matrix([[-varepsilon, -2*varepsilon, -3*varepsilon, 1]])
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 
 import sympy as sp
 from sympy import ImmutableMatrix
@@ -33,6 +33,7 @@ __all__ = [
     "half_angle",
     "translation",
     "translation_along",
+    "ELEMENTARY_MOTIONS",
     "screw_motion",
     "general_screw",
     "homogeneous",
@@ -151,6 +152,18 @@ def translation(t: Sequence[object]) -> ImmutableMatrix:
     """
     refuse_strings("translation", t)
     return homogeneous(sp.eye(3), _vec3(t, "t", "translation"))
+
+
+#: The elementary motions of Table I by name, each of one parameter: R_x, R_y, R_z (an angle) and T_x, T_y,
+#: T_z (a length), as a product such as (46)'s T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2) names them.
+ELEMENTARY_MOTIONS: dict[str, Callable[[object], ImmutableMatrix]] = {
+    "R_x": rotation_x,
+    "R_y": rotation_y,
+    "R_z": rotation_z,
+    "T_x": lambda d: translation((d, 0, 0)),
+    "T_y": lambda d: translation((0, d, 0)),
+    "T_z": lambda d: translation((0, 0, d)),
+}
 
 
 def translation_along(n: Sequence[object], d: object) -> ImmutableMatrix:

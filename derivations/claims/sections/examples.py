@@ -15,11 +15,11 @@ from derivations.core.algebra import A_, B_, I4, left_coefficients, left_isoclin
 from derivations.core.cayley import cayley_factor
 from derivations.core.dual import Dual, dacos, dcos, dsin, dual_product, eps, split_dual, truncate
 from derivations.core.motions import (
+    ELEMENTARY_MOTIONS,
     general_screw,
     homogeneous_from_unit_quaternion,
     rotation4d_approximation,
     rotation_about_axis,
-    rotation_x,
     rotation_y,
     rotation_z,
     translation,
@@ -33,6 +33,7 @@ from ._common import Outcome, PrintedForms, compare, prove_equal, sym, syms
 
 SEC = "VII"
 theta, d, q, delta = sym("theta"), sym("d"), sym("q"), sym("delta")
+theta_hat = sym("thetahat")  # the dual angle theta + eps d of (54), as the reader names it
 cq = syms("c_0", "c_1", "c_2", "c_3")  # the quaternion of C
 pv = syms("p_x", "p_y", "p_z")
 nv = syms("n_x", "n_y", "n_z")
@@ -114,16 +115,6 @@ def example_m() -> ImmutableMatrix:
     """M of (46), derived: T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)."""
     return ImmutableMatrix(translation((4, -3, 7)) * rotation_y(sp.pi / 2) * rotation_z(sp.pi / 2))
 
-
-#: The elementary motions of Table I a product of (46) is written in: T_x(a), ..., R_z(phi).
-ELEMENTARY_MOTIONS: dict[str, Any] = {
-    "T_x": lambda a: translation((a, 0, 0)),
-    "T_y": lambda a: translation((0, a, 0)),
-    "T_z": lambda a: translation((0, 0, a)),
-    "R_x": rotation_x,
-    "R_y": rotation_y,
-    "R_z": rotation_z,
-}
 
 _ELEMENTARY = re.compile(
     r"\\mathbf\{(?P<kind>[TR])\}_\{\\mathbf\{(?P<axis>[xyz])\}\}\s*"
@@ -394,8 +385,7 @@ def dual_angle(p: PrintedForms, k: int) -> dict[sp.Expr, sp.Expr]:
         raise UnreadError(f"{p[k].key}: expected a definition of theta_hat")
     value = sp.expand(p[k].read(1))
     half = Dual(*(sp.expand(v / 2) for v in split_dual(value)))
-    thetahat = sym("thetahat")
-    return {sp.cos(thetahat / 2): dcos(half).expr, sp.sin(thetahat / 2): dsin(half).expr}
+    return {sp.cos(theta_hat / 2): dcos(half).expr, sp.sin(theta_hat / 2): dsin(half).expr}
 
 
 @claim(
@@ -472,8 +462,7 @@ def screw_parameters() -> dict[str, Any]:
 
 #: The coefficients of I, B_1, B_2, B_3 in (55), S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat . B): what
 #: the left-hand sides of (56)-(59) name.
-_THETA_HAT = sym("thetahat")
-COEFFICIENTS_55 = (sp.cos(_THETA_HAT / 2), *(sym(f"nhat_{a}") * sp.sin(_THETA_HAT / 2) for a in "xyz"))
+COEFFICIENTS_55 = (sp.cos(theta_hat / 2), *(sym(f"nhat_{a}") * sp.sin(theta_hat / 2) for a in "xyz"))
 
 
 def _identification(p: PrintedForms, k: int) -> Outcome:

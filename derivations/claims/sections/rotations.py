@@ -11,12 +11,11 @@ from derivations.claims import Fix, claim
 from derivations.core.algebra import A_, B_, I4, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from derivations.core.cayley import cayley_factor, isoclinic_factors
 from derivations.core.motions import (
+    ELEMENTARY_MOTIONS,
     half_angle,
     homogeneous_from_unit_quaternion,
     rotation_about_axis,
     rotation_x,
-    rotation_y,
-    rotation_z,
 )
 from derivations.paper import UnreadError
 from derivations.paper.formulas import evaluate_units, split_top
@@ -31,7 +30,7 @@ pq = syms("p_0", "p_1", "p_2", "p_3")
 n = syms("n_x", "n_y", "n_z")
 c, s = sp.symbols("c s", real=True)  # cos(theta/2), sin(theta/2)
 HALF = {phi: t}
-AXES = {"x": (rotation_x, 0), "y": (rotation_y, 1), "z": (rotation_z, 2)}
+AXES = {a: (ELEMENTARY_MOTIONS[f"R_{a}"], k) for k, a in enumerate("xyz")}  # R_a of (24) and a's index
 
 
 @cache
