@@ -107,6 +107,22 @@ def _execute(path: Path, replace: dict[str, str] | None = None) -> tuple[float, 
     return seconds, nb
 
 
+@pytest.mark.slow
+def test_a_notebook_run_in_a_thread_leaves_no_event_loop_open() -> None:
+    """The runner closes the event loop it executes in: a loop left open in a worker thread is collected later,
+    in whatever test is running then, as ResourceWarnings (an unclosed loop and its socket pair)."""
+    import gc
+    import warnings
+
+    _kernel_or_skip()
+    with ThreadPoolExecutor(max_workers=1) as pool:
+        pool.submit(execute_notebook, NOTEBOOK_DIR / "00_index.ipynb", timeout=CELL_TIMEOUT).result()
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", ResourceWarning)
+        gc.collect()
+    assert not [str(w.message) for w in caught if "unclosed event loop" in str(w.message)]
+
+
 @pytest.fixture(scope="module")
 def executions() -> Iterator[dict[Path, Future[tuple[float, Any]]]]:
     """Start every notebook at once, WORKERS kernels at a time (each kernel is its own process)."""

@@ -11,6 +11,7 @@ True
 
 from __future__ import annotations
 
+import asyncio
 import os
 from collections.abc import Iterable, Mapping
 from pathlib import Path
@@ -62,5 +63,7 @@ def execute_notebook(
         allow_errors=False,
         resources={"metadata": {"path": str(path.resolve().parent)}},
     )
-    client.execute(env=kernel_env())
+    # in an event loop of its own, closed afterwards: nbclient's synchronous execute() leaves a new loop open in
+    # each thread that calls it (a ResourceWarning, with its socket pair, whenever the thread's loop is collected)
+    asyncio.run(client.async_execute(env=kernel_env()))
     return nb
