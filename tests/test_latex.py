@@ -134,7 +134,10 @@ def test_each_erratum_shows_its_counterexample(frags, records) -> None:
             assert errata.count(r"\emph{Counterexample}") >= 1
     det = next(r for r in records.values() if r.id == "det (50)")
     assert det.counterexample["point"] == {"delta": "3/4"}
-    assert r"\emph{Counterexample} with $\delta = 3/4$: printed $- \frac{71}{9}$, derived $\frac{1193}{9}$" in errata
+    assert (
+        r"\emph{Counterexample} with $\delta = \frac{3}{4}$: printed $- \frac{71}{9}$, derived $\frac{1193}{9}$"
+        in errata
+    )
     copy = Record(**{**det.__dict__})
     copy.counterexample = None
     assert _counterexample(copy) == ""

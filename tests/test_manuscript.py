@@ -78,8 +78,8 @@ def test_latex_manuscript_resolves_as_the_shipped_transcription():
             return tuple(tuple(c.strip("$") for c in row) for row in it.cells)
 
         assert (a.kind, cells(a)) == (b.kind, cells(b)), key
-        if a.kind != "table":  # the same text but for the markdown's number tag and line breaks
-            assert re.sub(r"\\quad\s*\(\d+\)", " ", a.text).split() == b.text.split(), key
+        if a.kind != "table":  # the same formula but for the markdown's number tag and line breaks
+            assert a.formula.split() == b.formula.split(), key
 
 
 def test_latex_manuscript_numbers_what_the_transcription_numbers():
@@ -93,7 +93,7 @@ def test_latex_manuscript_numbers_what_the_transcription_numbers():
 
 def test_an_empty_latex_display_is_read_as_an_empty_item():
     m = read_manuscript("\\begin{equation}\\end{equation}\n\\begin{equation} a = 1 \\end{equation}\n", format="latex")
-    assert [(it.number, it.text) for it in m.items] == [("(1)", ""), ("(2)", "a = 1")]
+    assert [(it.number, it.formula.strip()) for it in m.items] == [("(1)", ""), ("(2)", "a = 1")]
 
 
 def test_a_missing_named_form_is_unread():
@@ -101,7 +101,7 @@ def test_a_missing_named_form_is_unread():
     m = shipped()
     item = m.resolve("D matrices")
     cut = read_manuscript(_without(m.source, item.span[0] - 2, item.span[1] + 2))
-    with pytest.raises(UnreadError, match=r"D matrices not found in the manuscript \(no display after \(15\)"):
+    with pytest.raises(UnreadError, match=r"D matrices not found in the manuscript: no display states what"):
         cut.resolve("D matrices")
 
 
@@ -110,7 +110,7 @@ def test_a_locator_without_after_searches_from_the_first_item(monkeypatch):
 
     monkeypatch.setitem(LOCATORS, "first display", Locator("display", None, r"a=1"))
     m = read_manuscript("$$a = 1$$\n\n$$b = 2$$\n")
-    assert m.resolve("first display").text == "a = 1"
+    assert m._resolve_here("first display").text == "a = 1"
 
 
 @pytest.mark.parametrize("fmt", ["markdown", "latex"])
@@ -164,7 +164,7 @@ def test_latex_numbering_by_tag_and_by_counter():
     % \begin{equation} commented = 0 \end{equation}
     """
     m = read_manuscript(src, format="latex")
-    assert [(it.number, it.text) for it in m.items if it.kind == "display"] == [
+    assert [(it.number, it.formula.strip()) for it in m.items if it.kind == "display"] == [
         ("(1)", "a = 1"),
         (None, "b = 2"),
         ("(7)", "c = 3"),
@@ -203,7 +203,7 @@ def test_a_missing_display_makes_its_claims_unread():
 
 def test_an_unreadable_display_is_unread_not_failed():
     rec = run_claim(_claim("(9)"), _with_display("(9)", r"-\mathbf{I}", r"-\unknown{I}"))
-    assert rec.status == "unread" and "unknown command" in rec.residual
+    assert rec.status == "unread" and "\\unknown is not a command" in rec.residual
 
 
 COMPARED = [c for c in CLAIMS if c.printed_keys]
@@ -316,13 +316,13 @@ def test_the_product_written_in_46_is_read():
     rec = run_claim(_claim("(46)"), _with_display("(46)", r"\mathbf{T}_{\mathbf{x}}(4)", r"\mathbf{T}_{\mathbf{x}}(5)"))
     assert rec.status == "erratum"
     assert (rec.counterexample["where"], rec.counterexample["printed"], rec.counterexample["derived"]) == (
-        [0, 3],  # the first comparison (the product), entry (1, 4): the x of the translation
+        [1, 0, 3],  # the first comparison, its second member (the product), entry (1, 4): the x of the translation
         "5",
         "4",
     )
     assert rec.fixes == []  # a wrong factor is not corrected cell by cell
     rec = run_claim(_claim("(46)"), _with_display("(46)", r"\mathbf{R}_{\mathbf{y}}", r"\mathbf{R}_{\mathbf{w}}"))
-    assert rec.status == "unread" and "not a product of T_x(a), ..., R_z(phi)" in rec.residual
+    assert rec.status == "unread" and "names R_w, which is not defined" in rec.residual
 
 
 def test_the_arrow_labels_of_33_are_read():

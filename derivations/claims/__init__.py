@@ -40,9 +40,9 @@ from typing import Any
 
 from derivations.core._parallel import default_jobs, fork_map
 from derivations.core.cayley_steps import equal_up_to_sign
-from derivations.paper import Item, Manuscript, UnreadError, read_manuscript, shipped
+from derivations.paper import Manuscript, UnreadError, read_manuscript, shipped
 from derivations.paper.forms import PrintedForms
-from derivations.proof import Proof, prove_equal
+from derivations.proof import Proof, ShapeError, prove_equal
 from derivations.proof.certificate import claim_certificate
 from derivations.proof.counterexample import find_counterexample
 
@@ -114,13 +114,17 @@ class Comparison:
 
 def compare(printed: Any, derived: Any, method: str, **options: Any) -> Comparison:
     """The printed form against the derived one, by ``method`` (see :func:`~derivations.proof.prove_equal`).
+    A printed form of another shape than the derived one is a manuscript problem: :class:`UnreadError`.
 
     >>> import sympy as sp
     >>> x = sp.Symbol("x")
     >>> compare(x**2 - 1, (x - 1) * (x + 1), "expand").holds
     True
     """
-    return Comparison(prove_equal(printed, derived, method, **options), printed, derived, options)
+    try:
+        return Comparison(prove_equal(printed, derived, method, **options), printed, derived, options)
+    except ShapeError as exc:
+        raise UnreadError(f"the printed form does not have the shape of the derived one: {exc}") from None
 
 
 def all_of(*proofs: Proof) -> Proof:
@@ -174,13 +178,15 @@ class Fix:
 
     In the claim's printed form number ``form``: either the ``matrix``-th pmatrix takes the entries of
     ``derived / factor`` where they differ from the printed ones (the other cells keep their printed text;
-    ``factor`` is the scalar printed in front of the matrix), or the text ``old`` is replaced by ``new``.
+    ``factor`` is the scalar printed in front of the matrix), or the text at ``span`` (offsets in the form's
+    text, as :meth:`~derivations.paper.forms.PrintedForm.span_of` gives them) is replaced by ``new``, LaTeX
+    printed from the derived objects.
     """
 
     form: int = 0
     matrix: int | None = None
     derived: Any = None
-    old: str = ""
+    span: tuple[int, int] | None = None
     new: str = ""
     factor: Any = 1  # the printed scalar in front of the matrix: its cells are derived / factor
 
@@ -275,6 +281,10 @@ class Record:
     #: {"kind": "coq", "lemmas": [...]} or {"kind": "none", "reason": ...} (derivations.render.coq.claim_certificate)
     certificate: dict[str, Any] = field(default_factory=lambda: {"kind": "none", "reason": "not proved"})
     lemmas: tuple[Any, ...] = field(default=(), repr=False)  # (name, Certificate, role) for derivations.render.coq
+    #: where the claim's printed forms are in the manuscript (``source:line:column``, one per form)
+    located: tuple[str, ...] = ()
+    #: the printed forms found under another number than the transcription's: "(8) is now (9)"
+    relocated: tuple[str, ...] = ()
 
 
 _REGISTRY: dict[str, Claim] = {}
@@ -337,14 +347,15 @@ def labels() -> list[str]:
     return list(seen)
 
 
-def _printed_latex(items: list[Item]) -> str | None:
-    """The verbatim printed text of a claim's first form (a table as its rows of cells), for the report."""
-    if not items:
+def _printed_latex(forms: PrintedForms | None) -> str | None:
+    """The printed form of a claim's first key, printed back from its terms (a table as rows of cells): what
+    the report and the LaTeX show, never the manuscript's own text."""
+    if not forms:
         return None
-    it = items[0]
-    if it.kind == "table":
-        return "\n".join("\t".join(row) for row in it.cells)
-    return it.text
+    try:
+        return forms[0].latex
+    except UnreadError:
+        return None
 
 
 def _status(c: Claim, out: Outcome) -> tuple[str, str, dict[str, Any] | None]:
@@ -386,12 +397,16 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     method = "none"
     compared = 0
     fixes: list[Fix] = []
-    items: list[Item] = []
+    forms: PrintedForms | None = None
+    located: tuple[str, ...] = ()
+    relocated: tuple[str, ...] = ()
     certificate: dict[str, Any] = {"kind": "none", "reason": "the check raised"}
     lemmas: tuple[Any, ...] = ()
     try:
-        items = [m.resolve(k) for k in c.printed_keys]
-        out = c.check(PrintedForms(c.printed_keys, items))
+        forms = PrintedForms(c.printed_keys, [m.resolve(k) for k in c.printed_keys])
+        located = tuple(f.where() for f in forms)
+        relocated = tuple(f"{m.relocated[k][0]} is now {m.relocated[k][1]}" for k in c.printed_keys if k in m.relocated)
+        out = c.check(forms)
         derived, printed_obj = out.derived, out.printed
         note, correction = out.note, out.correction
         methods = [p.method for p in out.checks] + [cmp.method for cmp in out.against_print]
@@ -405,12 +420,12 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
             certificate, lemmas = claim_certificate(c.id, c.label, status, out.checks, out.against_print)
     except UnreadError as exc:
         status, residual = "unread", str(exc)
+    except (RecursionError, MemoryError) as exc:  # a printed form too large for the algebra
+        status, residual = "unread", f"too large to read: {type(exc).__name__} while comparing the printed form"
     except Exception as exc:  # a check that raises is a failed claim, reported, not a crash
         status, method = "failed", "error"
         residual = f"{type(exc).__name__}: {exc}"
     seconds = time.perf_counter() - start
-    if residual and status in ("erratum", "failed", "unread"):
-        note = (note + " " if note else "") + f"[{residual}]"
     return Record(
         id=c.id,
         label=c.label,
@@ -419,7 +434,7 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         status=status,
         method=method,
         seconds=seconds,
-        printed_latex=_printed_latex(items),
+        printed_latex=_printed_latex(forms),
         note=note,
         correction=correction,
         expect=c.expect,
@@ -433,6 +448,8 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         fixes=fixes if status == "erratum" else [],
         certificate=certificate,
         lemmas=lemmas,
+        located=located,
+        relocated=relocated,
     )
 
 

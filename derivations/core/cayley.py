@@ -195,7 +195,7 @@ def check_rotation4d(s: Any, *, tol: float = DEFAULT_FLOAT_TOL, constraints: Seq
         _check_shape(s)
         refuse_complex(s, "a 4D rotation")
         for k, e in enumerate(s):
-            if sp.sympify(e).has(sp.nan, sp.oo, -sp.oo, sp.zoo):
+            if sp.sympify(e, strict=True).has(sp.nan, sp.oo, -sp.oo, sp.zoo):
                 raise ValueError(f"matrix has NaN or infinite entries: entry ({k // 4 + 1}, {k % 4 + 1}) is {e}")
         if has_eps(s):
             d = DualMatrix.from_matrix(s)
@@ -318,7 +318,7 @@ def cayley_factor(
     if isinstance(tol, (bool, np.bool_)) or not isinstance(tol, numbers.Real) or not tol >= 0:
         raise ValueError(f"tol must be a number >= 0, got {tol!r}")
     tol = float(tol)
-    cons = tuple(sp.sympify(c) for c in constraints)
+    cons = tuple(sp.sympify(c, strict=True) for c in constraints)
     warn_if_costly("cayley_factor", s, _PRODUCT_ADVICE)
     if check:
         check_rotation4d(s, tol=tol, constraints=cons)
@@ -352,7 +352,7 @@ def _cancel(e: sp.Expr) -> sp.Expr:
     >>> _cancel(e).is_Add, _cancel(e + 2 * sp.Symbol("x134")).is_Mul  # 2*x1 + ... + 2*x133, 2*(x1 + ... + x134)
     (True, True)
     """
-    e = sp.sympify(e)
+    e = sp.sympify(e, strict=True)
     if sum(1 for _ in sp.preorder_traversal(e)) > LARGE_EXPRESSION and e.free_symbols:
         syms = sorted(e.free_symbols, key=str)
         try:

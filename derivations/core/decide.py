@@ -326,7 +326,7 @@ def is_provably_zero(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | 
     (False, None)
     """
     refuse_strings("is_provably_zero", e)
-    e = sp.sympify(e)
+    e = sp.sympify(e, strict=True)
     if e.has(sp.sin, sp.cos):
         e = _sin_cos_reduce(e)
     c = sp.cancel(sp.expand(e))

@@ -51,7 +51,7 @@ def _vec3(v: Sequence[object], name: str, func: str) -> tuple[sp.Expr, ...]:
     if not hasattr(v, "__len__") or len(v) != 3:
         raise ValueError(f"{name} must be a 3-vector, got {v!r}")
     refuse_strings(func, *v)
-    return tuple(sp.sympify(x) for x in v)
+    return tuple(sp.sympify(x, strict=True) for x in v)
 
 
 def homogeneous(rot: sp.MatrixBase, t: Sequence[object] = (0, 0, 0)) -> ImmutableMatrix:
@@ -132,7 +132,7 @@ def homogeneous_from_unit_quaternion(p: Sequence[object]) -> ImmutableMatrix:
     True
     """
     refuse_strings("homogeneous_from_unit_quaternion", p, *p)
-    p0, p1, p2, p3 = (sp.sympify(x) for x in p)
+    p0, p1, p2, p3 = (sp.sympify(x, strict=True) for x in p)
     return homogeneous(
         sp.Matrix(
             [
@@ -170,7 +170,7 @@ def translation_along(n: Sequence[object], d: object) -> ImmutableMatrix:
     """T_n(d): translation by d along the unit vector n (Section V, (34))."""
     nx, ny, nz = _vec3(n, "n", "translation_along")
     refuse_strings("translation_along", d)
-    d = sp.sympify(d)
+    d = sp.sympify(d, strict=True)
     return translation((d * nx, d * ny, d * nz))
 
 
@@ -182,7 +182,7 @@ def screw_motion(n: Sequence[object], theta: object, d: object) -> ImmutableMatr
 def general_screw(n: Sequence[object], p: Sequence[object], q: object, theta: object, d: object) -> ImmutableMatrix:
     """S = T_p(q) R_n(theta) T_n(d) T_p(-q), eq. (53): the screw about the axis through q p."""
     refuse_strings("general_screw", q)
-    qq = sp.sympify(q)
+    qq = sp.sympify(q, strict=True)
     return ImmutableMatrix(translation_along(p, qq) * screw_motion(n, theta, d) * translation_along(p, -qq))
 
 
@@ -213,7 +213,7 @@ def check_homogeneous(m: sp.MatrixBase, constraints: Sequence[sp.Expr] = ()) -> 
                 f"last row of a homogeneous transform must be (0, 0, 0, 1); entry (4, {j + 1}) is {m[3, j]}"
             )
     for k, e in enumerate(m):
-        if sp.sympify(e).has(sp.nan, sp.oo, -sp.oo, sp.zoo):
+        if sp.sympify(e, strict=True).has(sp.nan, sp.oo, -sp.oo, sp.zoo):
             i, j = divmod(k, 4)
             raise ValueError(f"homogeneous transform has a NaN or infinite entry at ({i + 1}, {j + 1}): {e}")
     rot = ImmutableMatrix(m[:3, :3])
@@ -262,7 +262,7 @@ def refuse_complex(m: sp.MatrixBase, what: str) -> None:
     """
     cols = m.shape[1]
     for k, e in enumerate(m):
-        e = sp.sympify(e)
+        e = sp.sympify(e, strict=True)
         if e.has(sp.I) or e.is_extended_real is False:
             raise TypeError(f"complex entries: {what} is a real matrix; entry ({k // cols + 1}, {k % cols + 1}) is {e}")
 
@@ -309,7 +309,7 @@ def rotation4d_approximation(m: sp.MatrixBase, delta: object) -> ImmutableMatrix
     1/25
     """
     check_homogeneous(m)
-    return ImmutableMatrix(rotation4d_from_homogeneous(m, check=False).subs(eps, 1 / sp.sympify(delta)))
+    return ImmutableMatrix(rotation4d_from_homogeneous(m, check=False).subs(eps, 1 / sp.sympify(delta, strict=True)))
 
 
 #: the earlier name of homogeneous_from_unit_quaternion (it returns the 4x4 homogeneous matrix, not a 3x3 one)

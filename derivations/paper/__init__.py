@@ -1,42 +1,55 @@
 r"""The manuscript: the paper's displays, tables and inline formulas, read from a file.
 
-One reader serves every manuscript: the shipped transcription (``transcription.md``
-beside this file, the displays and tables of the paper verbatim), the full
-extracted paper, a revision of it, or a LaTeX source.  Every claim receives its
-printed form from the manuscript it is given (see :mod:`derivations.claims`); a
+One reader serves every manuscript: the shipped transcription (``transcription.md`` beside this file, the
+displays and tables of the paper verbatim), the full extracted paper, a revision of it, or a LaTeX source.
+Every claim receives its printed form from the manuscript it is given (see :mod:`derivations.claims`); a
 form that is missing or unreadable makes the claim ``unread``, never verified.
 
 Two formats:
 
 Markdown (the extraction's own)
-    displays ``$$ ... \quad (N)$$`` (numbered when they end in ``\quad (N)``),
-    tab-separated tables (a line ``(N)`` right after a table numbers it), and
-    inline formulas ``$...$`` in the prose.
+    displays ``$$ ... \quad (N)$$`` (numbered when they end in ``\quad (N)``), tab-separated tables (a line
+    ``(N)`` right after a table numbers it), and inline formulas ``$...$`` in the prose.  HTML comments
+    ``<!-- -->``, fenced code and inline code are not typeset, so not read.
 LaTeX
-    displays in ``equation``/``align``/``gather`` (numbered by ``\tag{N}``, or
-    by the running counter when untagged; starred environments, ``\[...\]``
-    and ``\notag``/``\nonumber`` are unnumbered), tables as ``tabular``/``array``
-    rows split at top-level ``&``, inline formulas ``$...$``.
+    displays in ``equation``/``align``/``gather``/``multline`` (numbered by ``\tag{N}``, or by the running
+    counter when untagged; starred environments, ``displaymath``, ``\[...\]`` and ``\notag``/``\nonumber`` are
+    unnumbered), tables as ``tabular``/``array`` rows split at top-level ``&``, inline formulas ``$...$``.
+    Comments (``%``, but not ``\%``), ``\iffalse ... \fi``, ``comment``, ``verbatim`` and listing
+    environments and ``\verb`` are not typeset, so not read.  Macros are not expanded.
+
+Only the text is scanned here (in one pass, linear in the input); a formula is parsed by
+:mod:`derivations.paper.tex` when a claim reads it.  Each item keeps its offsets, line and column, so a
+finding points at the manuscript.  A number printed on two items is kept on both and refused when a claim
+asks for it (:class:`UnreadError` naming both lines), never silently one of them.
 
 >>> m = shipped()
 >>> m.display("(4)").text
 'l_0^2 + l_1^2 + l_2^2 + l_3^2 = 1 \\quad (4)'
+>>> m.display("(4)").formula.rstrip()
+'l_0^2 + l_1^2 + l_2^2 + l_3^2 = 1'
 >>> m.resolve("K2").text.startswith(r"\begin{aligned}\mathbf{K}_2")
 True
->>> m.resolve("(38)").number
-'(38)'
->>> read_manuscript("$$x = 1 \\quad (1)$$").resolve("(2)")
+>>> read_manuscript("$$x = 1 \\quad (1)$$").display("(2)")
 Traceback (most recent call last):
 ...
 derivations.paper.UnreadError: (2) not found in the manuscript
+>>> twice = read_manuscript("$$x = 1 \\quad (1)$$\n\n$$y = 2 \\quad (1)$$")
+>>> twice.display("(1)")
+Traceback (most recent call last):
+...
+derivations.paper.UnreadError: (1) is printed twice: line 1 and line 3 (a number must name one display)
 """
 
 from __future__ import annotations
 
+import bisect
+import os
 import re
 from collections.abc import Iterator
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import Any
 
 __all__ = [
     "Item",
@@ -44,29 +57,43 @@ __all__ = [
     "LOCATORS",
     "Manuscript",
     "UnreadError",
+    "ManuscriptError",
     "read_manuscript",
+    "parse_manuscript",
     "shipped",
     "SHIPPED",
     "to_latex",
     "one_character_changes",
+    "MAX_BYTES",
+    "MAX_ITEMS",
 ]
 
 #: The shipped transcription of the paper (displays, tables, asserted inline formulas; verbatim).
 SHIPPED = Path(__file__).with_name("transcription.md")
+#: The largest manuscript read (bytes), and the most formulas it may hold.
+MAX_BYTES = 64 * 1024 * 1024
+MAX_ITEMS = 100_000
+#: An inline formula longer than this (characters) is taken for an unclosed ``$``.
+MAX_INLINE = 20_000
 
 
 class UnreadError(ValueError):
     """A printed form that is missing from the manuscript or cannot be read."""
 
 
+class ManuscriptError(ValueError):
+    """A manuscript that cannot be read at all (too large, not UTF-8 text, too many formulas)."""
+
+
 @dataclass(frozen=True)
 class Item:
     """One display, table or inline formula of a manuscript.
 
-    ``text`` is the source text of the item (a display without its ``$$``
-    delimiters, an inline formula with its ``$``; a table's rows joined by
-    newlines, cells by tabs); ``span`` its offsets in the source, ``cells``
-    a table's cells with ``cell_spans`` their offsets.
+    ``text`` is the source text of the item (a display without its ``$$`` delimiters, an inline formula with
+    its ``$``; a table's rows joined by newlines, cells by tabs); ``span`` its offsets in the source;
+    ``line`` and ``column`` (1-based) where it starts; ``formula`` the text the parser reads (the equation
+    tag, labels and what is not typeset blanked, so offsets stay those of ``text``); ``cells`` a table's cells
+    with ``cell_spans`` their offsets; ``source`` the name of the manuscript.
     """
 
     kind: str  # "display", "table" or "inline"
@@ -76,6 +103,13 @@ class Item:
     line: int
     cells: tuple[tuple[str, ...], ...] = ()
     cell_spans: tuple[tuple[tuple[int, int], ...], ...] = ()
+    column: int = 1
+    formula: str = ""
+    source: str = "<text>"
+
+    def where(self) -> str:
+        """``paper.tex:240:5``: the manuscript, line and column of the item."""
+        return f"{self.source}:{self.line}:{self.column}"
 
 
 @dataclass(frozen=True)
@@ -145,38 +179,84 @@ LOCATORS: dict[str, Locator] = {
 }
 
 
+class _Lines:
+    """Offsets to (line, column), 1-based, by bisection on the line starts (linear to build, log per query)."""
+
+    def __init__(self, source: str) -> None:
+        self.starts = [0] + [m.end() for m in re.finditer("\n", source)]
+
+    def at(self, offset: int) -> tuple[int, int]:
+        k = bisect.bisect_right(self.starts, offset) - 1
+        return k + 1, offset - self.starts[k] + 1
+
+
 _NUMBER_MD = re.compile(r"\\quad\s*\((\d+)\)")
+_TAG_TAIL = re.compile(r"\\quad\s*\((\d+)\)\s*$")
 
 
-def _line_of(source: str, offset: int) -> int:
-    return source.count("\n", 0, offset) + 1
+def _blank(text: str, a: int, b: int) -> str:
+    return text[:a] + "".join(c if c == "\n" else " " for c in text[a:b]) + text[b:]
 
 
-def _split_top(s: str, sep: str) -> list[tuple[int, int]]:
-    """Spans of the pieces of s split at ``sep`` outside braces and environments."""
-    out, depth, env, start, k = [], 0, 0, 0, 0
-    while k < len(s):
-        if s.startswith(r"\begin", k):
-            env += 1
-        elif s.startswith(r"\end", k):
-            env -= 1
-        elif s[k] == "{":
-            depth += 1
-        elif s[k] == "}":
-            depth -= 1
-        elif depth == 0 and env == 0 and s.startswith(sep, k) and (k == 0 or s[k - 1] != "\\"):
-            out.append((start, k))
-            start = k + len(sep)
-            k = start
+def _markdown_tag(text: str) -> tuple[str | None, str]:
+    r"""The equation number of a Markdown display (its last ``\quad (N)``) and the text with that tag blanked."""
+    found = list(_NUMBER_MD.finditer(text))
+    if not found:
+        return None, text
+    m = found[-1]
+    tail = text[m.end() :].strip()
+    if tail and tail not in (r"\end{aligned}",):
+        return None, text
+    return f"({m.group(1)})", _blank(text, m.start(), m.end())
+
+
+class _Collector:
+    def __init__(self, source: str, name: str) -> None:
+        self.source = source
+        self.name = name
+        self.lines = _Lines(source)
+        self.items: list[Item] = []
+
+    def add(
+        self,
+        kind: str,
+        text: str,
+        number: str | None,
+        span: tuple[int, int],
+        formula: str,
+        cells: tuple[tuple[str, ...], ...] = (),
+        cell_spans: tuple[tuple[tuple[int, int], ...], ...] = (),
+    ) -> None:
+        if len(self.items) >= MAX_ITEMS:
+            raise ManuscriptError(
+                f"{self.name}: more than {MAX_ITEMS:,} formulas: too large to read (is a '$' unbalanced?)"
+            )
+        line, col = self.lines.at(span[0])
+        self.items.append(Item(kind, text, number, span, line, cells, cell_spans, col, formula, self.name))
+
+
+def _code_spans(line: str) -> str:
+    """A Markdown line with its inline code spans (`...`) blanked: what is in them is not typeset."""
+    if "`" not in line:
+        return line
+    out, k = [], 0
+    while k < len(line):
+        if line[k] == "`":
+            run = len(line[k:]) - len(line[k:].lstrip("`"))
+            close = line.find("`" * run, k + run)
+            if close < 0:
+                out.append(line[k:])
+                break
+            out.append(" " * (close + run - k))
+            k = close + run
             continue
+        out.append(line[k])
         k += 1
-    out.append((start, len(s)))
-    return out
+    return "".join(out)
 
 
-def _markdown_items(src: str) -> list[Item]:
-    items: list[Item] = []
-    pos = 0
+def _markdown_items(src: str, name: str) -> list[Item]:
+    col = _Collector(src, name)
     table: list[tuple[int, str]] = []  # (offset, line)
 
     def flush_table(number: str | None) -> None:
@@ -184,9 +264,8 @@ def _markdown_items(src: str) -> list[Item]:
             return
         cells, spans = [], []
         for off, line in table:
-            parts = line.split("\t")
             row, row_spans, k = [], [], off
-            for p in parts:
+            for p in line.split("\t"):
                 row.append(p)
                 row_spans.append((k, k + len(p)))
                 k += len(p) + 1
@@ -197,16 +276,47 @@ def _markdown_items(src: str) -> list[Item]:
             spans.append(tuple(row_spans))
         start, end = table[0][0], table[-1][0] + len(table[-1][1])
         text = "\n".join(line for _, line in table)
-        items.append(Item("table", text, number, (start, end), _line_of(src, start), tuple(cells), tuple(spans)))
+        col.add("table", text, number, (start, end), text, tuple(cells), tuple(spans))
         table.clear()
 
-    lines = src.split("\n")
-    for line in lines:
+    pos = 0
+    in_comment = False
+    fence = ""
+    display_start: int | None = None  # offset after an opening $$ that is not closed on its line
+    for raw in src.split("\n"):
         off = pos
-        pos += len(line) + 1
+        pos += len(raw) + 1
+        line = raw
+        if in_comment:
+            end = line.find("-->")
+            if end < 0:
+                continue
+            line = " " * (end + 3) + line[end + 3 :]
+            in_comment = False
         stripped = line.strip()
-        if "\t" in line and not stripped.startswith("$$"):
-            table.append((off, line))
+        if fence:
+            if stripped.startswith(fence):
+                fence = ""
+            continue
+        if display_start is None and (stripped.startswith("```") or stripped.startswith("~~~")):
+            if len(line) - len(line.lstrip(" ")) < 4:
+                flush_table(None)
+                fence = stripped[:3]
+                continue
+        # HTML comments in the line (one that does not close here runs on)
+        k = line.find("<!--")
+        while k >= 0:
+            end = line.find("-->", k + 4)
+            if end < 0:
+                line = line[:k] + " " * (len(line) - k)
+                in_comment = True
+                break
+            line = line[:k] + " " * (end + 3 - k) + line[end + 3 :]
+            k = line.find("<!--", end + 3)
+        line = _code_spans(line)
+        stripped = line.strip()
+        if display_start is None and "\t" in line and not stripped.startswith("$$"):
+            table.append((off, raw))
             continue
         if table:
             if not stripped:
@@ -217,42 +327,224 @@ def _markdown_items(src: str) -> list[Item]:
                 continue
         if not stripped:
             continue
-        for m in re.finditer(r"\$\$(.+?)\$\$", line, flags=re.S):
-            text = m.group(1)
-            nums = _NUMBER_MD.findall(text)
-            number = f"({nums[-1]})" if nums else None
-            start = off + m.start(1)
-            items.append(Item("display", text, number, (start, start + len(text)), _line_of(src, start)))
-        rest = re.sub(r"\$\$(.+?)\$\$", lambda m: " " * len(m.group(0)), line)
-        for m in re.finditer(r"(?<![\\$])\$([^$]+?)\$", rest):
-            start = off + m.start()
-            items.append(Item("inline", m.group(0), None, (start, off + m.end()), _line_of(src, start)))
+        # displays ($$ ... $$, possibly over several lines) and inline formulas ($ ... $) outside them
+        k = 0
+        prose: list[tuple[int, int]] = []
+        while k <= len(line):
+            if display_start is not None:
+                end = _dollars(line, k)
+                if end < 0:
+                    break
+                start = display_start
+                text = src[start : off + end]
+                display_start = None
+                number, formula = _markdown_tag(text)
+                col.add("display", text, number, (start, start + len(text)), formula)
+                k = end + 2
+                continue
+            nxt = _dollars(line, k)
+            prose.append((k, nxt if nxt >= 0 else len(line)))
+            if nxt < 0:
+                break
+            display_start = off + nxt + 2
+            k = nxt + 2
+        for a, b in prose:
+            _inline(col, src, line, off, a, b)
+    if display_start is not None:
+        _, column = col.lines.at(display_start)
+        raise ManuscriptError(
+            f"{name}:{col.lines.at(display_start)[0]}:{column - 2}: a display opened with $$ is never closed"
+        )
     flush_table(None)
-    return items
+    return col.items
 
 
-_ENV = re.compile(r"\\begin\{(equation\*?|align\*?|gather\*?|displaymath)\}(.*?)\\end\{\1\}|\\\[(.*?)\\\]", re.S)
-_TAG = re.compile(r"\\tag\{([^{}]*)\}")
+def _dollars(line: str, k: int) -> int:
+    """The offset of the next unescaped ``$$`` in line from k, or -1."""
+    while True:
+        j = line.find("$$", k)
+        if j < 0:
+            return -1
+        if j > 0 and line[j - 1] == "\\" and not (j > 1 and line[j - 2] == "\\"):
+            k = j + 2
+            continue
+        return j
 
 
-def _strip_comments(src: str) -> str:
-    """LaTeX comments blanked (same length, so offsets stay those of the source)."""
-    return re.sub(r"(?<!\\)%[^\n]*", lambda m: " " * len(m.group(0)), src)
+def _inline(col: _Collector, src: str, line: str, off: int, a: int, b: int) -> None:
+    """The inline formulas ``$...$`` of line[a:b] (no ``$$`` in it)."""
+    k = a
+    while k < b:
+        j = line.find("$", k, b)
+        if j < 0:
+            return
+        if j > 0 and line[j - 1] == "\\":
+            k = j + 1
+            continue
+        end = j + 1
+        while True:
+            end = line.find("$", end, b)
+            if end < 0 or line[end - 1] != "\\":
+                break
+            end += 1
+        if end < 0:
+            return
+        text = src[off + j : off + end + 1]
+        if len(text) <= MAX_INLINE and text.strip("$").strip():
+            col.add("inline", text, None, (off + j, off + end + 1), " " + text[1:-1] + " ")
+        k = end + 1
 
 
-def _latex_items(src: str) -> list[Item]:
-    clean = _strip_comments(src)
-    items: list[Item] = []
+# --- LaTeX ---------------------------------------------------------------------------------------------
+
+_SKIP_ENVS = ("comment", "verbatim", "verbatim*", "Verbatim", "lstlisting", "minted", "alltt")
+_MASK = re.compile(
+    r"(?P<pair>\\\\)|(?P<escaped>\\[%$])|(?P<comment>%)|(?P<iffalse>\\iffalse(?![A-Za-z@]))"
+    r"|(?P<iftrue>\\iftrue(?![A-Za-z@]))|(?P<if>\\if[A-Za-z@]*)|(?P<else>\\else(?![A-Za-z@]))"
+    r"|(?P<fi>\\fi(?![A-Za-z@]))|(?P<skip>\\begin\{(?P<env>" + "|".join(re.escape(e) for e in _SKIP_ENVS) + r")\})"
+    r"|(?P<verb>\\verb\*?(?P<delim>[^A-Za-z\s]))"
+)
+
+
+def _mask(src: str) -> str:
+    """The source with what TeX does not typeset blanked (same length): comments, the false branches of
+    ``\\iffalse``/``\\iftrue ... \\else``, comment/verbatim/listing environments, ``\\verb``.  A conditional
+    that cannot be evaluated here (``\\ifx``, ...) is read in both branches."""
+    out = list(src)
+
+    def blank(a: int, b: int) -> None:
+        for i in range(a, min(b, len(out))):
+            if out[i] != "\n":
+                out[i] = " "
+
+    stack: list[bool | None] = []  # per open conditional: its branch is typeset (None: cannot be evaluated)
+
+    def active() -> bool:
+        return all(x is not False for x in stack)
+
+    hidden_from = 0
+    pos = 0
+    while True:
+        m = _MASK.search(src, pos)
+        if m is None:
+            break
+        kind = m.lastgroup
+        kind = {"env": "skip", "delim": "verb"}.get(kind or "", kind)
+        if kind == "comment":  # TeX drops comments even in a false branch: a % hides a \\fi
+            end = src.find("\n", m.start())
+            end = len(src) if end < 0 else end
+            blank(m.start(), end)
+            pos = end
+            continue
+        if kind in ("iffalse", "iftrue", "if", "else", "fi"):
+            before = active()
+            if kind == "iffalse":
+                stack.append(False)
+            elif kind == "iftrue":
+                stack.append(True)
+            elif kind == "if":
+                stack.append(None)
+            elif kind == "else" and stack and stack[-1] is not None:
+                stack[-1] = not stack[-1]
+            elif kind == "fi" and stack:
+                stack.pop()
+            after = active()
+            if before and not after:
+                hidden_from = m.start()
+            elif after and not before:
+                blank(hidden_from, m.end())
+            pos = m.end()
+            continue
+        if not active():
+            pos = m.end()
+            continue
+        if kind == "skip":
+            end_tok = "\\end{" + m.group("env") + "}"
+            end = src.find(end_tok, m.end())
+            end = len(src) if end < 0 else end + len(end_tok)
+            blank(m.start(), end)
+            pos = end
+            continue
+        if kind == "verb":
+            end = src.find(m.group("delim"), m.end())
+            nl = src.find("\n", m.end())
+            if end < 0 or 0 <= nl < end:
+                end = m.end() - 1
+            blank(m.start(), end + 1)
+            pos = end + 1
+            continue
+        pos = m.end()
+    if not active():
+        blank(hidden_from, len(src))
+    return "".join(out)
+
+
+_DISPLAY_ENVS = ("equation", "align", "gather", "multline", "eqnarray", "flalign", "alignat")
+_LATEX_TOKEN = re.compile(
+    r"(?P<pair>\\\\)|(?P<escaped>\\\$)|\\begin\{(?P<begin>(?:"
+    + "|".join(_DISPLAY_ENVS)
+    + r")\*?|displaymath|tabular)\}"
+    r"|\\end\{(?P<end>(?:" + "|".join(_DISPLAY_ENVS) + r")\*?|displaymath|tabular)\}"
+    r"|(?P<bopen>\\\[)|(?P<bclose>\\\])|(?P<popen>\\\()|(?P<pclose>\\\))|(?P<dd>\$\$)|(?P<d>\$)"
+)
+_TAG = re.compile(r"\\tag\*?\{([^{}]*)\}")
+_META = re.compile(r"\\(?:tag\*?\{[^{}]*\}|label\{[^{}]*\}|notag\b|nonumber\b)")
+
+
+def _latex_items(src: str, name: str) -> list[Item]:
+    clean = _mask(src)
+    col = _Collector(src, name)
     counter = 0
-    taken: list[tuple[int, int]] = []
-    for m in _ENV.finditer(clean):
-        env = m.group(1) or "displaymath"
-        body_group = 2 if m.group(1) else 3
-        body = m.group(body_group)
-        start = m.start(body_group)
-        taken.append((m.start(), m.end()))
+    pos = 0
+    while True:
+        m = _LATEX_TOKEN.search(clean, pos)
+        if m is None:
+            break
+        kind = m.lastgroup
+        if kind in ("pair", "escaped", "end", "bclose", "pclose"):
+            pos = m.end()
+            continue
+        if kind == "begin" and m.group("begin") == "tabular":
+            close = clean.find("\\end{tabular}", m.end())
+            if close < 0:
+                _unclosed(col, m.start(), "\\begin{tabular}")
+            body_start = _after_spec(clean, m.end())
+            cells, spans = _latex_rows(clean[body_start:close], body_start)
+            text = clean[body_start:close]
+            col.add("table", text.strip(), None, (body_start, close), text, cells, spans)
+            pos = close + len("\\end{tabular}")
+            continue
+        if kind == "begin":
+            env = m.group("begin")
+            close_tok = "\\end{" + env + "}"
+            close = clean.find(close_tok, m.end())
+            if close < 0:
+                _unclosed(col, m.start(), f"\\begin{{{env}}}")
+            start, end = m.end(), close
+            numbered_env = not env.endswith("*") and env != "displaymath"
+            pos = close + len(close_tok)
+        elif kind in ("bopen", "dd"):
+            close_tok = "\\]" if kind == "bopen" else "$$"
+            close = _find_unescaped(clean, close_tok, m.end())
+            if close < 0:
+                _unclosed(col, m.start(), "\\[" if kind == "bopen" else "$$")
+            start, end, numbered_env = m.end(), close, False
+            pos = close + len(close_tok)
+        else:  # inline: $...$ or \(...\)
+            close_tok = "$" if kind == "d" else "\\)"
+            close = _find_unescaped(clean, close_tok, m.end())
+            if close < 0 or close - m.end() > MAX_INLINE:
+                pos = m.end()
+                continue
+            text = src[m.start() : close + len(close_tok)]
+            formula = " " * len(m.group(0)) + clean[m.end() : close] + " " * len(close_tok)
+            if formula.strip():
+                col.add("inline", text, None, (m.start(), close + len(close_tok)), formula)
+            pos = close + len(close_tok)
+            continue
+        body = clean[start:end]
         tag = _TAG.search(body)
-        unnumbered = env.endswith("*") or env == "displaymath" or re.search(r"\\(notag|nonumber)\b", body)
+        unnumbered = not numbered_env or re.search(r"\\(notag|nonumber)\b", body)
         if tag:
             number: str | None = f"({tag.group(1).strip()})"
         elif unnumbered:
@@ -260,44 +552,83 @@ def _latex_items(src: str) -> list[Item]:
         else:
             counter += 1
             number = f"({counter})"
-        text = re.sub(r"\s*\\(tag\{[^{}]*\}|label\{[^{}]*\}|notag|nonumber)", "", body).strip()
-        kind = "display"
-        cells: tuple[tuple[str, ...], ...] = ()
-        spans: tuple[tuple[tuple[int, int], ...], ...] = ()
-        arr = re.fullmatch(r"\s*\\begin\{array\}\{[^{}]*\}(.*)\\end\{array\}\s*", text, flags=re.S)
+        formula = _META.sub(lambda x: " " * len(x.group(0)), body)
+        text = src[start:end]
+        arr = re.fullmatch(r"\s*\\begin\{array\}\{[^{}]*\}(.*)\\end\{array\}\s*", formula, flags=re.S)
         if arr and re.search(r"\\hline|\\\\", arr.group(1)):
-            kind = "table"
-            inner_start = start + body.find(arr.group(1))
-            cells, spans = _latex_rows(arr.group(1), inner_start, src)
-        items.append(Item(kind, text, number, (start, start + len(body)), _line_of(src, start), cells, spans))
-    for m in re.finditer(r"\\begin\{tabular\}\{[^{}]*\}(.*?)\\end\{tabular\}", clean, flags=re.S):
-        if any(a <= m.start() < b for a, b in taken):
+            inner = start + arr.start(1)
+            cells, spans = _latex_rows(arr.group(1), inner)
+            col.add("table", text.strip(), number, (start, end), formula, cells, spans)
+        else:
+            col.add("display", text, number, (start, end), formula)
+    return col.items
+
+
+def _unclosed(col: _Collector, at: int, what: str) -> None:
+    line, column = col.lines.at(at)
+    raise ManuscriptError(f"{col.name}:{line}:{column}: {what} is never closed")
+
+
+def _find_unescaped(s: str, tok: str, k: int) -> int:
+    while True:
+        j = s.find(tok, k)
+        if j < 0 or j == 0 or s[j - 1] != "\\" or (j > 1 and s[j - 2] == "\\"):
+            return j
+        k = j + 1
+
+
+def _after_spec(s: str, k: int) -> int:
+    """Past the column specification ``{lcr}`` of a tabular (nested braces allowed)."""
+    while k < len(s) and s[k].isspace():
+        k += 1
+    if k < len(s) and s[k] == "{":
+        depth = 0
+        for j in range(k, min(len(s), k + 2000)):
+            depth += {"{": 1, "}": -1}.get(s[j], 0)
+            if depth == 0:
+                return j + 1
+    return k
+
+
+def _split_top(s: str, sep: str) -> list[tuple[int, int]]:
+    """Spans of the pieces of s split at ``sep`` outside braces and environments."""
+    out, depth, env, start, k = [], 0, 0, 0, 0
+    n = len(s)
+    while k < n:
+        c = s[k]
+        if c == "\\" and s.startswith("\\begin", k):
+            env += 1
+        elif c == "\\" and s.startswith("\\end", k):
+            env -= 1
+        elif c == "{":
+            depth += 1
+        elif c == "}":
+            depth -= 1
+        elif depth == 0 and env == 0 and s.startswith(sep, k) and (k == 0 or s[k - 1] != "\\" or sep == "\\\\"):
+            out.append((start, k))
+            start = k + len(sep)
+            k = start
             continue
-        cells, spans = _latex_rows(m.group(1), m.start(1), src)
-        items.append(Item("table", m.group(1).strip(), None, m.span(1), _line_of(src, m.start()), cells, spans))
-        taken.append(m.span())
-    masked = list(clean)
-    for a, b in taken:
-        masked[a:b] = " " * (b - a)
-    text_only = "".join(masked)
-    for m in re.finditer(r"(?<![\\$])\$([^$]+?)\$", text_only):
-        items.append(Item("inline", src[m.start() : m.end()], None, m.span(), _line_of(src, m.start())))
-    items.sort(key=lambda it: it.span[0])
-    return items
+        if c == "\\" and k + 1 < n and not s[k + 1].isalpha():
+            k += 2  # \\, \&, \{ are one token
+            continue
+        k += 1
+    out.append((start, n))
+    return out
 
 
-def _latex_rows(body: str, offset: int, src: str) -> tuple[tuple[tuple[str, ...], ...], tuple]:
+def _latex_rows(body: str, offset: int) -> tuple[tuple[tuple[str, ...], ...], tuple]:
     rows, spans = [], []
-    for a, b in _split_top(body, r"\\"):
+    for a, b in _split_top(body, "\\\\"):
         row_text = body[a:b]
-        if not row_text.replace(r"\hline", "").strip():
+        if not row_text.replace("\\hline", "").strip():
             continue
         cells, cspans = [], []
         for ca, cb in _split_top(row_text, "&"):
             raw = row_text[ca:cb]
-            lead = len(raw) - len(raw.lstrip())
-            cell = raw.replace(r"\hline", "").strip()
-            s0 = offset + a + ca + lead + (raw.lstrip().find(cell) if cell else 0)
+            cell = raw.replace("\\hline", "").strip()
+            lead = raw.find(cell) if cell else 0
+            s0 = offset + a + ca + lead
             cells.append(cell)
             cspans.append((s0, s0 + len(cell)))
         rows.append(tuple(cells))
@@ -308,9 +639,8 @@ def _latex_rows(body: str, offset: int, src: str) -> tuple[tuple[tuple[str, ...]
 def _flat(s: str) -> str:
     s = re.sub(r"\s+", "", s)
     s = s.strip("$")
-    for prefix in (r"\begin{aligned}",):
-        if s.startswith(prefix):
-            s = s[len(prefix) :]
+    if s.startswith(r"\begin{aligned}"):
+        s = s[len(r"\begin{aligned}") :]
     return s
 
 
@@ -326,12 +656,23 @@ class Manuscript:
     name: str = "<text>"
     items: list[Item] = field(default_factory=list)
 
-    def numbered(self, number: str) -> Item | None:
-        """The first display or table printed with this number."""
+    def __post_init__(self) -> None:
+        self._alignment: Any = None  # derivations.paper.align.Alignment, made on first use
+        #: claims' keys found under another number than the transcription's: key -> (before, now)
+        self.relocated: dict[str, tuple[str, str]] = {}
+        self._by_number: dict[str, list[Item]] = {}
         for it in self.items:
-            if it.number == number:
-                return it
-        return None
+            if it.number is not None:
+                self._by_number.setdefault(it.number, []).append(it)
+
+    def numbered(self, number: str) -> Item | None:
+        """The display or table printed with this number (None if absent; UnreadError if printed twice)."""
+        found = self._by_number.get(number, [])
+        if len(found) > 1:
+            lines = " and ".join(f"line {it.line}" for it in found[:2])
+            more = f" (and {len(found) - 2} more)" if len(found) > 2 else ""
+            raise UnreadError(f"{number} is printed twice: {lines}{more} (a number must name one display)")
+        return found[0] if found else None
 
     def display(self, number: str) -> Item:
         """The display or table numbered ``number``, e.g. ``"(23)"``; :class:`UnreadError` if absent."""
@@ -343,32 +684,61 @@ class Manuscript:
     def _index_after(self, number: str | None) -> int:
         if number is None:
             return 0
-        for k, it in enumerate(self.items):
-            if it.number == number:
-                return k + 1
-        raise UnreadError(f"{number} not found in the manuscript (it locates the forms that follow it)")
+        it = self.display(number)
+        return self.items.index(it) + 1
 
     def resolve(self, key: str) -> Item:
         """The item a claim's printed key names: ``"(N)"`` by number, a name by its :data:`LOCATORS` entry.
 
-        For a table row (Table I, Table II) the returned item is the row's first cell.
+        In the shipped transcription the key is looked up directly; in any other manuscript the item is the
+        one that states what the transcription's item states (:mod:`derivations.paper.align`), the number only a
+        hint: a revision that renumbers its displays keeps every claim on its display, and
+        :attr:`relocated` records ``key -> (printed before, printed now)``.  A number printed on two items is
+        refused.  For a table row (Table I, Table II) the item is the row, its text the row's first cell.
         """
+        ref = shipped()
+        if self is ref or self.source == ref.source:
+            return self._resolve_here(key)
+        reference = ref._resolve_here(key)
+        from .align import alignment
+
+        if self._alignment is None:
+            self._alignment = alignment(ref, self)
+        found = self._alignment.match(reference)
+        what = {"row": "table row", "inline": "inline formula"}.get(reference.kind, reference.kind)
+        if found is None:
+            raise UnreadError(
+                f"{key} not found in the manuscript: no {what} states what the transcription's {key} states"
+            )
+        if found.number is not None:
+            self.numbered(found.number)  # refuses a number printed twice
+        if reference.number is not None and found.number != reference.number:
+            self.relocated[key] = (reference.number, found.number or "unnumbered")
+        return found
+
+    def _resolve_here(self, key: str) -> Item:
+        """The item of this manuscript a key names by its number or locator (no alignment)."""
         if re.fullmatch(r"\(\d+\)", key):
             return self.display(key)
         loc = LOCATORS.get(key)
         if loc is None:
             raise KeyError(f"no locator for printed key {key!r}; known: {', '.join(LOCATORS)}")
-        start = self._index_after(loc.after)
+        try:
+            start = self._index_after(loc.after)
+        except UnreadError as exc:
+            raise UnreadError(f"{key}: {exc} (it locates the forms that follow it)") from None
         pattern = re.compile(loc.anchor)
         seen = 0
         for it in self.items[start:]:
             if loc.kind == "row":
                 if it.kind != "table":
                     continue
-                for row, spans in zip(it.cells, it.cell_spans):
-                    if row and pattern.match(_flat(row[0])):
+                from .align import rows
+
+                for row in rows(it):
+                    if pattern.match(_flat(row.text)):
                         if seen == loc.nth:
-                            return Item("inline", row[0], None, spans[0], _line_of(self.source, spans[0][0]))
+                            return row
                         seen += 1
                 continue
             if it.kind != loc.kind:
@@ -381,23 +751,46 @@ class Manuscript:
         where = f"after {loc.after}" if loc.after else "anywhere"
         raise UnreadError(f"{key} not found in the manuscript (no {loc.kind} {where} starting like {loc.anchor!r})")
 
+    def line_col(self, offset: int) -> tuple[int, int]:
+        """The 1-based (line, column) of an offset of the source."""
+        lines = self.__dict__.get("_line_index")
+        if lines is None:
+            lines = self.__dict__["_line_index"] = _Lines(self.source)
+        return lines.at(offset)
+
 
 def _looks_like_latex(text: str) -> bool:
-    return bool(re.search(r"\\begin\{(document|equation|align|gather)\*?\}|\\tag\{|\\documentclass", text))
+    return bool(re.search(r"\\begin\{(document|equation|align|gather)\*?\}|\\tag\{|\\documentclass", text[:2_000_000]))
 
 
-def read_manuscript(source: str | Path, *, format: str | None = None) -> Manuscript:
-    """Read a manuscript from a path or from its text (Markdown as extracted, or LaTeX).
+def parse_manuscript(text: str, *, format: str | None = None, name: str = "<text>") -> Manuscript:
+    """Read a manuscript from its text (Markdown as extracted, or LaTeX; by default LaTeX when the text has
+    ``equation``/``align`` environments, ``\\tag`` or ``\\documentclass``).
 
-    ``format`` forces ``"markdown"`` or ``"latex"``; by default a path ending in ``.tex``, or text
-    with ``equation``/``align`` environments or ``\\tag``, is LaTeX.
+    >>> m = parse_manuscript(r"\\begin{equation} x = y \\tag{7} \\end{equation} and $a = b$ % $c = d$")
+    >>> [(it.kind, it.number, it.text) for it in m.items]
+    [('display', '(7)', ' x = y \\\\tag{7} '), ('inline', None, '$a = b$')]
+    """
+    if not isinstance(text, str):
+        raise TypeError(f"parse_manuscript takes the manuscript's text, got {type(text).__name__}")
+    if len(text) > MAX_BYTES:
+        raise ManuscriptError(f"{name}: {len(text):,} characters: too large to read (at most {MAX_BYTES:,})")
+    fmt = format or ("latex" if _looks_like_latex(text) else "markdown")
+    if fmt not in ("markdown", "latex"):
+        raise ValueError(f"format must be 'markdown' or 'latex', got {fmt!r}")
+    items = _latex_items(text, name) if fmt == "latex" else _markdown_items(text, name)
+    return Manuscript(text, fmt, name, items)
+
+
+def read_manuscript(source: str | os.PathLike[str], *, format: str | None = None) -> Manuscript:
+    """Read a manuscript from a path (a ``str`` naming a file that ends in .md, .txt, .tex or .markdown, or a
+    ``Path``) or from its text (any other ``str``); see :func:`parse_manuscript`.
 
     >>> m = read_manuscript(r"\\begin{equation} x = y \\tag{7} \\end{equation} and $a = b$")
-    >>> [(it.kind, it.number, it.text) for it in m.items]
-    [('display', '(7)', 'x = y'), ('inline', None, '$a = b$')]
+    >>> [(it.kind, it.number) for it in m.items]
+    [('display', '(7)'), ('inline', None)]
     """
-    name = "<text>"
-    if isinstance(source, Path) or (
+    if isinstance(source, os.PathLike) or (
         isinstance(source, str)
         and "\n" not in source
         and len(source) < 4096
@@ -406,22 +799,20 @@ def read_manuscript(source: str | Path, *, format: str | None = None) -> Manuscr
         path = Path(source)
         if not path.is_file():
             raise FileNotFoundError(f"manuscript not found: {path}")
+        size = path.stat().st_size
+        if size > MAX_BYTES:
+            raise ManuscriptError(f"{path}: {size:,} bytes: too large to read (at most {MAX_BYTES:,})")
+        raw = path.read_bytes()
         try:
-            text = path.read_text(encoding="utf-8")
+            text = raw.decode("utf-8")
         except UnicodeDecodeError as exc:
-            raise ValueError(f"manuscript {path} is not UTF-8 text: {exc}") from None
-        name = str(path)
+            raise ManuscriptError(f"manuscript {path} is not UTF-8 text: {exc}") from None
         if format is None and path.suffix == ".tex":
             format = "latex"
-    elif isinstance(source, str):
-        text = source
-    else:
-        raise TypeError(f"read_manuscript needs a path or the manuscript's text, got {type(source).__name__}")
-    fmt = format or ("latex" if _looks_like_latex(text) else "markdown")
-    if fmt not in ("markdown", "latex"):
-        raise ValueError(f"format must be 'markdown' or 'latex', got {fmt!r}")
-    items = _latex_items(text) if fmt == "latex" else _markdown_items(text)
-    return Manuscript(text, fmt, name, items)
+        return parse_manuscript(text, format=format, name=str(path))
+    if isinstance(source, str):
+        return parse_manuscript(source, format=format)
+    raise TypeError(f"read_manuscript needs a path or the manuscript's text, got {type(source).__name__}")
 
 
 _SHIPPED: Manuscript | None = None
@@ -438,10 +829,10 @@ def shipped() -> Manuscript:
 def to_latex(m: Manuscript) -> str:
     r"""A LaTeX source with the items of a Markdown manuscript: numbered displays as ``equation`` with
     ``\tag``, unnumbered ones as ``equation*``, tables as ``tabular`` (numbered ones inside an
-    ``equation`` as an ``array``), inline formulas in paragraphs; headings as ``\section*``.
+    ``equation`` as an ``array``), inline formulas in paragraphs.
 
     >>> src = to_latex(read_manuscript("$$x = 1 \\quad (3)$$"))
-    >>> read_manuscript(src).display("(3)").text
+    >>> read_manuscript(src).display("(3)").formula.strip()
     'x = 1'
     """
     out = [

@@ -56,6 +56,7 @@ from derivations.core.dual import eps, split_dual  # noqa: F401 - eps is used by
 from .certificate import Certificate, UncertifiableError, certify
 
 __all__ = [
+    "ShapeError",
     "Proof",
     "prove_equal",
     "METHODS",
@@ -101,16 +102,20 @@ def _entries(x: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
             if isinstance(v, (sp.MatrixBase, tuple, list)):
                 out.extend(((k, *(w or ())), e) for w, e in _entries(v))  # type: ignore[misc]
             else:
-                out.append(((k,), sp.sympify(v)))  # type: ignore[arg-type]
+                out.append(((k,), sp.sympify(v, strict=True)))  # type: ignore[arg-type]
         return out
-    return [(None, sp.sympify(x))]
+    return [(None, sp.sympify(x, strict=True))]
+
+
+class ShapeError(ValueError):
+    """The two sides of a comparison have different shapes (a 3 x 3 matrix against a 4 x 4 one, ...)."""
 
 
 def residual_entries(lhs: object, rhs: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
-    """Entry-wise lhs - rhs; ValueError when the shapes differ."""
+    """Entry-wise lhs - rhs; :class:`ShapeError` when the shapes differ."""
     a, b = _entries(lhs), _entries(rhs)
     if len(a) != len(b) or [w for w, _ in a] != [w for w, _ in b]:
-        raise ValueError(f"cannot compare objects of different shapes: {_shape(lhs)} vs {_shape(rhs)}")
+        raise ShapeError(f"cannot compare objects of different shapes: {_shape(lhs)} vs {_shape(rhs)}")
     return [(pa, ea - eb) for (pa, ea), (_, eb) in zip(a, b)]
 
 
@@ -276,7 +281,7 @@ def prove_equal(
     if method not in METHOD_TABLE:
         raise ValueError(f"unknown proof method {method!r}; expected one of {', '.join(METHODS)}")
     m = METHOD_TABLE[method]
-    params = Parameters(tuple(sp.sympify(c) for c in constraints), angles, small, decimals)
+    params = Parameters(tuple(sp.sympify(c, strict=True) for c in constraints), angles, small, decimals)
     m.check_parameters(params)
     if m.prove is not None:  # a method that compares whole entries ("decimal"), not residuals
         return m.prove(lhs, rhs, params)

@@ -145,7 +145,7 @@ class _Atoms:
         return self.table[atom]
 
     def abstract(self, e: object) -> sp.Expr:
-        e = sp.sympify(e)
+        e = sp.sympify(e, strict=True)
         if isinstance(e, sp.MatrixBase) or not isinstance(e, sp.Expr):
             raise UncertifiableError(f"entry {e} is not a scalar expression")
         mapping: dict[sp.Expr, sp.Expr] = {}
@@ -258,7 +258,7 @@ def certify(
     facts: list[Fact] = []
     # hypotheses of the claim: constraints g = 0 are stated as (g + c) = c, c the constant term
     for g in constraints:
-        g = sp.expand(sp.sympify(g))
+        g = sp.expand(sp.sympify(g, strict=True))
         const = g.as_coeff_Add()[0]
         facts.append(Fact(atoms.abstract(g - const), -const, "hypothesis", "a hypothesis of the claim"))
     substitutions: list[Fact] = []

@@ -91,13 +91,13 @@ def rational_point(symbols: Sequence[sp.Symbol], constraints: Sequence[sp.Expr] 
         value = -g.xreplace(point)
         point[v] = sp.sqrt(sp.nsimplify(value)) if value.is_number else sp.sqrt(value)
     for c in constraints:
-        if sp.cancel(sp.sympify(c).xreplace(point)) != 0:
+        if sp.cancel(sp.sympify(c, strict=True).xreplace(point)) != 0:
             raise ValueError(f"the point {point} does not satisfy {c} = 0")
     return point
 
 
 def _prepare(e: Any, options: dict[str, Any]) -> sp.Expr:
-    e = sp.sympify(e)
+    e = sp.sympify(e, strict=True)
     for phi, t in (options.get("angles") or {}).items():
         e = e.subs({sp.cos(phi): (1 - t**2) / (1 + t**2), sp.sin(phi): 2 * t / (1 + t**2)})
     return e
@@ -110,7 +110,7 @@ def _trig_atoms(e: sp.Expr) -> dict[sp.Expr, sp.Symbol]:
 
 
 def _value(e: sp.Expr, point: dict) -> sp.Expr:
-    return sp.radsimp(sp.cancel(sp.sympify(e).xreplace(point)))
+    return sp.radsimp(sp.cancel(sp.sympify(e, strict=True).xreplace(point)))
 
 
 def _differs(a: sp.Expr, b: sp.Expr) -> tuple[bool | None, str]:
@@ -134,6 +134,12 @@ def _shown(values: list[tuple[sp.Expr, sp.Expr]], small: sp.Symbol | None) -> st
     return f"{sp.expand(duals[0] + small * duals[1])} (to first order in {small})"
 
 
+def _value_of(values: list[tuple[sp.Expr, sp.Expr]], small: sp.Symbol | None) -> sp.Expr:
+    """The value :func:`_shown` writes, as a sympy object."""
+    duals = [a + eps * b for a, b in values]
+    return duals[0] if len(duals) == 1 else sp.expand(duals[0] + small * duals[1])
+
+
 def find_counterexample(cmp: Any, tries: int = 4) -> dict[str, Any] | None:
     """An exact point where the printed and derived sides of a failed comparison differ, or None.
 
@@ -142,7 +148,7 @@ def find_counterexample(cmp: Any, tries: int = 4) -> dict[str, Any] | None:
     taken at a rational half-angle tangent; the dual unit is kept: values are a + eps b).
     """
     options = dict(cmp.options)
-    constraints = [sp.sympify(c) for c in options.get("constraints", ())]
+    constraints = [sp.sympify(c, strict=True) for c in options.get("constraints", ())]
     printed_entries, derived_entries = _entries(cmp.printed), _entries(cmp.derived)
     order = [k for k, (w, _) in enumerate(printed_entries) if w == cmp.where] or list(range(len(printed_entries)))
     order += [k for k in range(len(printed_entries)) if k not in order]
@@ -182,6 +188,8 @@ def find_counterexample(cmp: Any, tries: int = 4) -> dict[str, Any] | None:
                             if u in point:
                                 shown[str(a)] = f"2*atan({point[u]})"
                                 shown.pop(str(u), None)
+                        objects = {s: v for s, v in point.items() if s not in trig.values()}
+                        objects.update({a: 2 * sp.atan(point[u]) for a, u in trig.items() if u in point})
                         return {
                             "where": list(where) if where is not None else None,
                             "point": shown,
@@ -189,5 +197,13 @@ def find_counterexample(cmp: Any, tries: int = 4) -> dict[str, Any] | None:
                             "derived": _shown(dv, small),
                             "constraints": [f"{c} = 0" for c in constraints],
                             "decided": how,
+                            # the same, as sympy objects, for typesetting (not written to report.json)
+                            "values": {
+                                "point": dict(sorted(objects.items(), key=lambda kv: str(kv[0]))),
+                                "printed": _value_of(pv, small),
+                                "derived": _value_of(dv, small),
+                                "order": f"to first order in {small}" if len(pv) > 1 else "",
+                                "constraints": list(constraints),
+                            },
                         }
     return None

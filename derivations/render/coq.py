@@ -87,7 +87,7 @@ def coq_term(e: sp.Expr, names: dict[sp.Symbol, str], memo: dict[sp.Expr, str] |
     >>> coq_term(x**2 / 3 - 1, {x: "x"})
     '(((x ^ 2) / 3) - 1)'
     """
-    e = sp.sympify(e)
+    e = sp.sympify(e, strict=True)
     if memo is None:
         memo = {}
     hit = memo.get(e)

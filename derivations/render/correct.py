@@ -52,7 +52,7 @@ def _cells(body: str) -> list[list[tuple[int, int]]]:
 
 
 def _tex(e: Any) -> str:
-    return sp.latex(sp.sympify(e), mul_symbol=None)
+    return sp.latex(sp.sympify(e, strict=True), mul_symbol=None)
 
 
 def fix_matrix(text: str, fix: Fix) -> str:
@@ -87,9 +87,10 @@ def fix_matrix(text: str, fix: Fix) -> str:
 def _apply(text: str, fix: Fix) -> str:
     if fix.matrix is not None:
         return fix_matrix(text, fix)
-    if fix.old not in text:
-        raise ValueError(f"the display does not contain {fix.old!r}")
-    return text.replace(fix.old, fix.new, 1)
+    if fix.span is None or not (0 <= fix.span[0] <= fix.span[1] <= len(text)):
+        raise ValueError(f"the correction names no part of the display (span {fix.span})")
+    a, b = fix.span
+    return text[:a] + fix.new + text[b:]
 
 
 def corrected_manuscript(manuscript: Manuscript, records: Sequence[Record]) -> tuple[str, list[str]]:

@@ -108,7 +108,7 @@ def derived_latex(obj: Any) -> str:
     if isinstance(obj, str):
         return obj
     if isinstance(obj, (bool, int, float)):
-        return _tex(sp.sympify(obj))
+        return _tex(sp.sympify(obj, strict=True))
     if isinstance(obj, sp.Basic):
         return _tex(obj)
     if isinstance(obj, sp.MatrixBase):
@@ -168,7 +168,7 @@ def quaternion_latex(q: Sequence[Any] | sp.MatrixBase, letter: str = "A") -> str
         raise ValueError(f"letter must be 'A' (left-isoclinic) or 'B' (right-isoclinic), got {letter!r}")
     if isinstance(q, sp.MatrixBase):
         q = left_coefficients(q) if letter == "A" else right_coefficients(q)
-    cs = [sp.sympify(c) for c in q]
+    cs = [sp.sympify(c, strict=True) for c in q]
     nonzero = [c for c in cs if c != 0]
     lead = nonzero[0] if nonzero else sp.Integer(1)
     factor = sp.Integer(1)
@@ -603,7 +603,7 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         return out
     if isinstance(obj, (list, tuple)):
         items = [
-            _mark(_tex(sp.sympify(x)), isinstance(marks, list) and k < len(marks) and bool(marks[k]))
+            _mark(_tex(sp.sympify(x, strict=True)), isinstance(marks, list) and k < len(marks) and bool(marks[k]))
             for k, x in enumerate(obj)
         ]
         whole = r"\left(" + ", ".join(items) + r"\right)"
@@ -612,7 +612,7 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         out = []
         for k, x in enumerate(obj):
             on = isinstance(marks, list) and k < len(marks) and bool(marks[k])
-            ls = _lines(_pieces(sp.sympify(x), width - 12), width - 12)
+            ls = _lines(_pieces(sp.sympify(x, strict=True), width - 12), width - 12)
             out.append((_mark(f"[{k + 1}]", on), ls))
         return out
     if isinstance(obj, sp.MatrixBase):
@@ -685,7 +685,7 @@ def display(obj: Any, marks: Any = None) -> str:
 def _same(a: Any, b: Any) -> bool:
     """Exact equality of two scalars: the expanded, cancelled difference is zero."""
     try:
-        d = sp.sympify(a) - sp.sympify(b)
+        d = sp.sympify(a, strict=True) - sp.sympify(b, strict=True)
     except (sp.SympifyError, TypeError):
         return a == b
     return sp.expand(d) == 0 or sp.cancel(sp.expand(d)) == 0
@@ -987,13 +987,7 @@ def _value_tex(value: Any) -> str:
     """A value of a counterexample (sympy's string form, or a few words) as LaTeX."""
     if not isinstance(value, str):
         return f"${derived_latex(value)}$"
-    m = re.fullmatch(r"(.*?)\s*(\([a-z][^()]*\))", value)  # "3*x/4 (to first order in x)"
-    if m and m.group(1):
-        return _value_tex(m.group(1)) + " " + text_tex(m.group(2))
-    try:
-        return f"${_tex(sp.sympify(value))}$"
-    except (sp.SympifyError, SyntaxError, TypeError, ValueError):
-        return text_tex(value)
+    return escape(value)  # text is typeset as text, never read back as an expression
 
 
 def _counterexample(rec: Any) -> str:
@@ -1012,17 +1006,22 @@ def _counterexample(rec: Any) -> str:
             if len(w) == 2
             else f"component {w[0]}"
         )
-    point = ce.get("point") or {}
+    values = ce.get("values") or {}
+    point = values.get("point") or {}
     if point:
-        at.append("with " + ", ".join(text_tex(f"{k} = {v}") for k, v in point.items()))
-    constraints = ce.get("constraints") or []
+        at.append("with " + ", ".join(f"${_tex(k)} = {_tex(v)}$" for k, v in point.items()))
+    elif ce.get("point"):
+        at.append("with " + ", ".join(escape(f"{k} = {v}") for k, v in ce["point"].items()))
+    constraints = values.get("constraints") or []
     if constraints:
-        at.append("(satisfying " + ", ".join(text_tex(str(c)) for c in constraints) + ")")
+        at.append("(satisfying " + ", ".join(f"${_tex(c)} = 0$" for c in constraints) + ")")
     parts = [(("at " if where else "") + " ".join(at) + ":") if at else ""]
-    if "printed" in ce:
-        parts.append(f"printed {_value_tex(ce['printed'])}")
-    if "derived" in ce:
-        parts.append(f"derived {_value_tex(ce['derived'])}")
+    order = f" ({escape(values['order'])})" if values.get("order") else ""
+    for side in ("printed", "derived"):
+        if side in values:
+            parts.append(f"{side} ${_tex(values[side])}${order}")
+        elif side in ce:
+            parts.append(f"{side} {_value_tex(ce[side])}")
     text = parts[0] + " " + ", ".join(parts[1:]) if parts[0] else ", ".join(parts[1:])
     decided = f" (decided {escape(str(ce['decided']))})" if ce.get("decided") else ""
     return f"\\par\\emph{{Counterexample}} {text}{decided}.\n\n"
@@ -1040,6 +1039,11 @@ def _claim_block(rec: Any) -> str:
         f"\\emph{{({escape(rec.method)})}}\n"
         + (f"\\\\ {{\\small {text_tex(rec.note)}}}\n" if rec.note else "")
         + (f"\\\\ {{\\small \\emph{{Correction:}} {text_tex(rec.correction)}}}\n" if rec.correction else "")
+        + (
+            f"\\\\ {{\\small \\emph{{Finding:}} {escape(rec.residual)}}}\n"
+            if rec.residual and rec.status in ("unread", "failed")
+            else ""
+        )
         + "\\par\\nopagebreak"
         + (_side_by_side(rec, marks) or _printed_block(rec, marks) + "\\emph{Derived:}\n" + derived)
         + _counterexample(rec)

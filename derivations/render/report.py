@@ -39,6 +39,8 @@ REPORT_FIELDS = (
     "printed_srepr",
     "derived_srepr",
     "no_printed_form",
+    "located",
+    "relocated",
 )
 
 
@@ -56,11 +58,15 @@ def record_json(rec: Record) -> dict[str, Any]:
         "derived_latex": record_latex(rec),
         "note": rec.note,
         "correction": rec.correction,
-        "counterexample": rec.counterexample,
+        "counterexample": {k: v for k, v in rec.counterexample.items() if k != "values"}
+        if rec.counterexample
+        else rec.counterexample,
         "certificate": rec.certificate,
         "printed_srepr": _srepr(rec.printed),
         "derived_srepr": _srepr(rec.derived),
         "no_printed_form": (rec.no_print or "no reason given") if rec.printed_latex is None else None,
+        "located": list(rec.located),
+        "relocated": list(rec.relocated),
     }
 
 

@@ -22,7 +22,6 @@ from derivations.claims import registry, run_claim, verify
 from derivations.core._deprecated import deprecated_names
 from derivations.core.algebra import basis_by_name
 from derivations.core.units import unit
-from derivations.paper.formulas import pieces
 
 from .latex import derived_latex, quaternion_latex, record_latex, text_segments
 from .latex import unit_latex as unit_of
@@ -88,10 +87,25 @@ def paper_tex(s):
     if r"\\" in re.sub(r"\\begin\{(\w+)\}.*?\\end\{\1\}", "", s, flags=re.S):  # a line break outside any environment
         s = r"\begin{gathered}" + s + r"\end{gathered}"
     if len(s) > 400 and "aligned" not in s and "gathered" not in s:
-        parts = pieces(s)
+        parts = _equals_parts(s)
         if len(parts) > 2:
             return r"\begin{aligned} " + parts[0] + " &= " + r" \\ &= ".join(parts[1:]) + r" \end{aligned}"
     return s
+
+
+def _equals_parts(s: str) -> list[str]:
+    """The members of a printed chain a = b = c (split at '=' outside braces and environments)."""
+    parts, depth, start = [], 0, 0
+    for k, ch in enumerate(s):
+        if ch == "{":
+            depth += 1
+        elif ch == "}":
+            depth -= 1
+        elif ch == "=" and depth == 0 and "\\begin" not in s[start:k].replace("\\end", ""):
+            parts.append(s[start:k].strip())
+            start = k + 1
+    parts.append(s[start:].strip())
+    return [x for x in parts if x]
 
 
 def esc(text):
@@ -147,7 +161,7 @@ def show_record(rec, derived=True):
         display(Markdown("*As derived by the toolkit:*"))
         display(Math(derived))
     if rec.status == "erratum":
-        details = rec.note.replace(f" [{rec.residual}]", "").replace(f"[{rec.residual}]", "").strip()
+        details = rec.note.strip()
         display(
             Markdown(
                 f"> **Erratum.** {md_text(rec.correction)}"

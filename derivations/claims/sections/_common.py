@@ -9,6 +9,7 @@ from sympy import ImmutableMatrix
 
 from derivations.claims import Comparison, Outcome, all_of, compare, up_to_sign
 from derivations.core.algebra import L_SYMS, R_SYMS
+from derivations.core.terms import Env, Term
 from derivations.paper.forms import PrintedForms
 from derivations.paper.formulas import evaluate_units
 from derivations.proof import Proof, prove_equal
@@ -30,6 +31,7 @@ __all__ = [
     "syms",
     "mat",
     "units",
+    "unit_table",
 ]
 
 unit_norm_l = sum(x**2 for x in L_SYMS) - 1  # (4)
@@ -53,3 +55,8 @@ def units(value: Any) -> Any:
 
 def mat(m: Any) -> ImmutableMatrix:
     return ImmutableMatrix(m)
+
+
+def unit_table(p: PrintedForms, table: dict[tuple[str, str], Term]) -> dict[tuple[str, str], Any]:
+    """A product table as read, its entries as unit expressions (units as symbols), for display."""
+    return {(a.replace("_", ""), b.replace("_", "")): p[0].value(v, Env(units=False)) for (a, b), v in table.items()}

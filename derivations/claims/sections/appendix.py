@@ -2,16 +2,15 @@
 
 from __future__ import annotations
 
-import re
-
 import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Comparison, Fix, claim
 from derivations.core.algebra import left_isoclinic, right_isoclinic
 from derivations.core.cayley import S_SYMS, _bilinear_inverse, cayley_factor, cayley_w, cayley_w_matrix
+from derivations.core.terms import Env, Term
 from derivations.paper import UnreadError
-from derivations.paper.formulas import pmatrices
+from derivations.paper.tex import latex
 
 from ._common import L_SYMS, R_SYMS, Outcome, PrintedForms, compare, prove_equal, unit_norm_r, up_to_sign
 
@@ -59,9 +58,9 @@ _R_POINT = tuple(sp.Rational(x, 13) for x in (2, 4, 7, 10))
 )
 def _eq61(p: PrintedForms) -> Outcome:
     ms = p.members()
-    if len(ms) != 2 or not pmatrices(ms[0]):
+    if len(ms) != 2 or ms[0].op != "matrix":
         raise UnreadError("(61): expected (l_i r_j) = (1/4)(matrix of the s_ij)")
-    lhs = ImmutableMatrix(p.parse(pmatrices(ms[0])[0]))
+    lhs = ImmutableMatrix(p.value(ms[0]))
     w = cayley_w_matrix()
     printed = [sp.expand(4 * e) for e in p.read(1)]  # 4 x the 16 printed entries, comparable with w = 4 l r^T
     if len(printed) != 16:
@@ -92,13 +91,20 @@ def _eq61(p: PrintedForms) -> Outcome:
         e = unmatched_printed[0] if unmatched_printed else unmatched_derived[0]
         neg = [x for x in derived if sp.expand(e + x) == 0]
         i, j = places[str(neg[0])] if neg else places[str(unmatched_derived[0])]
+        printed_value = sp.expand(e / 4)
         cmp.counterexample = {
             "where": [i, j],
             "point": {"l": str(_L_POINT), "r": str(_R_POINT), "S": "R^L(l) R^R(r)"},
-            "printed": f"{sp.expand(e / 4)} = {sp.expand(e / 4).xreplace(at)}",
+            "printed": f"{printed_value} = {printed_value.xreplace(at)}",
             "derived": f"l_{i} r_{j} = {_L_POINT[i] * _R_POINT[j]}",
             "constraints": ["|l| = 1", "|r| = 1"],
             "decided": "exactly",
+            "values": {
+                "point": {sp.Symbol("l"): sp.Tuple(*_L_POINT), sp.Symbol("r"): sp.Tuple(*_R_POINT)},
+                "printed": sp.Eq(printed_value, printed_value.xreplace(at), evaluate=False),
+                "derived": sp.Eq(L_SYMS[i] * R_SYMS[j], _L_POINT[i] * _R_POINT[j], evaluate=False),
+                "constraints": [sum(x**2 for x in L_SYMS) - 1, sum(x**2 for x in R_SYMS) - 1],
+            },
         }
     return Outcome(
         w,
@@ -142,68 +148,13 @@ def _corrected_61(printed: list[sp.Expr], derived: list[sp.Expr]) -> list[sp.Exp
     return out
 
 
-def _instantiate(latex: str, values: dict[str, int]) -> str:
-    r"""A printed formula with the indices i, j, k given values: subscripts such as ``{i-1}``, ``{i,j}`` are
-    evaluated (``l_{i-1}`` at i = 2 reads ``l_{1}``), and ``\sum_{j=1}^4 body`` is written out term by term
-    (the body extends to the end of the enclosing group).
-
-    >>> _instantiate(r"l_{i-1} = w_{i,j}", {"i": 2, "j": 3})
-    'l_1 = w_{2,3}'
-    """
-
-    def ev(expr: str, vals: dict[str, int]) -> str:
-        parts = []
-        for piece in expr.split(","):
-            tokens = re.findall(r"[+-]?\s*(?:\d+|[a-z])", piece.replace(" ", ""))
-            if "".join(tokens).replace(" ", "") != piece.replace(" ", "") or not tokens:
-                return expr
-            total = 0
-            for tok in tokens:
-                sign = -1 if tok.startswith("-") else 1
-                body = tok.lstrip("+-")
-                if body.isdigit():
-                    total += sign * int(body)
-                elif body in vals:
-                    total += sign * vals[body]
-                else:
-                    return expr
-            parts.append(str(total))
-        return ",".join(parts)
-
-    def sub(inner: str, vals: dict[str, int]) -> str:
-        value = ev(inner, vals)
-        return "_" + value if len(value) == 1 else "_{" + value + "}"
-
-    def subst(text: str, vals: dict[str, int]) -> str:
-        text = re.sub(r"_\{([^{}]*)\}", lambda m: sub(m.group(1), vals), text)
-        return re.sub(r"_([a-z])(?![a-zA-Z{])", lambda m: sub(m.group(1), vals), text)
-
-    m = re.search(r"\\sum_\{([a-z])=(\d+)\}\^\{?(\d+)\}?", latex)
-    if m:
-        var, lo, hi = m.group(1), int(m.group(2)), int(m.group(3))
-        depth, end = 0, len(latex)
-        for k in range(m.end(), len(latex)):
-            if latex[k] == "{":
-                depth += 1
-            elif latex[k] == "}":
-                if depth == 0:
-                    end = k
-                    break
-                depth -= 1
-        raw = latex[m.end() : end]
-        body = raw.rstrip(" ,.")
-        tail = raw[len(body) :]
-        terms = " + ".join(subst(body, {**values, var: v}) for v in range(lo, hi + 1))
-        latex = latex[: m.start()] + "(" + terms + ")" + tail + latex[end:]
-    return subst(latex, values)
+W_NAMES = {f"w_{i + 1},{j + 1}": W_OF_LR[i, j] for i in range(4) for j in range(4)}
 
 
-W_NAMES = {f"w_{{{i + 1},{j + 1}}}": W_OF_LR[i, j] for i in range(4) for j in range(4)}
-
-
-def _read_instance(p: PrintedForms, index: int, values: dict[str, int]) -> sp.Expr:
-    """Member ``index`` of the printed formula at the indices ``values``, w_{i,j} read as the derived (61)."""
-    return _read_instance_text(_instantiate(p[0].member_text(index), values), p)
+def _read_instance(p: PrintedForms, index: int, values: dict[str, int], **options: object) -> sp.Expr:
+    """Member ``index`` of the printed formula at the indices ``values`` (i, j, k), w_{i,j} read as the
+    derived (61) and a sum written out term by term."""
+    return p.read(index, Env(scalars=W_NAMES, indices=values, **options))  # type: ignore[arg-type]
 
 
 @claim(
@@ -233,12 +184,12 @@ def _eq63(p: PrintedForms) -> Outcome:
     lhs = [L_SYMS[i] ** 2 for i in range(4)]
     rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
     ms = p.members()
-    if len(ms) != 2 or not ms[1].lstrip().startswith(r"\pm"):
+    if len(ms) != 2 or ms[1].op != "pm":
         raise UnreadError(r"(63): expected l_{i-1} = \pm (a square root)")
     squares = []
     for i in range(4):
         a = _read_instance(p, 0, {"i": i + 1})
-        b = sp.sympify(_read_instance_text(_instantiate(ms[1].lstrip()[len(r"\pm") :], {"i": i + 1}), p))
+        b = _read_instance(p, 1, {"i": i + 1}, pm=1)
         squares.append([a**2, sp.expand(b**2)])
     return Outcome(
         [sp.sqrt(x) for x in rhs],
@@ -248,15 +199,6 @@ def _eq63(p: PrintedForms) -> Outcome:
         note="the printed +- read as 'up to sign': both sides squared, at each row i = 1..4, modulo "
         "r0^2 + r1^2 + r2^2 + r3^2 = 1; shown: the positive roots sqrt(sum_j w_ij^2 / 16), i = 1..4",
     )
-
-
-def _read_instance_text(text: str, p: PrintedForms) -> sp.Expr:
-    from derivations.paper.formulas import read_with
-
-    try:
-        return read_with(text, W_NAMES)
-    except (ValueError, TypeError, IndexError) as exc:
-        raise UnreadError(f"{p[0].key}: cannot read {text!r}: {exc}") from None
 
 
 def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
@@ -275,14 +217,16 @@ def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
         if solve_r
         else [W_OF_LR[k, 0] / (4 * R_SYMS[0]) for k in range(4)]
     )
-    old = p.members()[1].rstrip(". ")
-    denominator = r"l_{i-1}" if solve_r else r"r_{j-1}"
-    new = old.replace("}{" + denominator + "}", "}{4 " + denominator + "}")
+    rhs = p.member(1)
+    fixes = []
+    if rhs.op == "div":  # the corrected formula: the printed w / l (or w / r) with the factor 4 of (62)
+        corrected = Term("div", (rhs.args[0], Term("mul", (Term.num(4), rhs.args[1]))), rhs.value)
+        fixes = [Fix(span=p[0].span_of(rhs), new=latex(corrected))]
     return Outcome(
         derived,
         checks=[prove_equal(derived, list(R_SYMS) if solve_r else list(L_SYMS), "cancel")],
         against_print=compare(printed, targets, "cancel"),
-        fixes=[Fix(old=old, new=new)] if new != old else [],
+        fixes=fixes,
         printed=[rhs for _, rhs in (printed[:4] if solve_r else printed[0::4])],
         note="w_ij as in (62) (the entries of the matrix in parentheses of (61), without its factor 1/4); "
         "read at every "

@@ -20,11 +20,11 @@ from derivations.core.algebra import (
     q_terms,
     right_isoclinic,
 )
+from derivations.core.terms import Env, key
 from derivations.paper import UnreadError
 from derivations.paper.forms import PrintedForm
-from derivations.paper.formulas import evaluate_units
 
-from ._common import Outcome, PrintedForms, compare, prove_equal
+from ._common import Outcome, PrintedForms, compare, prove_equal, unit_table
 
 SEC = "III"
 R_FULL = ImmutableMatrix(
@@ -41,9 +41,13 @@ R_FULL = ImmutableMatrix(
     expect="erratum",
 )
 def _d_matrices(p: PrintedForms) -> Outcome:
-    sts = p.statements()
-    formulas = [evaluate_units(p.parse(st[1])) for st in sts]
-    printed = [ImmutableMatrix(p.parse(st[2])) for st in sts]
+    sts = p.statements()  # D_1 = A_1 B_1^{-1} = matrix, ...
+    if len(sts) != 3 or any(len(st) != 3 for st in sts):
+        raise UnreadError("D matrices: expected three statements 'D_i = formula = matrix'")
+    for st in sts:
+        p[0].mark_read(st[0])
+    formulas = [p.value(st[1]) for st in sts]
+    printed = [ImmutableMatrix(p.value(st[2])) for st in sts]
     derived = [
         ImmutableMatrix(A_[1] * B_[1].inv()),
         ImmutableMatrix(-A_[2] * B_[2].inv()),
@@ -77,16 +81,16 @@ def _eq16(p: PrintedForms) -> Outcome:
 @claim("(17)", label="(17)", section=SEC, title="Product table of I, D1, D2, D3", printed="(17)")
 def _eq17(p: PrintedForms) -> Outcome:
     table = p.table()
-    names = ["I", "D1", "D2", "D3"]
+    names = ["I", "D_1", "D_2", "D_3"]
     mats = dict(zip(names, (I4, *D_)))
     keys = [(a, b) for a in names for b in names]
     if set(keys) != set(table):
         raise UnreadError(f"(17): the table has entries {sorted(table)}, expected {sorted(keys)}")
     derived = [mats[a] * mats[b] for a, b in keys]
     return Outcome(
-        {f"{a}{b}": m for (a, b), m in zip(keys, derived)},
-        against_print=compare([evaluate_units(table[k]) for k in keys], derived, "expand"),
-        printed=table,
+        {f"{a}{b}".replace("_", ""): m for (a, b), m in zip(keys, derived)},
+        against_print=compare([p.value(table[k]) for k in keys], derived, "expand"),
+        printed=unit_table(p, table),
         note="D_i commute and square to I",
     )
 
@@ -96,9 +100,9 @@ def _d_inverse(p: PrintedForms) -> Outcome:
     inverses = [ImmutableMatrix(d.inv()) for d in D_]
     lhs, rhs = [], []
     for i in (1, 2, 3):
-        names = {r"\mathbf{D}_i^{-1}": inverses[i - 1], r"\mathbf{D}_i": D_[i]}
-        lhs.append(p.read_with(0, names))
-        rhs.append(p.read_with(1, names))
+        at = Env(indices={"i": i})
+        lhs.append(p.read(0, at))
+        rhs.append(p.read(1, at))
     return Outcome(
         inverses,
         checks=[prove_equal([d * d for d in D_], [I4] * 3, "expand")],
@@ -113,28 +117,38 @@ def _d_inverse(p: PrintedForms) -> Outcome:
 )
 def _b_from_d(p: PrintedForms) -> Outcome:
     sts = p.statements()
-    lhs = [evaluate_units(p.parse(st[0])) for st in sts]
-    rhs = [evaluate_units(p.parse(st[1])) for st in sts]
+    if any(len(st) != 2 for st in sts):
+        raise UnreadError("B from D: expected statements 'B_i = D_i A_i'")
+    lhs = [p.value(st[0]) for st in sts]
+    rhs = [p.value(st[1]) for st in sts]
     return Outcome(rhs, against_print=compare(rhs, lhs, "expand"), printed=rhs)
 
 
 def _printed_q(p: PrintedForm) -> dict[str, ImmutableMatrix]:
-    """The Q_i of (18) as printed (the display of their definitions)."""
-    return {str(p.parse(st[0])): evaluate_units(p.parse(st[1])) for st in p.statements()}
+    """The Q_i of (18) as printed (the display of their definitions), by key: Q_0, ..., Q_3."""
+    out = {}
+    for st in p.statements():
+        if len(st) != 2 or st[0].op != "name":
+            raise UnreadError(f"{p.key}: expected statements 'Q_i = ...'")
+        p.mark_read(st[0])
+        out[key(st[0])] = p.value(st[1])
+    return out
 
 
 @claim("(18)", label="(18)", section=SEC, title="R = I Q0 + D1 Q1 + D2 Q2 + D3 Q3", printed=("(18)", "Q of (18)"))
 def _eq18(p: PrintedForms) -> Outcome:
     pq = _printed_q(p[1])
-    if sorted(pq) != ["Q0", "Q1", "Q2", "Q3"]:
-        raise UnreadError(f"Q of (18): defines {sorted(pq)}, expected Q0..Q3")
-    rhs = p.read(1, extra=pq)
+    names = ("Q_0", "Q_1", "Q_2", "Q_3")
+    if sorted(pq) != list(names):
+        raise UnreadError(f"Q of (18): defines {sorted(pq)}, expected Q_0..Q_3")
+    lhs = p.read(0, Env(names={"R": R_FULL}))
+    rhs = p.read(1, Env(names=pq))
     derived = q_terms()
     return Outcome(
         dict(zip(("Q0", "Q1", "Q2", "Q3"), derived)),
         checks=[prove_equal(sum((dd * q for dd, q in zip((I4, *D_), derived)), Z4), R_FULL, "expand")],
-        against_print=compare([rhs] + [pq[k] for k in ("Q0", "Q1", "Q2", "Q3")], [R_FULL] + list(derived), "expand"),
-        printed=pq,
+        against_print=compare([lhs, rhs] + [pq[k] for k in names], [R_FULL, R_FULL] + list(derived), "expand"),
+        printed={k.replace("_", ""): v for k, v in pq.items()},
         note="Q_i = s_i r_i A_i R^L with s = (+1, -1, +1) from B_i = s_i D_i A_i; the printed Q_i rebuild R",
     )
 
@@ -168,16 +182,16 @@ for _k in range(4):
 @claim("E table", label="E-basis table", section=SEC, title="E_i E_j = delta_ij E_i", printed="E table")
 def _e_table(p: PrintedForms) -> Outcome:
     table = p.table()
-    names = ["E1", "E2", "E3", "E4"]
+    names = ["E_1", "E_2", "E_3", "E_4"]
     keys = [(a, b) for a in names for b in names]
     if set(keys) != set(table):
         raise UnreadError(f"E table: the table has entries {sorted(table)}, expected {sorted(keys)}")
     mats = dict(zip(names, E_))
     derived = [mats[a] * mats[b] for a, b in keys]
     return Outcome(
-        {f"{a}{b}": m for (a, b), m in zip(keys, derived)},
-        against_print=compare([evaluate_units(table[k]) for k in keys], derived, "expand"),
-        printed=table,
+        {f"{a}{b}".replace("_", ""): m for (a, b), m in zip(keys, derived)},
+        against_print=compare([p.value(table[k]) for k in keys], derived, "expand"),
+        printed=unit_table(p, table),
     )
 
 
@@ -189,18 +203,16 @@ def _e_table(p: PrintedForms) -> Outcome:
     printed="inversion of (19)-(22)",
 )
 def _inversion(p: PrintedForms) -> Outcome:
-    sts = p.statements()
-    if len(sts) == 1:  # the extraction lays the four lines out as one chain: lhs = rhs lhs = rhs ...
-        chain = sts[0]
-        rights = chain[1:]
-    else:
-        rights = [st[1] for st in sts]
-    printed = [evaluate_units(p.parse(rhs.split(r"\mathbf{D}")[0])) for rhs in rights]
+    sts = p.statements()  # I = E_1 + ..., D_1 = -E_1 + ..., one statement a line
+    if len(sts) != 4 or any(len(st) != 2 for st in sts):
+        raise UnreadError("inversion of (19)-(22): expected four statements 'I = ...', 'D_i = ...'")
+    lhs = [p.value(st[0]) for st in sts]
+    printed = [p.value(st[1]) for st in sts]
     derived = [sum((c * e for c, e in zip(row, E_)), Z4) for row in d_in_e_basis()]
     return Outcome(
         derived,
         checks=[prove_equal(derived, [I4, *D_], "expand")],
-        against_print=compare(printed, derived, "expand"),
+        against_print=[compare(lhs, [I4, *D_], "expand"), compare(printed, derived, "expand")],
         printed=printed,
     )
 
@@ -208,7 +220,7 @@ def _inversion(p: PrintedForms) -> Outcome:
 def _printed_k(p: PrintedForms, k: int) -> tuple[ImmutableMatrix, ImmutableMatrix]:
     """K_k as the printed Q combination (with the printed Q_i) and as the printed expansion."""
     pq = _printed_q(p[1])
-    return p.read(1, extra=pq), p.read(2)
+    return p.read(1, Env(names=pq)), p.read(2)
 
 
 for _k in range(1, 5):
@@ -234,8 +246,8 @@ for _k in range(1, 5):
     printed=("(23)", "K1", "K2", "K3", "K4"),
 )
 def _eq23(p: PrintedForms) -> Outcome:
-    expanded = {f"K{k}": p[k].read(2) for k in range(1, 5)}
-    rhs = p.read(1, extra=expanded)
+    expanded = {f"K_{k}": p[k].read(2) for k in range(1, 5)}
+    rhs = p.read(1, Env(names=expanded))
     return Outcome(
         rhs,
         checks=[prove_equal(sum((e * k for e, k in zip(E_, K_)), Z4), R_FULL, "expand")],

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 from functools import cache
 from typing import Any
 
@@ -26,8 +25,8 @@ from derivations.core.motions import (
     translation_along,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
+from derivations.core.terms import Env, key
 from derivations.paper import UnreadError
-from derivations.paper.formulas import evaluate_units
 
 from ._common import Outcome, PrintedForms, compare, prove_equal, sym, syms
 
@@ -48,18 +47,18 @@ def _rodrigues(axis: tuple, cos_: sp.Expr, sin_: sp.Expr) -> ImmutableMatrix:
     return ImmutableMatrix(rotation_about_axis(axis, theta).subs({sp.cos(theta): cos_, sp.sin(theta): sin_}))
 
 
+def _rodrigues_at(axis: tuple, angle: sp.Expr) -> ImmutableMatrix:
+    """The rotation about ``axis`` by the printed angle, cos(theta) and sin(theta) written C and S."""
+    return ImmutableMatrix(rotation_about_axis(axis, angle).subs({sp.cos(theta): C_, sp.sin(theta): S_}))
+
+
 @claim("(43)", label="(43)", section=SEC, title="R_q(theta) = C R_p(theta) C^T for q = C p", printed="(43)")
 def _eq43(p: PrintedForms) -> Outcome:
     cmat = homogeneous_from_unit_quaternion(cq)
     qv = tuple(sp.expand(x) for x in (ImmutableMatrix(cmat[:3, :3]) * sp.Matrix(pv)))
     rq, rp = _rodrigues(qv, C_, S_), _rodrigues(pv, C_, S_)
-    names = {
-        r"\mathbf{R}_{\mathbf{q}}(\theta)": rq,
-        r"\mathbf{R}_{\mathbf{p}}(\theta)": rp,
-        r"\mathbf{C}^T": ImmutableMatrix(cmat.T),
-        r"\mathbf{C}": cmat,
-    }
-    printed = [p.read_with(k, names) for k in range(2)]
+    env = Env(names={"R_q": lambda a: _rodrigues_at(qv, a), "R_p": lambda a: _rodrigues_at(pv, a), "C": cmat})
+    printed = [p.read(k, env) for k in range(2)]
     cons = [UNIT_C, UNIT_P, C_**2 + S_**2 - 1]
     return Outcome(
         rq,
@@ -76,14 +75,15 @@ def _sandwich(p: PrintedForms, left: bool) -> Outcome:
     cmat = homogeneous_from_unit_quaternion(cq)
     qv = [sp.expand(x) for x in (ImmutableMatrix(cmat[:3, :3]) * sp.Matrix(pv))]
     units = A_ if left else B_
-    ms = p.members()
-    if len(ms) != 2 or "(" not in ms[1]:
+    pa = sum((x * u for x, u in zip(pv, units)), sp.zeros(4, 4))
+    derived = ImmutableMatrix(lq * pa * lq.T)
+    # C^L (C^R) is the left (right) factor of C, of the unit quaternion c; q = C p
+    env = Env(
+        names={"C^L": left_isoclinic(cq), "C^R": right_isoclinic(cq)}, scalars=dict(zip(("q_x", "q_y", "q_z"), qv))
+    )
+    if len(p.members()) != 2:
         raise UnreadError(f"{p[0].key}: expected (q.X) = C (p.X) C^T")
-    printed_lhs = evaluate_units(p.parse(ms[0]))
-    # the right-hand side: C^L (p.A) (C^L)^T, the middle factor read from the print
-    middle = evaluate_units(p.parse(ms[1].split(")", 1)[0].split("(", 1)[1].join("()")))
-    derived = ImmutableMatrix(lq * middle * lq.T)
-    qa = sum((x * u for x, u in zip(qv, units)), sp.zeros(4, 4))
+    printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         derived,
         checks=[
@@ -91,12 +91,10 @@ def _sandwich(p: PrintedForms, left: bool) -> Outcome:
                 lq * right_isoclinic(cq) if left else left_isoclinic(cq) * lq, cmat, "reduce", constraints=[UNIT_C]
             )
         ],
-        against_print=compare(
-            printed_lhs.subs(dict(zip(syms("q_x", "q_y", "q_z"), qv))), derived, "reduce", constraints=[UNIT_C]
-        ),
-        printed=printed_lhs,
+        against_print=compare(printed, [derived, derived], "reduce", constraints=[UNIT_C]),
+        printed=printed[0],
         note=f"C = C^L C^R with the unit quaternion c; (q.{'A' if left else 'B'}) with q = C p equals the sandwich "
-        f"(checked against {len(qa)} entries)",
+        f"C^{'L' if left else 'R'} (p.{'A' if left else 'B'}) (C^{'L' if left else 'R'})^T",
     )
 
 
@@ -116,49 +114,27 @@ def example_m() -> ImmutableMatrix:
     return ImmutableMatrix(translation((4, -3, 7)) * rotation_y(sp.pi / 2) * rotation_z(sp.pi / 2))
 
 
-_ELEMENTARY = re.compile(
-    r"\\mathbf\{(?P<kind>[TR])\}_\{\\mathbf\{(?P<axis>[xyz])\}\}\s*"
-    r"(?:\\left\((?P<big>.+?)\\right\)|\((?P<small>[^()]*)\))\s*"
-)
+#: T_x, T_y, T_z, R_x, R_y, R_z of Table I as the printed (46) names them (the right-handed R_y)
+MOTIONS = Env(names=dict(ELEMENTARY_MOTIONS))
 
 
-def printed_motion_product(p: PrintedForms, index: int) -> tuple[list[str], ImmutableMatrix]:
-    r"""Member ``index`` of ``p`` read as a product of the elementary motions of Table I, as in (46):
-    the factors as printed and their product (with the right-handed R_y of :func:`rotation_y`).
+def printed_motion_product(p: PrintedForms, index: int) -> ImmutableMatrix:
+    r"""Member ``index`` of ``p`` read as a product of the elementary motions of Table I, as in (46).
 
     >>> from derivations.paper import shipped
     >>> p = PrintedForms(("(46)",), (shipped().resolve("(46)"),))
-    >>> names, m = printed_motion_product(p, 1)
-    >>> names
-    ['T_x(4)', 'T_y(-3)', 'T_z(7)', 'R_y(pi/2)', 'R_z(pi/2)']
-    >>> m == example_m()
+    >>> printed_motion_product(p, 1) == example_m()
     True
     """
-    text = p[0].member_text(index).strip()
-    names: list[str] = []
-    product = ImmutableMatrix(sp.eye(4))
-    pos = 0
-    while pos < len(text):
-        m = _ELEMENTARY.match(text, pos)
-        if m is None:
-            raise UnreadError(
-                f"{p[0].key}: member {index} is not a product of T_x(a), ..., R_z(phi) from {text[pos:]!r} on"
-            )
-        arg = p.parse(m["big"] if m["big"] is not None else m["small"])
-        key = f"{m['kind']}_{m['axis']}"
-        names.append(f"{key}({arg})")
-        product = ImmutableMatrix(product * ELEMENTARY_MOTIONS[key](arg))
-        pos = m.end()
-    if not names:
-        raise UnreadError(f"{p[0].key}: member {index} is empty, expected a product of elementary motions")
-    return names, product
+    return ImmutableMatrix(p.read(index, MOTIONS))
 
 
 @claim("(46)", label="(46)", section=SEC, title="M = T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)", printed="(46)")
 def _eq46(p: PrintedForms) -> Outcome:
     printed = ImmutableMatrix(p.read(2))
-    _, product = printed_motion_product(p, 1)
-    as_written = compare(product, example_m(), "expand")
+    lhs = p.read(0, Env(names={"M": example_m()}))
+    product = printed_motion_product(p, 1)
+    as_written = compare([lhs, product], [example_m(), example_m()], "expand")
     return Outcome(
         example_m(),
         against_print=[as_written, compare(printed, example_m(), "expand")],
@@ -245,7 +221,7 @@ def _m_product(p: PrintedForms) -> Outcome:
 )
 def _redundancy(p: PrintedForms) -> Outcome:
     lq, rq = example_factors()
-    return Outcome(lq, checks=prove_equal(list(lq), [sp.sympify(x).subs(eps, -eps) for x in rq], "dual"))
+    return Outcome(lq, checks=prove_equal(list(lq), [sp.sympify(x, strict=True).subs(eps, -eps) for x in rq], "dual"))
 
 
 @claim(
@@ -277,7 +253,7 @@ def _det50(p: PrintedForms) -> Outcome:
     return Outcome(
         derived,
         against_print=compare(printed, derived, "cancel"),
-        fixes=[Fix(old=p.members()[1].rstrip("$").strip(), new=sp.latex(derived))],
+        fixes=[Fix(span=p[0].span_of(p.member(1)), new=sp.latex(derived))],
         printed=printed,
         correction="det = 1 + 74/delta^2 (the printed 1 - 5/delta^2 is not what (50) gives; "
         "at delta = 100 the determinant is 1.0074)",
@@ -343,15 +319,15 @@ def _eq53(p: PrintedForms) -> Outcome:
     point = sp.Matrix([q * pv[0], q * pv[1], q * pv[2], 1])
     moved = s_ * point
     want = point + sp.Matrix([d * nv[0], d * nv[1], d * nv[2], 0])
-    cs = {sp.cos(theta): C_, sp.sin(theta): S_}
-    names = {
-        r"\mathbf{S}": ImmutableMatrix(s_),
-        r"\mathbf{T}_p(q)": translation_along(pv, q),
-        r"\mathbf{R}_n(\theta)": ImmutableMatrix(rotation_about_axis(nv, theta).subs(cs)),
-        r"\mathbf{T}_n(d)": translation_along(nv, d),
-        r"\mathbf{T}_p(-q)": translation_along(pv, -q),
-    }
-    printed = [p.read_with(k, names) for k in range(2)]
+    env = Env(
+        names={
+            "S": ImmutableMatrix(s_),
+            "T_p": lambda a: translation_along(pv, a),
+            "R_n": lambda a: _rodrigues_at(nv, a),
+            "T_n": lambda a: translation_along(nv, a),
+        }
+    )
+    printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         ImmutableMatrix(s_),
         checks=[prove_equal(moved, want, "reduce", constraints=[UNIT_N, C_**2 + S_**2 - 1])],
@@ -375,14 +351,15 @@ def screw_right_factor() -> ImmutableMatrix:
 
 
 def _half(e: object) -> object:
-    return sp.expand(sp.sympify(e).subs({sp.cos(theta / 2): ch, sp.sin(theta / 2): sh}))
+    return sp.expand(sp.sympify(e, strict=True).subs({sp.cos(theta / 2): ch, sp.sin(theta / 2): sh}))
 
 
 def dual_angle(p: PrintedForms, k: int) -> dict[sp.Expr, sp.Expr]:
     """cos and sin of theta_hat/2 as dual numbers, with theta_hat read from the printed definition
     theta_hat = theta + eps d (form ``k`` of the claim), by f(a + eps b) = f(a) + eps b f'(a)."""
-    if str(p[k].parse(p[k].member_text(0))) != "thetahat":
+    if p[k].member(0).op != "sym" or key(p[k].member(0)) != "thetahat":
         raise UnreadError(f"{p[k].key}: expected a definition of theta_hat")
+    p[k].mark_read(p[k].member(0))
     value = sp.expand(p[k].read(1))
     half = Dual(*(sp.expand(v / 2) for v in split_dual(value)))
     return {sp.cos(theta_hat / 2): dcos(half).expr, sp.sin(theta_hat / 2): dsin(half).expr}
@@ -423,13 +400,18 @@ def _eq54(p: PrintedForms) -> Outcome:
     printed=("(55)", "n hat (55)", "theta hat (54)"),
 )
 def _eq55(p: PrintedForms) -> Outcome:
-    cross = ImmutableMatrix(sp.Matrix(pv).cross(sp.Matrix(nv)))
     # n_hat as the text defines it after (55): its components named, then their value in vector notation
-    names_of = p[1].member_text(1)
-    components = [str(x) for x in p[1].parse(names_of.replace(")^T", ")"))] if ")^T" in names_of else []
-    if components != ["nhat_x", "nhat_y", "nhat_z"]:
-        raise UnreadError("n hat (55): expected (n_x hat, n_y hat, n_z hat)^T = ...")
-    value = p[1].read_with(2, {r"\mathbf{p} \times \mathbf{n}": cross, r"\mathbf{n}": ImmutableMatrix(nv)})
+    names_of = p[1].member(1)
+    components = (
+        [key(x) if x.op == "sym" else "" for x in names_of.args[0].args]
+        if names_of.op == "T" and names_of.args[0].op == "tuple"
+        else []
+    )
+    if components != ["nhat_x", "nhat_y", "nhat_z"] or p[1].member(0).op != "name" or key(p[1].member(0)) != "nhat":
+        raise UnreadError("n hat (55): expected n_hat = (n_x hat, n_y hat, n_z hat)^T = ...")
+    p[1].mark_read(p[1].member(0))
+    p[1].mark_read(names_of)
+    value = p[1].read(2, Env(names={"p": ImmutableMatrix(pv), "n": ImmutableMatrix(nv)}))
     nhat = {sym(c): value[k] for k, c in enumerate(components)}
     raw = ImmutableMatrix(p.read(1))
     printed = truncate(raw.subs(nhat).subs(dual_angle(p, 2)))
@@ -490,10 +472,10 @@ for _k in range(4):
 
 
 def _vector(p: PrintedForms, index: int) -> list:
-    latex = p.members()[index] if index < len(p.members()) else ""
-    if r"\right)^T" not in latex:
+    m = p.member(index)
+    if m.op != "T" or m.args[0].op != "tuple":
         raise UnreadError(f"{p[0].key}: expected a column vector (...)^T as member {index}")
-    return list(p.parse(latex.replace(r"\right)^T", r"\right)")))
+    return list(p.value(m))
 
 
 @claim(
@@ -556,12 +538,7 @@ def _screw_moment(p: PrintedForms) -> Outcome:
         note="the derived moment is orthogonal to n and the screw through the point n x m = (7/3, -10/3, 1) with "
         f"theta = 2 pi/3, d = 8/sqrt(3) rebuilds (46) exactly; the printed moment has m.n = {printed_orth} != 0",
         correction="q p x n = (-13 sqrt(3)/9, -4 sqrt(3)/9, 17 sqrt(3)/9) = (-13, -4, 17)/(3 sqrt(3))",
-        fixes=[
-            Fix(
-                old=p.members()[1].rstrip("$").strip(),
-                new=r"\left(" + ", ".join(sp.latex(x) for x in m) + r"\right)^T",
-            )
-        ],
+        fixes=[Fix(span=p[0].span_of(p.member(1)), new=r"\left(" + ", ".join(sp.latex(x) for x in m) + r"\right)^T")],
     )
 
 

@@ -16,8 +16,8 @@ from derivations.core.algebra import (
     right_coefficients,
     right_isoclinic,
 )
+from derivations.core.terms import Env, key
 from derivations.paper import UnreadError
-from derivations.paper.formulas import evaluate_units
 
 from ._common import L_SYMS, R_SYMS, Outcome, PrintedForms, compare, prove_equal, sym, unit_norm_l, unit_norm_r
 
@@ -175,23 +175,13 @@ def _eq8(p: PrintedForms) -> Outcome:
     printed="A, B matrices",
 )
 def _bases(p: PrintedForms) -> Outcome:
-    ms = p.members()  # 'A_1', 'matrix, A_2', 'matrix, B_1', ..., 'matrix'
-    names, mats = [ms[0].strip()], []
-    end = r"\end{pmatrix}"
-    for m in ms[1:]:
-        cut = m.rindex(end) + len(end)
-        mats.append(ImmutableMatrix(p.parse(m[:cut])))
-        if m[cut:].strip(" ,."):
-            names.append(m[cut:].strip(" ,."))
-    derived = {
-        r"\mathbf{A}_1": A_[1],
-        r"\mathbf{A}_2": A_[2],
-        r"\mathbf{A}_3": A_[3],
-        r"\mathbf{B}_1": B_[1],
-        r"\mathbf{B}_2": B_[2],
-        r"\mathbf{B}_3": B_[3],
-    }
-    printed = dict(zip(names, mats))
+    printed: dict[str, ImmutableMatrix] = {}
+    for st in p.statements():  # A_1 = matrix, A_2 = matrix, ...
+        if len(st) != 2 or st[0].op != "name":
+            raise UnreadError(f"A, B matrices: expected 'A_i = matrix' statements, found {len(st)} members")
+        p[0].mark_read(st[0])
+        printed[key(st[0])] = ImmutableMatrix(p.value(st[1]))
+    derived = {"A_1": A_[1], "A_2": A_[2], "A_3": A_[3], "B_1": B_[1], "B_2": B_[2], "B_3": B_[3]}
     if set(printed) != set(derived):
         raise UnreadError(f"A, B matrices: the display names {sorted(printed)}, expected {sorted(derived)}")
     order = list(derived)
@@ -227,13 +217,11 @@ def _eq10(p: PrintedForms) -> Outcome:
 
 @claim("(11)", label="(11)", section=SEC, title="The products A_i A_j", printed="(11)")
 def _eq11(p: PrintedForms) -> Outcome:
-    ms = p.members()  # 'A1 A2', 'A3, A2 A3', ... : each middle member holds 'rhs, next lhs'
-    flat: list[str] = [ms[0]]
-    for m in ms[1:]:
-        flat.extend(x.strip() for x in m.split(",") if x.strip())
-    pairs = list(zip(flat[0::2], flat[1::2]))
-    lhs = [evaluate_units(p.parse(a)) for a, _ in pairs]
-    rhs = [evaluate_units(p.parse(b)) for _, b in pairs]
+    pairs = p.statements()  # A1 A2 = A3, A2 A3 = A1, ...
+    if any(len(st) != 2 for st in pairs):
+        raise UnreadError("(11): expected statements 'A_i A_j = A_k'")
+    lhs = [p.value(a) for a, _ in pairs]
+    rhs = [p.value(b) for _, b in pairs]
     return Outcome(
         lhs,
         against_print=compare(rhs, lhs, "expand"),
@@ -244,16 +232,18 @@ def _eq11(p: PrintedForms) -> Outcome:
 
 def _product_table(p: PrintedForms, units: PaperIndexed, prefix: str) -> Outcome:
     table = p.table()
-    names = ["I"] + [f"{prefix}{i}" for i in (1, 2, 3)]
+    names = ["I"] + [f"{prefix}_{i}" for i in (1, 2, 3)]
     mats = dict(zip(names, (I4, *units)))
     derived = {(a, b): mats[a] * mats[b] for a in names for b in names}
     keys = sorted(derived)
     if set(table) != set(derived):
         raise UnreadError(f"{p[0].key}: the table has entries {sorted(table)}, expected {keys}")
     return Outcome(
-        {f"{a}{b}": derived[(a, b)] for a, b in keys},
-        against_print=compare([evaluate_units(table[k]) for k in keys], [derived[k] for k in keys], "expand"),
-        printed=table,
+        {f"{a}{b}".replace("_", ""): derived[(a, b)] for a, b in keys},
+        against_print=compare([p.value(table[k]) for k in keys], [derived[k] for k in keys], "expand"),
+        printed={
+            (a.replace("_", ""), b.replace("_", "")): p[0].value(v, Env(units=False)) for (a, b), v in table.items()
+        },
         note="row unit times column unit, each product computed from the matrices",
     )
 
@@ -273,9 +263,9 @@ def _eq14(p: PrintedForms) -> Outcome:
     lhs, rhs = [], []
     for i in (1, 2, 3):
         for j in (1, 2, 3):
-            names = {r"\mathbf{A}_i": A_[i], r"\mathbf{B}_j": B_[j]}
-            lhs.append(p.read_with(0, names))
-            rhs.append(p.read_with(1, names))
+            at = Env(indices={"i": i, "j": j})
+            lhs.append(p.read(0, at))
+            rhs.append(p.read(1, at))
     products = [A_[i] * B_[j] for i in (1, 2, 3) for j in (1, 2, 3)]
     return Outcome(
         lhs,

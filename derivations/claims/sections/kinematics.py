@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import re
 from functools import cache
 
 import sympy as sp
@@ -20,8 +19,9 @@ from derivations.core.motions import (
     translation_along,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
+from derivations.core.terms import Env
 from derivations.paper import UnreadError
-from derivations.paper.formulas import evaluate_units
+from derivations.paper.forms import preorder
 
 from ._common import Outcome, PrintedForms, all_of, compare, prove_equal, sym, syms, up_to_sign
 
@@ -67,9 +67,8 @@ def _eq35(p: PrintedForms) -> Outcome:
     ms = chain()
     m0 = ImmutableMatrix(ms[0] * ms[1] * ms[2])
     rot = ImmutableMatrix(m0[:3, :3])
-    names = {r"\mathbf{M}_0": m0, r"\mathbf{M}_1": ms[0], r"\mathbf{M}_2": ms[1], r"\mathbf{M}_n": ms[2]}
-    names[r"\cdots"] = ""
-    printed = [p.read_with(k, names) for k in range(2)]
+    env = Env(names={"M_0": m0, "M_1": ms[0], "M_2": ms[1], "M_n": ms[2]}, dots=False)
+    printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         m0,
         checks=[
@@ -84,13 +83,14 @@ def _eq35(p: PrintedForms) -> Outcome:
 
 
 def _chain_names(kind: str, values: list) -> dict[str, object]:
-    r"""The LaTeX names of the chain (35)-(39), n = 3: ``\tilde{\mathbf{M}}_k{kind}`` for k = 0..3, with
-    ``M_n`` the last factor, M_3, and the ellipsis ``\cdots`` dropped (the printed M_1 M_2 ... M_n read as
-    M_1 M_2 M_3)."""
-    names: dict[str, object] = {r"\cdots": ""}
+    r"""The keys of the chain (35)-(39), n = 3: ``M~_k{kind}`` (the printed \tilde{\mathbf{M}}_k^L, ...) for
+    k = 0..3, with ``M_n`` the last factor, M_3 (the printed M_1 M_2 ... M_n read as M_1 M_2 M_3, the ellipsis
+    dropped)."""
+    sup = kind.lstrip("^")
+    names: dict[str, object] = {}
     for k, v in enumerate(values):
-        names[rf"\tilde{{\mathbf{{M}}}}_{k}{kind}"] = v
-    names[rf"\tilde{{\mathbf{{M}}}}_n{kind}"] = values[3]
+        names[f"M~_{k}" + (f"^{sup}" if sup else "")] = v
+    names["M~_n" + (f"^{sup}" if sup else "")] = values[3]
     return names
 
 
@@ -112,8 +112,8 @@ def _chain_factors() -> tuple[tuple[ImmutableMatrix, ImmutableMatrix], ...]:
 def _eq36(p: PrintedForms) -> Outcome:
     images = list(_chain_images())
     rhs = dual_product(*images[1:])
-    names = _chain_names("", images)
-    printed = [p.read_with(k, names, dual=True) for k in range(2)]
+    env = Env(names=_chain_names("", images), dual=True, dots=False)
+    printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         rhs,
         checks=[prove_equal(images[0], rhs, "dual")],
@@ -128,7 +128,8 @@ def _eq37(p: PrintedForms) -> Outcome:
     facs = _chain_factors()
     rhs = dual_product(*(f for pair in facs[1:] for f in pair))
     names = {**_chain_names("^L", [f[0] for f in facs]), **_chain_names("^R", [f[1] for f in facs])}
-    printed = [p.read_with(k, names, dual=True) for k in range(2)]
+    env = Env(names=names, dual=True, dots=False)
+    printed = [p.read(k, env) for k in range(2)]
     f0 = _chain_images()[0]
     return Outcome(
         rhs,
@@ -143,8 +144,8 @@ def _products_equal(p: PrintedForms, which: int) -> Outcome:
     facs = [f[which] for f in _chain_factors()]
     prod = dual_product(*facs[1:])
     kind = "^L" if which == 0 else "^R"
-    names = _chain_names(kind, facs)
-    lhs, rhs = (p.read_with(k, names, dual=True) for k in range(2))
+    env = Env(names=_chain_names(kind, facs), dual=True, dots=False)
+    lhs, rhs = (p.read(k, env) for k in range(2))
     proof, sign = up_to_sign(lhs, rhs, "dual")
     derived_sign = up_to_sign(facs[0], prod, "dual")
     return Outcome(
@@ -183,7 +184,7 @@ def _exchange(p: PrintedForms) -> Outcome:
     outs = []
     for m in chain():
         lq, rq = cayley_factor(F(m))
-        outs.append(prove_equal(list(lq), [sp.sympify(x).subs(eps, -eps) for x in rq], "dual"))
+        outs.append(prove_equal(list(lq), [sp.sympify(x, strict=True).subs(eps, -eps) for x in rq], "dual"))
     return Outcome(
         [list(cayley_factor(F(m))[0]) for m in chain()],
         checks=[all_of(*outs)],
@@ -194,7 +195,12 @@ def _exchange(p: PrintedForms) -> Outcome:
 
 def _rotation_cs() -> ImmutableMatrix:
     """R_n(theta) with cos(theta) = c^2 - s^2, sin(theta) = 2 c s (c, s the half-angle cosine and sine)."""
-    return ImmutableMatrix(rotation_about_axis(n, theta).subs({sp.cos(theta): c**2 - s**2, sp.sin(theta): 2 * c * s}))
+    return rotation_n_cs(theta)
+
+
+def rotation_n_cs(angle: sp.Expr) -> ImmutableMatrix:
+    """R_n(angle) about n of (40), with cos and sin of theta in the half-angle variables c, s."""
+    return ImmutableMatrix(rotation_about_axis(n, angle).subs({sp.cos(theta): c**2 - s**2, sp.sin(theta): 2 * c * s}))
 
 
 @cache
@@ -214,8 +220,8 @@ def screw_cs() -> ImmutableMatrix:
 def _eq40(p: PrintedForms) -> Outcome:
     rot = _rotation_cs()
     tr = translation_along(n, d)
-    names = {r"\mathbf{S}": screw_cs(), r"\mathbf{R}_{\mathbf{n}}(\theta)": rot, r"\mathbf{T}_{\mathbf{n}}(d)": tr}
-    printed = [p.read_with(k, names) for k in range(2)]
+    env = Env(names={"S": screw_cs(), "R_n": rotation_n_cs, "T_n": lambda a: translation_along(n, a)})
+    printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         screw_cs(),
         checks=[prove_equal(rot * tr, tr * rot, "reduce", constraints=[UNIT_N, HALF])],
@@ -235,13 +241,8 @@ def right_factor_screw() -> ImmutableMatrix:
     return truncate((c * I4 + s * NB) * (I4 + eps * d / 2 * NB))
 
 
-def _first_rows_of_brackets(latex: str) -> str:
-    """(41) as reconstructed: each two-line bracket of the extraction replaced by its first line."""
-    return re.sub(r"\\begin\{bmatrix\}(.*?)\\\\.*?\\end\{bmatrix\}", r"(\1)", latex, flags=re.S)
-
-
 def _cs(e: object) -> object:
-    return sp.sympify(e).subs({sp.cos(theta / 2): c, sp.sin(theta / 2): s})
+    return sp.sympify(e, strict=True).subs({sp.cos(theta / 2): c, sp.sin(theta / 2): s})
 
 
 @claim(
@@ -252,13 +253,14 @@ def _cs(e: object) -> object:
     printed="(41)",
 )
 def _eq41(p: PrintedForms) -> Outcome:
-    rhs = p[0].member_text(1)
-    printed = ImmutableMatrix(evaluate_units(p.parse(_first_rows_of_brackets(rhs)))).applyfunc(_cs)
+    rhs = p.member(1)
+    # each two-line bracket of the extraction read by its first line
+    printed = ImmutableMatrix(p.value(rhs, Env(bracket=lambda lines: lines[0]))).applyfunc(_cs)
     derived = right_factor_screw()
-    brackets = re.findall(r"\\begin\{bmatrix\}(.*?)\\\\(.*?)\\end\{bmatrix\}", rhs, flags=re.S)
-    if len(brackets) != 2:
+    brackets = [b for b in preorder(rhs) if b.op == "bracket"]
+    if len(brackets) != 2 or any(len(b.args) != 2 for b in brackets):
         raise UnreadError(f"(41): expected two two-line brackets, found {len(brackets)}")
-    (first_1, second_1), (first_2, second_2) = ([_cs(p.parse(x)) for x in b] for b in brackets)
+    (first_1, second_1), (first_2, second_2) = ([_cs(p.value(x)) for x in b.args] for b in brackets)
     return Outcome(
         derived,
         against_print=[
@@ -289,7 +291,7 @@ def _eq42(p: PrintedForms) -> Outcome:
     derived = ImmutableMatrix(cosd.expr * I4 + sind.expr * NB).applyfunc(lambda e: _cs(sp.expand(e)))
     printed_raw = p.read(1)
     angle = dual_angle(p, 1)
-    printed = ImmutableMatrix(printed_raw).applyfunc(lambda e: _cs(sp.expand(e.subs(angle))))
+    printed = ImmutableMatrix(printed_raw).applyfunc(lambda e: _cs(sp.expand(sp.sympify(e, strict=True).subs(angle))))
     # the factor also rebuilds F(S) with its left partner l(eps) = r(-eps) (A_i <-> B_i)
     rq = [cosd, sind * n[0], sind * n[1], sind * n[2]]
     rq_cs = [Dual(_cs(x.real), _cs(x.dual)).expr for x in rq]
@@ -324,18 +326,12 @@ def _taylor(p: PrintedForms) -> Outcome:
     pairs = [split_dual(x) for x in derived]
     checks = [prove_equal(pp[0] + h * pp[1], sr, "series", small=h) for pp, sr in zip(pairs, series)]
     # the rule as printed, f(a + eps b) -> f(a) + eps b f'(a), applied to sin and cos; then the printed results
-    rule_in, rule_out = (x.text.strip("$").strip() for x in (p[0], p[1]))
-    if rule_in.replace(" ", "") != r"f(a+\varepsilonb)":
-        raise UnreadError(f"dual Taylor: expected the rule for f(a + eps b), found {rule_in!r}")
-    from derivations.paper.formulas import read_with
-
-    try:
-        by_rule = [
-            read_with(rule_out, {"f'(a)": sp.cos(a), "f(a)": sp.sin(a)}),
-            read_with(rule_out, {"f'(a)": -sp.sin(a), "f(a)": sp.cos(a)}),
-        ]
-    except ValueError as exc:
-        raise UnreadError(f"dual Taylor result: cannot read {rule_out!r}: {exc}") from None
+    # the rule as printed: f applied to a + eps b, read with f := sin and f := cos (f' their derivatives)
+    rules = [{"f": sp.sin, "f'": sp.cos}, {"f": sp.cos, "f'": lambda x: -sp.sin(x)}]
+    rule_in = [p[0].read(0, Env(names=r)) for r in rules]
+    if rule_in != [sp.sin(a + eps * b), sp.cos(a + eps * b)]:
+        raise UnreadError("dual Taylor: expected the rule for f(a + eps b)")
+    by_rule = [p[1].read(0, Env(names=r)) for r in rules]
     printed_lhs = [p[2].read(0), p[3].read(0)]
     printed_rhs = [p[2].read(1), p[3].read(1)]
     return Outcome(

@@ -17,8 +17,8 @@ from derivations.core.motions import (
     rotation_about_axis,
     rotation_x,
 )
+from derivations.core.terms import Env, key
 from derivations.paper import UnreadError
-from derivations.paper.formulas import evaluate_units, split_top
 
 from ._common import Outcome, PrintedForms, compare, prove_equal, sym, syms
 
@@ -37,6 +37,21 @@ AXES = {a: (ELEMENTARY_MOTIONS[f"R_{a}"], k) for k, a in enumerate("xyz")}  # R_
 def rotation_half_angle(axis: str) -> ImmutableMatrix:
     """R_axis(phi) with t = tan(phi/2), from the trigonometric matrices of (24) and its y, z analogues."""
     return half_angle(AXES[axis][0](phi), phi, t)
+
+
+#: phi_1, phi_2, phi_3 of the Cardan angles with their half-angle tangents t_1, t_2, t_3 (and phi with t)
+HALF_TANGENTS = {phi1: t1, phi2: t2, phi3: t3, phi: t}
+
+
+def half_angle_rotation(axis: str):  # noqa: ANN201
+    """R_axis as a function of its printed angle: R_axis(phi_k) with cos, sin in t_k = tan(phi_k / 2) (Table I)."""
+
+    def rotation(angle: sp.Expr) -> ImmutableMatrix:
+        if angle not in HALF_TANGENTS:
+            return AXES[axis][0](angle)
+        return rotation_half_angle(axis).subs(t, HALF_TANGENTS[angle])
+
+    return rotation
 
 
 @cache
@@ -104,16 +119,15 @@ def _table_i_parts(p: PrintedForms) -> dict[str, object]:
     ps = p.members()
     if len(ps) != 4:
         raise UnreadError(f"{p[0].key}: expected 4 members (R = matrix = L . R = quaternions), found {len(ps)}")
-    lr = split_top(ps[2], r"\cdot")
-    dq = split_top(ps[3], r"\cdot")
-    if len(lr) != 2 or len(dq) != 2:
+    lr, dq = ps[2], ps[3]
+    if not (lr.op == dq.op == "mul" and lr.value == dq.value == "cdot" and len(lr.args) == len(dq.args) == 2):
         raise UnreadError(f"{p[0].key}: expected two factors separated by \\cdot in the last two members")
     return {
-        "transformation": ImmutableMatrix(p.parse(ps[1])),
-        "left": ImmutableMatrix(p.parse(lr[0])),
-        "right": ImmutableMatrix(p.parse(lr[1])),
-        "dq_left": evaluate_units(p.parse(dq[0])),
-        "dq_right": evaluate_units(p.parse(dq[1])),
+        "transformation": ImmutableMatrix(p.value(ps[1])),
+        "left": ImmutableMatrix(p.value(lr.args[0])),
+        "right": ImmutableMatrix(p.value(lr.args[1])),
+        "dq_left": p.value(dq.args[0]),
+        "dq_right": p.value(dq.args[1]),
     }
 
 
@@ -187,7 +201,7 @@ def _cardan(p: PrintedForms) -> Outcome:
     ms = p.members()[1:]  # the extraction writes '=' between the three factor lines
     if len(ms) != 3:
         raise UnreadError(f"Cardan product: expected three factor lines, found {len(ms)}")
-    lines = [evaluate_units(p.parse(m)) for m in ms]
+    lines = [p.value(m) for m in ms]
     subs = [{t: t1}, {t: t2}, {t: t3}]
     derived = [rotation_half_angle(a).subs(sb) for a, sb in zip("xyz", subs)]
     product = derived[0] * derived[1] * derived[2]
@@ -221,11 +235,13 @@ def _eq28(p: PrintedForms) -> Outcome:
     pq2 = p[2].read(1)
     rx, ry, rz = (rotation_half_angle(a).subs(t, ti) for a, ti in zip("xyz", (t1, t2, t3)))
     rxyz = rx * ry * rz
-    names = {r"\mathbf{R}_x(\phi_1)": rx, r"\mathbf{R}_y(\phi_2)": ry, r"\mathbf{R}_z(\phi_3)": rz}
     if len(p.members()) != 3:
         raise UnreadError(f"(28): expected R_x R_y R_z = Q1 Q2 = Q2 Q1, found {len(p.members())} members")
-    # the product of the three rotations, then Q1 Q2 and Q2 Q1 with the printed Q1, Q2
-    chain = [p.read_with(0, names), *(p.read(k, extra={"Q1": pq1, "Q2": pq2}) for k in (1, 2))]
+    # the product of the three rotations (R_a(phi_k) with t_k = tan(phi_k/2)), then Q1 Q2 and Q2 Q1 with the
+    # printed Q1, Q2
+    env = Env(names={"R_x": half_angle_rotation("x"), "R_y": half_angle_rotation("y"),
+                     "R_z": half_angle_rotation("z"), "Q_1": pq1, "Q_2": pq2})  # fmt: skip
+    chain = [p.read(k, env) for k in range(3)]
     return Outcome(
         {"Q1": left_coefficients(q1), "Q2": right_coefficients(q2)},
         checks=[prove_equal(q1 * q2, rxyz, "cancel"), prove_equal(q2 * q1, rxyz, "cancel")],
@@ -262,7 +278,7 @@ def _eq29(p: PrintedForms) -> Outcome:
 
 
 def _axis_angle_subs(e: object) -> object:
-    return sp.sympify(e).subs({sp.cos(theta / 2): c, sp.sin(theta / 2): s})
+    return sp.sympify(e, strict=True).subs({sp.cos(theta / 2): c, sp.sin(theta / 2): s})
 
 
 @claim(
@@ -274,9 +290,11 @@ def _axis_angle_subs(e: object) -> object:
 )
 def _eq30(p: PrintedForms) -> Outcome:
     sts = p[1].statements()
-    if [str(p[1].parse(st[0])) for st in sts] != ["p_0", "p_1", "p_2", "p_3"]:
+    if [key(st[0]) if st[0].op == "sym" else None for st in sts] != ["p_0", "p_1", "p_2", "p_3"]:
         raise UnreadError("p of (30): expected the values of p_0, p_1, p_2, p_3")
-    pvals = [p[1].parse(st[1]) for st in sts]
+    for st in sts:
+        p[1].mark_read(st[0])
+    pvals = [p[1].value(st[1]) for st in sts]
     ref = rotation_about_axis(n, theta).subs({sp.cos(theta): c**2 - s**2, sp.sin(theta): 2 * s * c})
     quat = [_axis_angle_subs(x) for x in pvals]
     derived = ImmutableMatrix((left_isoclinic(quat) * right_isoclinic(quat)).expand())

@@ -7,7 +7,6 @@ x = 1/delta (method ``series``); statements with eps are checked modulo eps**2
 
 from __future__ import annotations
 
-import re
 from functools import cache
 from typing import Any
 
@@ -25,8 +24,10 @@ from derivations.core.motions import (
     translation,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
+from derivations.core.terms import Env, Term
 from derivations.paper import UnreadError
-from derivations.paper.formulas import evaluate_units, split_top
+from derivations.paper.forms import names_env
+from derivations.paper.tex import latex
 
 from ._common import Comparison, Outcome, PrintedForms, compare, prove_equal, sym, syms
 
@@ -44,7 +45,7 @@ def small(e: object) -> object:
         return [small(v) for v in e]
     if isinstance(e, sp.MatrixBase):
         return ImmutableMatrix(e).subs(delta, 1 / x)
-    return sp.sympify(e).subs(delta, 1 / x)
+    return sp.sympify(e, strict=True).subs(delta, 1 / x)
 
 
 def first_order(lhs: object, rhs: object):  # noqa: ANN201
@@ -132,16 +133,16 @@ def _nearest(p: PrintedForms) -> Outcome:
 
 def _table_ii_parts(p: PrintedForms) -> dict[str, object]:
     mats = p.matrices()
-    dq = split_top(p.members()[-1].rstrip("$"), r"\cdot")
-    if len(mats) != 4 or len(dq) != 2:
+    dq = p.members()[-1]
+    if len(mats) != 4 or not (dq.op == "mul" and dq.value == "cdot" and len(dq.args) == 2):
         raise UnreadError(f"{p[0].key}: expected T ~ approximation = L . R = quaternions (4 matrices, 2 factors)")
     return {
         "T": mats[0],
         "approx": mats[1],
         "left": mats[2],
         "right": mats[3],
-        "dq_left": evaluate_units(p.parse(dq[0])),
-        "dq_right": evaluate_units(p.parse(dq[1])),
+        "dq_left": p.value(dq.args[0]),
+        "dq_right": p.value(dq.args[1]),
     }
 
 
@@ -227,16 +228,12 @@ def _translation_factors_dual(scale: object) -> tuple[ImmutableMatrix, Immutable
     printed=("infinitesimal translation product", "infinitesimal translation result"),
 )
 def _infinitesimal(p: PrintedForms) -> Outcome:
-    first = split_top(p[0].members()[0], r"\simeq")
-    res = p[1].members()
-    if len(first) != 2 or len(res) != 2:
+    first, res = p[0].members(), p[1].members()
+    if len(first) != 2 or len(res) != 3:
         raise UnreadError("infinitesimal translation: expected 'T T T ~ six factors' and 'T T T ~ bracket = matrix'")
-    six = evaluate_units(p.parse(first[1]))
-    halves = split_top(res[0], r"\simeq")
-    if len(halves) != 2:
-        raise UnreadError("infinitesimal translation result: expected 'T T T ~ bracket'")
-    bracket = evaluate_units(p[1].parse(halves[1]))
-    matrix = ImmutableMatrix(p[1].parse(res[1]))
+    six = p[0].value(first[1])
+    bracket = p[1].value(res[1])
+    matrix = ImmutableMatrix(p[1].value(res[2]))
     derived = nearest_rotation_first_order(translation((tx / delta, ty / delta, tz / delta)))
     return Outcome(
         derived,
@@ -282,23 +279,16 @@ def _blocks(rot: ImmutableMatrix, t: tuple) -> dict[str, object]:
     return {
         r"\mathbf{I}_{3\times 3}": ImmutableMatrix(sp.eye(3)),
         r"\mathbf{R}_{3\times 3}": rot,
-        r"\mathbf{t}^T": ImmutableMatrix(tcol.T),
         r"\mathbf{t}": tcol,
-        r"\mathbf{0}^T": ImmutableMatrix(sp.zeros(1, 3)),
         r"\mathbf{0}": ImmutableMatrix(sp.zeros(3, 1)),
     }
 
 
 def _block_matrices(p: PrintedForms, names: dict[str, object], count: int) -> list[ImmutableMatrix]:
-    from derivations.paper.formulas import pmatrices, read_with
-
-    texts = pmatrices(p.text)
-    if len(texts) != count:
-        raise UnreadError(f"{p[0].key}: expected {count} block matrices, found {len(texts)}")
-    try:
-        return [ImmutableMatrix(read_with(t, names, dual=True)) for t in texts]
-    except (ValueError, TypeError) as exc:
-        raise UnreadError(f"{p[0].key}: cannot read the block matrices: {exc}") from None
+    mats = p.matrices(names_env(names, dual=True))
+    if len(mats) != count:
+        raise UnreadError(f"{p[0].key}: expected {count} block matrices, found {len(mats)}")
+    return mats
 
 
 @claim(
@@ -332,51 +322,34 @@ def generic_motion(q: tuple, t: tuple) -> ImmutableMatrix:
     return ImmutableMatrix(translation(t) * homogeneous_from_unit_quaternion(q))
 
 
-def _braced(text: str, start: int) -> tuple[str, int]:
-    """The group ``{...}`` opening at ``text[start]`` (nested braces kept) and the index after it."""
-    if start >= len(text) or text[start] != "{":
-        raise UnreadError(f"expected '{{' at {text[start : start + 20]!r}")
-    depth = 0
-    for k in range(start, len(text)):
-        depth += {"{": 1, "}": -1}.get(text[k], 0)
-        if depth == 0:
-            return text[start + 1 : k], k + 1
-    raise UnreadError(f"unbalanced braces in {text[start : start + 40]!r}")
-
-
-_MAP_LABEL = re.compile(r"\\mathcal\{F\}(?:\^\{(?P<power>[^{}]*)\}|\^(?P<digit>\d))?")
-
-
-def map_of_label(label: str) -> tuple[str, Any]:
+def map_of_label(label: Term) -> tuple[str, Any]:
     r"""The map an arrow label of (33) names: ``\mathcal{F}`` is F, ``\mathcal{F}^{-1}`` its inverse.
 
-    >>> map_of_label(r"\mathcal{F}^{-1}")[0]
+    >>> from derivations.paper.tex import parse_expression
+    >>> map_of_label(parse_expression(r"\mathcal{F}^{-1}"))[0]
     'F^-1'
-    >>> map_of_label(r"\mathcal{G}")
+    >>> map_of_label(parse_expression(r"\mathcal{G}"))
     Traceback (most recent call last):
     ...
     derivations.paper.UnreadError: an arrow label of (33) names the map \mathcal{G}; only F and F^{-1} are defined
     """
-    m = _MAP_LABEL.fullmatch(label.strip())
-    power = None if m is None else (m["power"] if m["power"] is not None else m["digit"] or "1")
-    if power is None or power.strip() not in ("1", "-1"):
-        raise UnreadError(f"an arrow label of (33) names the map {label.strip()}; only F and F^{{-1}} are defined")
-    if power.strip() == "1":
+    if label.op == "pow" and label.args[1].op == "num" and label.args[1].value == 1:
+        label = label.args[0]  # F^1 is F
+    if label.op == "name" and label.value == ("calF", "") and not label.args:
         return "F", lambda x: F(x, check=False)
-    return "F^-1", lambda x: homogeneous_from_rotation4d(x, constraints=UNIT[:1])
+    if label.op == "inv" and label.args[0].op == "name" and label.args[0].value == ("calF", ""):
+        return "F^-1", lambda x: homogeneous_from_rotation4d(x, constraints=UNIT[:1])
+    raise UnreadError(f"an arrow label of (33) names the map {latex(label)}; only F and F^{{-1}} are defined")
 
 
-def arrow_maps(text: str) -> tuple[tuple[str, Any], tuple[str, Any]]:
+def arrow_maps(p: PrintedForms) -> tuple[tuple[str, Any], tuple[str, Any]]:
     r"""The maps of the arrow ``\xrightarrow[below]{above}`` of (33): (above, left to right), (below, back)."""
-    key = r"\xrightarrow["
-    at = text.find(key)
-    if at < 0 or text.find(key, at + 1) >= 0:
+    arrows = [r for r in p[0].relations() if r.value == "->"]
+    if len(arrows) != 1 or len(arrows[0].args) != 2:
         raise UnreadError(r"(33): expected exactly one \xrightarrow[...]{...} between M and F(M)")
-    close = text.find("]", at)
-    if close < 0:
-        raise UnreadError(r"(33): the \xrightarrow label below the arrow is not closed")
-    below = text[at + len(key) : close]
-    above, _ = _braced(text, close + 1)
+    above, below = arrows[0].args
+    p[0].mark_read(above)
+    p[0].mark_read(below)
     return map_of_label(above), map_of_label(below)
 
 
@@ -404,7 +377,7 @@ def _eq33(p: PrintedForms) -> Outcome:
         mats[4],  # (R t; 0 1)
         mats[5],  # F of it
     ]
-    (_, forth), (_, back) = arrow_maps(p.text)
+    (_, forth), (_, back) = arrow_maps(p)
     try:
         # the arrow: its upper label maps M to F(M), its lower label maps F(M) back to M
         along_arrow = [truncate(ImmutableMatrix(f(x))) for f, x in ((forth, mats[4]), (back, mats[5]))]
@@ -427,17 +400,18 @@ def _eq33(p: PrintedForms) -> Outcome:
     )
 
 
+def _map_f(m: ImmutableMatrix) -> ImmutableMatrix:
+    """F of (33) as the printed \\mathcal{F} applies it (to a generic motion: no domain check)."""
+    return F(ImmutableMatrix(m), check=False)
+
+
 @claim("F homomorphism", label="(33)", section=SEC, title="F(M1 M2) = F(M1) F(M2)", printed="F homomorphism")
 def _homomorphism(p: PrintedForms) -> Outcome:
     m1, m2 = generic_motion(q1, s1), generic_motion(q2, s2)
     f1, f2, f12 = F(m1, check=False), F(m2, check=False), F(ImmutableMatrix(m1 * m2), check=False)
     rhs = dual_product(f1, f2)
-    names = {
-        r"\mathcal{F}(\mathbf{M}_1\mathbf{M}_2)": f12,
-        r"\mathcal{F}(\mathbf{M}_1)": f1,
-        r"\mathcal{F}(\mathbf{M}_2)": f2,
-    }
-    printed = [p.read_with(k, names, dual=True) for k in range(2)]
+    env = Env(names={"calF": _map_f, "M_1": m1, "M_2": m2}, dual=True)
+    printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         rhs,
         checks=[prove_equal(f12, rhs, "dual", constraints=UNIT)],
@@ -464,8 +438,8 @@ def _inverse(p: PrintedForms) -> Outcome:
     exact = homogeneous(sp.eye(3), (1, 2, 3))
     # F(M) is orthogonal modulo eps^2 and |a| = 1 (checked below), so its inverse is its transpose
     fm_inverse = ImmutableMatrix(fm.T)
-    names = {r"\mathcal{F}(\mathbf{M}^{-1})": fminv, r"(\mathcal{F}(\mathbf{M}))^{-1}": fm_inverse}
-    printed = [p.read_with(k, names, dual=True) for k in range(2)]
+    env = Env(names={"calF": _map_f, "M": m}, dual=True, inverses={m: minv, fm: fm_inverse})
+    printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         prod,
         checks=[
