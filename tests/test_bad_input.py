@@ -1584,6 +1584,33 @@ arguments, 1 for a failed claim, a failed `--check` or a failed write, 130 after
 
 
 FOOTER = """
+## Hostile input: what is guaranteed
+
+A manuscript is untrusted input (an author's CI checks pull requests from anyone).  The guarantees, each kept by
+tests in `tests/test_hostile.py` (a corpus of code-execution and TeX-injection attempts, a canary file that must
+never appear) and `tests/test_no_false_verdict.py`:
+
+1. **Nothing from a manuscript is evaluated.** A formula is tokenized and parsed by the reader's own grammar of
+   the paper's LaTeX (`derivations/paper/tex.py`) into terms, which are evaluated exactly
+   (`derivations/core/terms.py`); no text reaches `eval`, `exec`, `compile`, `parse_expr`, `parse_latex` or a
+   non-strict `sympify` (a test parses the package and fails on one).  A command outside the notation
+   (`\\input`, `\\write18`, `\\def`, `^^5c`, `__import__`) makes the claim `unread`, naming it and its column.
+2. **Nothing from a manuscript is copied into an output.** The `.tex` files, the PDF, `report.json` and the Coq
+   files print the printed forms back from their terms; a corrected display is printed from the derived objects.
+   The one place the manuscript's own text appears is the corrected manuscript's unchanged lines and its diff,
+   which are never compiled.  pdflatex runs in a folder of its own, with shell escape off and `openout_any=p`.
+3. **Only what is typeset is read.** LaTeX comments (`%`, not `\\%`), `\\iffalse`/`\\iftrue ... \\else`
+   branches, `comment`, `verbatim` and listing environments, `\\verb`, Markdown comments, code fences and code
+   spans are skipped; a number printed on two displays is `unread`, naming both lines.
+4. **Every input ends.** A manuscript of more than 64 MiB or 100,000 formulas is refused before it is read; a
+   formula is at most 60,000 characters and 20,000 tokens or terms, nested at most 64 deep, with matrices of at
+   most 12 x 12, numbers of 30 digits and exponents of 64; an unclosed `$$` or environment ends with its line
+   and column.  Each limit ends in `unread` ("too large to read: ...") or a `ManuscriptError`, never a hang; a
+   printed form of the wrong shape is `unread`, never `failed`.  The reader is one pass over the text.
+5. **No verdict rests on part of a display.** The runner refuses a claim that leaves a token of its display
+   uncompared; every comparison decides under the claim's declared hypotheses; a counterexample is a checked
+   point of those hypotheses.
+
 ## Package bugs found by these tests (all fixed)
 
 1. `check_homogeneous` did not look at the translation column: a NaN or infinite translation passed the map F.

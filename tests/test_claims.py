@@ -97,7 +97,7 @@ def test_erratum_details_are_what_the_derivation_found(records):
     assert "11 of 16 printed entries match" in records["(61)"].note
     assert records["(61)"].correction.count("= -w(") == 4
     assert "(2, 2, 2)" in records["(29)"].residual  # the (3,3) entry of the last member
-    assert "(0, 2)" in records["Table I R_y transformation"].residual  # the (1,3) entry
+    assert "(1, 0, 2)" in records["Table I R_y transformation"].residual  # member 2, the (1,3) entry
     assert "(0, 3)" in records["SVD of T_x"].residual  # U Sigma V^T misses d/delta at (1,4)
     assert "79/delta**2" in records["det (50)"].residual  # 1 + 74/delta^2 versus 1 - 5/delta^2
     assert "(1, 0, 0)" in records["D_i"].residual  # D1 agrees; D2 differs from its first entry on

@@ -16,7 +16,20 @@ BAD = prove_equal(x, x + 1, "expand")
 
 
 def _claim(check, *, printed=("(9)",), kind="identity") -> Claim:
-    return Claim("test", "(9)", "II", "a test claim", tuple(printed), check, kind, "verified", "" if printed else "x")
+    # the display is auxiliary: these claims test the contract's other rules, not that a claim reads all of
+    # its display (tests/test_no_false_verdict.py)
+    return Claim(
+        "test",
+        "(9)",
+        "II",
+        "a test claim",
+        tuple(printed),
+        check,
+        kind,
+        "verified",
+        "" if printed else "x",
+        auxiliary=tuple(printed),
+    )
 
 
 def test_a_failing_check_among_several_fails_the_claim():
@@ -52,8 +65,8 @@ def test_an_erratum_needs_a_counterexample():
 
 
 def test_an_undecided_comparison_is_neither_verified_nor_erratum():
-    z = sp.log(6) - sp.log(2) - sp.log(3)  # zero, but no method here proves it, and no point refutes it
-    rec = run_claim(_claim(lambda p: Outcome(0, against_print=[compare(z, 0, "cancel")])))
+    z = sp.sin(x) ** 2 + sp.cos(x) ** 2  # one, but "cancel" does not prove it, and no point refutes it
+    rec = run_claim(_claim(lambda p: Outcome(0, against_print=[compare(z, 1, "cancel")])))
     assert rec.status == "failed" and "undecided" in rec.residual
 
 

@@ -42,7 +42,7 @@ def test_every_lemma_named_in_the_report_is_in_its_section_file(records, proofs)
             assert f"\nLemma {name} :" in text, (rec.id, name)
             assert name not in seen, f"lemma {name} exported twice"
             seen.add(name)
-    assert {"eq23_K2_print1", "table_I_Rx_left", "eq48_eq49_redundancy_check1"} <= seen
+    assert {"eq23_K2", "table_I_Rx_left", "eq48_eq49_redundancy_check1"} <= seen
 
 
 def test_no_search_tactics(proofs):

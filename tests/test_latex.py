@@ -135,8 +135,8 @@ def test_each_erratum_shows_its_counterexample(frags, records) -> None:
     det = next(r for r in records.values() if r.id == "det (50)")
     assert det.counterexample["point"] == {"delta": "3/4"}
     assert (
-        r"\emph{Counterexample} with $\delta = \frac{3}{4}$: printed $- \frac{71}{9}$, derived $\frac{1193}{9}$"
-        in errata
+        r"\emph{Counterexample} at component 2 with $\delta = \frac{3}{4}$: "
+        r"printed $- \frac{71}{9}$, derived $\frac{1193}{9}$" in errata
     )
     copy = Record(**{**det.__dict__})
     copy.counterexample = None

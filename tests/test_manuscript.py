@@ -15,7 +15,17 @@ from pathlib import Path
 import pytest
 
 from derivations.claims import registry, run_claim, summary, verify_all
-from derivations.paper import LOCATORS, SHIPPED, UnreadError, one_character_changes, read_manuscript, shipped, to_latex
+from derivations.paper import (
+    LOCATORS,
+    SENTENCES,
+    SHIPPED,
+    UnreadError,
+    one_character_changes,
+    prose_words,
+    read_manuscript,
+    shipped,
+    to_latex,
+)
 
 ROOT = Path(__file__).resolve().parents[1]
 CLAIMS = registry()
@@ -48,8 +58,9 @@ def test_shipped_transcription_resolves_every_printed_key():
 
 
 def test_every_locator_is_used_and_every_named_key_has_one():
-    named = {k for k in KEYS if not re.fullmatch(r"\(\d+\)", k)}
+    named = {k for k in KEYS if not re.fullmatch(r"\(\d+\)", k) and not k.startswith("sentence: ")}
     assert set(LOCATORS) == named
+    assert {k for k in KEYS if k.startswith("sentence: ")} == set(SENTENCES)
 
 
 @needs_paper
@@ -65,7 +76,10 @@ def test_full_paper_resolves_as_the_shipped_transcription():
     full = read_manuscript(PAPER)
     for key in KEYS:
         a, b = shipped().resolve(key), full.resolve(key)
-        assert (a.text, a.cells, a.number) == (b.text, b.cells, b.number), key
+        if a.kind == "sentence":  # the transcription keeps the sentence, the paper its paragraph
+            assert prose_words(a.text) in prose_words(b.text), key
+        else:
+            assert (a.text, a.cells, a.number) == (b.text, b.cells, b.number), key
 
 
 def test_latex_manuscript_resolves_as_the_shipped_transcription():
@@ -221,7 +235,8 @@ def _verdict(rec) -> tuple:
 @pytest.mark.parametrize("claim", COMPARED, ids=[c.id for c in COMPARED])
 def test_a_one_character_change_in_its_display_changes_the_verdict(claim, records):
     base = records[claim.id]
-    assert base.comparisons > 0, f"{claim.id} reads {claim.printed_keys} but compares nothing with them"
+    said = claim.printed_keys[0].startswith("sentence: ")  # a sentence is found, not compared
+    assert base.comparisons > 0 or said, f"{claim.id} reads {claim.printed_keys} but compares nothing with them"
     m = shipped()
     item = m.resolve(claim.printed_keys[0])
     start, end = item.span
@@ -265,7 +280,7 @@ def test_every_erratum_carries_an_exact_counterexample(records):
 
 def test_table_i_ry_counterexample_is_checkable_by_hand(records):
     cex = records["Table I R_y transformation"].counterexample
-    assert cex["point"] == {"t": "3/4"}
+    assert cex["point"] == {"phi": "2*atan(3/4)", "t": "3/4"}
     assert (cex["printed"], cex["derived"]) == ("-24/25", "24/25")  # -2t/(t^2+1) and 2t/(t^2+1) at t = 3/4
 
 

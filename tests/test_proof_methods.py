@@ -38,14 +38,15 @@ def test_a_parameter_the_method_does_not_use_is_refused(method: str, param: str)
 
 def test_which_method_uses_which_parameter() -> None:
     uses = {name: (m.needs, m.accepts) for name, m in METHOD_TABLE.items()}
+    given = ("constraints", "angles", "trig")  # the claim's hypotheses: every exact method decides under them
     assert uses == {
-        "expand": ((), ()),
-        "cancel": ((), ()),
-        "reduce": (("constraints",), ()),
-        "half-angle": (("angles",), ()),
-        "trig-expand": ((), ("constraints",)),
-        "dual": ((), ("constraints",)),
-        "series": (("small",), ()),
+        "expand": ((), given),
+        "cancel": ((), given),
+        "reduce": (("constraints",), given),
+        "half-angle": (("angles",), given),
+        "trig-expand": ((), given),
+        "dual": ((), given),
+        "series": (("small",), given),
         "decimal": (("decimals",), ()),
     }
 
@@ -63,11 +64,11 @@ def test_empty_values_count_as_not_passed() -> None:
         prove_equal(x, x, "reduce", constraints=())
 
 
-def test_cancel_with_constraints_no_longer_says_false() -> None:
-    # once silently dropped (and the verdict False); now refused, and "reduce" proves it
-    with pytest.raises(ValueError, match="'cancel' does not use constraints="):
-        prove_equal(x**2, 1 - y**2, "cancel", constraints=[UNIT])
+def test_cancel_with_constraints_decides_modulo_them() -> None:
+    # once silently dropped (and the verdict False); now the method reduces modulo the constraints
+    assert prove_equal(x**2, 1 - y**2, "cancel", constraints=[UNIT]).holds
     assert prove_equal(x**2, 1 - y**2, "reduce", constraints=[UNIT]).holds
+    assert prove_equal(x**2, 1 - y**2, "cancel").verdict == "refuted"  # without them it is false
 
 
 def test_the_methods_still_decide() -> None:

@@ -29,6 +29,7 @@ data, tables) changes a status and fails CI.
 
 from __future__ import annotations
 
+import contextvars
 import importlib
 import os
 import pkgutil
@@ -44,7 +45,7 @@ from derivations.paper import Manuscript, UnreadError, read_manuscript, shipped
 from derivations.paper.forms import PrintedForms
 from derivations.proof import Proof, ShapeError, prove_equal
 from derivations.proof.certificate import claim_certificate
-from derivations.proof.counterexample import find_counterexample
+from derivations.proof.counterexample import Hypotheses, find_counterexample
 
 __all__ = [
     "Claim",
@@ -53,6 +54,8 @@ __all__ = [
     "Outcome",
     "all_of",
     "compare",
+    "compare_terms",
+    "prove",
     "up_to_sign",
     "Record",
     "STATUSES",
@@ -94,6 +97,9 @@ class Comparison:
     derived: Any
     options: dict[str, Any] = field(default_factory=dict)
     counterexample: dict[str, Any] | None = None
+    #: the comparison as terms (printed term, derived term, the environment that defines their names), when it
+    #: was made from terms: what the certificate states (:mod:`derivations.render.coq`)
+    terms: tuple[Any, Any, Any] | None = None
 
     @property
     def holds(self) -> bool:
@@ -112,8 +118,29 @@ class Comparison:
         return self.proof.residual
 
 
+#: The hypotheses of the claim being proved (set by :func:`run_claim`): every comparison decides under them.
+_GIVEN: contextvars.ContextVar[Hypotheses | None] = contextvars.ContextVar("given", default=None)
+
+
+def _with_given(method: str, options: dict[str, Any]) -> dict[str, Any]:
+    """``options`` with the running claim's hypotheses added (constraints, half angles, trigonometric symbols)."""
+    g = _GIVEN.get() or Hypotheses()
+    if method == "decimal" or not (g.constraints or g.angles or g.trig):
+        return options
+    out = dict(options)
+    cons = list(dict.fromkeys([*out.get("constraints", ()), *g.constraints]))
+    if cons:
+        out["constraints"] = cons
+    if g.angles:
+        out["angles"] = {**dict(g.angles), **(out.get("angles") or {})}
+    if g.trig:
+        out["trig"] = {**dict(g.trig), **(out.get("trig") or {})}
+    return out
+
+
 def compare(printed: Any, derived: Any, method: str, **options: Any) -> Comparison:
-    """The printed form against the derived one, by ``method`` (see :func:`~derivations.proof.prove_equal`).
+    """The printed form against the derived one, by ``method`` (see :func:`~derivations.proof.prove_equal`),
+    under the hypotheses of the claim being proved.
     A printed form of another shape than the derived one is a manuscript problem: :class:`UnreadError`.
 
     >>> import sympy as sp
@@ -121,10 +148,70 @@ def compare(printed: Any, derived: Any, method: str, **options: Any) -> Comparis
     >>> compare(x**2 - 1, (x - 1) * (x + 1), "expand").holds
     True
     """
+    options = _with_given(method, options)
     try:
         return Comparison(prove_equal(printed, derived, method, **options), printed, derived, options)
     except ShapeError as exc:
         raise UnreadError(f"the printed form does not have the shape of the derived one: {exc}") from None
+
+
+def compare_terms(
+    form: Any,
+    printed: Any,
+    derived: Any,
+    method: str,
+    env: Any = None,
+    *,
+    transform: Callable[[Any], Any] | None = None,
+    **options: Any,
+) -> Comparison:
+    """``printed`` (a term of the printed ``form``, or a list of them) against ``derived`` (a term over the
+    paper's named objects, or a list), both evaluated under ``env``: the values are compared as by
+    :func:`compare` (after ``transform``, applied to both: a change of variable such as delta = 1/x), the terms
+    kept for the certificate.
+
+    >>> from derivations.core.terms import Env, Term
+    >>> from derivations.paper import shipped
+    >>> from derivations.paper.forms import PrintedForm
+    >>> f = PrintedForm("(9)", shipped().resolve("(9)"))
+    >>> product = Term.named("A", 1) * Term.named("A", 2) * Term.named("A", 3)
+    >>> cmp = compare_terms(f, f.members(), [product] * 5, "expand")
+    >>> cmp.holds, len(cmp.terms[0])
+    (True, 5)
+    """
+    from derivations.core.terms import Env, Term, evaluate, walk
+
+    e = env if env is not None else Env()
+
+    def printed_value(t: Any) -> Any:
+        if isinstance(t, list):
+            return [printed_value(x) for x in t]
+        return form.value(t, e) if isinstance(t, Term) else t
+
+    def derived_value(t: Any) -> Any:
+        if isinstance(t, list):
+            return [derived_value(x) for x in t]
+        if isinstance(t, Term) and any(n.span is not None for n in walk(t)):  # a printed part: read
+            return form.value(t, e)
+        return evaluate(t, e.with_(covered=None)) if isinstance(t, Term) else t
+
+    pv, dv = printed_value(printed), derived_value(derived)
+    if transform is not None:
+        pv, dv = transform(pv), transform(dv)
+    cmp = compare(pv, dv, method, **options)
+    cmp.terms = (printed, derived, e)
+    return cmp
+
+
+def prove(lhs: Any, rhs: Any, method: str, **options: Any) -> Proof:
+    """A check of the derivation (:func:`~derivations.proof.prove_equal`) under the running claim's hypotheses.
+
+    >>> import sympy as sp
+    >>> x = sp.Symbol("x")
+    >>> prove(x + x, 2 * x, "expand").holds
+    True
+    """
+    return prove_equal(lhs, rhs, method, **_with_given(method, options))
 
 
 def all_of(*proofs: Proof) -> Proof:
@@ -247,6 +334,9 @@ class Claim:
     kind: str  # "identity" or "definition"
     expect: str
     no_print: str = ""
+    given: Hypotheses = field(default_factory=Hypotheses)
+    #: printed keys the claim reads only in part, whose displays their own claims read whole
+    auxiliary: tuple[str, ...] = ()
 
     @property
     def printed_key(self) -> str | None:
@@ -300,12 +390,17 @@ def claim(
     kind: str = "identity",
     expect: str | None = None,
     no_print: str = "",
+    given: Hypotheses | None = None,
+    auxiliary: tuple[str, ...] = (),
 ) -> Callable[[Callable[[PrintedForms], Outcome]], Callable[[PrintedForms], Outcome]]:
     """Register a check function as a claim of the paper.
 
     ``printed`` names the printed form(s) the check receives: ``"(23)"`` (a numbered display or table) or
     the name of an unnumbered form in :data:`derivations.paper.LOCATORS` (``"K1"``, ``"Table I R_x"``,
-    ``"det (50)"``), or a tuple of them.  A claim with no printed form says why in ``no_print``.
+    ``"det (50)"``), or a tuple of them.  A claim with no printed form says why in ``no_print``.  ``given``
+    are the claim's hypotheses (unit norms, c^2 + s^2 = 1, t = tan(phi/2)): every comparison of the claim
+    decides under them, and a counterexample is a point where they hold.  ``auxiliary`` names printed keys the
+    claim reads in part (the expansions of K_1..K_4 in (23)): their displays are read whole by their own claims.
     """
     if kind not in ("identity", "definition"):
         raise ValueError(f"kind must be 'identity' or 'definition', got {kind!r}")
@@ -322,7 +417,11 @@ def claim(
     def deco(fn: Callable[[PrintedForms], Outcome]) -> Callable[[PrintedForms], Outcome]:
         if id in _REGISTRY:
             raise ValueError(f"claim id {id!r} registered twice")
-        _REGISTRY[id] = Claim(id, label, section, title, keys, fn, kind, str(expect), no_print)
+        if set(auxiliary) - set(keys):
+            raise ValueError(f"claim {id!r}: auxiliary keys {sorted(set(auxiliary) - set(keys))} are not printed keys")
+        _REGISTRY[id] = Claim(
+            id, label, section, title, keys, fn, kind, str(expect), no_print, given or Hypotheses(), tuple(auxiliary)
+        )
         return fn
 
     return deco
@@ -353,7 +452,7 @@ def _printed_latex(forms: PrintedForms | None) -> str | None:
     if not forms:
         return None
     try:
-        return forms[0].latex
+        return forms[0].latex or None
     except UnreadError:
         return None
 
@@ -366,7 +465,8 @@ def _status(c: Claim, out: Outcome) -> tuple[str, str, dict[str, Any] | None]:
         return "failed", f"a check of the derivation ({p.method}) fails at {p.where}: {p.residual}", None
     if out.against_print and not c.printed_keys:
         return "failed", "compared with the printed form, but the claim declares none (comparison refused)", None
-    if c.printed_keys and not out.against_print and c.kind != "definition":
+    in_words = all(k.startswith("sentence: ") for k in c.printed_keys)  # checked by the derivation, not compared
+    if c.printed_keys and not in_words and not out.against_print and c.kind != "definition":
         return "failed", "reads a printed form but compares nothing with it", None
     wrong = [cmp for cmp in out.against_print if not cmp.holds]
     if not wrong:
@@ -402,11 +502,18 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     relocated: tuple[str, ...] = ()
     certificate: dict[str, Any] = {"kind": "none", "reason": "the check raised"}
     lemmas: tuple[Any, ...] = ()
+    token = _GIVEN.set(c.given)
     try:
         forms = PrintedForms(c.printed_keys, [m.resolve(k) for k in c.printed_keys])
         located = tuple(f.where() for f in forms)
         relocated = tuple(f"{m.relocated[k][0]} is now {m.relocated[k][1]}" for k in c.printed_keys if k in m.relocated)
         out = c.check(forms)
+        for f in forms:  # a claim reads its whole display: a part it did not compare is not verified
+            left = [] if f.key in c.auxiliary else f.unread_tokens()
+            if left:
+                more = f" and {len(left) - 4} more" if len(left) > 4 else ""
+                parts = ", ".join(left[:4]) + more
+                raise UnreadError(f"{f.key}: the display has parts this claim does not read: {parts}")
         derived, printed_obj = out.derived, out.printed
         note, correction = out.note, out.correction
         methods = [p.method for p in out.checks] + [cmp.method for cmp in out.against_print]
@@ -425,6 +532,8 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     except Exception as exc:  # a check that raises is a failed claim, reported, not a crash
         status, method = "failed", "error"
         residual = f"{type(exc).__name__}: {exc}"
+    finally:
+        _GIVEN.reset(token)
     seconds = time.perf_counter() - start
     return Record(
         id=c.id,

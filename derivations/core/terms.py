@@ -52,6 +52,7 @@ __all__ = [
     "key",
     "leaves",
     "walk",
+    "substitute",
     "UndefinedNameError",
     "EvaluationError",
     "real_symbol",
@@ -107,19 +108,35 @@ class Term:
     def fn(name: str, arg: Term) -> Term:
         return Term("fn", (arg,), name)
 
-    def __mul__(self, other: Term) -> Term:
+    @staticmethod
+    def call(head: Term | str, *args: object) -> Term:
+        """A named function applied to its arguments: ``Term.call("RL", l0, l1, l2, l3)`` is RL(l_0, ..., l_3).
+
+        >>> evaluate(Term.call("f", Term.num(2)), Env(names={"f": lambda x: x**2}))
+        4
+        """
+        h = Term.named(head) if isinstance(head, str) else head
+        terms = tuple(_term(a) for a in args)
+        group = Term("paren", terms, "(") if len(terms) == 1 else Term("tuple", terms)
+        return Term("mul", (h, group))
+
+    def entry(self, i: int, j: int) -> Term:
+        """Entry (i, j) of a matrix, numbered from 0."""
+        return Term("entry", (self,), (i, j))
+
+    def __mul__(self, other: object) -> Term:
         return Term("mul", (*_flat("mul", self), *_flat("mul", _term(other))))
 
     def __rmul__(self, other: object) -> Term:
         return _term(other) * self
 
-    def __add__(self, other: Term) -> Term:
+    def __add__(self, other: object) -> Term:
         return Term("add", (*_flat("add", self), *_flat("add", _term(other))))
 
     def __radd__(self, other: object) -> Term:
         return _term(other) + self
 
-    def __sub__(self, other: Term) -> Term:
+    def __sub__(self, other: object) -> Term:
         return self + Term("neg", (_term(other),))
 
     def __neg__(self) -> Term:
@@ -156,6 +173,37 @@ def _sub(s: object) -> Term:
 
 def _flat(op: str, t: Term) -> tuple[Term, ...]:
     return t.args if t.op == op else (t,)
+
+
+def substitute(t: Term, symbols: Mapping[str, Term] | None = None, indices: Mapping[str, int] | None = None) -> Term:
+    """``t`` with the scalar symbols of ``symbols`` (by key) replaced by terms and the index letters of
+    ``indices`` by numbers (so a formula in i, j reads at i = 1, j = 2 as printed there).
+
+    >>> latex_free = substitute(Term.sym("l", Term.sym("i")), indices={"i": 2})
+    >>> key(latex_free)
+    'l_2'
+    """
+    symbols = dict(symbols or {})
+    idx = dict(indices or {})
+
+    def go(n: Term) -> Term:
+        if n.op == "sym" and not n.args and n.value in idx:
+            return Term("num", (), sp.Integer(idx[n.value]), n.span)
+        if n.op == "sym":
+            subs = tuple(go(a) for a in n.args)
+            k = key(Term("sym", subs, n.value)) if not any(a.op not in ("num", "sym") for a in subs) else None
+            if k is not None and k in symbols:
+                return symbols[k]
+            if subs and all(a.op == "num" or a.op == "add" for a in subs):
+                subs = tuple(Term("num", (), sp.Integer(_index_value(a, {})), a.span) for a in subs)
+            return Term("sym", subs, n.value, n.span)
+        if n.op == "sum" and n.args[0].value in idx:
+            raise EvaluationError(f"the sum runs over {n.args[0].value}, which is also given a value")
+        if not n.args:
+            return n
+        return Term(n.op, tuple(go(a) for a in n.args), n.value, n.span)
+
+    return go(t)
 
 
 def walk(t: Term) -> Iterator[Term]:
@@ -319,8 +367,7 @@ def _unit_value(k: str, units: bool) -> Any:
     return basis_by_name().get(name)
 
 
-class _Fn:
-    """A named function (R_x, T_n, F, f): applied to the group that follows it in a product."""
+_PENDING = object()
 
 
 def evaluate(t: Term, env: Env) -> Any:
@@ -344,6 +391,22 @@ def _is_matrix(x: Any) -> bool:
 class _Eval:
     def __init__(self, env: Env) -> None:
         self.env = env
+
+    def definition(self, k: str) -> Any:
+        """The value of a name: a term (a definition over other names) is evaluated, once per evaluation."""
+        v = self.env.names[k]
+        if not isinstance(v, Term):
+            return v
+        cache = self.__dict__.setdefault("_defs", {})
+        if k in cache:
+            if cache[k] is _PENDING:
+                raise EvaluationError(f"{k} is defined in terms of itself")
+            return cache[k]
+        cache[k] = _PENDING
+        inner = _Eval(self.env.with_(covered=None))
+        inner.__dict__["_defs"] = cache
+        cache[k] = inner.ev(v)
+        return cache[k]
 
     def cover(self, t: Term) -> None:
         if self.env.covered is not None and t.span is not None:
@@ -374,9 +437,10 @@ class _Eval:
         if not t.args and t.value in self.env.indices:
             return sp.Integer(self.env.indices[t.value])
         if k in self.env.scalars:
-            return self.env.scalars[k]
+            v = self.env.scalars[k]
+            return self.ev(v) if isinstance(v, Term) else v
         if k in self.env.names:  # a function letter (f, f') bound by the claim
-            return self.env.names[k]
+            return self.definition(k)
         return real_symbol(symbol_name(k))
 
     def op_name(self, t: Term) -> Any:
@@ -385,7 +449,7 @@ class _Eval:
                 self.cover(n)
         k = key(t, self.env.indices)
         if k in self.env.names:
-            return self.env.names[k]
+            return self.definition(k)
         base = t.value[0]
         if base in _UNIT_BASES and not t.value[1]:
             v = _unit_value(k, self.env.units)
@@ -627,6 +691,13 @@ class _Eval:
         for n in walk(t.args[1]):
             self.cover(n)
         return self.ev(t.args[0])
+
+    def op_entry(self, t: Term) -> Any:
+        m = self.ev(t.args[0])
+        if not _is_matrix(m):
+            raise EvaluationError("an entry of something that is not a matrix")
+        i, j = t.value
+        return m[i, j]
 
     def op_dots(self, t: Term) -> Any:
         raise EvaluationError("an ellipsis outside a product")

@@ -55,6 +55,8 @@ __all__ = [
     "Item",
     "Locator",
     "LOCATORS",
+    "SENTENCES",
+    "prose_words",
     "Manuscript",
     "UnreadError",
     "ManuscriptError",
@@ -179,6 +181,37 @@ LOCATORS: dict[str, Locator] = {
 }
 
 
+#: The sentences of the text that state, in words, what a claim checks (the claims' printed keys
+#: ``"sentence: ..."``): the words that identify each, as they read after :func:`prose_words`.
+SENTENCES: dict[str, str] = {
+    "sentence: property 1": "the product of two right- (left-) isoclinic matrices is a right- (left-) isoclinic matrix",
+    "sentence: property 2": "the product of a right- and a left-isoclinic matrix is commutative",
+    "sentence: property 3": "can be decomposed into the product of a right- and a left-isoclinic matrix",
+    "sentence: E_i R": "these four quaternions operate independently",
+    "sentence: (30) Cayley": "cayley's factorization gives the axis-angle representation",
+    "sentence: (38)-(39) exchange": "can be obtained from the other by exchanging a_i and b_i and changing the sign of "
+    "the dual symbol",
+    "sentence: (48)-(49) redundancy": "this double quaternion representation is redundant as one quaternion can be "
+    "deduced from the other",
+    "sentence: uniqueness": "cayley's factorization is unique up to a sign change",
+    "sentence: two factorizations": "into isoclinic rotations can either be expressed as",
+}
+
+
+def prose_words(text: str) -> str:
+    r"""Text as the sentence locator compares it: lower case, ``\mathbf{A}`` as ``a``, other markup, ``$`` and
+    braces dropped, quotes and spaces made plain.
+
+    >>> prose_words(r"Cayley’s  *factorization* of $\mathbf{A}_i$")
+    "cayley's factorization of a_i"
+    """
+    text = re.sub(r"\\mathbf\{(\w)\}", r"\1", text)
+    text = re.sub(r"\\[A-Za-z]+\*?", " ", text)
+    text = text.replace("’", "'").replace("‘", "'")
+    text = re.sub(r"[${}*_`]", lambda m: "_" if m.group(0) == "_" else "", text)
+    return re.sub(r"\s+", " ", text).strip().lower()
+
+
 class _Lines:
     """Offsets to (line, column), 1-based, by bisection on the line starts (linear to build, log per query)."""
 
@@ -192,6 +225,10 @@ class _Lines:
 
 _NUMBER_MD = re.compile(r"\\quad\s*\((\d+)\)")
 _TAG_TAIL = re.compile(r"\\quad\s*\((\d+)\)\s*$")
+
+
+def _spaces(m: re.Match[str]) -> str:
+    return "".join(c if c == "\n" else " " for c in m.group(0))
 
 
 def _blank(text: str, a: int, b: int) -> str:
@@ -697,7 +734,7 @@ class Manuscript:
         refused.  For a table row (Table I, Table II) the item is the row, its text the row's first cell.
         """
         ref = shipped()
-        if self is ref or self.source == ref.source:
+        if self is ref or self.source == ref.source or key.startswith("sentence: "):
             return self._resolve_here(key)
         reference = ref._resolve_here(key)
         from .align import alignment
@@ -706,6 +743,11 @@ class Manuscript:
             self._alignment = alignment(ref, self)
         found = self._alignment.match(reference)
         what = {"row": "table row", "inline": "inline formula"}.get(reference.kind, reference.kind)
+        if found is None and reference.number is not None:
+            # no item states it, but one carries its number and states nothing else: the number decides
+            same = self.numbered(reference.number)
+            if same is not None and same.kind == reference.kind and not self._alignment.is_matched(same):
+                found = same
         if found is None:
             raise UnreadError(
                 f"{key} not found in the manuscript: no {what} states what the transcription's {key} states"
@@ -716,8 +758,29 @@ class Manuscript:
             self.relocated[key] = (reference.number, found.number or "unnumbered")
         return found
 
+    def sentence(self, key: str) -> Item:
+        """The sentence of the text a claim reads (:data:`SENTENCES`); UnreadError when the manuscript does not
+        say it (a manuscript of displays only, a revision that dropped the sentence)."""
+        words = SENTENCES.get(key)
+        if words is None:
+            raise KeyError(f"no sentence {key!r}; known: {', '.join(SENTENCES)}")
+        text = self.__dict__.get("_typeset")
+        if text is None:
+            text = _mask(self.source) if self.format == "latex" else re.sub(r"(?s)<!--.*?-->", _spaces, self.source)
+            self.__dict__["_typeset"] = text
+        start = 0
+        for para in re.finditer(r"(?:[^\n]+\n?)+", text):
+            if words in prose_words(para.group(0)):
+                start = para.start()
+                line, col = self.line_col(start)
+                body = para.group(0).strip()
+                return Item("sentence", body, None, (start, start + len(body)), line, (), (), col, "", self.name)
+        raise UnreadError(f"{key[len('sentence: ') :]}: the manuscript does not say it (no sentence with {words!r})")
+
     def _resolve_here(self, key: str) -> Item:
         """The item of this manuscript a key names by its number or locator (no alignment)."""
+        if key.startswith("sentence: "):
+            return self.sentence(key)
         if re.fullmatch(r"\(\d+\)", key):
             return self.display(key)
         loc = LOCATORS.get(key)
@@ -829,7 +892,8 @@ def shipped() -> Manuscript:
 def to_latex(m: Manuscript) -> str:
     r"""A LaTeX source with the items of a Markdown manuscript: numbered displays as ``equation`` with
     ``\tag``, unnumbered ones as ``equation*``, tables as ``tabular`` (numbered ones inside an
-    ``equation`` as an ``array``), inline formulas in paragraphs.
+    ``equation`` as an ``array``), inline formulas in paragraphs,
+    and the sentences the claims read (:data:`SENTENCES`) as paragraphs in their place.
 
     >>> src = to_latex(read_manuscript("$$x = 1 \\quad (3)$$"))
     >>> read_manuscript(src).display("(3)").formula.strip()
@@ -840,8 +904,17 @@ def to_latex(m: Manuscript) -> str:
         r"\usepackage{amsmath,amssymb}",
         r"\begin{document}",
     ]
-    for it in m.items:
-        if it.kind == "display":
+    said = []
+    for k in SENTENCES:
+        try:
+            said.append(m.sentence(k))
+        except UnreadError:
+            continue
+    paragraphs = list({p.span: p for p in said}.values())
+    for it in sorted([*m.items, *paragraphs], key=lambda it: it.span[0]):
+        if it.kind == "sentence":
+            out.append(it.text)
+        elif it.kind == "display":
             body = _NUMBER_MD.sub("", it.text).strip()
             if it.number:
                 out.append(f"\\begin{{equation}}\n{body} \\tag{{{it.number[1:-1]}}}\n\\end{{equation}}")

@@ -134,6 +134,13 @@ class Alignment:
         e = self._pairs.get(k)
         return e.item if e is not None else None
 
+    def is_matched(self, item: Item) -> bool:
+        """Whether ``item`` (of the manuscript) is the match of some reference item."""
+        spans = self.__dict__.get("_matched")
+        if spans is None:
+            spans = self.__dict__["_matched"] = {(e.kind, e.item.span) for e in self._pairs.values()}
+        return (item.kind, item.span) in spans
+
     def similarity(self, reference: Item) -> float:
         """How alike the reference item and its match are (0 when it has none)."""
         k = self._index.get(id(reference), self._by_span.get((reference.kind, reference.span)))

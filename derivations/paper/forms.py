@@ -86,8 +86,8 @@ class PrintedForm:
 
     @cached_property
     def _parsed(self) -> tuple[Term, dict[int, tuple[int, int]]]:
-        if self.item.kind == "table":
-            raise UnreadError(f"{self.key} ({self.where()}): a table, not a formula")
+        if self.item.kind in ("table", "sentence"):
+            raise UnreadError(f"{self.key} ({self.where()}): a {self.item.kind}, not a formula")
         try:
             return parse_with_extents(self.item.formula or self.item.text)
         except TexError as exc:
@@ -105,6 +105,8 @@ class PrintedForm:
         """The form printed back from its terms (what outputs show; never the manuscript's own text)."""
         if self.item.kind == "table":
             return "\n".join("\t".join(latex(c) for c in row) for row in self.rows())
+        if self.item.kind == "sentence":
+            return ""  # words, not a formula: outputs name the sentence, never copy it
         return latex(self.term)
 
     def statements(self) -> list[list[Term]]:
@@ -244,7 +246,7 @@ class PrintedForm:
 
     def unread_tokens(self) -> list[str]:
         """The printed tokens of the form that no evaluation read (empty when the claim read all of it)."""
-        if self.item.kind == "table":
+        if self.item.kind in ("table", "sentence"):
             return []
         try:
             t = self.term

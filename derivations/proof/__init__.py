@@ -36,7 +36,7 @@ False
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, replace
 
 import sympy as sp
 
@@ -54,6 +54,7 @@ from derivations.core.decide import (
 from derivations.core.dual import eps, split_dual  # noqa: F401 - eps is used by the doctests
 
 from .certificate import Certificate, UncertifiableError, certify
+from .counterexample import Hypotheses, exactly_nonzero, refute
 
 __all__ = [
     "ShapeError",
@@ -83,6 +84,9 @@ class Proof:
     residual: sp.Expr | None = None
     where: tuple[int, ...] | None = None
     detail: str = field(default="")
+    #: for a proof that does not hold: a checked point of the hypotheses where the two sides differ
+    #: (:mod:`derivations.proof.counterexample`); without one the comparison is undecided, never refuted
+    counterexample: dict | None = field(default=None, compare=False, repr=False)
     #: for a proof that holds: its certificate (:mod:`derivations.proof.certificate`), or None and why not
     certificate: Certificate | None = field(default=None, compare=False, repr=False)
     uncertified: str = field(default="", compare=False, repr=False)
@@ -91,6 +95,13 @@ class Proof:
 
     def __bool__(self) -> bool:
         return self.holds
+
+    @property
+    def verdict(self) -> str:
+        """``proved``, ``refuted`` (with a counterexample) or ``undecided``: never "false" for "cannot tell"."""
+        if self.holds:
+            return "proved"
+        return "refuted" if self.counterexample is not None else "undecided"
 
 
 def _entries(x: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
@@ -135,6 +146,7 @@ class Parameters:
     angles: dict[sp.Symbol, sp.Symbol] | None = None
     small: sp.Symbol | None = None
     decimals: int | None = None
+    trig: dict[sp.Symbol, sp.Expr] | None = None
 
     def given(self) -> tuple[str, ...]:
         """The names of the parameters passed (an empty or None value counts as not passed)."""
@@ -145,8 +157,15 @@ class Parameters:
                 ("angles", self.angles),
                 ("small", self.small),
                 ("decimals", self.decimals),
+                ("trig", self.trig),
             )
             if value is not None and not (isinstance(value, (tuple, dict)) and not value)
+        )
+
+    def hypotheses(self) -> Hypotheses:
+        """The hypotheses a counterexample must satisfy."""
+        return Hypotheses(
+            tuple(self.constraints), tuple((self.angles or {}).items()), tuple((self.trig or {}).items()), self.small
         )
 
 
@@ -177,9 +196,19 @@ class Method:
                 raise ValueError(f"method {self.name!r} needs {name}=")
 
 
-def _decide_expand(e: sp.Expr, _p: Parameters) -> bool:
+def _decide_expand(e: sp.Expr, p: Parameters) -> bool:
+    if p.constraints:
+        return _zero_reduce(e, p.constraints)
     fast = _zero_poly_or_none(e)
     return fast if fast is not None else sp.expand(e) == 0
+
+
+def _decide_cancel(e: sp.Expr, p: Parameters) -> bool:
+    return _zero_cancel(e) or (bool(p.constraints) and _zero_reduce(e, p.constraints))
+
+
+def _decide_half_angle(e: sp.Expr, p: Parameters) -> bool:
+    return _decide_cancel(_half_angle(e, p.angles or {}), p)
 
 
 def _decide_trig_expand(e: sp.Expr, p: Parameters) -> bool:
@@ -200,7 +229,7 @@ def _decide_dual(e: sp.Expr, p: Parameters) -> bool:
 def _decide_series(e: sp.Expr, p: Parameters) -> bool:
     e0 = e.subs(p.small, 0)
     e1 = sp.diff(e, p.small).subs(p.small, 0)
-    return _zero_cancel(e0) and _zero_cancel(e1)
+    return _decide_cancel(e0, p) and _decide_cancel(e1, p)
 
 
 def _prove_decimal(lhs: object, rhs: object, p: Parameters) -> Proof:
@@ -227,17 +256,21 @@ def _prove_decimal(lhs: object, rhs: object, p: Parameters) -> Proof:
     )
 
 
+#: The parameters every method takes: the claim's hypotheses (a method that does not need one still keeps it,
+#: so that a counterexample is a point of the hypotheses).
+HYPOTHESES = ("constraints", "angles", "trig")
+
 #: The proof methods (see the module docstring), by name.
 METHOD_TABLE: dict[str, Method] = {
     m.name: m
     for m in (
-        Method("expand", _decide_expand),
-        Method("cancel", lambda e, _p: _zero_cancel(e)),
-        Method("reduce", lambda e, p: _zero_reduce(e, p.constraints), needs=("constraints",)),
-        Method("half-angle", lambda e, p: _zero_cancel(_half_angle(e, p.angles or {})), needs=("angles",)),
-        Method("trig-expand", _decide_trig_expand, accepts=("constraints",)),
-        Method("dual", _decide_dual, accepts=("constraints",)),
-        Method("series", _decide_series, needs=("small",)),
+        Method("expand", _decide_expand, accepts=HYPOTHESES),
+        Method("cancel", _decide_cancel, accepts=HYPOTHESES),
+        Method("reduce", lambda e, p: _zero_reduce(e, p.constraints), needs=("constraints",), accepts=HYPOTHESES),
+        Method("half-angle", _decide_half_angle, needs=("angles",), accepts=HYPOTHESES),
+        Method("trig-expand", _decide_trig_expand, accepts=HYPOTHESES),
+        Method("dual", _decide_dual, accepts=HYPOTHESES),
+        Method("series", _decide_series, needs=("small",), accepts=HYPOTHESES),
         Method("decimal", None, needs=("decimals",), prove=_prove_decimal),
     )
 }
@@ -254,6 +287,7 @@ def prove_equal(
     angles: dict[sp.Symbol, sp.Symbol] | None = None,
     small: sp.Symbol | None = None,
     decimals: int | None = None,
+    trig: dict[sp.Symbol, sp.Expr] | None = None,
 ) -> Proof:
     """Decide lhs == rhs (scalars, tuples or matrices) exactly by ``method``.
 
@@ -268,10 +302,10 @@ def prove_equal(
 
     A parameter the method does not use is refused, not dropped, and so is a missing one:
 
-    >>> prove_equal(l0**2, 1 - l1**2, "cancel", constraints=[l0**2 + l1**2 - 1])
+    >>> prove_equal(l0, 1, "decimal", decimals=2, constraints=[l0**2 + l1**2 - 1])
     Traceback (most recent call last):
     ...
-    ValueError: method 'cancel' does not use constraints= (it takes no parameters)
+    ValueError: method 'decimal' does not use constraints= (it takes decimals)
     >>> prove_equal(l0**2, 1 - l1**2, "reduce")
     Traceback (most recent call last):
     ...
@@ -281,16 +315,26 @@ def prove_equal(
     if method not in METHOD_TABLE:
         raise ValueError(f"unknown proof method {method!r}; expected one of {', '.join(METHODS)}")
     m = METHOD_TABLE[method]
-    params = Parameters(tuple(sp.sympify(c, strict=True) for c in constraints), angles, small, decimals)
+    params = Parameters(tuple(sp.sympify(c, strict=True) for c in constraints), angles, small, decimals, trig)
     m.check_parameters(params)
     if m.prove is not None:  # a method that compares whole entries ("decimal"), not residuals
         return m.prove(lhs, rhs, params)
     assert m.decide is not None  # a method has one or the other
+    algebraic = 0
     for where, e in residual_entries(lhs, rhs):
-        if not m.decide(e, params):
-            shown = sp.cancel(sp.expand(e)) if method != "dual" else sp.expand(e)
-            return Proof(False, method, residual=shown, where=where)
-    return _certified(lhs, rhs, method, params.constraints, angles, small)
+        if m.decide(e, params):
+            continue
+        if not e.free_symbols and exactly_nonzero(e) is False:  # a constant 0 by its minimal polynomial
+            algebraic += 1
+            continue
+        shown = sp.cancel(sp.expand(e)) if method != "dual" else sp.expand(e)
+        la, ra = _entries(lhs), _entries(rhs)
+        cex = refute([(a, b) for (_, a), (_, b) in zip(la, ra)], [w for w, _ in la], params.hypotheses(), first=where)
+        return Proof(False, method, residual=shown, where=where, counterexample=cex)
+    proof = _certified(lhs, rhs, method, params.constraints, angles, small)
+    if algebraic:
+        return replace(proof, detail=f"{algebraic} constant entries proved by their minimal polynomial")
+    return proof
 
 
 def _certified(

@@ -1,43 +1,135 @@
-"""Exact counterexamples for errata: a rational point where the printed form and the derived one differ.
+"""Exact counterexamples: a point of the claim's hypotheses where the printed form and the derived one differ.
 
-An erratum is a finding, so it carries the evidence a reader can check by hand: values for the symbols
-of the differing entry (rational where possible, satisfying the constraints the comparison used, such
-as the unit norms (4), (5) or c^2 + s^2 = 1), and the printed and derived values there.  A comparison
-that failed to prove equality but has no such point is undecided, not an erratum.
+An erratum is a finding, so it carries evidence a reader can check by hand.  The point is a point of the
+claim's *variety*, never off it:
 
->>> import sympy as sp
->>> from derivations.claims import compare
+* every unit-norm constraint (4), (5), |n| = 1, ... holds at it exactly: the coordinates are a rational point of
+  the sphere (from a Pythagorean tuple such as (2, 3, 6)/7);
+* every angle gets a value whose sines and cosines are rational: a = 2 m atan(u) with u rational and m the least
+  multiple that makes every angle printed with it (a, a/2, 2a) an integer multiple of 2 atan(u); a half-angle
+  tangent t = tan(phi/2) of Table I is such a u, and a symbol standing for cos(theta/2) gets the value of
+  cos(theta/2) at the chosen theta;
+* every other constraint v**2 + g = 0 is solved for v.
+
+The point is then *checked* before it is reported: the constraints vanish there exactly, and printed and derived
+values differ exactly (as rationals, or as algebraic numbers by their minimal polynomial); a first-order claim
+(``small``) compares the value and the first derivative at small = 0.  "printed" is the value of the printed
+side, "derived" of the derived one.
+
 >>> t = sp.Symbol("t", real=True)
->>> cex = find_counterexample(compare(-2 * t / (t**2 + 1), 2 * t / (t**2 + 1), "cancel"))
+>>> cex = refute([(-2 * t / (t**2 + 1), 2 * t / (t**2 + 1))], [None], Hypotheses())
 >>> cex["point"], cex["printed"], cex["derived"]
 ({'t': '3/4'}, '-24/25', '24/25')
 """
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+import math
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass, field
 from typing import Any
 
 import sympy as sp
 
 from derivations.core.dual import eps, split_dual
 
-from . import _entries
+__all__ = ["Hypotheses", "refute", "find_counterexample", "rational_point", "exactly_nonzero"]
 
-__all__ = ["find_counterexample", "rational_point"]
-
-# values whose t**2 + 1 is a rational square, so square roots such as sqrt(t**2 + 1) stay rational
+#: Values whose t**2 + 1 is a rational square, so square roots such as sqrt(t**2 + 1) stay rational.
 _FREE_VALUES = tuple(sp.Rational(p, q) for p, q in ((3, 4), (5, 12), (8, 15), (7, 24), (20, 21), (9, 40), (12, 35)))
-# rational points on the unit spheres S^1, S^2, S^3 (all coordinates distinct and nonzero)
+#: Rational points on the unit spheres S^1, S^2, S^3 (all coordinates distinct and nonzero): (coordinates, norm).
 _SPHERE_POINTS = {
-    2: ((3, 4, 5), (5, 12, 13)),
-    3: ((2, 3, 6, 7), (1, 4, 8, 9)),
-    4: ((1, 2, 4, 10, 11), (2, 4, 7, 10, 13)),
+    2: ((3, 4, 5), (5, 12, 13), (8, 15, 17)),
+    3: ((2, 3, 6, 7), (1, 4, 8, 9), (2, 6, 9, 11)),
+    4: ((1, 2, 4, 10, 11), (2, 4, 7, 10, 13), (2, 3, 4, 14, 15)),
 }
 
 
+@dataclass(frozen=True)
+class Hypotheses:
+    """What a claim assumes, once for all its comparisons.
+
+    ``constraints``: polynomials that vanish (the unit norms (4), (5), |n|^2 - 1, c^2 + s^2 - 1);
+    ``angles``: (phi, t) with t = tan(phi/2), the half-angle substitution of Table I;
+    ``trig``: (symbol, expression) for a symbol that stands for a sine or cosine (c for cos(theta/2));
+    ``small``: the small parameter of a first-order statement (h = d/delta as delta -> oo).
+    """
+
+    constraints: tuple[sp.Expr, ...] = ()
+    angles: tuple[tuple[sp.Symbol, sp.Symbol], ...] = ()
+    trig: tuple[tuple[sp.Symbol, sp.Expr], ...] = ()
+    small: sp.Symbol | None = None
+
+    def merged(self, other: Hypotheses) -> Hypotheses:
+        """Both sets of hypotheses (each item once, in order)."""
+
+        def union(a: Iterable[Any], b: Iterable[Any]) -> tuple[Any, ...]:
+            return tuple(dict.fromkeys([*a, *b]))
+
+        return Hypotheses(
+            union(self.constraints, other.constraints),
+            union(self.angles, other.angles),
+            union(self.trig, other.trig),
+            self.small if self.small is not None else other.small,
+        )
+
+
+# --- exact values -----------------------------------------------------------------------------------------
+
+
+def exactly_nonzero(x: sp.Expr) -> bool | None:
+    """True if the number x is provably not 0, False if provably 0, None if not decided exactly.
+
+    >>> exactly_nonzero(sp.sqrt(2 + sp.sqrt(3)) / 2 - (sp.sqrt(6) + sp.sqrt(2)) / 4)
+    False
+    >>> exactly_nonzero(sp.sqrt(2) - sp.Rational(7, 5))
+    True
+    >>> exactly_nonzero(sp.log(6) - sp.log(2) - sp.log(3))
+    False
+    >>> exactly_nonzero(sp.sqrt(5 + 2 * sp.sqrt(6)) - sp.sqrt(2) - sp.sqrt(3))
+    False
+    """
+    x = sp.nsimplify(x) if x.has(sp.Float) else x
+    if x.is_Rational:
+        return x != 0
+    if x.free_symbols or x.has(sp.zoo, sp.nan, sp.oo):
+        return None
+    if x.has(sp.log) and all(a.args[0].is_positive for a in x.atoms(sp.log)):
+        x = sp.logcombine(x, force=True)  # log 6 - log 2 - log 3 = log 1 (positive arguments: the rule holds)
+    r = sp.radsimp(sp.cancel(x))
+    if r.is_Rational:
+        return r != 0
+    if r.is_algebraic or not r.has(sp.exp, sp.log, sp.sin, sp.cos, sp.pi):
+        try:
+            y = sp.Dummy("y")
+            return sp.minimal_polynomial(r, y) != y
+        except (NotImplementedError, ValueError, sp.polys.polyerrors.PolynomialError):
+            return None
+    return None
+
+
+def _angle_multiples(exprs: Sequence[sp.Expr], extra: Iterable[sp.Expr]) -> dict[sp.Symbol, set[sp.Rational]]:
+    """For each symbol that appears inside sin or cos, the rational multiples q with which it appears."""
+    out: dict[sp.Symbol, set[sp.Rational]] = {}
+    atoms = [a for e in exprs for a in e.atoms(sp.sin, sp.cos, sp.tan)] + list(extra)
+    for a in atoms:
+        arg = sp.expand(a.args[0])
+        for term in sp.Add.make_args(arg):
+            c, rest = term.as_coeff_Mul()
+            if rest.is_Symbol and c.is_Rational:
+                out.setdefault(rest, set()).add(c)
+    return out
+
+
+def _trig_of(u: sp.Rational, n: int) -> tuple[sp.Rational, sp.Rational]:
+    """(cos, sin) of 2 n atan(u), exactly: the powers of (1 - u^2 + 2 i u) / (1 + u^2)."""
+    z = (1 - u**2 + 2 * sp.I * u) / (1 + u**2)
+    w = sp.expand(z ** abs(n)) if n else sp.Integer(1)
+    re, im = sp.re(w), sp.im(w)
+    return sp.Rational(re), sp.Rational(im if n >= 0 else -im)
+
+
 def _unit_norm_vars(c: sp.Expr) -> list[sp.Symbol] | None:
-    """The variables of a constraint sum(v**2) - 1 = 0, or None if it is not one."""
     c = sp.expand(c)
     vs = sorted(c.free_symbols, key=str)
     if len(vs) in _SPHERE_POINTS and sp.expand(c - (sum(v**2 for v in vs) - 1)) == 0:
@@ -46,7 +138,6 @@ def _unit_norm_vars(c: sp.Expr) -> list[sp.Symbol] | None:
 
 
 def _monic_square(c: sp.Expr) -> tuple[sp.Symbol, sp.Expr] | None:
-    """(v, g) with c = v**2 + g, g free of v, or None."""
     c = sp.expand(c)
     for v in sorted(c.free_symbols, key=str):
         g = sp.expand(c - v**2)
@@ -55,17 +146,22 @@ def _monic_square(c: sp.Expr) -> tuple[sp.Symbol, sp.Expr] | None:
     return None
 
 
-def rational_point(symbols: Sequence[sp.Symbol], constraints: Sequence[sp.Expr] = (), shift: int = 0) -> dict:
+def rational_point(
+    symbols: Sequence[sp.Symbol], constraints: Sequence[sp.Expr] = (), shift: int = 0, fixed: dict | None = None
+) -> dict[sp.Symbol, sp.Expr]:
     """Values for ``symbols`` (and the constraints' variables) that satisfy every constraint exactly.
 
     >>> a, b = sp.symbols("a b")
     >>> rational_point([a, b], [a**2 + b**2 - 1])
     {a: 3/5, b: 4/5}
     """
-    point: dict[sp.Symbol, sp.Expr] = {}
+    point: dict[sp.Symbol, sp.Expr] = dict(fixed or {})
     spheres: dict[int, int] = {}
     later: list[tuple[sp.Symbol, sp.Expr]] = []
     for c in constraints:
+        c = sp.expand(sp.sympify(c, strict=True).xreplace(point))
+        if c == 0:
+            continue
         vs = _unit_norm_vars(c)
         if vs is not None and not any(v in point for v in vs):
             k = len(vs)
@@ -88,122 +184,179 @@ def rational_point(symbols: Sequence[sp.Symbol], constraints: Sequence[sp.Expr] 
         point[s] = _FREE_VALUES[k % len(_FREE_VALUES)]
         k += 1
     for v, g in later:
-        value = -g.xreplace(point)
-        point[v] = sp.sqrt(sp.nsimplify(value)) if value.is_number else sp.sqrt(value)
+        value = sp.expand(-g.xreplace(point))
+        if value.is_negative:
+            raise ValueError(f"the constraint {v}**2 + {g} = 0 has no real solution at this point")
+        point[v] = sp.sqrt(value)
     for c in constraints:
         if sp.cancel(sp.sympify(c, strict=True).xreplace(point)) != 0:
             raise ValueError(f"the point {point} does not satisfy {c} = 0")
     return point
 
 
-def _prepare(e: Any, options: dict[str, Any]) -> sp.Expr:
-    e = sp.sympify(e, strict=True)
-    for phi, t in (options.get("angles") or {}).items():
-        e = e.subs({sp.cos(phi): (1 - t**2) / (1 + t**2), sp.sin(phi): 2 * t / (1 + t**2)})
-    return e
+# --- the search ---------------------------------------------------------------------------------------------
 
 
-def _trig_atoms(e: sp.Expr) -> dict[sp.Expr, sp.Symbol]:
-    """sin/cos of plain symbols left after expand_trig, each angle given a half-angle tangent symbol."""
-    angles = sorted({a.args[0] for a in e.atoms(sp.sin, sp.cos)}, key=str)
-    return {a: sp.Symbol(f"tan_half_{a}", real=True) for a in angles if isinstance(a, sp.Symbol)}
+@dataclass
+class _Point:
+    values: dict[sp.Symbol, sp.Expr]
+    trig: dict[sp.Expr, sp.Expr] = field(default_factory=dict)  # sin(q a), cos(q a) -> exact value
+    shown: dict[str, str] = field(default_factory=dict)  # what the reader is told
 
 
-def _value(e: sp.Expr, point: dict) -> sp.Expr:
-    return sp.radsimp(sp.cancel(sp.sympify(e, strict=True).xreplace(point)))
+def _points(entries: Sequence[sp.Expr], h: Hypotheses, shift: int) -> _Point:
+    """The point number ``shift`` of the hypotheses' variety for these entries."""
+    trig_exprs = [e for _, e in h.trig]
+    entries = [_dual_trig(e) for e in entries]
+    multiples = _angle_multiples(entries, [x for e in trig_exprs for x in e.atoms(sp.sin, sp.cos, sp.tan)])
+    for phi, _t in h.angles:
+        multiples.setdefault(phi, set()).add(sp.Integer(1))
+    fixed: dict[sp.Symbol, sp.Expr] = {}
+    trig: dict[sp.Expr, sp.Expr] = {}
+    shown: dict[str, str] = {}
+    tangent = dict(h.angles)
+    for k, (a, qs) in enumerate(sorted(multiples.items(), key=lambda kv: str(kv[0]))):
+        m = 1
+        for q in qs:
+            m = m * q.q // math.gcd(m, q.q)
+        t = tangent.get(a)
+        u = _FREE_VALUES[(k + shift) % len(_FREE_VALUES)]
+        if t is not None:  # t = tan(a/2): a = 2 atan(t), so m must be 1 for a, and 2 atan(t) is the angle
+            m = 1
+            fixed[t] = u
+        # a = 2 m atan(u): each q a = 2 (q m) atan(u), q m an integer
+        for q in qs:
+            n = int(q * m)
+            c, s = _trig_of(u, n)
+            trig[sp.cos(q * a)] = c
+            trig[sp.sin(q * a)] = s
+            trig[sp.tan(q * a)] = s / c if c != 0 else sp.zoo
+        shown[str(a)] = f"{2 * m}*atan({u})"
+    for sym, expr in h.trig:
+        fixed[sym] = expr.xreplace(trig)
+    syms = set().union(*(e.free_symbols for e in entries)) - {eps} - set(multiples)
+    syms |= set().union(*(sp.sympify(c, strict=True).free_symbols for c in h.constraints)) - set(multiples)
+    if h.small is not None:
+        syms.discard(h.small)
+    point = rational_point(sorted(syms, key=str), h.constraints, shift, fixed)
+    for s, v in sorted(point.items(), key=lambda kv: str(kv[0])):
+        shown.setdefault(str(s), str(v))
+    return _Point(point, trig, dict(sorted(shown.items())))
 
 
-def _differs(a: sp.Expr, b: sp.Expr) -> tuple[bool | None, str]:
-    d = sp.radsimp(sp.cancel(sp.expand(a - b)))
-    if d.is_Rational:
-        return d != 0, "exactly"
-    z = d.is_zero
-    if z is not None:
-        return not z, "exactly"
-    v = sp.N(d, 50)
-    if v.is_number and abs(v) > sp.Float("1e-30"):
-        return True, "by evaluation to 50 digits"
-    return None, ""
+def _dual_trig(e: sp.Expr) -> sp.Expr:
+    """sin and cos of a dual argument a + eps b by the rule f(a + eps b) = f(a) + eps b f'(a) (after (41))."""
+    swap = {}
+    for atom in e.atoms(sp.sin, sp.cos):
+        if eps in atom.args[0].free_symbols:
+            a, b = split_dual(sp.expand(atom.args[0]))
+            swap[atom] = (
+                sp.sin(a) + eps * b * sp.cos(a) if isinstance(atom, sp.sin) else sp.cos(a) - eps * b * sp.sin(a)
+            )
+    return e.xreplace(swap) if swap else e
 
 
-def _shown(values: list[tuple[sp.Expr, sp.Expr]], small: sp.Symbol | None) -> str:
-    """A value a + eps b; with a small symbol h, the first-order value v0 + h v1 (as 'to first order')."""
-    duals = [a + eps * b for a, b in values]
-    if len(duals) == 1:
-        return str(duals[0])
-    return f"{sp.expand(duals[0] + small * duals[1])} (to first order in {small})"
+def _at(e: sp.Expr, pt: _Point) -> sp.Expr:
+    """e at the point, exactly (trigonometric atoms by their exact values first)."""
+    v = _dual_trig(sp.sympify(e, strict=True)).xreplace(pt.trig)
+    v = sp.expand_trig(v).xreplace(pt.trig) if v.has(sp.sin, sp.cos, sp.tan) else v
+    v = v.xreplace(pt.values)
+    return sp.radsimp(sp.cancel(sp.expand(v)))
 
 
-def _value_of(values: list[tuple[sp.Expr, sp.Expr]], small: sp.Symbol | None) -> sp.Expr:
-    """The value :func:`_shown` writes, as a sympy object."""
-    duals = [a + eps * b for a, b in values]
-    return duals[0] if len(duals) == 1 else sp.expand(duals[0] + small * duals[1])
+def _parts(e: sp.Expr, small: sp.Symbol | None) -> list[sp.Expr]:
+    """The values compared: e itself, or with a small parameter its value and first derivative at 0."""
+    if small is None:
+        return [e]
+    return [e.subs(small, 0), sp.diff(e, small).subs(small, 0)]
 
 
-def find_counterexample(cmp: Any, tries: int = 4) -> dict[str, Any] | None:
-    """An exact point where the printed and derived sides of a failed comparison differ, or None.
+def refute(
+    pairs: Sequence[tuple[sp.Expr, sp.Expr]],
+    wheres: Sequence[Any],
+    h: Hypotheses,
+    *,
+    first: Any = None,
+    tries: int = 5,
+    entries: int = 12,
+) -> dict[str, Any] | None:
+    """A checked point where a printed entry differs from its derived one, or None if none is found.
 
-    ``cmp`` is a :class:`~derivations.claims.Comparison`.  The entry is the one the proof reported; its
-    symbols get rational values satisfying the comparison's constraints (sin and cos of an angle are
-    taken at a rational half-angle tangent; the dual unit is kept: values are a + eps b).
+    ``pairs`` are (printed, derived) entries with their ``wheres``; ``first`` the entry to try first (the one
+    the proof reported).  The result says where, at which point, the printed and derived values there (strings
+    for report.json, sympy objects under ``"values"``), the hypotheses it satisfies, and how it was decided.
     """
-    options = dict(cmp.options)
-    constraints = [sp.sympify(c, strict=True) for c in options.get("constraints", ())]
-    printed_entries, derived_entries = _entries(cmp.printed), _entries(cmp.derived)
-    order = [k for k, (w, _) in enumerate(printed_entries) if w == cmp.where] or list(range(len(printed_entries)))
-    order += [k for k in range(len(printed_entries)) if k not in order]
-    for k in order[:8]:
-        where = printed_entries[k][0]
-        pe, de = _prepare(printed_entries[k][1], options), _prepare(derived_entries[k][1], options)
-        small = options.get("small")
-        if cmp.method == "series" and small is not None:
-            pe = [pe.subs(small, 0), sp.diff(pe, small).subs(small, 0)]
-            de = [de.subs(small, 0), sp.diff(de, small).subs(small, 0)]
-        else:
-            pe, de = [pe], [de]
-        pe, de = [sp.expand_trig(x) for x in pe], [sp.expand_trig(x) for x in de]
-        trig = {}
-        for x in pe + de:
-            trig.update(_trig_atoms(x))
-        subs_trig = {}
-        for a, u in trig.items():
-            subs_trig[sp.cos(a)] = (1 - u**2) / (1 + u**2)
-            subs_trig[sp.sin(a)] = 2 * u / (1 + u**2)
-        pe = [x.subs(subs_trig) for x in pe]
-        de = [x.subs(subs_trig) for x in de]
-        symbols = set().union(*(x.free_symbols for x in pe + de)) - {eps}
+    order = [k for k, w in enumerate(wheres) if w == first] + [k for k, w in enumerate(wheres) if w != first]
+    for k in order[:entries]:
+        pe, de = (sp.sympify(x, strict=True) for x in pairs[k])
+        if sp.expand(pe - de) == 0:
+            continue
         for shift in range(tries):
             try:
-                point = rational_point(sorted(symbols, key=str), constraints, shift)
+                pt = _points([pe, de], h, shift)
             except ValueError:
                 return None
-            pv = [split_dual(_value(x, point)) for x in pe]
-            dv = [split_dual(_value(x, point)) for x in de]
-            for (pa, pb), (da, db) in zip(pv, dv):
-                for x, y in ((pa, da), (pb, db)):
-                    differs, how = _differs(x, y)
-                    if differs:
-                        shown = {str(s): str(v) for s, v in sorted(point.items(), key=lambda kv: str(kv[0]))}
-                        for a, u in trig.items():
-                            if u in point:
-                                shown[str(a)] = f"2*atan({point[u]})"
-                                shown.pop(str(u), None)
-                        objects = {s: v for s, v in point.items() if s not in trig.values()}
-                        objects.update({a: 2 * sp.atan(point[u]) for a, u in trig.items() if u in point})
-                        return {
-                            "where": list(where) if where is not None else None,
-                            "point": shown,
-                            "printed": _shown(pv, small),
-                            "derived": _shown(dv, small),
-                            "constraints": [f"{c} = 0" for c in constraints],
-                            "decided": how,
-                            # the same, as sympy objects, for typesetting (not written to report.json)
-                            "values": {
-                                "point": dict(sorted(objects.items(), key=lambda kv: str(kv[0]))),
-                                "printed": _value_of(pv, small),
-                                "derived": _value_of(dv, small),
-                                "order": f"to first order in {small}" if len(pv) > 1 else "",
-                                "constraints": list(constraints),
-                            },
-                        }
+            try:
+                pv = [split_dual(_at(x, pt)) for x in _parts(pe, h.small)]
+                dv = [split_dual(_at(x, pt)) for x in _parts(de, h.small)]
+            except (ValueError, ZeroDivisionError, TypeError):
+                continue
+            if any(x.has(sp.zoo, sp.nan, sp.oo) for pair in pv + dv for x in pair):
+                continue  # the point is a pole of an entry: not a point of the claim
+            # the checks: the hypotheses hold exactly, the values differ exactly
+            if any(sp.cancel(sp.sympify(c, strict=True).xreplace(pt.values)) != 0 for c in h.constraints):
+                continue
+            differs = [exactly_nonzero(a - b) for p_, d_ in zip(pv, dv) for a, b in zip(p_, d_)]
+            if True not in differs:
+                continue
+            return _report(wheres[k], pt, pv, dv, h)
     return None
+
+
+def _report(where: Any, pt: _Point, pv: list, dv: list, h: Hypotheses) -> dict[str, Any]:
+    def value(parts: list[tuple[sp.Expr, sp.Expr]]) -> sp.Expr:
+        duals = [a + eps * b for a, b in parts]
+        return duals[0] if len(duals) == 1 else sp.expand(duals[0] + h.small * duals[1])  # type: ignore[operator]
+
+    order = f"to first order in {h.small}" if h.small is not None else ""
+    printed, derived = value(pv), value(dv)
+    objects: dict[sp.Expr, sp.Expr] = {}
+    for name, text in pt.shown.items():
+        sym = next((s for s in pt.values if str(s) == name), None)
+        if sym is not None:
+            objects[sym] = pt.values[sym]
+        else:
+            m, u = text.split("*atan(")
+            objects[sp.Symbol(name, real=True)] = sp.Integer(int(m)) * sp.atan(sp.Rational(u.rstrip(")")))
+    return {
+        "where": list(where) if isinstance(where, tuple) else where,
+        "point": dict(pt.shown),
+        "printed": str(printed) + (f" ({order})" if order else ""),
+        "derived": str(derived) + (f" ({order})" if order else ""),
+        "constraints": [f"{c} = 0" for c in h.constraints],
+        "decided": "exactly",
+        "values": {
+            "point": objects,
+            "printed": printed,
+            "derived": derived,
+            "order": order,
+            "constraints": list(h.constraints),
+        },
+    }
+
+
+def find_counterexample(cmp: Any) -> dict[str, Any] | None:
+    """The counterexample of a failed comparison (:class:`~derivations.claims.Comparison`), or None."""
+    if cmp.proof.counterexample is not None:
+        return cmp.proof.counterexample
+    from . import _entries
+
+    options = dict(cmp.options)
+    h = Hypotheses(
+        tuple(sp.sympify(c, strict=True) for c in options.get("constraints", ())),
+        tuple((options.get("angles") or {}).items()),
+        tuple((options.get("trig") or {}).items()),
+        options.get("small"),
+    )
+    pe, de = _entries(cmp.printed), _entries(cmp.derived)
+    return refute([(a, b) for (_, a), (_, b) in zip(pe, de)], [w for w, _ in pe], h, first=cmp.where)

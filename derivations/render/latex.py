@@ -1140,8 +1140,32 @@ def _errata(records: Sequence[Any]) -> str:
     )
 
 
+#: the claims each table fragment is typeset from (by id prefix or id)
+_TABLE_CLAIMS = {
+    "table_I.tex": ("Table I ",),
+    "table_II.tex": ("Table II ",),
+    "product_table_12.tex": ("(12)",),
+    "product_table_13.tex": ("(13)",),
+    "product_table_17.tex": ("(17)",),
+    "e_basis_table.tex": ("E table",),
+    "k_basis_23.tex": ("K1", "K2", "K3", "K4"),
+    "d_e_matrices.tex": ("D_i", "(19)", "(20)", "(21)", "(22)"),
+}
+
+
 def _tables(recs: dict[str, Any], name: str) -> str:
-    """The fragment of a table: Tables I, II, the product tables, the K_i, the D_i and E_i."""
+    """The fragment of a table: Tables I, II, the product tables, the K_i, the D_i and E_i.  A table whose claims
+    were not all read from the manuscript (unread, failed) is not typeset: a line says which claims are missing."""
+    wanted = [r for cid, r in recs.items() if any(cid == k or cid.startswith(k) for k in _TABLE_CLAIMS[name])]
+    missing = [r for r in wanted if r.derived is None or r.status in ("unread", "failed")]
+    if missing or not wanted:
+        what = ", ".join(escape(r.id) for r in missing) or "its claims"
+        return (
+            _header(f"{name}: not typeset")
+            + f"\\paragraph{{{escape(name[:-4])}.}} Not typeset: {what} "
+            + ("was" if len(missing) == 1 else "were")
+            + " not read from the manuscript (see their entries).\n"
+        )
     if name == "table_I.tex":
         return _table(
             recs,

@@ -12,7 +12,21 @@ from derivations.core.terms import Env, Term
 from derivations.paper import UnreadError
 from derivations.paper.tex import latex
 
-from ._common import L_SYMS, R_SYMS, Outcome, PrintedForms, compare, prove_equal, unit_norm_r, up_to_sign
+from ._common import (
+    L_SYMS,
+    PAPER,
+    R_SYMS,
+    Outcome,
+    PrintedForms,
+    call,
+    compare,
+    compare_terms,
+    members,
+    named,
+    prove_equal,
+    unit_norm_r,
+    up_to_sign,
+)
 
 SEC = "Appendix"
 S_GENERIC = ImmutableMatrix((left_isoclinic(L_SYMS) * right_isoclinic(R_SYMS)).expand())
@@ -28,18 +42,17 @@ W_OF_LR = cayley_w(S_GENERIC)  # (61) evaluated on S = R^L R^R
     kind="definition",
 )
 def _eq60(p: PrintedForms) -> Outcome:
-    mats = p.matrices()
-    if len(mats) != 3:
-        raise UnreadError(f"(60): expected S = R^L R^R (three matrices), found {len(mats)}")
-    s_, left, right = mats
+    name, s_matrix, product = members(p[0], 3, "S = (s_ij) = R^L R^R")
+    s_ = ImmutableMatrix(4, 4, S_SYMS)
+    env = PAPER.with_(names={"S": s_})
     return Outcome(
         S_GENERIC,
         against_print=[
-            compare(s_, ImmutableMatrix(4, 4, S_SYMS), "expand"),
-            compare([left, right], [left_isoclinic(L_SYMS), right_isoclinic(R_SYMS)], "expand"),
+            compare_terms(p[0], [name, s_matrix], [named("S"), named("S")], "expand", env),
+            compare_terms(p[0], product, call("RL", *L_SYMS) * call("RR", *R_SYMS), "expand", env),
         ],
-        printed=(left, right),
-        note="checked: the printed factors are (2) and (3)",
+        printed=tuple(ImmutableMatrix(p.value(f)) for f in (product.args if product.op == "mul" else [product])),
+        note="checked: S is the matrix of the s_ij, and the printed product is R^L R^R of (2) and (3) (they commute)",
     )
 
 
@@ -255,7 +268,7 @@ def _eq65(p: PrintedForms) -> Outcome:
     label="Appendix uniqueness",
     section=SEC,
     title="The factorization is unique up to (l, r) -> (-l, -r): quaternions double-cover SO(4)",
-    no_print="a statement of the text after (65)",
+    printed="sentence: uniqueness",
 )
 def _uniqueness(p: PrintedForms) -> Outcome:
     neg = cayley_w(
@@ -275,7 +288,7 @@ def _uniqueness(p: PrintedForms) -> Outcome:
     label="Appendix uniqueness",
     section=SEC,
     title="The procedure (63)-(65) recovers (l, r) up to sign from an exact rotation",
-    no_print="the procedure of (63)-(65) run on an example of ours",
+    printed="sentence: two factorizations",
 )
 def _round_trip(p: PrintedForms) -> Outcome:
     lq = (sp.Rational(1, 2), sp.Rational(1, 2), sp.Rational(-1, 2), sp.Rational(1, 2))

@@ -28,7 +28,7 @@ from derivations.core.motions import rotation4d_from_homogeneous as F
 from derivations.core.terms import Env, key
 from derivations.paper import UnreadError
 
-from ._common import Outcome, PrintedForms, compare, prove_equal, sym, syms
+from ._common import Hypotheses, Outcome, PrintedForms, compare, members, prove, prove_equal, screw_factors, sym, syms
 
 SEC = "VII"
 theta, d, q, delta = sym("theta"), sym("d"), sym("q"), sym("delta")
@@ -41,6 +41,10 @@ ch, sh = syms("c", "s")  # cos(theta/2), sin(theta/2)
 UNIT_C = sum(v**2 for v in cq) - 1
 UNIT_P = sum(v**2 for v in pv) - 1
 UNIT_N = sum(v**2 for v in nv) - 1
+#: the general screw of (53)-(55): |n| = 1, c = cos(theta/2), s = sin(theta/2)
+GENERAL_SCREW = Hypotheses(
+    constraints=(UNIT_N, ch**2 + sh**2 - 1), trig=((ch, sp.cos(theta / 2)), (sh, sp.sin(theta / 2)))
+)
 
 
 def _rodrigues(axis: tuple, cos_: sp.Expr, sin_: sp.Expr) -> ImmutableMatrix:
@@ -52,7 +56,14 @@ def _rodrigues_at(axis: tuple, angle: sp.Expr) -> ImmutableMatrix:
     return ImmutableMatrix(rotation_about_axis(axis, angle).subs({sp.cos(theta): C_, sp.sin(theta): S_}))
 
 
-@claim("(43)", label="(43)", section=SEC, title="R_q(theta) = C R_p(theta) C^T for q = C p", printed="(43)")
+@claim(
+    "(43)",
+    label="(43)",
+    section=SEC,
+    title="R_q(theta) = C R_p(theta) C^T for q = C p",
+    printed="(43)",
+    given=Hypotheses(constraints=(UNIT_C, UNIT_P, C_**2 + S_**2 - 1)),
+)
 def _eq43(p: PrintedForms) -> Outcome:
     cmat = homogeneous_from_unit_quaternion(cq)
     qv = tuple(sp.expand(x) for x in (ImmutableMatrix(cmat[:3, :3]) * sp.Matrix(pv)))
@@ -62,7 +73,7 @@ def _eq43(p: PrintedForms) -> Outcome:
     cons = [UNIT_C, UNIT_P, C_**2 + S_**2 - 1]
     return Outcome(
         rq,
-        checks=[prove_equal(rq, ImmutableMatrix(cmat * rp * cmat.T), "reduce", constraints=cons)],
+        checks=[prove(rq, ImmutableMatrix(cmat * rp * cmat.T), "reduce", constraints=cons)],
         against_print=compare(printed, [rq, rq], "reduce", constraints=cons),
         printed=printed,
         note="C from a generic unit quaternion c, p a generic unit vector, C = cos(theta), S = sin(theta) "
@@ -98,12 +109,26 @@ def _sandwich(p: PrintedForms, left: bool) -> Outcome:
     )
 
 
-@claim("(44)", label="(44)", section=SEC, title="q.A = C^L (p.A) (C^L)^T: the sandwich formula", printed="(44)")
+@claim(
+    "(44)",
+    label="(44)",
+    section=SEC,
+    title="q.A = C^L (p.A) (C^L)^T: the sandwich formula",
+    printed="(44)",
+    given=Hypotheses(constraints=(UNIT_C,)),
+)
 def _eq44(p: PrintedForms) -> Outcome:
     return _sandwich(p, True)
 
 
-@claim("(45)", label="(45)", section=SEC, title="q.B = C^R (p.B) (C^R)^T", printed="(45)")
+@claim(
+    "(45)",
+    label="(45)",
+    section=SEC,
+    title="q.B = C^R (p.B) (C^R)^T",
+    printed="(45)",
+    given=Hypotheses(constraints=(UNIT_C,)),
+)
 def _eq45(p: PrintedForms) -> Outcome:
     return _sandwich(p, False)
 
@@ -147,11 +172,12 @@ def _eq46(p: PrintedForms) -> Outcome:
 
 @claim("(47)", label="(47)", section=SEC, title="F(M), the 4D rotation of (46)", printed="(47)")
 def _eq47(p: PrintedForms) -> Outcome:
+    members(p[0], 2, "M~ = matrix")
     printed = ImmutableMatrix(p.read(1))
     derived = F(example_m())
     return Outcome(
         derived,
-        against_print=compare(printed, derived, "expand"),
+        against_print=compare([p.read(0, example_env()), printed], [derived, derived], "expand"),
         fixes=[Fix(matrix=0, derived=derived)],
         printed=printed,
     )
@@ -163,15 +189,33 @@ def example_factors() -> tuple[tuple, tuple]:
     return tuple(lq), tuple(rq)
 
 
+@cache
+def _example_names() -> dict[str, object]:
+    lq, rq = example_factors()
+    return {
+        "M": example_m(),
+        "M~": F(example_m()),
+        "M~^L": left_isoclinic(lq),
+        "M~^R": right_isoclinic(rq),
+        "M~~": rotation4d_approximation(example_m(), delta),
+    }
+
+
+def example_env() -> Env:
+    """The objects of the example (46)-(52): M, M~ = F(M), its Cayley factors M~^L, M~^R, the approximation M~~."""
+    return Env(names=_example_names())
+
+
 def _dual_factor_claim(p: PrintedForms, left: bool) -> Outcome:
     lq, rq = example_factors()
     coeffs = lq if left else rq
     derived = (left_isoclinic if left else right_isoclinic)(coeffs)
+    members(p[0], 3, f"M~^{'L' if left else 'R'} = matrix = quaternion")
     printed_matrix = ImmutableMatrix(p.read(1))
     printed_quat = p.read(2)
     return Outcome(
         derived,
-        against_print=compare([printed_matrix, printed_quat], [derived, derived], "dual"),
+        against_print=compare([p.read(0, example_env()), printed_matrix, printed_quat], [derived] * 3, "dual"),
         fixes=[Fix(matrix=0, derived=derived)],
         printed=printed_matrix,
         note=f"Cayley's factorization (appendix, pivot i = 1, j = 1) of (47) in dual arithmetic: "
@@ -203,10 +247,12 @@ def _eq49(p: PrintedForms) -> Outcome:
     printed="M tilde product",
 )
 def _m_product(p: PrintedForms) -> Outcome:
+    members(p[0], 3, "M~ = M~^L M~^R = product of the quaternions")
     printed = truncate(p.read(2))
+    env = example_env().with_(dual=True)
     return Outcome(
         printed,
-        against_print=compare(printed, F(example_m()), "dual"),
+        against_print=compare([p.read(k, env) for k in range(3)], [F(example_m())] * 3, "dual"),
         printed=printed,
         note="the printed product, expanded and reduced modulo eps^2 (shown), is (47)",
     )
@@ -217,7 +263,7 @@ def _m_product(p: PrintedForms) -> Outcome:
     label="(49)",
     section=SEC,
     title="(48) follows from (49) by A_i <-> B_i and eps -> -eps",
-    no_print="a statement of the text about (48) and (49), whose displays are compared by their own claims",
+    printed="sentence: (48)-(49) redundancy",
 )
 def _redundancy(p: PrintedForms) -> Outcome:
     lq, rq = example_factors()
@@ -232,14 +278,15 @@ def _redundancy(p: PrintedForms) -> Outcome:
     printed="(50)",
 )
 def _eq50(p: PrintedForms) -> Outcome:
+    members(p[0], 2, "M~~ = matrix")
     printed = ImmutableMatrix(p.read(1))
     derived = rotation4d_approximation(example_m(), delta)
     x = sp.Symbol("x", positive=True)
     gram = (derived.T * derived).subs(delta, 1 / x)
     return Outcome(
         derived,
-        checks=[prove_equal(gram, I4, "series", small=x)],
-        against_print=compare(printed, derived, "expand"),
+        checks=[prove(gram, I4, "series", small=x)],
+        against_print=compare([p.read(0, example_env()), printed], [derived, derived], "expand"),
         fixes=[Fix(matrix=0, derived=derived)],
         printed=printed,
         note="(33) with eps replaced by 1/delta; orthogonal to first order in 1/delta",
@@ -249,10 +296,11 @@ def _eq50(p: PrintedForms) -> Outcome:
 @claim("det (50)", label="(50)", section=SEC, title="det of (50)", printed="det (50)", expect="erratum")
 def _det50(p: PrintedForms) -> Outcome:
     derived = sp.expand(rotation4d_approximation(example_m(), delta).det())
+    members(p[0], 2, "det(M~~) = value")
     printed = p.read(1)
     return Outcome(
         derived,
-        against_print=compare(printed, derived, "cancel"),
+        against_print=compare([p.read(0, example_env()), printed], [derived, derived], "cancel"),
         fixes=[Fix(span=p[0].span_of(p.member(1)), new=sp.latex(derived))],
         printed=printed,
         correction="det = 1 + 74/delta^2 (the printed 1 - 5/delta^2 is not what (50) gives; "
@@ -283,25 +331,43 @@ def _delta_claim(p: PrintedForms, left: bool) -> Outcome:
     lq, rq = _float_factors((1, 1))
     coeffs = lq if left else rq
     mat = (left_isoclinic if left else right_isoclinic)([sp.Float(float(x)) for x in coeffs])
+    members(p[0], 3, "M~~^L = matrix = quaternion")
     printed_matrix = ImmutableMatrix(p.read(1))
     printed_coeffs = (left_coefficients if left else right_coefficients)(p.read(2))
     mine, other = p[0].read(2), p[1].read(2)
     hits = _reproducing_pivots(*((mine, other) if left else (other, mine)))
+    named_ = ImmutableMatrix(p.read(0, Env(names={"M~~^L": mat, "M~~^R": mat})))
     return Outcome(
         tuple(float(x) for x in coeffs),
-        against_print=compare([printed_matrix, list(printed_coeffs)], [mat, list(coeffs)], "decimal", decimals=4),
+        against_print=compare(
+            [named_, printed_matrix, list(printed_coeffs)], [mat, mat, list(coeffs)], "decimal", decimals=4
+        ),
         printed=printed_coeffs,
         note="floats, as in the paper (delta = 100, (50) is not exactly orthogonal); pivots (i, j) of (63)-(65) that "
         f"reproduce the printed 4 decimals of both (51) and (52): {hits} (the appendix's procedure is (1, 1))",
     )
 
 
-@claim("(51)", label="(51)", section=SEC, title="Left factor of (50) at delta = 100", printed=("(51)", "(52)"))
+@claim(
+    "(51)",
+    label="(51)",
+    section=SEC,
+    title="Left factor of (50) at delta = 100",
+    printed=("(51)", "(52)"),
+    auxiliary=("(52)",),
+)
 def _eq51(p: PrintedForms) -> Outcome:
     return _delta_claim(p, True)
 
 
-@claim("(52)", label="(52)", section=SEC, title="Right factor of (50) at delta = 100", printed=("(52)", "(51)"))
+@claim(
+    "(52)",
+    label="(52)",
+    section=SEC,
+    title="Right factor of (50) at delta = 100",
+    printed=("(52)", "(51)"),
+    auxiliary=("(51)",),
+)
 def _eq52(p: PrintedForms) -> Outcome:
     return _delta_claim(p, False)
 
@@ -313,6 +379,7 @@ def _eq52(p: PrintedForms) -> Outcome:
     title="The general screw S = T_p(q) R_n(theta) T_n(d) T_p(-q)",
     printed="(53)",
     kind="definition",
+    given=Hypotheses(constraints=(UNIT_N, C_**2 + S_**2 - 1)),
 )
 def _eq53(p: PrintedForms) -> Outcome:
     s_ = general_screw(nv, pv, q, theta, d).subs({sp.cos(theta): C_, sp.sin(theta): S_})
@@ -330,7 +397,7 @@ def _eq53(p: PrintedForms) -> Outcome:
     printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         ImmutableMatrix(s_),
-        checks=[prove_equal(moved, want, "reduce", constraints=[UNIT_N, C_**2 + S_**2 - 1])],
+        checks=[prove(moved, want, "reduce")],
         against_print=compare(printed, [ImmutableMatrix(s_)] * 2, "expand"),
         printed=printed,
         note="checked: the point q p of the axis slides by d along n (Chasles); C = cos(theta), S = sin(theta), "
@@ -371,8 +438,10 @@ def dual_angle(p: PrintedForms, k: int) -> dict[sp.Expr, sp.Expr]:
     section=SEC,
     title="S^R as the product of three right factors",
     printed=("(54)", "theta hat (54)"),
+    given=GENERAL_SCREW,
 )
 def _eq54(p: PrintedForms) -> Outcome:
+    members(p[0], 2, "S~^R = a bracket of three factors")
     raw = p.read(1)
     printed = truncate(ImmutableMatrix(raw).subs(dual_angle(p, 1)))
     derived = screw_right_factor()
@@ -382,11 +451,11 @@ def _eq54(p: PrintedForms) -> Outcome:
     target = F(general_screw(nv, pv, q, theta, d), check=False).subs(
         {sp.cos(theta): ch**2 - sh**2, sp.sin(theta): 2 * sh * ch}
     )
-    cons = [UNIT_N, ch**2 + sh**2 - 1]
+    named_ = ImmutableMatrix(p.read(0, Env(names=screw_factors(derived), dual=True)))
     return Outcome(
         derived,
-        checks=[prove_equal(rebuilt, target, "dual", constraints=cons)],
-        against_print=compare(printed, derived, "dual"),
+        checks=[prove(rebuilt, target, "dual")],
+        against_print=compare([named_, printed], [derived, derived], "dual"),
         printed=printed,
         note="T_p(q) and T_p(-q) by (34), the screw of (40) by (42), multiplied in the order of (53) by (39)",
     )
@@ -398,8 +467,11 @@ def _eq54(p: PrintedForms) -> Outcome:
     section=SEC,
     title="S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat.B), n_hat = n + eps q p x n",
     printed=("(55)", "n hat (55)", "theta hat (54)"),
+    given=GENERAL_SCREW,
+    auxiliary=("theta hat (54)",),
 )
 def _eq55(p: PrintedForms) -> Outcome:
+    members(p[0], 2, "S~^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat.B)")
     # n_hat as the text defines it after (55): its components named, then their value in vector notation
     names_of = p[1].member(1)
     components = (
@@ -416,10 +488,11 @@ def _eq55(p: PrintedForms) -> Outcome:
     raw = ImmutableMatrix(p.read(1))
     printed = truncate(raw.subs(nhat).subs(dual_angle(p, 2)))
     derived = screw_right_factor()
+    named_ = ImmutableMatrix(p.read(0, Env(names=screw_factors(derived), dual=True)))
     return Outcome(
         derived,
         against_print=compare(
-            printed.applyfunc(_half), derived.applyfunc(_half), "dual", constraints=[UNIT_N, ch**2 + sh**2 - 1]
+            [named_.applyfunc(_half), printed.applyfunc(_half)], [derived.applyfunc(_half)] * 2, "dual"
         ),
         printed=printed,
         note="(54) = (55) modulo |n| = 1 and cos^2 + sin^2 = 1; it rests on (p.B)(n.B) - (n.B)(p.B) = 2 (p x n).B",
@@ -487,11 +560,14 @@ def _vector(p: PrintedForms, index: int) -> list:
 )
 def _screw_theta(p: PrintedForms) -> Outcome:
     par = screw_parameters()
-    printed = p.read(2)
+    members(p[0], 3, "theta_hat = theta + eps d = value")
     derived = par["theta_hat"].expr
+    # theta_hat, theta and d are the screw parameters of (46), as derived from (49) and (55)
+    env = Env(scalars={"thetahat": derived, "theta": par["theta"], "d": par["d"]}, dual=True)
+    printed = p.read(2, env)
     return Outcome(
         derived,
-        against_print=compare(printed, derived, "dual"),
+        against_print=compare([p.read(k, env) for k in range(3)], [derived] * 3, "dual"),
         printed=printed,
         note="theta_hat / 2 = acos(1/2 - 2 eps) in dual arithmetic",
     )
@@ -506,8 +582,10 @@ def _screw_theta(p: PrintedForms) -> Outcome:
 )
 def _screw_n(p: PrintedForms) -> Outcome:
     par = screw_parameters()
+    members(p[0], 2, "n = (...)^T")
     printed = _vector(p, 1)
-    return Outcome(par["n"], against_print=compare(printed, par["n"], "cancel"), printed=printed)
+    named_ = list(p.read(0, Env(names={"n": ImmutableMatrix(par["n"])})))
+    return Outcome(par["n"], against_print=compare([named_, printed], [par["n"], par["n"]], "cancel"), printed=printed)
 
 
 @claim(
@@ -522,18 +600,22 @@ def _screw_moment(p: PrintedForms) -> Outcome:
     par = screw_parameters()
     m = par["moment"]
     n_ = par["n"]
+    members(p[0], 2, "q p x n = (...)^T")
     printed = _vector(p, 1)
     # independent check: the screw with this axis (point n x m, closest to the origin) rebuilds M exactly
     foot = sp.Matrix(n_).cross(sp.Matrix(m))
     qq = sp.sqrt(sum(x**2 for x in foot))
     pp = [sp.radsimp(x / qq) for x in foot]
+    # q p x n with the axis point q p = n x m: the printed left-hand side names the derived moment
+    env = Env(scalars={"q": qq}, names={"p": ImmutableMatrix(pp), "n": ImmutableMatrix(n_)})
+    named_ = [sp.radsimp(x) for x in p.read(0, env)]
     rebuilt = general_screw(n_, pp, qq, par["theta"], par["d"]).applyfunc(sp.radsimp)
     orth = sp.radsimp(sum(a * b for a, b in zip(m, n_)))
     printed_orth = sp.radsimp(sp.expand(sum(a * b for a, b in zip(printed, n_))))
     return Outcome(
         m,
-        checks=[prove_equal(rebuilt, example_m(), "cancel"), prove_equal(orth, 0, "cancel")],
-        against_print=compare(printed, m, "cancel"),
+        checks=[prove(rebuilt, example_m(), "cancel"), prove(orth, 0, "cancel")],
+        against_print=[compare(named_, m, "cancel"), compare(printed, m, "cancel")],
         printed=printed,
         note="the derived moment is orthogonal to n and the screw through the point n x m = (7/3, -10/3, 1) with "
         f"theta = 2 pi/3, d = 8/sqrt(3) rebuilds (46) exactly; the printed moment has m.n = {printed_orth} != 0",

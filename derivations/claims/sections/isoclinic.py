@@ -16,14 +16,38 @@ from derivations.core.algebra import (
     right_coefficients,
     right_isoclinic,
 )
-from derivations.core.terms import Env, key
+from derivations.core.terms import Env, Term, key, substitute
 from derivations.paper import UnreadError
 
-from ._common import L_SYMS, R_SYMS, Outcome, PrintedForms, compare, prove_equal, sym, unit_norm_l, unit_norm_r
+from ._common import (
+    L_SYMS,
+    PAPER,
+    R_SYMS,
+    Hypotheses,
+    Outcome,
+    PrintedForms,
+    call,
+    compare_terms,
+    members,
+    named,
+    prove,
+    read_chain,
+    statements,
+    sym,
+    symbol,
+    unit_norm_l,
+    unit_norm_r,
+    unit_table,
+)
 
 SEC = "II"
 a1, a2 = sym("alpha_1"), sym("alpha_2")
 u, v = sp.symbols("u v", real=True)
+I_ = named("I")
+#: R^L of (2) and R^R of (3), as the terms RL(l_0, ..., l_3), RR(r_0, ..., r_3)
+RL_L = call("RL", *L_SYMS)
+RR_R = call("RR", *R_SYMS)
+ISOCLINIC = PAPER.with_(names={"R^L": RL_L, "R^R": RR_R})
 
 
 @claim(
@@ -35,11 +59,15 @@ u, v = sp.symbols("u v", real=True)
     kind="definition",
 )
 def _eq1(p: PrintedForms) -> Outcome:
-    m = ImmutableMatrix(p.read(0))
+    (m,) = members(p[0], 1, "a matrix")
+    value = ImmutableMatrix(p.value(m))
     return Outcome(
-        m,
-        against_print=[compare(m.T * m, I4, "trig-expand"), compare(m.det(), 1, "trig-expand")],
-        printed=m,
+        value,
+        against_print=[
+            compare_terms(p[0], Term("mul", (m.T, m)), I_, "trig-expand"),
+            compare_terms(p[0], Term.fn("det", m), Term.num(1), "trig-expand"),
+        ],
+        printed=value,
         note="checked: the printed (1) is orthogonal with determinant +1",
     )
 
@@ -52,34 +80,44 @@ def _eq1(p: PrintedForms) -> Outcome:
     printed="(1)",
 )
 def _eq1_isoclinic(p: PrintedForms) -> Outcome:
-    m = ImmutableMatrix(p.read(0))
-    left = m.subs(a2, a1)
-    right = m.subs(a2, -a1)
+    (m,) = members(p[0], 1, "a matrix")
+    alpha_1 = symbol(a1)
+    left = substitute(m, {"alpha_2": alpha_1})
+    right = substitute(m, {"alpha_2": -alpha_1})
+    both = substitute(m, {"alpha_1": symbol(u) + symbol(v), "alpha_2": symbol(u) - symbol(v)})
+    cos_, sin_ = (lambda x: Term.fn("cos", x)), (lambda x: Term.fn("sin", x))
     # (1) with alpha_1 = u + v, alpha_2 = u - v factors as R^L(cos u, 0, 0, sin u) R^R(cos v, 0, 0, sin v)
-    fact = left_isoclinic((sp.cos(u), 0, 0, sp.sin(u))) * right_isoclinic((sp.cos(v), 0, 0, sp.sin(v)))
-    derived = fact
+    fact = call("RL", cos_(symbol(u)), 0, 0, sin_(symbol(u))) * call("RR", cos_(symbol(v)), 0, 0, sin_(symbol(v)))
     return Outcome(
-        derived,
-        checks=[
-            prove_equal(left, sp.cos(a1) * I4 + sp.sin(a1) * A_[3], "expand"),
-            prove_equal(right, sp.cos(a1) * I4 + sp.sin(a1) * B_[3], "expand"),
+        left_isoclinic((sp.cos(u), 0, 0, sp.sin(u))) * right_isoclinic((sp.cos(v), 0, 0, sp.sin(v))),
+        against_print=[
+            compare_terms(p[0], left, cos_(alpha_1) * I_ + sin_(alpha_1) * named("A", 3), "expand", PAPER),
+            compare_terms(p[0], right, cos_(alpha_1) * I_ + sin_(alpha_1) * named("B", 3), "expand", PAPER),
+            compare_terms(p[0], both, fact, "trig-expand", PAPER),
         ],
-        against_print=compare(m.subs({a1: u + v, a2: u - v}), derived, "trig-expand"),
-        printed=m,
+        printed=ImmutableMatrix(p.value(m)),
         note="with alpha_1 = u + v, alpha_2 = u - v: l = (cos u, 0, 0, sin u), r = (cos v, 0, 0, sin v)",
     )
 
 
-def _isoclinic_definition(p: PrintedForms, core: ImmutableMatrix, norm: sp.Expr) -> Outcome:
-    printed = ImmutableMatrix(p.read(1))
+def _isoclinic_definition(p: PrintedForms, core: Term, name: str) -> Outcome:
+    lhs, matrix = members(p[0], 2, f"{name} = a matrix")
+    value = ImmutableMatrix(p.value(matrix))
+    derived = _value(core)
     return Outcome(
-        core,
-        checks=[prove_equal(core.T * core, I4, "reduce", constraints=[norm])],
-        against_print=compare(printed, core, "expand"),
-        fixes=[Fix(matrix=0, derived=core)],
-        printed=printed,
+        derived,
+        checks=[prove(derived.T * derived, I4, "expand")],
+        against_print=compare_terms(p[0], [lhs, matrix], [core, core], "expand", ISOCLINIC),
+        fixes=[Fix(matrix=0, derived=derived)],
+        printed=value,
         note="checked: orthogonal modulo the unit norm; the core's matrix equals the printed one",
     )
+
+
+def _value(t: Term) -> ImmutableMatrix:
+    from derivations.core.terms import evaluate
+
+    return ImmutableMatrix(evaluate(t, ISOCLINIC))
 
 
 @claim(
@@ -89,9 +127,10 @@ def _isoclinic_definition(p: PrintedForms, core: ImmutableMatrix, norm: sp.Expr)
     title="Left-isoclinic rotation matrix R^L",
     printed="(2)",
     kind="definition",
+    given=Hypotheses(constraints=(unit_norm_l,)),
 )
 def _eq2(p: PrintedForms) -> Outcome:
-    return _isoclinic_definition(p, left_isoclinic(L_SYMS), unit_norm_l)
+    return _isoclinic_definition(p, RL_L, "R^L")
 
 
 @claim(
@@ -101,70 +140,72 @@ def _eq2(p: PrintedForms) -> Outcome:
     title="Right-isoclinic rotation matrix R^R",
     printed="(3)",
     kind="definition",
+    given=Hypotheses(constraints=(unit_norm_r,)),
 )
 def _eq3(p: PrintedForms) -> Outcome:
-    return _isoclinic_definition(p, right_isoclinic(R_SYMS), unit_norm_r)
+    return _isoclinic_definition(p, RR_R, "R^R")
 
 
-def _unit_rows(p: PrintedForms, m: ImmutableMatrix, coeffs: tuple) -> Outcome:
-    lhs, rhs = p.read(0), p.read(1)
+def _unit_rows(p: PrintedForms, core: Term, coeffs: tuple) -> Outcome:
+    lhs, rhs = members(p[0], 2, "a sum of squares = 1")
+    m = _value(core)
     gram = m * m.T
     norm = sum(x**2 for x in coeffs)
     # every row (and column) has squared norm equal to the sum of squares of the coefficients
-    checks = [prove_equal(gram[i, i], norm, "expand") for i in range(4)]
-    checks += [prove_equal((m.T * m)[i, i], norm, "expand") for i in range(4)]
+    checks = [prove(gram[i, i], norm, "expand") for i in range(4)]
+    checks += [prove((m.T * m)[i, i], norm, "expand") for i in range(4)]
+    gram_11 = Term("mul", (core.T, core)).entry(0, 0)  # the squared norm of the first column of (2) or (3)
     return Outcome(
         sp.Eq(norm, 1),
         checks=checks,
-        against_print=compare([lhs, rhs], [norm, 1], "expand"),
-        printed=sp.Eq(lhs, rhs),
+        against_print=compare_terms(p[0], [lhs, rhs], [gram_11, I_.entry(0, 0)], "expand", ISOCLINIC),
+        printed=sp.Eq(p.value(lhs), p.value(rhs)),
         note="each row and column of the matrix has squared norm equal to it",
     )
 
 
 @claim("(4)", label="(4)", section=SEC, title="Unit norm of the left coefficients", printed="(4)")
 def _eq4(p: PrintedForms) -> Outcome:
-    return _unit_rows(p, left_isoclinic(L_SYMS), L_SYMS)
+    return _unit_rows(p, RL_L, L_SYMS)
 
 
 @claim("(5)", label="(5)", section=SEC, title="Unit norm of the right coefficients", printed="(5)")
 def _eq5(p: PrintedForms) -> Outcome:
-    return _unit_rows(p, right_isoclinic(R_SYMS), R_SYMS)
+    return _unit_rows(p, RR_R, R_SYMS)
 
 
 @claim("(6)", label="(6)", section=SEC, title="R = R^L R^R = R^R R^L", printed="(6)")
 def _eq6(p: PrintedForms) -> Outcome:
-    RL, RR = left_isoclinic(L_SYMS), right_isoclinic(R_SYMS)
-    lr = RL * RR
-    names = {r"\mathbf{R}^L": RL, r"\mathbf{R}^R": RR, r"\mathbf{R}": lr}
-    members = [p.read_with(k, names) for k in range(3)]
+    product = named("R", sup="L") * named("R", sup="R")
+    members(p[0], 3, "R = R^L R^R = R^R R^L")
+    env = ISOCLINIC.with_(names={"R": product})
     return Outcome(
-        lr,
-        against_print=compare(members, [lr] * 3, "expand"),
-        printed=members,
+        _value(RL_L * RR_R),
+        against_print=read_chain(p[0], product, "expand", env),
+        printed=[p.value(m, env) for m in p.members()],
         note="with R := R^L R^R for generic l, r, every member of the printed chain equals it: "
         "left- and right-isoclinic matrices commute (property 2)",
     )
 
 
-def _basis_combination(p: PrintedForms, core: ImmutableMatrix) -> Outcome:
-    printed = p.read(1)
+def _basis_combination(p: PrintedForms, core: Term, name: str) -> Outcome:
+    members(p[0], 2, f"{name} = a combination of the units")
     return Outcome(
-        core,
-        against_print=compare(printed, core, "expand"),
-        printed=printed,
+        _value(core),
+        against_print=read_chain(p[0], core, "expand", ISOCLINIC),
+        printed=p.read(1),
         note="the printed combination, with the units of the printed A_i/B_i display, rebuilds (2)/(3)",
     )
 
 
 @claim("(7)", label="(7)", section=SEC, title="R^L = l0 I + l1 A1 + l2 A2 + l3 A3", printed="(7)")
 def _eq7(p: PrintedForms) -> Outcome:
-    return _basis_combination(p, left_isoclinic(L_SYMS))
+    return _basis_combination(p, RL_L, "R^L")
 
 
 @claim("(8)", label="(8)", section=SEC, title="R^R = r0 I + r1 B1 + r2 B2 + r3 B3", printed="(8)")
 def _eq8(p: PrintedForms) -> Outcome:
-    return _basis_combination(p, right_isoclinic(R_SYMS))
+    return _basis_combination(p, RR_R, "R^R")
 
 
 @claim(
@@ -175,57 +216,48 @@ def _eq8(p: PrintedForms) -> Outcome:
     printed="A, B matrices",
 )
 def _bases(p: PrintedForms) -> Outcome:
-    printed: dict[str, ImmutableMatrix] = {}
-    for st in p.statements():  # A_1 = matrix, A_2 = matrix, ...
-        if len(st) != 2 or st[0].op != "name":
-            raise UnreadError(f"A, B matrices: expected 'A_i = matrix' statements, found {len(st)} members")
-        p[0].mark_read(st[0])
-        printed[key(st[0])] = ImmutableMatrix(p.value(st[1]))
-    derived = {"A_1": A_[1], "A_2": A_[2], "A_3": A_[3], "B_1": B_[1], "B_2": B_[2], "B_3": B_[3]}
-    if set(printed) != set(derived):
-        raise UnreadError(f"A, B matrices: the display names {sorted(printed)}, expected {sorted(derived)}")
-    order = list(derived)
+    sts = statements(p[0], 6, 2, "A_1 = matrix, ..., B_3 = matrix")
+    order = [named(x, i) for x in "AB" for i in (1, 2, 3)]
+    lhs, rhs = [st[0] for st in sts], [st[1] for st in sts]
     return Outcome(
-        derived,
-        against_print=compare([printed[k] for k in order], [derived[k] for k in order], "expand"),
-        printed=printed,
+        {key(t): _value(t) for t in order},
+        against_print=compare_terms(p[0], lhs + rhs, order + order, "expand"),
+        printed={key(t): ImmutableMatrix(p.value(m)) for t, m in zip(order, rhs)},
         note="A_i = d R^L / d l_i, B_i = d R^R / d r_i",
     )
 
 
-def _chain(p: PrintedForms, product: ImmutableMatrix) -> Outcome:
-    vals = [p.read(k) for k in range(len(p.members()))]
-    derived = product
+def _chain(p: PrintedForms, letter: str) -> Outcome:
+    product = named(letter, 1) * named(letter, 2) * named(letter, 3)
+    members(p[0], 5, f"{letter}_1^2 = {letter}_2^2 = {letter}_3^2 = {letter}_1 {letter}_2 {letter}_3 = -I")
     return Outcome(
-        derived,
-        against_print=compare(vals, [derived] * len(vals), "expand"),
-        printed=vals,
-        note="every member of the chain, computed with the matrices, equals -I (the product A_1 A_2 A_3 "
-        "computed from the matrices of (7)/(8))",
+        _value(product),
+        against_print=read_chain(p[0], product, "expand"),
+        printed=[p.value(m) for m in p.members()],
+        note=f"every member of the chain, computed with the matrices, equals {letter}_1 {letter}_2 {letter}_3 = -I "
+        "(the product computed from the matrices of (7)/(8))",
     )
 
 
 @claim("(9)", label="(9)", section=SEC, title="A1^2 = A2^2 = A3^2 = A1 A2 A3 = -I", printed="(9)")
 def _eq9(p: PrintedForms) -> Outcome:
-    return _chain(p, ImmutableMatrix(A_[1] * A_[2] * A_[3]))
+    return _chain(p, "A")
 
 
 @claim("(10)", label="(10)", section=SEC, title="B1^2 = B2^2 = B3^2 = B1 B2 B3 = -I", printed="(10)")
 def _eq10(p: PrintedForms) -> Outcome:
-    return _chain(p, ImmutableMatrix(B_[1] * B_[2] * B_[3]))
+    return _chain(p, "B")
 
 
 @claim("(11)", label="(11)", section=SEC, title="The products A_i A_j", printed="(11)")
 def _eq11(p: PrintedForms) -> Outcome:
-    pairs = p.statements()  # A1 A2 = A3, A2 A3 = A1, ...
-    if any(len(st) != 2 for st in pairs):
-        raise UnreadError("(11): expected statements 'A_i A_j = A_k'")
-    lhs = [p.value(a) for a, _ in pairs]
-    rhs = [p.value(b) for _, b in pairs]
+    pairs = statements(p[0], 6, 2, "A_i A_j = A_k")
+    lhs = [a for a, _ in pairs]
+    rhs = [b for _, b in pairs]
     return Outcome(
-        lhs,
-        against_print=compare(rhs, lhs, "expand"),
-        printed=rhs,
+        [p.value(a) for a in lhs],
+        against_print=compare_terms(p[0], rhs, lhs, "expand"),
+        printed=[p.value(b) for b in rhs],
         note=f"{len(pairs)} products, each computed from the matrices",
     )
 
@@ -234,18 +266,22 @@ def _product_table(p: PrintedForms, units: PaperIndexed, prefix: str) -> Outcome
     table = p.table()
     names = ["I"] + [f"{prefix}_{i}" for i in (1, 2, 3)]
     mats = dict(zip(names, (I4, *units)))
-    derived = {(a, b): mats[a] * mats[b] for a in names for b in names}
-    keys = sorted(derived)
-    if set(table) != set(derived):
-        raise UnreadError(f"{p[0].key}: the table has entries {sorted(table)}, expected {keys}")
+    keys = [(a, b) for a in names for b in names]
+    if set(table) != set(keys):
+        raise UnreadError(f"{p[0].key}: the table has entries {sorted(table)}, expected {sorted(keys)}")
+    products = [_unit_term(a) * _unit_term(b) for a, b in keys]
     return Outcome(
-        {f"{a}{b}".replace("_", ""): derived[(a, b)] for a, b in keys},
-        against_print=compare([p.value(table[k]) for k in keys], [derived[k] for k in keys], "expand"),
-        printed={
-            (a.replace("_", ""), b.replace("_", "")): p[0].value(v, Env(units=False)) for (a, b), v in table.items()
-        },
+        {f"{a}{b}".replace("_", ""): mats[a] * mats[b] for a, b in keys},
+        against_print=compare_terms(p[0], [table[k] for k in keys], products, "expand"),
+        printed=unit_table(p, table),
         note="row unit times column unit, each product computed from the matrices",
     )
+
+
+def _unit_term(k: str) -> Term:
+    """The unit of a table's header key: ``A_1`` -> A_1, ``I`` -> I."""
+    base, _, index = k.partition("_")
+    return named(base, int(index)) if index else named(base)
 
 
 @claim("(12)", label="(12)", section=SEC, title="Product table of I, A1, A2, A3", printed="(12)")
@@ -260,18 +296,22 @@ def _eq13(p: PrintedForms) -> Outcome:
 
 @claim("(14)", label="(14)", section=SEC, title="A_i B_j = B_j A_i", printed="(14)")
 def _eq14(p: PrintedForms) -> Outcome:
-    lhs, rhs = [], []
+    lhs, rhs = members(p[0], 2, "A_i B_j = B_j A_i")
+    printed, derived = [], []
+    comparisons = []
     for i in (1, 2, 3):
         for j in (1, 2, 3):
             at = Env(indices={"i": i, "j": j})
-            lhs.append(p.read(0, at))
-            rhs.append(p.read(1, at))
+            product = named("A", i) * named("B", j)
+            comparisons.append(compare_terms(p[0], [lhs, rhs], [product, product], "expand", at))
+            printed.append(p.value(rhs, at))
+            derived.append(_value(product))
     products = [A_[i] * B_[j] for i in (1, 2, 3) for j in (1, 2, 3)]
     return Outcome(
-        lhs,
-        checks=[prove_equal(products, [B_[j] * A_[i] for i in (1, 2, 3) for j in (1, 2, 3)], "expand")],
-        against_print=compare([lhs, rhs], [products, products], "expand"),
-        printed=rhs,
+        derived,
+        checks=[prove(products, [B_[j] * A_[i] for i in (1, 2, 3) for j in (1, 2, 3)], "expand")],
+        against_print=comparisons,
+        printed=printed,
         note="both members read for all nine pairs (i, j) and computed with the matrices",
     )
 
@@ -282,21 +322,23 @@ R1, R2 = sp.symbols("c_0:4", real=True), sp.symbols("e_0:4", real=True)
 
 @claim("(15)", label="(15)", section=SEC, title="R1 R2 = (R1^L R2^L)(R1^R R2^R)", printed="(15)")
 def _eq15(p: PrintedForms) -> Outcome:
-    f1l, f1r, f2l, f2r = left_isoclinic(L1), right_isoclinic(R1), left_isoclinic(L2), right_isoclinic(R2)
+    f1l, f1r, f2l, f2r = call("RL", *L1), call("RR", *R1), call("RL", *L2), call("RR", *R2)
+    env = PAPER.with_(
+        names={
+            "R_1^L": f1l,
+            "R_1^R": f1r,
+            "R_2^L": f2l,
+            "R_2^R": f2r,
+            "R_1": named("R", 1, sup="L") * named("R", 1, sup="R"),
+            "R_2": named("R", 2, sup="L") * named("R", 2, sup="R"),
+        }
+    )
     product = f1l * f1r * f2l * f2r
-    names = {
-        r"\mathbf{R}_1^L": f1l,
-        r"\mathbf{R}_1^R": f1r,
-        r"\mathbf{R}_2^L": f2l,
-        r"\mathbf{R}_2^R": f2r,
-        r"\mathbf{R}_1": f1l * f1r,
-        r"\mathbf{R}_2": f2l * f2r,
-    }
-    members = [p.read_with(k, names) for k in range(3)]
+    members(p[0], 3, "R_1 R_2 = (R_1^L R_1^R)(R_2^L R_2^R) = (R_1^L R_2^L)(R_1^R R_2^R)")
     return Outcome(
-        product,
-        against_print=compare(members, [product] * 3, "expand"),
-        printed=members,
+        _value(product),
+        against_print=read_chain(p[0], product, "expand", env),
+        printed=[p.value(m, env) for m in p.members()],
         note="R_k := R_k^L R_k^R with generic coefficients: R_1^L, R_1^R of the quaternions a, c, R_2^L, R_2^R "
         "of b, e (no constraint needed); each printed member equals R_1 R_2",
     )
@@ -307,7 +349,7 @@ def _eq15(p: PrintedForms) -> Outcome:
     label="Sec. II properties",
     section=SEC,
     title="1) products of left- (right-) isoclinic matrices are left- (right-) isoclinic",
-    no_print="a property stated in words",
+    printed="sentence: property 1",
 )
 def _prop1(p: PrintedForms) -> Outcome:
     ll = left_isoclinic(L1) * left_isoclinic(L2)
@@ -315,7 +357,7 @@ def _prop1(p: PrintedForms) -> Outcome:
     rc = right_coefficients(rr)
     return Outcome(
         (ll, rr),
-        checks=prove_equal(
+        checks=prove(
             [ll, rr],
             [left_isoclinic(quaternion_product(L1, L2)), right_isoclinic(quaternion_product(R1, R2))],
             "expand",
@@ -330,11 +372,11 @@ def _prop1(p: PrintedForms) -> Outcome:
     label="Sec. II properties",
     section=SEC,
     title="2) a right- and a left-isoclinic matrix commute",
-    no_print="a property stated in words",
+    printed="sentence: property 2",
 )
 def _prop2(p: PrintedForms) -> Outcome:
     lr = left_isoclinic(L1) * right_isoclinic(R1)
-    return Outcome(lr, checks=prove_equal(lr, right_isoclinic(R1) * left_isoclinic(L1), "expand"))
+    return Outcome(lr, checks=prove(lr, right_isoclinic(R1) * left_isoclinic(L1), "expand"))
 
 
 @claim(
@@ -342,16 +384,16 @@ def _prop2(p: PrintedForms) -> Outcome:
     label="Sec. II properties",
     section=SEC,
     title="3) every 4D rotation is R^L R^R (Cayley): the A_i, B_i span so(4)",
-    no_print="a property stated in words",
+    printed="sentence: property 3",
 )
 def _prop3(p: PrintedForms) -> Outcome:
     gens = list(A_) + list(B_)
-    skew = [prove_equal(g.T, -g, "expand") for g in gens]
+    skew = [prove(g.T, -g, "expand") for g in gens]
     rank = sp.Matrix([list(g) for g in gens]).rank()
     # the image of (l, r) -> R^L R^R is a compact connected subgroup of SO(4) whose Lie algebra
     # contains the six independent skew matrices A_i, B_i: all of so(4) (dimension 6), hence all of SO(4).
     return Outcome(
         rank,
-        checks=[*skew, prove_equal(rank, 6, "expand")],
+        checks=[*skew, prove(rank, 6, "expand")],
         note="the six A_i, B_i are skew and independent (rank 6 = dim so(4)); the appendix constructs the factors",
     )

@@ -23,7 +23,20 @@ from derivations.core.terms import Env
 from derivations.paper import UnreadError
 from derivations.paper.forms import preorder
 
-from ._common import Outcome, PrintedForms, all_of, compare, prove_equal, sym, syms, up_to_sign
+from ._common import (
+    Hypotheses,
+    Outcome,
+    PrintedForms,
+    all_of,
+    compare,
+    members,
+    prove,
+    prove_equal,
+    screw_factors,
+    sym,
+    syms,
+    up_to_sign,
+)
 
 SEC = "VI"
 theta, d = sym("theta"), sym("d")
@@ -141,19 +154,21 @@ def _eq37(p: PrintedForms) -> Outcome:
 
 
 def _products_equal(p: PrintedForms, which: int) -> Outcome:
-    facs = [f[which] for f in _chain_factors()]
+    both = _chain_factors()
+    facs = [f[which] for f in both]
     prod = dual_product(*facs[1:])
-    kind = "^L" if which == 0 else "^R"
-    env = Env(names=_chain_names(kind, facs), dual=True, dots=False)
+    names = {**_chain_names("^L", [f[0] for f in both]), **_chain_names("^R", [f[1] for f in both])}
+    env = Env(names=names, dual=True, dots=False)
     lhs, rhs = (p.read(k, env) for k in range(2))
-    proof, sign = up_to_sign(lhs, rhs, "dual")
+    # the printed product against the derived factor of F(M_0): equal up to the sign of the double cover
+    proof, sign = up_to_sign(rhs, facs[0], "dual")
     derived_sign = up_to_sign(facs[0], prod, "dual")
     return Outcome(
         prod,
         checks=[derived_sign[0]],
         against_print=[
             compare(lhs, facs[0], "dual"),
-            Comparison(proof, lhs, rhs),
+            Comparison(proof, rhs, facs[0]),
         ],
         printed=rhs,
         note="equal up to the common sign of the double cover (n = 3; "
@@ -178,7 +193,7 @@ def _eq39(p: PrintedForms) -> Outcome:
     label="(39)",
     section=SEC,
     title="Either of (38), (39) follows from the other by A_i <-> B_i and eps -> -eps",
-    no_print="a statement of the text about (38) and (39)",
+    printed="sentence: (38)-(39) exchange",
 )
 def _exchange(p: PrintedForms) -> Outcome:
     outs = []
@@ -216,6 +231,7 @@ def screw_cs() -> ImmutableMatrix:
     title="Screw motion S = R_n(theta) T_n(d)",
     printed="(40)",
     kind="definition",
+    given=Hypotheses(constraints=(UNIT_N, HALF), trig=((c, sp.cos(theta / 2)), (s, sp.sin(theta / 2)))),
 )
 def _eq40(p: PrintedForms) -> Outcome:
     rot = _rotation_cs()
@@ -224,7 +240,7 @@ def _eq40(p: PrintedForms) -> Outcome:
     printed = [p.read(k, env) for k in range(2)]
     return Outcome(
         screw_cs(),
-        checks=[prove_equal(rot * tr, tr * rot, "reduce", constraints=[UNIT_N, HALF])],
+        checks=[prove(rot * tr, tr * rot, "reduce")],
         against_print=compare(printed, [screw_cs()] * 2, "expand"),
         printed=printed,
         note="checked: the rotation and the translation along its axis commute (R_n n = n); c = cos(theta/2), "
@@ -233,6 +249,8 @@ def _eq40(p: PrintedForms) -> Outcome:
 
 
 NB = n[0] * B_[1] + n[1] * B_[2] + n[2] * B_[3]
+#: the screw of (40)-(42): |n| = 1, c = cos(theta/2), s = sin(theta/2)
+SCREW = Hypotheses(constraints=(UNIT_N, HALF), trig=((c, sp.cos(theta / 2)), (s, sp.sin(theta / 2))))
 
 
 @cache
@@ -251,12 +269,13 @@ def _cs(e: object) -> object:
     section=SEC,
     title="S^R = [cos - eps d/2 sin] I + [sin + eps d/2 cos] (n.B)",
     printed="(41)",
+    given=SCREW,
 )
 def _eq41(p: PrintedForms) -> Outcome:
-    rhs = p.member(1)
+    lhs, rhs = members(p[0], 2, "S~^R = [..] I + [..] (n.B)")
+    derived = right_factor_screw()
     # each two-line bracket of the extraction read by its first line
     printed = ImmutableMatrix(p.value(rhs, Env(bracket=lambda lines: lines[0]))).applyfunc(_cs)
-    derived = right_factor_screw()
     brackets = [b for b in preorder(rhs) if b.op == "bracket"]
     if len(brackets) != 2 or any(len(b.args) != 2 for b in brackets):
         raise UnreadError(f"(41): expected two two-line brackets, found {len(brackets)}")
@@ -264,7 +283,8 @@ def _eq41(p: PrintedForms) -> Outcome:
     return Outcome(
         derived,
         against_print=[
-            compare(printed, derived, "dual", constraints=[UNIT_N]),
+            compare(ImmutableMatrix(p.value(lhs, Env(names=screw_factors(derived), dual=True))), derived, "dual"),
+            compare(printed, derived, "dual"),
             # the reading of the layout: each bracket's second line repeats the other bracket's first line
             compare([second_1, second_2], [first_2, first_1], "dual"),
         ],
@@ -282,6 +302,7 @@ def _eq41(p: PrintedForms) -> Outcome:
     section=SEC,
     title="S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n.B), theta_hat = theta + eps d",
     printed=("(42)", "theta hat (42)"),
+    given=SCREW,
 )
 def _eq42(p: PrintedForms) -> Outcome:
     from .examples import dual_angle
@@ -289,6 +310,7 @@ def _eq42(p: PrintedForms) -> Outcome:
     half = Dual(theta / 2, d / 2)
     cosd, sind = dcos(half), dsin(half)
     derived = ImmutableMatrix(cosd.expr * I4 + sind.expr * NB).applyfunc(lambda e: _cs(sp.expand(e)))
+    lhs, _ = members(p[0], 2, "S~^R = cos(theta_hat/2) I + sin(theta_hat/2) (n.B)")
     printed_raw = p.read(1)
     angle = dual_angle(p, 1)
     printed = ImmutableMatrix(printed_raw).applyfunc(lambda e: _cs(sp.expand(sp.sympify(e, strict=True).subs(angle))))
@@ -300,10 +322,13 @@ def _eq42(p: PrintedForms) -> Outcome:
     return Outcome(
         derived,
         checks=[
-            prove_equal(derived, right_factor_screw(), "dual", constraints=[UNIT_N]),
-            prove_equal(rebuilt, F(screw_cs(), check=False), "dual", constraints=[UNIT_N, HALF]),
+            prove(derived, right_factor_screw(), "dual"),
+            prove(rebuilt, F(screw_cs(), check=False), "dual"),
         ],
-        against_print=compare(printed, derived, "dual"),
+        against_print=[
+            compare(ImmutableMatrix(p.value(lhs, Env(names=screw_factors(derived), dual=True))), derived, "dual"),
+            compare(printed, derived, "dual"),
+        ],
         printed=printed,
         note="c = cos(theta/2), s = sin(theta/2); "
         "cos and sin of the dual angle by f(a + eps b) = f(a) + eps b f'(a); it equals (41) and, with its "
