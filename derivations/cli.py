@@ -50,13 +50,13 @@ from pathlib import Path
 from typing import NoReturn
 
 from .claims import STATUSES, Record, labels, select, summary, verify_all
-from .core._parallel import default_jobs, fork_map
+from .core._parallel import WorkerDiedError, default_jobs, fork_map
 from .paper import Manuscript, read_manuscript, shipped
 from .render.coq import PROOFS_DIR, section_file
 from .render.coq import project as coq_project
 from .render.coq import section_source as coq_section
 from .render.coq import sections_of as coq_sections
-from .render.correct import corrected_manuscript, unified_diff
+from .render.correct import corrected_manuscript, diff_name, read_as_written, unified_diff
 from .render.latex import FRAGMENT_ORDER, compile_pdf, document, failed_log_path, fragment
 from .render.report import report_json
 
@@ -125,11 +125,21 @@ def render(
     total_seconds: float,
     manuscript: Manuscript | None = None,
     jobs: int | None = None,
+    original: str | None = None,
 ) -> dict[str, bytes]:
     """Every output file (name -> bytes) except the PDF: LaTeX, report.json, the Coq files and the corrected
     manuscript.  The files are independent, so ``jobs`` forked workers share them (default as for the
-    claims); the bytes are the same for any ``jobs``."""
+    claims); the bytes are the same for any ``jobs``.
+
+    ``original`` is the manuscript's text as its file holds it (default: read again from the file when it
+    still matches, see :func:`~derivations.render.correct.read_as_written`): the corrected manuscript keeps
+    its line endings, and ``paper_corrected.diff`` (naming the input file) applies to it with ``patch -p1``.
+    """
     m = manuscript if manuscript is not None else shipped()
+    if original is None:
+        original = read_as_written(m) if m.name != "<text>" else None
+    if original is None:
+        original = m.source
     sections = {section_file(s): s for s in coq_sections(records)}  # proofs/section_II.v -> "II"
     names = ["report.json", *sections, *FRAGMENT_ORDER]
 
@@ -143,11 +153,12 @@ def render(
     built = dict(zip(names, fork_map(one, names, jobs=default_jobs(len(records), jobs))))
     files = {name: built[name] for name in FRAGMENT_ORDER}
     files["paper_tables.tex"] = document(PAPER).encode("utf-8")
-    corrected, uncorrected = corrected_manuscript(m, records)
+    corrected, uncorrected = corrected_manuscript(m, records, original=original)
     ext = ".tex" if m.format == "latex" else ".md"
     files[f"paper_corrected{ext}"] = corrected.encode("utf-8")
     header = "".join(f"# not corrected: {u}\n" for u in uncorrected)
-    files["paper_corrected.diff"] = (header + unified_diff(m.source, corrected, f"paper{ext}")).encode("utf-8")
+    name = f"paper{ext}" if m is shipped() else diff_name(m, f"paper{ext}")  # the transcription: a fixed name
+    files["paper_corrected.diff"] = (header + unified_diff(original, corrected, name)).encode("utf-8")
     files["report.json"] = built["report.json"]
     files.update({name: built[name] for name in sections})  # proofs/: derivations.render.coq
     files.update(coq_project(list(sections.values())))
@@ -157,10 +168,11 @@ def render(
 def _sibling(out: Path, what: str) -> Path:
     """``.build-NAME.<what>`` beside out: the lock, the folder being built (new), the previous outputs (old).
 
-    When out is a mount point (a docker volume, a tmpfs) it cannot be renamed: the folders being built and
-    swapped out are then inside it (``out/.build-new``, ``out/.build-old``), still on its file system.
+    When out is a mount point (a docker volume, a tmpfs) it cannot be renamed: the lock and the folders being
+    built and swapped out are then inside it (``out/.build-lock``, ``out/.build-new``, ``out/.build-old``),
+    still on its file system, and the folder holding the mount point need not be writable.
     """
-    if what != "lock" and _in_place(out):
+    if _in_place(out):
         return out / f".build-{what}"
     return out.parent / f".build-{out.name}.{what}"
 
@@ -236,15 +248,37 @@ def output_lock(out: Path) -> Iterator[None]:
         os.close(fd)
 
 
-def _carry_over(out: Path, new: Path, ours: set[str]) -> None:
-    """Link into new every entry of out that this build does not write (e.g. build/notebooks/)."""
-    for item in sorted(out.iterdir()):
-        if item.name in ours or (new / item.name).exists():
-            continue
-        if item.is_dir() and not item.is_symlink():
-            shutil.copytree(item, new / item.name, symlinks=True, copy_function=_link_or_copy)
-        else:
-            _link_or_copy(item, new / item.name)
+def _carry_over(out: Path, new: Path, written: set[str], *, top_level: bool = True) -> None:
+    """Link into new every file of out that this build does not write (e.g. build/notebooks/, or a user's
+    ``proofs/mine.v``): ``written`` holds the paths the build writes (``proofs/section_II.v``), and in the
+    folders they lie in only those paths are replaced.  ``top_level=False`` leaves out's own entries alone
+    (a mount point keeps them in place) and carries over only what lies inside the folders the build writes.
+    """
+    folders = {Path(name).parent.as_posix() for name in written} - {"."}
+    folders |= {Path(f).parents[k].as_posix() for f in list(folders) for k in range(len(Path(f).parents) - 1)}
+
+    def walk(src: Path, dst: Path, prefix: str) -> None:
+        for item in sorted(src.iterdir()):
+            rel = prefix + item.name
+            if rel in written:
+                continue  # the build writes it anew
+            target = dst / item.name
+            if rel in folders:
+                if item.is_dir() and not item.is_symlink():
+                    if target.is_dir() and not target.is_symlink():
+                        shutil.copymode(item, target)
+                    walk(item, target, rel + "/")
+                continue  # a file or symlink where the build writes a folder: replaced by it
+            if not prefix and not top_level:
+                continue
+            if os.path.lexists(target):
+                continue
+            if item.is_dir() and not item.is_symlink():
+                shutil.copytree(item, target, symlinks=True, copy_function=_link_or_copy)
+            else:
+                _link_or_copy(item, target)
+
+    walk(out, new, "")
 
 
 def _link_or_copy(src: os.PathLike[str] | str, dst: os.PathLike[str] | str) -> None:
@@ -309,7 +343,8 @@ def _swap_entries(new: Path, out: Path, ours: set[str]) -> None:
 def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callable[[str], None]) -> bool:
     """Build every output in ``.build-NAME.new`` beside out, compile the PDF there, then swap it in.
 
-    Files of out that the build does not write are kept (hard links); the old ``paper_tables.pdf`` is not.
+    Files of out that the build does not write are kept (hard links), in the folders it writes into too
+    (``proofs/``); the old ``paper_tables.pdf`` is not.
     Returns whether a PDF was written.  On any exception (KeyboardInterrupt included) out is as it was.
     Call it holding :func:`output_lock`.
     """
@@ -329,12 +364,13 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
             if msg:
                 say(msg)
             wrote_pdf = (new / PDF).is_file()
-        ours = {Path(name).parts[0] for name in files} | {PDF}
+        written = set(files) | {PDF}  # an earlier PDF is never kept
         if _in_place(real):
-            _swap_entries(new, real, ours)
+            _carry_over(real, new, written, top_level=False)
+            _swap_entries(new, real, {Path(name).parts[0] for name in written})
         else:
             if real.is_dir():
-                _carry_over(real, new, ours)
+                _carry_over(real, new, written)
             _swap(new, real)
         return wrote_pdf
     finally:
@@ -372,17 +408,20 @@ def _out_problem(out: Path) -> str | None:
     if st is not None and not os.path.isdir(out):
         return "exists and is not a folder"
     real = _real(out)
-    probe = next((p for p in real.parents if p.exists()), Path("/"))
-    if not probe.is_dir():
-        return f"{probe} is not a folder"
-    if not os.access(probe, os.W_OK | os.X_OK):
-        return f"{probe} is not writable"
-    tried = probe / f".build-probe-{os.getpid()}"
-    try:  # the file system decides (root passes os.access for /proc, a read-only mount, ...)
-        tried.mkdir()
-        tried.rmdir()
-    except OSError as exc:
-        return f"cannot create a folder in {probe}: {exc.strerror or exc}"
+    places = [real] if st is not None else []  # written into (a mount point) or emptied after the swap
+    if st is None or not _in_place(real):  # the lock, the new folder and the swap sit beside out
+        places.append(next((p for p in real.parents if p.exists()), Path("/")))
+    for probe in places:
+        if not probe.is_dir():
+            return f"{probe} is not a folder"
+        if not os.access(probe, os.W_OK | os.X_OK):
+            return f"{probe} is not writable"
+        tried = probe / f".build-probe-{os.getpid()}"
+        try:  # the file system decides (root passes os.access on a read-only mount, an immutable folder, ...)
+            tried.mkdir()
+            tried.rmdir()
+        except OSError as exc:
+            return f"cannot create a folder in {probe}: {exc.strerror or exc}"
     return None
 
 
@@ -402,6 +441,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except _Terminated:
         print("build_paper_tables.py: terminated (SIGTERM); earlier outputs left as they were", file=sys.stderr)
         return EXIT_SIGTERM
+    except WorkerDiedError as exc:  # kill -9, the out-of-memory killer, os._exit in a claim
+        print(f"build_paper_tables.py: {exc}; earlier outputs left as they were", file=sys.stderr)
+        return EXIT_FAILED
     finally:
         if in_main_thread:
             signal.signal(signal.SIGTERM, previous)
@@ -428,28 +470,40 @@ def _main(argv: Sequence[str] | None) -> int:
         if not out.is_dir():
             what = "is not a folder" if out.exists() else "does not exist"
             return _error(f"--check: {out} {what}: nothing to compare with (build it first: --out {out})")
-        try:
-            manuscript = read_manuscript(Path(args.paper)) if args.paper else shipped()
-        except (OSError, ValueError) as exc:
-            return _error(f"cannot read the manuscript --paper {args.paper}: {exc}")
-        return _run(args, out, manuscript)
+        paper = _read_paper(args.paper)
+        if isinstance(paper, str):
+            return _error(paper)
+        return _run(args, out, *paper)
     problem = _out_problem(out)
     if problem:
         return _error(f"cannot write to {out}: {problem}")
-    try:
-        manuscript = read_manuscript(Path(args.paper)) if args.paper else shipped()
-    except (OSError, ValueError) as exc:
-        return _error(f"cannot read the manuscript --paper {args.paper}: {exc}")
+    paper = _read_paper(args.paper)
+    if isinstance(paper, str):
+        return _error(paper)
     try:
         with output_lock(out):
-            return _run(args, out, manuscript)
+            return _run(args, out, *paper)
     except BuildBusyError as exc:
         return _error(exc.strerror or str(exc))
     except OSError as exc:  # the lock or the parent folder could not be created
         return _error(f"cannot write to {out}: {exc}")
 
 
-def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript) -> int:
+def _read_paper(paper: str | None) -> tuple[Manuscript, str | None] | str:
+    """The manuscript --paper names (or the shipped one) and its text as written, or why it cannot be read."""
+    if not paper:
+        return shipped(), None
+    try:
+        manuscript = read_manuscript(Path(paper))
+    except (OSError, ValueError) as exc:
+        return f"cannot read the manuscript --paper {paper}: {exc}"
+    original = read_as_written(manuscript)
+    if original is None:
+        return f"cannot read the manuscript --paper {paper}: it changed while it was being read"
+    return manuscript, original
+
+
+def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: str | None) -> int:
     def say(msg: str) -> None:  # per-claim lines: stdout, not with --quiet
         if not args.quiet:
             print(msg, flush=True)
@@ -487,7 +541,7 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript) -> int:
     if args.only:
         tell("(--only: proofs run; tables need every claim, so nothing is written)")
         return EXIT_FAILED if failed else errata_exit
-    files = render(records, total_seconds=total, manuscript=manuscript)
+    files = render(records, total_seconds=total, manuscript=manuscript, original=original)
     if args.check:
         differ = _check(files, out)
         for name in differ:

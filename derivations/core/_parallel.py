@@ -1,22 +1,79 @@
-"""One way to share work between forked worker processes: results in order, Ctrl-C and errors stop every
-worker at once.  Used by the claims' runner and by the build's renderers.
+"""One way to share work between forked worker processes: results in order, Ctrl-C, SIGTERM and errors stop
+every worker at once, a worker that dies (``kill -9``, the out-of-memory killer, ``os._exit``) ends the map
+with :class:`WorkerDiedError` within moments, and an optional time limit per item.  Used by the claims' runner and
+by the build's renderers.
 
 >>> list(fork_map(abs, [-1, 2, -3], jobs=1))
 [1, 2, 3]
+>>> list(fork_map(abs, [-1, 2, -3], jobs=2))
+[1, 2, 3]
+
+An item that runs longer than ``timeout`` seconds is stopped and yields a :class:`TimedOut` in its place:
+
+>>> import time
+>>> [r if isinstance(r, int) else str(r) for r in fork_map(lambda s: time.sleep(s) or s, [0, 60], jobs=2, timeout=0.5)]
+[0, 'item 1 (60) stopped after its time limit of 0.5 s']
+
+How the workers are made: each one is forked from the calling process (so ``fn`` and the items need not be
+picklable: the worker has them already) and is sent only the index of its next item; results come back
+pickled over a socket pair, one item at a time.  The parent watches every worker's socket and, on Linux,
+a pidfd of the worker process, so the death of a worker is seen at once, whatever it held.  Workers ignore
+SIGINT (the parent, which Ctrl-C reaches too, kills them) and die with the parent (``PR_SET_PDEATHSIG``).
 """
 
 from __future__ import annotations
 
-import multiprocessing
+import contextlib
+import ctypes
+import ctypes.util
 import os
+import pickle
+import signal
 import sys
+import threading
+import time
+import traceback
 from collections.abc import Callable, Iterator, Sequence
-from typing import Any, TypeVar
+from dataclasses import dataclass
+from multiprocessing.connection import Connection, Pipe, wait
+from typing import Any, TypeVar, overload
+
+__all__ = ["TimedOut", "WorkerDiedError", "default_jobs", "fork_map"]
 
 T = TypeVar("T")
 R = TypeVar("R")
 
-_TASK: list[Callable[[Any], Any]] = []  # the function of the running map, inherited by the forked workers
+#: the sockets that lead from this process to its parent's map, closed in every worker forked from here
+_UPLINKS: list[Connection] = []
+
+
+@dataclass(frozen=True)
+class TimedOut:
+    """What :func:`fork_map` yields in place of the result of an item stopped at its time limit.
+
+    ``index`` is the item's place in ``items``, ``item`` the item itself, ``seconds`` the time limit.
+
+    >>> str(TimedOut(3, "(23)", 2.5))
+    "item 3 ('(23)') stopped after its time limit of 2.5 s"
+    """
+
+    index: int
+    item: Any
+    seconds: float
+
+    def __str__(self) -> str:
+        return f"item {self.index} ({_short(self.item)}) stopped after its time limit of {self.seconds:g} s"
+
+
+class WorkerDiedError(RuntimeError):
+    """A worker process ended while it held an item (killed by a signal, ``os._exit``, a crash in C code)."""
+
+
+class _RemoteError(Exception):
+    """The traceback of an exception raised in a worker, attached as the exception's cause."""
+
+    def __str__(self) -> str:
+        return str(self.args[0])
 
 
 def default_jobs(n_items: int, jobs: int | None = None, *, at_least: int = 20) -> int:
@@ -40,35 +97,318 @@ def default_jobs(n_items: int, jobs: int | None = None, *, at_least: int = 20) -
     return max(1, min(2, os.cpu_count() or 1))
 
 
-def _worker_init() -> None:
-    """Pool workers leave Ctrl-C to the parent (which terminates them) and die on SIGTERM."""
-    import signal
-
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+@overload
+def fork_map(fn: Callable[[T], R], items: Sequence[T], *, jobs: int, timeout: None = None) -> Iterator[R]: ...
 
 
-def _call(item: Any) -> Any:
-    return _TASK[-1](item)
+@overload
+def fork_map(fn: Callable[[T], R], items: Sequence[T], *, jobs: int, timeout: float) -> Iterator[R | TimedOut]: ...
 
 
-def fork_map(fn: Callable[[T], R], items: Sequence[T], *, jobs: int) -> Iterator[R]:
-    """fn over items, in order, in ``jobs`` forked workers (in this process when jobs == 1).
+def fork_map(
+    fn: Callable[[T], R], items: Sequence[T], *, jobs: int, timeout: float | None = None
+) -> Iterator[R | TimedOut]:
+    """fn over items, in order, in ``jobs`` forked workers (in this process when jobs == 1 or for one item).
 
-    ``fn`` need not be picklable (the workers inherit it); the items and results are pickled.
+    ``fn`` and the items need not be picklable (the workers inherit them); the results are pickled.  An
+    exception raised by ``fn`` is raised here, in the place of its item, with the worker's traceback as its
+    cause.  A worker that dies while it holds an item raises :class:`WorkerDiedError` at once, naming the item and
+    the signal or exit status.  On any exception, Ctrl-C, SIGTERM (when a handler raises) or when the iterator
+    is closed early, every worker is killed before this returns.
+
+    ``timeout`` (seconds, optional) limits each item: an item still running after that long is stopped (its
+    worker killed and replaced; with jobs == 1, by SIGALRM in this process, which must then be the main
+    thread's, else one worker is forked for it) and yields ``TimedOut(index, item, timeout)`` in its place.
+    In this process the alarm interrupts Python code only (a long call into C ends first).
     """
-    if jobs <= 1 or len(items) <= 1:
-        yield from (fn(x) for x in items)
-        return
-    _TASK.append(fn)
-    pool = multiprocessing.get_context("fork").Pool(min(jobs, len(items)), initializer=_worker_init)
+    if timeout is not None and not timeout > 0:
+        raise ValueError(f"timeout must be a positive number of seconds, got {timeout!r}")
+    if jobs > 1 and len(items) > 1 and hasattr(os, "fork"):
+        return _forked(fn, items, jobs, timeout)
+    if timeout is None:
+        return (fn(x) for x in items)
+    if threading.current_thread() is threading.main_thread() and hasattr(signal, "setitimer"):
+        return (_alarmed(fn, k, x, timeout) for k, x in enumerate(items))
+    if not hasattr(os, "fork"):
+        raise ValueError("fork_map(timeout=...) outside the main thread needs os.fork, missing on this platform")
+    return _forked(fn, items, 1, timeout)
+
+
+# ----------------------------------------------------------------------------- in this process, with an alarm
+
+
+class _Alarm(BaseException):
+    """SIGALRM at an item's time limit (a BaseException: ``except Exception`` in fn does not swallow it)."""
+
+
+def _alarmed(fn: Callable[[T], R], index: int, item: T, seconds: float) -> R | TimedOut:
+    """fn(item), stopped by SIGALRM after ``seconds``; an alarm already set (an outer limit) is kept."""
+    token = object()
+    start = time.monotonic()
+    outer_handler = signal.getsignal(signal.SIGALRM)
+    outer_delay, _ = signal.setitimer(signal.ITIMER_REAL, 0)
+
+    outer_rang = []
+
+    def ring(signum: int, frame: Any) -> None:
+        if time.monotonic() - start >= seconds - 1e-3 or not callable(outer_handler):
+            raise _Alarm(token)
+        outer_rang.append(True)
+        outer_handler(signum, frame)  # the outer limit came first
+
+    signal.signal(signal.SIGALRM, ring)
     try:
-        yield from pool.imap(_call, items, chunksize=1)
-    except BaseException:
-        pool.terminate()  # SIGTERM to every worker, now: no waiting for the items they hold
-        pool.join()
-        raise
+        try:
+            signal.setitimer(signal.ITIMER_REAL, min(seconds, outer_delay) if outer_delay else seconds)
+            return fn(item)
+        finally:
+            signal.setitimer(signal.ITIMER_REAL, 0)
+    except _Alarm as exc:
+        if exc.args[0] is not token:
+            raise
+        return TimedOut(index, item, seconds)
     finally:
-        _TASK.pop()
-    pool.close()
-    pool.join()
+        signal.signal(signal.SIGALRM, outer_handler)
+        if outer_delay and not outer_rang:
+            signal.setitimer(signal.ITIMER_REAL, max(outer_delay - (time.monotonic() - start), 1e-6))
+
+
+# ----------------------------------------------------------------------------- forked workers
+
+
+def _short(item: Any, limit: int = 60) -> str:
+    text = repr(item)
+    return text if len(text) <= limit else text[: limit - 3] + "..."
+
+
+def _exit_status(status: int | None) -> str:
+    if status is None:
+        return "it ended (its exit status is unknown)"
+    if os.WIFSIGNALED(status):
+        sig = os.WTERMSIG(status)
+        try:
+            name = signal.Signals(sig).name
+        except ValueError:
+            name = f"signal {sig}"
+        hint = " (as the out-of-memory killer or kill -9 does)" if sig == signal.SIGKILL else ""
+        return f"it was killed by {name}{hint}"
+    if os.WIFEXITED(status):
+        return f"it exited with status {os.WEXITSTATUS(status)} (os._exit, or a crash in C code)"
+    return f"it ended (wait status {status})"
+
+
+_libc: Any = None
+
+
+def _die_with_parent(parent: int) -> None:
+    """Linux: SIGKILL this worker when the process that forked it ends (best effort elsewhere)."""
+    global _libc
+    if sys.platform != "linux":
+        return
+    try:
+        if _libc is None:
+            _libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
+        _libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
+    except (OSError, AttributeError):
+        return
+    if os.getppid() != parent:  # the parent ended before prctl took effect
+        os._exit(1)
+
+
+def _serve(fn: Callable[[Any], Any], items: Sequence[Any], conn: Connection) -> None:
+    """A worker's loop: receive an index, send back ``(index, True, result)`` or ``(index, False, (exc, tb))``."""
+    from multiprocessing.reduction import ForkingPickler
+
+    while True:
+        try:
+            index = pickle.loads(conn.recv_bytes())
+        except (EOFError, OSError):
+            return
+        try:
+            reply: tuple[int, bool, Any] = (index, True, fn(items[index]))
+        except BaseException as exc:  # noqa: BLE001 - every exception goes back to the parent
+            reply = (index, False, (exc, traceback.format_exc()))
+        try:
+            payload = bytes(ForkingPickler.dumps(reply))
+            if not reply[1]:
+                pickle.loads(payload)  # an exception that cannot be rebuilt is sent as text
+        except Exception as exc:  # noqa: BLE001
+            what = "result" if reply[1] else f"exception ({type(reply[2][0]).__name__}: {reply[2][0]})"
+            problem = RuntimeError(f"the {what} of item {index} cannot be sent from the worker: {exc}")
+            tb = reply[2][1] if not reply[1] else ""
+            payload = bytes(ForkingPickler.dumps((index, False, (problem, tb))))
+        try:
+            conn.send_bytes(payload)
+        except OSError:
+            return
+
+
+class _Worker:
+    """One forked worker: its pid, the parent's end of its socket pair, a pidfd, the item it holds."""
+
+    def __init__(self, fn: Callable[[Any], Any], items: Sequence[Any], others: Sequence[_Worker]) -> None:
+        here, there = Pipe(duplex=True)
+        for stream in (sys.stdout, sys.stderr):  # no buffered output is written twice
+            with contextlib.suppress(Exception):
+                stream.flush()
+        parent = os.getpid()
+        pid = os.fork()
+        if pid == 0:  # the worker: never returns into the caller's frames
+            code = 0
+            try:
+                signal.signal(signal.SIGINT, signal.SIG_IGN)
+                signal.signal(signal.SIGTERM, signal.SIG_DFL)
+                _die_with_parent(parent)
+                here.close()
+                for w in others:
+                    w.close_handles()
+                for up in _UPLINKS:
+                    up.close()
+                _UPLINKS[:] = [there]
+                _serve(fn, items, there)
+            except BaseException:  # noqa: BLE001
+                code = 1
+            finally:
+                for stream in (sys.stdout, sys.stderr):
+                    with contextlib.suppress(Exception):
+                        stream.flush()
+                os._exit(code)
+        there.close()
+        self.items = items
+        self.pid = pid
+        self.conn = here
+        self.status: int | None = None
+        self.index: int | None = None
+        self.deadline = 0.0
+        self.pidfd: int | None = None
+        if hasattr(os, "pidfd_open"):
+            try:
+                self.pidfd = os.pidfd_open(pid)
+            except OSError:
+                self.pidfd = None
+
+    def give(self, index: int, timeout: float | None) -> None:
+        self.index = index
+        self.deadline = time.monotonic() + timeout if timeout is not None else float("inf")
+        self.conn.send_bytes(pickle.dumps(index))
+
+    def handles(self) -> list[Any]:
+        return [self.conn] + ([self.pidfd] if self.pidfd is not None else [])
+
+    def close_handles(self) -> None:
+        with contextlib.suppress(OSError):
+            self.conn.close()
+        if self.pidfd is not None:
+            with contextlib.suppress(OSError):
+                os.close(self.pidfd)
+            self.pidfd = None
+
+    def reap(self, *, block: bool) -> bool:
+        """Collect the exit status; whether the process has ended."""
+        if self.status is not None:
+            return True
+        try:
+            pid, status = os.waitpid(self.pid, 0 if block else os.WNOHANG)
+        except ChildProcessError:  # reaped elsewhere
+            self.status = -1
+            return True
+        if pid == 0:
+            return False
+        self.status = status
+        return True
+
+    def kill(self) -> None:
+        if self.status is None:
+            with contextlib.suppress(ProcessLookupError):
+                os.kill(self.pid, signal.SIGKILL)
+
+    def died(self) -> WorkerDiedError:
+        self.reap(block=True)
+        status = None if self.status in (None, -1) else self.status
+        held = "" if self.index is None else f" ({_short(self.items[self.index])})"
+        return WorkerDiedError(
+            f"worker process {self.pid} died while computing item {self.index}{held}: {_exit_status(status)}"
+        )
+
+
+def _receive(w: _Worker) -> tuple[int, bool, Any] | None:
+    """The reply w sent, or None when its socket reached its end (the worker died)."""
+    try:
+        data = w.conn.recv_bytes()
+    except (EOFError, OSError):
+        return None
+    reply: tuple[int, bool, Any] = pickle.loads(data)
+    return reply
+
+
+def _raise_remote(index: int, payload: tuple[BaseException, str]) -> None:
+    exc, tb = payload
+    if tb:
+        exc.__cause__ = _RemoteError(f"\n\nin the worker, for item {index}:\n{tb}")
+    raise exc
+
+
+def _forked(fn: Callable[[T], R], items: Sequence[T], jobs: int, timeout: float | None) -> Iterator[R | TimedOut]:
+    n = len(items)
+    workers: list[_Worker] = []
+    done: dict[int, tuple[bool, Any]] = {}
+    given = 0  # items handed out so far (in order)
+    yielded = 0
+    try:
+        for _ in range(min(jobs, n)):
+            workers.append(_Worker(fn, items, workers))
+        while yielded < n:
+            for w in workers:
+                if w.index is None and given < n:
+                    try:
+                        w.give(given, timeout)
+                    except OSError:
+                        w.index = given
+                        raise w.died() from None
+                    given += 1
+            while yielded in done:
+                ok, value = done.pop(yielded)
+                if not ok:
+                    _raise_remote(yielded, value)
+                yielded += 1
+                yield value
+            if yielded >= n:
+                break
+            busy = [w for w in workers if w.index is not None]
+            until = min(w.deadline for w in busy) - time.monotonic() if busy else None
+            handles = [h for w in workers for h in w.handles()]
+            ready = set(wait(handles, timeout=None if until is None or until == float("inf") else max(until, 0)))
+            for k, w in enumerate(workers):
+                if w.conn in ready:
+                    reply = _receive(w)
+                    if reply is None:
+                        if w.index is not None:
+                            raise w.died()
+                        w.close_handles()
+                        w.reap(block=True)
+                        workers[k] = _Worker(fn, items, workers)  # an idle worker died: replace it
+                        continue
+                    index, ok, value = reply
+                    done[index] = (ok, value)
+                    w.index = None
+                elif w.pidfd is not None and w.pidfd in ready and not w.conn.poll(0):
+                    if w.index is not None:
+                        raise w.died()
+                    w.close_handles()
+                    w.reap(block=True)
+                    workers[k] = _Worker(fn, items, workers)
+            now = time.monotonic()
+            for k, w in enumerate(workers):
+                if w.index is not None and now >= w.deadline and not w.conn.poll(0):
+                    assert timeout is not None
+                    done[w.index] = (True, TimedOut(w.index, items[w.index], timeout))
+                    w.kill()
+                    w.close_handles()
+                    w.reap(block=True)
+                    workers[k] = _Worker(fn, items, workers)
+    finally:
+        for w in workers:  # first every kill, then the waits: all stop at once
+            w.kill()
+        for w in workers:
+            w.close_handles()
+            w.reap(block=True)
