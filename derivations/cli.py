@@ -414,14 +414,17 @@ def _out_problem(out: Path) -> str | None:
     for probe in places:
         if not probe.is_dir():
             return f"{probe} is not a folder"
-        if not os.access(probe, os.W_OK | os.X_OK):
-            return f"{probe} is not writable"
         tried = probe / f".build-probe-{os.getpid()}"
-        try:  # the file system decides (root passes os.access on a read-only mount, an immutable folder, ...)
+        try:  # the file system decides (root passes os.access on an immutable folder, /proc, ...)
             tried.mkdir()
             tried.rmdir()
         except OSError as exc:
+            if not os.access(probe, os.W_OK | os.X_OK):
+                why = "" if exc.errno == errno.EACCES else f" ({exc.strerror or exc})"
+                return f"{probe} is not writable{why}"
             return f"cannot create a folder in {probe}: {exc.strerror or exc}"
+        if not os.access(probe, os.W_OK | os.X_OK):
+            return f"{probe} is not writable"
     return None
 
 
