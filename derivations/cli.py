@@ -8,25 +8,43 @@ Usage::
 
 ``--paper FILE`` checks that manuscript (Markdown as extracted, or LaTeX) instead of the shipped
 transcription; the build then also writes ``paper_corrected.md`` (or ``.tex``), the manuscript with every
-erratum's display replaced by the derived form, and ``paper_corrected.diff`` against the input.
+erratum's display replaced by the derived form, byte for byte the input elsewhere (its line endings, CRLF,
+LF or mixed, kept), and ``paper_corrected.diff``, which names the input (``a/FILE``, ``b/FILE``: FILE as
+given when it is a relative path inside the current folder, else its file name) and which ``patch -p1``
+applies to it.
 
 Exit status: 0 when no claim failed (errata are findings, not failures), 1 when
-a claim failed, ``--check`` found a difference, a write failed, or
+a claim failed, a worker process died, ``--check`` found a difference, a write failed, or
 ``--fail-on-errata`` found an erratum or an unread display, 2 for bad arguments
 (unknown label, an output folder that cannot be written, ``--check`` of a
 missing folder, another build holding DIR, an unreadable manuscript), 130 on
 Ctrl-C (SIGINT), 143 on SIGTERM.
 
-Nothing written is lost: DIR's path is checked before any proof runs; the new
-outputs are written to a sibling folder ``.build-NAME.new`` beside DIR (so on
-DIR's file system), the PDF is compiled there, and the two folders are swapped
-by renaming, with Ctrl-C and SIGTERM held back during the two renames.  On any
-error or signal before the swap DIR is left as it was and the sibling removed
-(a build killed by SIGKILL leaves ``.build-NAME.*``; the next build into DIR
-restores or removes it).  Builds into the same DIR take a lock
-(``.build-NAME.lock``); a second one is refused.  A ``paper_tables.pdf`` of an
-earlier build never survives a build without one.  The ``.tex`` files are
-byte-identical from run to run; times appear only in ``report.json``.
+Nothing written is lost: DIR is checked before any proof runs (a folder is
+created and removed in DIR and beside it, so a read-only mount or an immutable
+folder is refused with exit 2 even for root); the new outputs are written to a
+sibling folder ``.build-NAME.new`` beside DIR (so on DIR's file system), the
+PDF is compiled, and the two folders are swapped by renaming, with Ctrl-C and
+SIGTERM held back during the two renames.  When DIR is a mount point, which
+cannot be renamed, the lock and the new folder are inside it and its entries
+are swapped one by one.  On any error or signal before the swap DIR is left as
+it was and the sibling removed (a build killed by SIGKILL leaves
+``.build-NAME.*``; the next build into DIR restores or removes it).  Builds
+into the same DIR take a lock (``.build-NAME.lock``); a second one is refused.
+Files in DIR that the build does not write are kept, in the folders it writes
+into too (``proofs/mine.v``); only the files it writes are replaced, and a
+``paper_tables.pdf`` of an earlier build never survives a build without one.
+The ``.tex`` files are byte-identical from run to run; times appear only in
+``report.json``.
+
+The claims and the renderers run in forked workers
+(:func:`derivations.core._parallel.fork_map`): a worker that dies (``kill -9``,
+the out-of-memory killer) ends the build with exit 1 and a message naming the
+claim; the first Ctrl-C or SIGTERM stops every worker.  pdflatex runs in a
+fresh temporary folder holding only the document's ``.tex`` files, with shell
+escape off and paranoid reading and writing (``openin_any=p``,
+``openout_any=p``); only the PDF is copied out
+(:func:`derivations.render.latex.compile_pdf`).
 
 >>> main(["--only", "(99)", "--quiet"])
 2
