@@ -371,3 +371,27 @@ def test_the_result_types_of_the_api() -> None:
 
     assert {"TimedOut", "WorkerDiedError", "fork_map", "default_jobs"} <= set(par.__all__)
     assert issubclass(WorkerDiedError, RuntimeError)
+
+
+def test_what_the_workers_print_is_not_lost(tmp_path) -> None:
+    """Workers killed at the end of the map have flushed what their items printed (stdout a pipe: buffered)."""
+    proc = _python(
+        """
+        from derivations.core._parallel import fork_map
+        def fn(k):
+            print(f"item {k} printed")
+            return k
+        assert list(fork_map(fn, list(range(8)), jobs=3)) == list(range(8))
+        """,
+        tmp_path,
+    )
+    status, out, err = _finish(proc)
+    assert status == 0, err
+    assert sorted(out.splitlines()) == sorted(f"item {k} printed" for k in range(8))
+
+
+def test_a_map_inside_a_worker() -> None:
+    def inner(k: int) -> list[int]:
+        return list(fork_map(lambda j: 10 * k + j, range(4), jobs=2))
+
+    assert list(fork_map(inner, range(3), jobs=2)) == [[10 * k + j for j in range(4)] for k in range(3)]

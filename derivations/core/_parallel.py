@@ -197,22 +197,32 @@ def _exit_status(status: int | None) -> str:
     return f"it ended (wait status {status})"
 
 
-_libc: Any = None
+_PRCTL: list[Any] = []  # libc's prctl, looked up once in the parent (never in a freshly forked worker)
 
 
-def _die_with_parent(parent: int) -> None:
-    """Linux: SIGKILL this worker when the process that forked it ends (best effort elsewhere)."""
-    global _libc
-    if sys.platform != "linux":
+def _prctl() -> Any:
+    if not _PRCTL:
+        fn = None
+        if sys.platform == "linux":
+            with contextlib.suppress(OSError, AttributeError):
+                fn = ctypes.CDLL(None, use_errno=True).prctl
+        _PRCTL.append(fn)
+    return _PRCTL[0]
+
+
+def _die_with_parent(parent: int, prctl: Any) -> None:
+    """Linux: SIGKILL this worker when the process that forked it ends (nothing elsewhere)."""
+    if prctl is None:
         return
-    try:
-        if _libc is None:
-            _libc = ctypes.CDLL(ctypes.util.find_library("c") or "libc.so.6", use_errno=True)
-        _libc.prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
-    except (OSError, AttributeError):
-        return
+    prctl(1, int(signal.SIGKILL), 0, 0, 0)  # PR_SET_PDEATHSIG
     if os.getppid() != parent:  # the parent ended before prctl took effect
         os._exit(1)
+
+
+def _flush() -> None:
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(Exception):
+            stream.flush()
 
 
 def _serve(fn: Callable[[Any], Any], items: Sequence[Any], conn: Connection) -> None:
@@ -228,6 +238,7 @@ def _serve(fn: Callable[[Any], Any], items: Sequence[Any], conn: Connection) -> 
             reply: tuple[int, bool, Any] = (index, True, fn(items[index]))
         except BaseException as exc:  # noqa: BLE001 - every exception goes back to the parent
             reply = (index, False, (exc, traceback.format_exc()))
+        _flush()  # what fn printed is out before the worker can be killed
         try:
             payload = bytes(ForkingPickler.dumps(reply))
             if not reply[1]:
@@ -243,49 +254,71 @@ def _serve(fn: Callable[[Any], Any], items: Sequence[Any], conn: Connection) -> 
             return
 
 
+_HELD = {signal.SIGINT, signal.SIGTERM}
+
+
+@contextlib.contextmanager
+def _signals_held() -> Iterator[None]:
+    """SIGINT and SIGTERM held back (delivered at the end) in the main thread: a fork is recorded, a cleanup
+    finished, before the exception they raise."""
+    if threading.current_thread() is not threading.main_thread() or not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, _HELD)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, before)
+
+
+#: the parent's handles on every live worker of this process, closed in each worker forked from here
+_LIVE: dict[int, _Worker] = {}
+
+
 class _Worker:
     """One forked worker: its pid, the parent's end of its socket pair, a pidfd, the item it holds."""
 
-    def __init__(self, fn: Callable[[Any], Any], items: Sequence[Any], others: Sequence[_Worker]) -> None:
+    def __init__(self, fn: Callable[[Any], Any], items: Sequence[Any]) -> None:
         here, there = Pipe(duplex=True)
-        for stream in (sys.stdout, sys.stderr):  # no buffered output is written twice
-            with contextlib.suppress(Exception):
-                stream.flush()
+        prctl = _prctl()
+        _flush()  # no buffered output is written twice
         parent = os.getpid()
-        pid = os.fork()
-        if pid == 0:  # the worker: never returns into the caller's frames
-            code = 0
-            try:
-                signal.signal(signal.SIGINT, signal.SIG_IGN)
-                signal.signal(signal.SIGTERM, signal.SIG_DFL)
-                _die_with_parent(parent)
-                here.close()
-                for w in others:
-                    w.close_handles()
-                for up in _UPLINKS:
-                    up.close()
-                _UPLINKS[:] = [there]
-                _serve(fn, items, there)
-            except BaseException:  # noqa: BLE001
-                code = 1
-            finally:
-                for stream in (sys.stdout, sys.stderr):
-                    with contextlib.suppress(Exception):
-                        stream.flush()
-                os._exit(code)
-        there.close()
-        self.items = items
-        self.pid = pid
-        self.conn = here
-        self.status: int | None = None
-        self.index: int | None = None
-        self.deadline = 0.0
-        self.pidfd: int | None = None
-        if hasattr(os, "pidfd_open"):
-            try:
-                self.pidfd = os.pidfd_open(pid)
-            except OSError:
-                self.pidfd = None
+        with _signals_held():
+            before = signal.pthread_sigmask(signal.SIG_BLOCK, []) if hasattr(signal, "pthread_sigmask") else None
+            pid = os.fork()
+            if pid == 0:  # the worker: never returns into the caller's frames
+                code = 0
+                try:
+                    signal.signal(signal.SIGINT, signal.SIG_IGN)
+                    signal.signal(signal.SIGTERM, signal.SIG_DFL)
+                    if before is not None:
+                        signal.pthread_sigmask(signal.SIG_SETMASK, before - _HELD)
+                    _die_with_parent(parent, prctl)
+                    here.close()
+                    for w in list(_LIVE.values()):
+                        w.close_handles()
+                    _LIVE.clear()
+                    for up in _UPLINKS:
+                        up.close()
+                    _UPLINKS[:] = [there]
+                    _serve(fn, items, there)
+                except BaseException:  # noqa: BLE001
+                    code = 1
+                finally:
+                    _flush()
+                    os._exit(code)
+            there.close()
+            self.items = items
+            self.pid = pid
+            self.conn = here
+            self.status: int | None = None
+            self.index: int | None = None
+            self.deadline = 0.0
+            self.pidfd: int | None = None
+            if hasattr(os, "pidfd_open"):
+                with contextlib.suppress(OSError):
+                    self.pidfd = os.pidfd_open(pid)
+            _LIVE[id(self)] = self
 
     def give(self, index: int, timeout: float | None) -> None:
         self.index = index
@@ -303,18 +336,25 @@ class _Worker:
                 os.close(self.pidfd)
             self.pidfd = None
 
-    def reap(self, *, block: bool) -> bool:
-        """Collect the exit status; whether the process has ended."""
-        if self.status is not None:
-            return True
-        try:
-            pid, status = os.waitpid(self.pid, 0 if block else os.WNOHANG)
-        except ChildProcessError:  # reaped elsewhere
-            self.status = -1
-            return True
-        if pid == 0:
-            return False
-        self.status = status
+    def reap(self, *, within: float = 0.0) -> bool:
+        """Collect the exit status, waiting up to ``within`` seconds; whether the process has ended."""
+        end = time.monotonic() + within
+        while self.status is None:
+            try:
+                pid, status = os.waitpid(self.pid, os.WNOHANG)
+            except ChildProcessError:  # reaped elsewhere
+                self.status = -1
+                break
+            if pid != 0:
+                self.status = status
+                break
+            left = end - time.monotonic()
+            if left <= 0:
+                return False
+            if self.pidfd is not None:
+                wait([self.pidfd], timeout=left)
+            else:
+                time.sleep(min(left, 0.01))
         return True
 
     def kill(self) -> None:
@@ -322,8 +362,17 @@ class _Worker:
             with contextlib.suppress(ProcessLookupError):
                 os.kill(self.pid, signal.SIGKILL)
 
+    def retire(self) -> None:
+        """Kill, close and reap (a few seconds at most: a process stuck in the kernel is left to init)."""
+        self.kill()
+        self.close_handles()
+        self.reap(within=5.0)
+        _LIVE.pop(id(self), None)
+
     def died(self) -> WorkerDiedError:
-        self.reap(block=True)
+        if not self.reap(within=2.0):  # its socket ended, yet it runs: stop it
+            self.kill()
+            self.reap(within=5.0)
         status = None if self.status in (None, -1) else self.status
         held = "" if self.index is None else f" ({_short(self.items[self.index])})"
         return WorkerDiedError(
@@ -337,7 +386,10 @@ def _receive(w: _Worker) -> tuple[int, bool, Any] | None:
         data = w.conn.recv_bytes()
     except (EOFError, OSError):
         return None
-    reply: tuple[int, bool, Any] = pickle.loads(data)
+    try:
+        reply: tuple[int, bool, Any] = pickle.loads(data)
+    except Exception as exc:  # noqa: BLE001
+        raise RuntimeError(f"the reply of worker process {w.pid} (item {w.index}) cannot be read: {exc}") from exc
     return reply
 
 
@@ -356,7 +408,7 @@ def _forked(fn: Callable[[T], R], items: Sequence[T], jobs: int, timeout: float 
     yielded = 0
     try:
         for _ in range(min(jobs, n)):
-            workers.append(_Worker(fn, items, workers))
+            workers.append(_Worker(fn, items))
         while yielded < n:
             for w in workers:
                 if w.index is None and given < n:
@@ -374,41 +426,33 @@ def _forked(fn: Callable[[T], R], items: Sequence[T], jobs: int, timeout: float 
                 yield value
             if yielded >= n:
                 break
-            busy = [w for w in workers if w.index is not None]
-            until = min(w.deadline for w in busy) - time.monotonic() if busy else None
-            handles = [h for w in workers for h in w.handles()]
-            ready = set(wait(handles, timeout=None if until is None or until == float("inf") else max(until, 0)))
+            deadline = min((w.deadline for w in workers if w.index is not None), default=float("inf"))
+            until = None if deadline == float("inf") else max(deadline - time.monotonic(), 0.0)
+            ready = set(wait([h for w in workers for h in w.handles()], timeout=until))
             for k, w in enumerate(workers):
                 if w.conn in ready:
                     reply = _receive(w)
-                    if reply is None:
-                        if w.index is not None:
-                            raise w.died()
-                        w.close_handles()
-                        w.reap(block=True)
-                        workers[k] = _Worker(fn, items, workers)  # an idle worker died: replace it
+                    if reply is not None:
+                        index, ok, value = reply
+                        done[index] = (ok, value)
+                        w.index = None
                         continue
-                    index, ok, value = reply
-                    done[index] = (ok, value)
-                    w.index = None
-                elif w.pidfd is not None and w.pidfd in ready and not w.conn.poll(0):
-                    if w.index is not None:
-                        raise w.died()
-                    w.close_handles()
-                    w.reap(block=True)
-                    workers[k] = _Worker(fn, items, workers)
+                elif w.pidfd is None or w.pidfd not in ready or w.conn.poll(0):
+                    continue
+                if w.index is not None:  # its socket ended or its process did, with an item
+                    raise w.died()
+                w.retire()  # an idle worker died: replace it
+                workers[k] = _Worker(fn, items)
             now = time.monotonic()
             for k, w in enumerate(workers):
                 if w.index is not None and now >= w.deadline and not w.conn.poll(0):
                     assert timeout is not None
                     done[w.index] = (True, TimedOut(w.index, items[w.index], timeout))
-                    w.kill()
-                    w.close_handles()
-                    w.reap(block=True)
-                    workers[k] = _Worker(fn, items, workers)
+                    w.retire()
+                    workers[k] = _Worker(fn, items)
     finally:
-        for w in workers:  # first every kill, then the waits: all stop at once
-            w.kill()
-        for w in workers:
-            w.close_handles()
-            w.reap(block=True)
+        with _signals_held():  # a second Ctrl-C or SIGTERM does not cut the cleanup short
+            for w in workers:  # first every kill, then the waits: all stop at once
+                w.kill()
+            for w in workers:
+                w.retire()
