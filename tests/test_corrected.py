@@ -109,3 +109,22 @@ def test_a_planted_error_in_a_verified_display_is_corrected():
     assert uncorrected == []
     assert r"0 & \frac{t}{\sqrt{t^{2} + 1}} \cdot" not in text  # the cell is derived / the printed factor
     assert [r.status for r in verify_all("(26)", paper=text)] == ["verified"]
+
+
+def test_the_text_as_written_is_read_only_while_it_matches(tmp_path):
+    from derivations.render.correct import read_as_written
+
+    paper = tmp_path / "p.md"
+    paper.write_bytes(b"$$x = y \\quad (4)$$\r\n")
+    m = read_manuscript(paper)
+    assert m.source == "$$x = y \\quad (4)$$\n" and read_as_written(m) == "$$x = y \\quad (4)$$\r\n"
+    paper.write_bytes(b"$$x = z \\quad (4)$$\r\n")  # changed since it was read
+    assert read_as_written(m) is None
+    with pytest.raises(ValueError, match="not the manuscript's source"):
+        corrected_manuscript(m, [], original="something else")
+
+
+def test_a_manuscript_given_as_text_keeps_its_own_line_endings():
+    """The reader's source is the text itself: corrections are made there, nothing is mapped."""
+    m = read_manuscript("a\nb\n")
+    assert corrected_manuscript(m, [], original=None) == ("a\nb\n", [])
