@@ -7,6 +7,7 @@ Every test that could hang runs its map in a fresh Python process and waits for 
 from __future__ import annotations
 
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -35,18 +36,21 @@ def _alive(pid: int) -> bool:
         return False
 
 
-def _python(code: str, tmp_path: Path, **kw) -> subprocess.Popen:  # noqa: ANN003
+def _python(code: str, tmp_path: Path, *, buffered: bool = False) -> subprocess.Popen:
+    """Run code in a fresh Python (its own session); ``buffered``: stdout block-buffered, as into a pipe."""
     script = tmp_path / "script.py"
     script.write_text(textwrap.dedent(code))
+    env = {**os.environ, "PYTHONPATH": str(ROOT)}
+    if buffered:
+        env.pop("PYTHONUNBUFFERED", None)
     return subprocess.Popen(
         [sys.executable, str(script)],
         cwd=ROOT,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
         text=True,
-        env={**os.environ, "PYTHONPATH": str(ROOT)},
+        env=env,
         start_new_session=True,
-        **kw,
     )
 
 
@@ -384,10 +388,11 @@ def test_what_the_workers_print_is_not_lost(tmp_path) -> None:
         assert list(fork_map(fn, list(range(8)), jobs=3)) == list(range(8))
         """,
         tmp_path,
+        buffered=True,
     )
     status, out, err = _finish(proc)
     assert status == 0, err
-    assert sorted(out.splitlines()) == sorted(f"item {k} printed" for k in range(8))
+    assert sorted(re.findall(r"item \d printed", out)) == sorted(f"item {k} printed" for k in range(8))
 
 
 def test_a_map_inside_a_worker() -> None:
