@@ -148,13 +148,14 @@ def _alarmed(fn: Callable[[T], R], index: int, item: T, seconds: float) -> R | T
     outer_handler = signal.getsignal(signal.SIGALRM)
     outer_delay, _ = signal.setitimer(signal.ITIMER_REAL, 0)
 
+    outer = outer_handler if outer_delay and outer_delay < seconds and callable(outer_handler) else None
     outer_rang = []
 
     def ring(signum: int, frame: Any) -> None:
-        if time.monotonic() - start >= seconds - 1e-3 or not callable(outer_handler):
+        if outer is None or time.monotonic() - start >= seconds - 1e-3:
             raise _Alarm(token)
         outer_rang.append(True)
-        outer_handler(signum, frame)  # the outer limit came first
+        outer(signum, frame)  # the outer limit came first
 
     signal.signal(signal.SIGALRM, ring)
     try:
