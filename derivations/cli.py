@@ -67,7 +67,7 @@ from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from .claims import STATUSES, Record, labels, select, summary, verify_all
+from .claims import CLAIM_SECONDS, STATUSES, Record, labels, select, summary, verify_all
 from .core._parallel import WorkerDiedError, default_jobs, fork_map
 from .paper import Manuscript, read_manuscript, shipped
 from .render.coq import PROOFS_DIR, section_file
@@ -111,6 +111,17 @@ class _Terminated(BaseException):
     """SIGTERM, raised in the main thread like KeyboardInterrupt for SIGINT."""
 
 
+def _seconds(text: str) -> float:
+    """A positive number of seconds (argparse's type for --claim-seconds)."""
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"expected a number of seconds, got {text!r}") from None
+    if not (0 < value < float("inf")):
+        raise argparse.ArgumentTypeError(f"expected a positive, finite number of seconds, got {text!r}")
+    return value
+
+
 def _parser() -> argparse.ArgumentParser:
     p = _Parser(prog="build_paper_tables.py", description=DESCRIPTION)
     p.add_argument(
@@ -129,6 +140,13 @@ def _parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--quiet", action="store_true", help="no per-claim lines (the summary and notices go to stderr)")
     p.add_argument("--no-pdf", action="store_true", help="do not run pdflatex even if it is available")
+    p.add_argument(
+        "--claim-seconds",
+        type=_seconds,
+        default=CLAIM_SECONDS,
+        metavar="S",
+        help=f"stop a claim after S seconds and report it unread (default: {CLAIM_SECONDS:g})",
+    )
     p.add_argument(
         "--fail-on-errata",
         action="store_true",
@@ -539,7 +557,7 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
         say(f"{rec.label:>22}  {rec.status:<10} {rec.seconds * 1000:8.1f} ms  {rec.id}")
 
     start = time.perf_counter()
-    records = verify_all(args.only, progress=progress, paper=manuscript)
+    records = verify_all(args.only, progress=progress, paper=manuscript, timeout=args.claim_seconds)
     total = time.perf_counter() - start
     counts = summary(records)["counts"]
     tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES))

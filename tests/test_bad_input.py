@@ -1425,7 +1425,11 @@ def _run_until_pdflatex(previous, records, tmp_path):  # noqa: ANN001, ANN202
     pickled = tmp_path / "records.pickle"
     pickled.write_bytes(pickle.dumps(list(records.values())))
     bin_dir, marker = _fake_pdflatex(tmp_path)
-    proc = _start(["-c", _DRIVER, str(pickled), "--out", str(out), "--quiet"], PATH=f"{bin_dir}:{os.environ['PATH']}")
+    proc = _start(
+        ["-c", _DRIVER, str(pickled), "--out", str(out), "--quiet"],
+        PATH=f"{bin_dir}:{os.environ['PATH']}",
+        TMPDIR=str(tmp_path),  # the killed run's sandbox stays out of /tmp
+    )
     end = time.monotonic() + 60
     while not marker.exists():
         assert proc.poll() is None and time.monotonic() < end, proc.communicate()
@@ -1455,7 +1459,7 @@ def test_sigkill_during_pdflatex_is_repaired_by_the_next_build(previous, records
     assert {p.name: p.read_bytes() for p in out.iterdir()} == snapshot  # DIR untouched, no partial PDF in it
     left = sorted(p.name for p in out.parent.iterdir() if p.name.startswith(".build-"))
     assert left == [".build-out.lock", ".build-out.new"]
-    assert (out.parent / ".build-out.new" / "paper_tables.pdf").read_bytes() == b"%PDF-1.5 trunc"
+    assert not (out.parent / ".build-out.new" / "paper_tables.pdf").exists()  # pdflatex writes in its sandbox
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
     assert main(["--out", str(out), "--quiet", "--no-pdf"]) == 0
     _no_leftovers(out)

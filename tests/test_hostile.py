@@ -16,7 +16,7 @@ from pathlib import Path
 import pytest
 
 from derivations import verify_all
-from derivations.cli import render
+from derivations.cli import main, render
 from derivations.paper import ManuscriptError, parse_manuscript, read_manuscript, shipped
 from derivations.paper.formulas import read
 from derivations.paper.tex import LIMITS, TexError, parse
@@ -370,3 +370,17 @@ def test_no_tex_payload_in_the_shipped_build(records):
     for name, data in files.items():
         if name.endswith(".tex") and name != "paper_tables.tex":
             assert not bad.search(data), (name, bad.search(data))
+
+
+@pytest.mark.parametrize("jobs", [1, 2])
+def test_a_claim_past_its_time_limit_is_unread(jobs):
+    records = verify_all("(23)", jobs=jobs, timeout=1e-3)
+    assert records and {r.status for r in records} == {"unread"}
+    assert all(r.residual == "too large to read: stopped after its time limit of 0.001 s" for r in records)
+
+
+@pytest.mark.parametrize("value", ["0", "-1", "inf", "nan", "soon"])
+def test_the_time_limit_must_be_a_positive_number(value, capsys):
+    assert main(["--claim-seconds", value, "--only", "(23)", "--no-pdf"]) == 2
+    err = capsys.readouterr().err
+    assert "--claim-seconds" in err and "number of seconds" in err

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from derivations.core._parallel import default_jobs, fork_map
+from derivations.core._parallel import TimedOut, default_jobs, fork_map
 from derivations.core.cayley_steps import equal_up_to_sign
 from derivations.paper import Manuscript, UnreadError, read_manuscript, shipped
 from derivations.paper.forms import PrintedForms
@@ -48,6 +48,8 @@ from derivations.proof.certificate import claim_certificate
 from derivations.proof.counterexample import Hypotheses, find_counterexample
 
 __all__ = [
+    "CLAIM_SECONDS",
+    "timed_out",
     "Claim",
     "Comparison",
     "Fix",
@@ -484,6 +486,11 @@ def _status(c: Claim, out: Outcome) -> tuple[str, str, dict[str, Any] | None]:
     return "erratum", residual, cex
 
 
+#: The time a claim may take (seconds) before it is stopped as ``unread``: the slowest claim of the paper takes
+#: under two seconds; a hostile display (a huge power, a matrix of thousands of terms) is stopped here.
+CLAIM_SECONDS = 60.0
+
+
 def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     """Prove one claim against the printed forms of ``manuscript`` (default: the shipped transcription).
 
@@ -562,6 +569,26 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
     )
 
 
+def timed_out(c: Claim, seconds: float) -> Record:
+    """The record of a claim stopped after its time limit: ``unread``, the printed form too large to read."""
+    return Record(
+        id=c.id,
+        label=c.label,
+        section=c.section,
+        title=c.title,
+        status="unread",
+        method="none",
+        seconds=seconds,
+        printed_latex=None,
+        note="",
+        correction="",
+        expect=c.expect,
+        residual=f"too large to read: stopped after its time limit of {seconds:g} s",
+        printed_keys=c.printed_keys,
+        no_print=c.no_print,
+    )
+
+
 def select(wanted: str | Iterable[str] | None) -> list[Claim]:
     """Claims whose label or id is in ``wanted`` (one label, several, or all if None); ValueError naming
     unknown labels."""
@@ -609,6 +636,7 @@ def verify_all(
     progress: Callable[[Record], None] | None = None,
     jobs: int | None = None,
     paper: str | os.PathLike[str] | Manuscript | None = None,
+    timeout: float | None = CLAIM_SECONDS,
 ) -> list[Record]:
     """Prove every claim (or those labelled), in the paper's order, calling ``progress(record)`` after each.
 
@@ -616,7 +644,8 @@ def verify_all(
     extracted, or LaTeX), the manuscript's text, or a :class:`~derivations.paper.Manuscript`.
     ``jobs`` worker processes share the claims (default :func:`default_jobs`); the records, their
     order and everything derived are the same for any ``jobs``.  Ctrl-C (or any exception) stops the
-    workers at once.
+    workers at once.  A claim still running after ``timeout`` seconds (None: no limit) is stopped and
+    ``unread`` (a printed form too large to read).
 
     >>> sorted({r.status for r in verify_all("(23)")})  # (23) and its K_1..K_4, E_i R
     ['verified']
@@ -625,7 +654,10 @@ def verify_all(
     m = manuscript_of(paper)
     jobs = default_jobs(len(claims), jobs)
     out: list[Record] = []
-    for rec in fork_map(lambda cid: run_claim(_REGISTRY[cid], m), [c.id for c in claims], jobs=jobs):
+    ids = [c.id for c in claims]
+    for rec in fork_map(lambda cid: run_claim(_REGISTRY[cid], m), ids, jobs=jobs, timeout=timeout):
+        if isinstance(rec, TimedOut):
+            rec = timed_out(_REGISTRY[rec.item], rec.seconds)
         if progress is not None:
             progress(rec)
         out.append(rec)
