@@ -146,7 +146,7 @@ def test_equality_and_sign() -> None:
 
 
 def test_apply_point_agrees_with_matrix_generic() -> None:
-    moved = generic().apply_point(pv)
+    moved = generic().apply_point(pv, constraints=[UNIT_Q])
     want = (generic_matrix() * sp.Matrix([*pv, 1]))[:3, :]
     assert prove_equal(list(moved), list(want), "reduce", constraints=[UNIT_Q])
 

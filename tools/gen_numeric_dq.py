@@ -90,7 +90,7 @@ def generate() -> str:
     prod = A * B
     parts.append(_function("product", [*a, *b], [*prod.real, *prod.dual], "a b, the dual-quaternion product."))
 
-    moved = A.apply_point(p)
+    moved = A.apply_point(p, check=False)
     parts.append(_function("apply_point", [*a, *p], list(moved), "r (1 + eps p) (q* - eps q_eps*): R p + t."))
 
     q4 = _syms("q", 4)

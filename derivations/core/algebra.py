@@ -29,6 +29,7 @@ import sympy as sp
 from sympy import ImmutableMatrix, Rational
 
 from ._deprecated import deprecated_names
+from ._inputs import as_expression
 
 __all__ = [
     "L_SYMS",
@@ -107,10 +108,13 @@ class PaperIndexed(Sequence[ImmutableMatrix]):
         return f"PaperIndexed({self.letter!r}, {len(self)} units {self.letter}_1..{self.letter}_{len(self)})"
 
 
-def _four(q: Sequence[object], name: str) -> tuple[sp.Expr, ...]:
+def _four(q: Sequence[object], name: str, func: str) -> tuple[sp.Expr, ...]:
+    """The 4 coefficients as sympy expressions by ``sympify(strict=True)``: a string (which ``sympify`` would run
+    as Python code) is a TypeError naming ``func`` and the argument, never evaluated."""
     if isinstance(q, (str, bytes)) or not hasattr(q, "__len__") or len(q) != 4:
         raise ValueError(f"{name} must be a sequence of 4 coefficients (q0, q1, q2, q3), got {q!r}")
-    return tuple(sp.sympify(x) for x in q)
+    arg = name if len(name) == 1 else "q"  # the argument's name: p, q of quaternion_product, else q
+    return tuple(as_expression(func, f"{arg}[{k}]", x) for k, x in enumerate(q))
 
 
 def left_isoclinic(q: Sequence[object]) -> ImmutableMatrix:
@@ -121,7 +125,7 @@ def left_isoclinic(q: Sequence[object]) -> ImmutableMatrix:
     >>> left_isoclinic(L_SYMS)[0, :]
     Matrix([[l_0, -l_3, l_2, -l_1]])
     """
-    q0, q1, q2, q3 = _four(q, "left_isoclinic coefficients")
+    q0, q1, q2, q3 = _four(q, "left_isoclinic coefficients", "left_isoclinic")
     return ImmutableMatrix(
         [
             [q0, -q3, q2, -q1],
@@ -138,7 +142,7 @@ def right_isoclinic(q: Sequence[object]) -> ImmutableMatrix:
     >>> right_isoclinic(R_SYMS)[3, :]
     Matrix([[-r_1, -r_2, -r_3, r_0]])
     """
-    q0, q1, q2, q3 = _four(q, "right_isoclinic coefficients")
+    q0, q1, q2, q3 = _four(q, "right_isoclinic coefficients", "right_isoclinic")
     return ImmutableMatrix(
         [
             [q0, -q3, q2, q1],
@@ -205,7 +209,7 @@ def left_from_coefficients(q: Sequence[object]) -> ImmutableMatrix:
     >>> left_from_coefficients(L_SYMS) == left_isoclinic(L_SYMS)
     True
     """
-    q0, q1, q2, q3 = _four(q, "coefficients")
+    q0, q1, q2, q3 = _four(q, "coefficients", "left_from_coefficients")
     return ImmutableMatrix(q0 * I4 + q1 * A_[1] + q2 * A_[2] + q3 * A_[3])
 
 
@@ -215,7 +219,7 @@ def right_from_coefficients(q: Sequence[object]) -> ImmutableMatrix:
     >>> right_from_coefficients(R_SYMS) == right_isoclinic(R_SYMS)
     True
     """
-    q0, q1, q2, q3 = _four(q, "coefficients")
+    q0, q1, q2, q3 = _four(q, "coefficients", "right_from_coefficients")
     return ImmutableMatrix(q0 * I4 + q1 * B_[1] + q2 * B_[2] + q3 * B_[3])
 
 
@@ -275,8 +279,8 @@ def quaternion_product(p: Sequence[object], q: Sequence[object]) -> tuple[sp.Exp
     >>> quaternion_product((0, 1, 0, 0), (0, 0, 1, 0))
     (0, 0, 0, 1)
     """
-    p0, p1, p2, p3 = _four(p, "p")
-    q0, q1, q2, q3 = _four(q, "q")
+    p0, p1, p2, p3 = _four(p, "p", "quaternion_product")
+    q0, q1, q2, q3 = _four(q, "q", "quaternion_product")
     return tuple(
         sp.expand(x)
         for x in (

@@ -25,7 +25,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 from sympy.printing.precedence import PRECEDENCE
 
-from ._inputs import refuse_strings
+from ._inputs import as_expression, refuse_nested_strings, refuse_strings
 
 __all__ = [
     "eps",
@@ -84,7 +84,7 @@ def split_dual(expr: object) -> tuple[sp.Expr, sp.Expr]:
     ValueError: eps**2 term in varepsilon**2: dual entries are linear in eps; reduce with derivations.core.dual.truncate
     """
     refuse_strings("split_dual", expr)
-    e = sp.sympify(expr)
+    e = as_expression("split_dual", "expr", expr)
     if eps not in e.free_symbols:
         return e, sp.Integer(0)
     parts = _eps_coefficients(sp.expand(e))
@@ -128,7 +128,7 @@ def truncate(obj: sp.Basic | sp.MatrixBase) -> sp.Basic | ImmutableMatrix:
     refuse_strings("truncate", obj)
     if isinstance(obj, sp.MatrixBase):
         return ImmutableMatrix(obj.shape[0], obj.shape[1], [truncate(e) for e in obj])
-    e = sp.expand(sp.sympify(obj))
+    e = sp.expand(as_expression("truncate", "obj", obj))
     if eps not in e.free_symbols:
         return e
     parts = _eps_coefficients(e)
@@ -139,7 +139,7 @@ def truncate(obj: sp.Basic | sp.MatrixBase) -> sp.Basic | ImmutableMatrix:
 
 
 def _is_nonzero(x: sp.Expr) -> bool:
-    z = sp.cancel(sp.sympify(x))
+    z = sp.cancel(as_expression("Dual", "value", x))
     return z.is_zero is False
 
 
@@ -157,9 +157,21 @@ class Dual:
     dual: sp.Expr
 
     def __init__(self, real: object, dual: object = 0) -> None:
+        """Both parts by ``sympify(strict=True)``: TypeError for a string, None, a list or a non-scalar,
+        ValueError for NaN or an infinity (no dual number).
+
+        >>> Dual(float("inf"))
+        Traceback (most recent call last):
+        ...
+        ValueError: Dual: real part is oo; NaN and infinities are no numbers here
+        >>> Dual([1, 2])
+        Traceback (most recent call last):
+        ...
+        TypeError: Dual: real part must be a number or a sympy expression, got list [1, 2]
+        """
         refuse_strings("Dual", real, dual)
-        object.__setattr__(self, "real", sp.sympify(real))
-        object.__setattr__(self, "dual", sp.sympify(dual))
+        object.__setattr__(self, "real", as_expression("Dual", "real part", real, finite=True))
+        object.__setattr__(self, "dual", as_expression("Dual", "dual part", dual, finite=True))
 
     def __repr__(self) -> str:
         return f"Dual({self.real}, {self.dual})"
@@ -365,7 +377,16 @@ class DualMatrix:
 
     @classmethod
     def from_matrix(cls, m: sp.MatrixBase) -> DualMatrix:
-        """Split a matrix with entries a + eps b; ValueError on eps**2 terms (see :func:`split_dual`)."""
+        """Split a matrix with entries a + eps b; ValueError on eps**2 terms (see :func:`split_dual`).
+
+        TypeError for string entries (``sympy.Matrix`` would evaluate them as Python code).
+
+        >>> DualMatrix.from_matrix([["1"]])  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        TypeError: DualMatrix.from_matrix: m holds the string '1'; ...
+        """
+        refuse_nested_strings("DualMatrix.from_matrix", "m", m)
         m = sp.Matrix(m)
         parts = []
         for k, e in enumerate(m):

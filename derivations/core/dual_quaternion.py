@@ -39,6 +39,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 from sympy.algebras.quaternion import Quaternion
 
+from ._inputs import as_expression
 from .algebra import left_isoclinic, quaternion_product, right_isoclinic
 from .cayley import cayley_factor
 from .cayley_steps import equal_up_to_sign
@@ -51,15 +52,14 @@ __all__ = ["DualQuaternion", "sclerp", "exp_series_functions", "log_series_funct
 Quad = tuple[sp.Expr, sp.Expr, sp.Expr, sp.Expr]
 
 
-def _quad(q: Any, name: str) -> Quad:
+def _quad(q: Any, name: str, func: str = "DualQuaternion") -> Quad:
+    """Four coefficients by ``sympify(strict=True)``: a string is a TypeError naming ``func`` and ``name``."""
     if isinstance(q, Quaternion):
         return (q.a, q.b, q.c, q.d)
     if isinstance(q, (str, bytes)) or not hasattr(q, "__len__") or len(q) != 4:  # type: ignore[arg-type]
         raise ValueError(f"{name} must be 4 coefficients (w, x, y, z) or a sympy Quaternion, got {q!r}")
-    out = tuple(sp.sympify(x) for x in q)  # type: ignore[union-attr]
+    out = tuple(as_expression(func, f"{name}[{k}]", x) for k, x in enumerate(q))  # type: ignore[arg-type]
     for x in out:
-        if not isinstance(x, sp.Expr):
-            raise TypeError(f"{name}: coefficients must be scalar expressions, got {x!r}")
         if eps in x.free_symbols:
             raise ValueError(f"{name}: coefficients must be free of eps (pass real and dual parts separately)")
         if x.has(sp.nan, sp.oo, -sp.oo, sp.zoo):
@@ -67,10 +67,11 @@ def _quad(q: Any, name: str) -> Quad:
     return out  # type: ignore[return-value]
 
 
-def _vec3(v: Any, name: str) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+def _vec3(v: Any, name: str, func: str = "DualQuaternion") -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    """Three coordinates by ``sympify(strict=True)``: a string is a TypeError naming ``func`` and ``name``."""
     if isinstance(v, (str, bytes)) or not hasattr(v, "__len__") or len(v) != 3:  # type: ignore[arg-type]
         raise ValueError(f"{name} must be a 3-vector, got {v!r}")
-    return tuple(sp.sympify(x) for x in v)  # type: ignore[return-value, union-attr]
+    return tuple(as_expression(func, f"{name}[{k}]", x, finite=True) for k, x in enumerate(v))  # type: ignore[return-value]
 
 
 def _dot(a: Sequence[sp.Expr], b: Sequence[sp.Expr]) -> sp.Expr:
@@ -181,8 +182,8 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
     @classmethod
     def from_pq(cls, t: Sequence[object], q: Sequence[object] | Quaternion) -> DualQuaternion:
         """The motion "rotate by the unit quaternion q, then translate by t": q + eps (0, t) q / 2, as (49)."""
-        tx, ty, tz = _vec3(t, "t")
-        qq = _quad(q, "q")
+        tx, ty, tz = _vec3(t, "t", "DualQuaternion.from_pq")
+        qq = _quad(q, "q", "DualQuaternion.from_pq")
         half = tuple(sp.expand(x / 2) for x in quaternion_product((0, tx, ty, tz), qq))
         return cls(qq, half)
 
@@ -221,8 +222,9 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
         >>> DualQuaternion.from_screw(th, 0, (0, 0, 1)).real
         (cos(theta/2), 0, 0, sin(theta/2))
         """
-        n3, m3 = _vec3(n, "n"), _vec3(moment, "moment")
-        half = Dual(sp.sympify(theta) / 2, sp.sympify(d) / 2)
+        func = "DualQuaternion.from_screw"
+        n3, m3 = _vec3(n, "n", func), _vec3(moment, "moment", func)
+        half = Dual(as_expression(func, "theta", theta, finite=True) / 2, as_expression(func, "d", d, finite=True) / 2)
         c, s = half.apply(sp.cos), half.apply(sp.sin)
         axis = [Dual(a, b) * s for a, b in zip(n3, m3)]
         return cls((c.real, *(x.real for x in axis)), (c.dual, *(sp.expand(x.dual) for x in axis)))
@@ -395,12 +397,24 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
 
     # ------------------------------------------------------------------ action
 
-    def apply_point(self, p: Sequence[object]) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
+    def apply_point(
+        self, p: Sequence[object], *, constraints: Sequence[sp.Expr] = (), check: bool = True
+    ) -> tuple[sp.Expr, sp.Expr, sp.Expr]:
         """M p for a unit r: r (1 + eps p) (q* - eps q_eps*) = 1 + eps (R p + t), the vector of the eps part.
 
-        Agrees with the homogeneous matrix of :meth:`to_homogeneous` (tests prove it for a generic unit r).
+        Agrees with the homogeneous matrix of :meth:`to_homogeneous` (tests prove it for a generic unit r), and
+        makes its unit check: ValueError when |q| = 1, q . q_eps = 0 is not provable modulo ``constraints`` (the
+        sandwich of a non-unit r is no rigid motion); ``check=False`` skips it (the generator of the float
+        kernels, whose symbolic r is unit by the kernels' own input check).
+
+        >>> DualQuaternion((2, 0, 0, 0)).apply_point((1, 0, 0))  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+        ...
+        ValueError: not a unit dual quaternion ...
         """
-        px, py, pz = _vec3(p, "point")
+        px, py, pz = _vec3(p, "point", "DualQuaternion.apply_point")
+        if check:
+            self._require_unit(constraints)
         out = self * DualQuaternion((1, 0, 0, 0), (0, px, py, pz)) * self.combined_conjugate()
         return out.dual[1:]  # type: ignore[return-value]
 
@@ -411,7 +425,8 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
 
         For a unit r: l' = R l, m' = R m + t x R l, the line through M p with direction R l.
         """
-        l3, m3 = _vec3(direction, "direction"), _vec3(moment, "moment")
+        func = "DualQuaternion.apply_line"
+        l3, m3 = _vec3(direction, "direction", func), _vec3(moment, "moment", func)
         out = self * DualQuaternion((0, *l3), (0, *m3)) * self.conjugate()
         return out.real[1:], out.dual[1:]
 
@@ -442,7 +457,7 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
                 raise ValueError("the identity has no screw axis")
             dist = sp.sqrt(dist2)
             n = tuple(sp.radsimp(x / dist) for x in t)
-            if sp.sympify(self.real[0]).is_negative:  # -(1 + eps t/2) = cos(pi + eps d/2) + n sin(pi + eps d/2)
+            if self.real[0].is_negative:  # -(1 + eps t/2) = cos(pi + eps d/2) + n sin(pi + eps d/2)
                 return 2 * sp.pi, dist, n, (0, 0, 0)
             return sp.Integer(0), dist, n, (0, 0, 0)
         sin_half = dsqrt(Dual(_dot(u, u), 2 * _dot(u, ue)))
@@ -450,8 +465,8 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
         axis = [Dual(a, b) / sin_half for a, b in zip(u, ue)]
         return 2 * half.real, sp.expand(2 * half.dual), tuple(a.real for a in axis), tuple(a.dual for a in axis)
 
-    def _require_unit(self) -> None:
-        if self.is_unit() is not True:
+    def _require_unit(self, constraints: Sequence[sp.Expr] = ()) -> None:
+        if self.is_unit(constraints) is not True:
             raise ValueError(f"not a unit dual quaternion (|q| = 1, q . q_eps = 0 not provable): {self}")
 
     def log(self) -> DualQuaternion:
@@ -464,7 +479,7 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
         DualQuaternion((0, 0, 0, 0), (0, 1, 0, 0))
         """
         self._require_unit()
-        r = -self if sp.sympify(self.real[0]).is_negative else self
+        r = -self if self.real[0].is_negative else self
         u, ue = r.real[1:], r.dual[1:]
         zero = is_provably_zero(_dot(u, u))
         if zero is None:
@@ -489,7 +504,7 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
         if not isinstance(xi, DualQuaternion):
             if isinstance(xi, (str, bytes)) or len(xi) != 6:
                 raise ValueError(f"exp takes a pure dual quaternion or a 6-vector (a, b), got {xi!r}")
-            vals = [sp.sympify(x) for x in xi]
+            vals = [as_expression("DualQuaternion.exp", f"xi[{k}]", x, finite=True) for k, x in enumerate(xi)]
             xi = cls((0, *vals[:3]), (0, *vals[3:]))
         if is_provably_zero(xi.real[0]) is not True or is_provably_zero(xi.dual[0]) is not True:
             raise ValueError(f"exp is defined here for pure dual quaternions (zero scalar parts), got {xi}")
@@ -506,7 +521,8 @@ DualQuaternion((0, -1, 0, 0), (0, 0, 0, 1)))
         >>> r.power(3).equals_up_to_sign(r * r * r)
         True
         """
-        return DualQuaternion.exp(self.log() * sp.sympify(t))
+        tt = as_expression("DualQuaternion.power", "t", t, finite=True)
+        return DualQuaternion.exp(self.log() * tt)
 
     def __pow__(self, t: object) -> DualQuaternion:
         return self.power(t)
@@ -568,7 +584,10 @@ def sclerp(a: DualQuaternion, b: DualQuaternion, t: object) -> DualQuaternion:
     >>> sclerp(a, b, sp.Rational(1, 2))
     DualQuaternion((1, 0, 0, 0), (0, 1/2, 0, 0))
     """
-    return a * (a.conjugate() * b).power(t)
+    tt = as_expression("sclerp", "t", t, finite=True)
+    if not (isinstance(a, DualQuaternion) and isinstance(b, DualQuaternion)):
+        raise TypeError(f"sclerp: a and b must be DualQuaternions, got {type(a).__name__}, {type(b).__name__}")
+    return a * (a.conjugate() * b).power(tt)
 
 
 __all__ += ["exp_given"]

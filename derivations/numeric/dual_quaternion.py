@@ -68,23 +68,40 @@ def _first_bad(bad: NDArray[np.bool_]) -> tuple[int, ...]:
 
 
 def _unit(dq: ArrayLike, tol: float, what: str = "dual quaternion") -> FloatArray:
+    """The unit conditions in a form that cannot overflow: | |q|^2 - 1 | <= tol and |q . (q_eps / s)| <= tol with
+    s = max(1, max_k |q_eps,k|) (the dual part scaled before the product, so that |q_eps| = 1e200 is measured,
+    not lost to an infinite norm)."""
     arr = _array(dq, 8, what)
     q, e = arr[..., :4], arr[..., 4:]
-    qq = np.einsum("...k,...k->...", q, q)
+    with np.errstate(over="ignore"):
+        qq = np.einsum("...k,...k->...", q, q)
     zero = ~(qq > 0)
     if zero.any():
         raise ValueError(f"{what}: zero real part at batch index {_first_bad(zero)} (not a rigid motion)")
     err_real = np.abs(qq - 1.0)
-    err_dual = np.abs(np.einsum("...k,...k->...", q, e)) / np.maximum(1.0, np.linalg.norm(e, axis=-1))
-    bad = (err_real > tol) | (err_dual > tol)
+    scale = np.maximum(1.0, np.abs(e).max(axis=-1))
+    err_dual = np.abs(np.einsum("...k,...k->...", q, e / scale[..., None]))
+    bad = ~((err_real <= tol) & (err_dual <= tol))
     if bad.any():
         k = _first_bad(bad)
         raise ValueError(
             f"{what}: not a unit dual quaternion at batch index {k}: | |q|^2 - 1 | = {float(err_real[k]):.3g}, "
-            f"|q . q_eps| / max(1, |q_eps|) = {float(err_dual[k]):.3g}, tol = {tol:g} "
+            f"|q . q_eps| / max(1, max_k |q_eps,k|) = {float(err_dual[k]):.3g}, tol = {tol:g} "
             "(normalize with derivations.numeric.dual_quaternion_normalize)"
         )
     return arr
+
+
+def _finite(out: FloatArray, what: str, quantity: str) -> FloatArray:
+    """``out`` (..., k) if every entry is finite; else ValueError naming the first batch index (the inputs were
+    checked finite, so a NaN or infinity here is an overflow of float64)."""
+    bad = np.asarray(~np.isfinite(out).all(axis=-1))
+    if bad.any():
+        raise ValueError(
+            f"{what}: overflow at batch index {_first_bad(bad)}: {quantity} is beyond float64 (the result would "
+            "be NaN or infinite)"
+        )
+    return out
 
 
 def _split(a: FloatArray) -> list[FloatArray]:
@@ -110,7 +127,9 @@ def dual_quaternion_product(a: ArrayLike, b: ArrayLike) -> FloatArray:
     """
     x, y = _array(a, 8, "a"), _array(b, 8, "b")
     shape = np.broadcast_shapes(x.shape[:-1], y.shape[:-1])
-    return _stack(K.product(*_split(x), *_split(y)), shape)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _stack(K.product(*_split(x), *_split(y)), shape)
+    return _finite(out, "dual_quaternion_product", "the product")
 
 
 @cache
@@ -141,7 +160,9 @@ def dual_quaternion_apply(dq: ArrayLike, points: ArrayLike, *, tol: float = DQ_T
     """
     r, p = _unit(dq, tol), _array(points, 3, "points")
     shape = np.broadcast_shapes(r.shape[:-1], p.shape[:-1])
-    return _stack(K.apply_point(*_split(r), *_split(p)), shape)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _stack(K.apply_point(*_split(r), *_split(p)), shape)
+    return _finite(out, "dual_quaternion_apply", "the moved point R p + t")
 
 
 # --------------------------------------------------------------------------- exp, log, power, ScLERP
@@ -170,13 +191,15 @@ def dual_quaternion_exp(Stheta: ArrayLike) -> FloatArray:
     [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
     """
     w = _array(Stheta, 6, "exponential coordinates") / 2.0
-    x = np.einsum("...k,...k->...", w[..., :3], w[..., :3])
-    small = x < K.EXP_X_MAX
-    c0 = _scalar(K.closed_C, K.SERIES_C, x, small, x)
-    c1 = _scalar(K.closed_Cp, K.SERIES_Cp, x, small, x)
-    s0 = _scalar(K.closed_S, K.SERIES_S, x, small, x)
-    s1 = _scalar(K.closed_Sp, K.SERIES_Sp, x, small, x)
-    return _stack(K.exp(*_split(w), c0, c1, s0, s1), w.shape[:-1])  # type: ignore[call-arg]
+    with np.errstate(over="ignore", invalid="ignore"):
+        x = np.einsum("...k,...k->...", w[..., :3], w[..., :3])
+        small = x < K.EXP_X_MAX
+        c0 = _scalar(K.closed_C, K.SERIES_C, x, small, x)
+        c1 = _scalar(K.closed_Cp, K.SERIES_Cp, x, small, x)
+        s0 = _scalar(K.closed_S, K.SERIES_S, x, small, x)
+        s1 = _scalar(K.closed_Sp, K.SERIES_Sp, x, small, x)
+        out = _stack(K.exp(*_split(w), c0, c1, s0, s1), w.shape[:-1])  # type: ignore[call-arg]
+    return _finite(out, "dual_quaternion_exp", "exp(S theta / 2)")
 
 
 def dual_quaternion_log(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
@@ -195,7 +218,9 @@ def dual_quaternion_log(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
     y = phi * phi
     g0 = _scalar(K.closed_G, K.SERIES_G, phi, small, y)
     h0 = _scalar(K.closed_H, K.SERIES_H, phi, small, y)
-    return 2.0 * _stack(K.log(*_split(r), g0, h0), r.shape[:-1])  # type: ignore[call-arg]
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = 2.0 * _stack(K.log(*_split(r), g0, h0), r.shape[:-1])  # type: ignore[call-arg]
+    return _finite(out, "dual_quaternion_log", "2 log r")
 
 
 def dual_quaternion_power(dq: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
@@ -205,7 +230,13 @@ def dual_quaternion_power(dq: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -
     [1.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0]
     """
     tt = _array(t, 0, "t")
-    return dual_quaternion_exp(dual_quaternion_log(dq, tol=tol) * tt[..., None])
+    with np.errstate(over="ignore", invalid="ignore"):
+        scaled = dual_quaternion_log(dq, tol=tol) * tt[..., None]
+    _finite(scaled, "dual_quaternion_power", "t log r")
+    try:
+        return dual_quaternion_exp(scaled)
+    except ValueError as exc:
+        raise ValueError(str(exc).replace("dual_quaternion_exp", "dual_quaternion_power", 1)) from None
 
 
 def dual_quaternion_sclerp(a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
@@ -216,7 +247,10 @@ def dual_quaternion_sclerp(a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: flo
     """
     x, y = _unit(a, tol, "a"), _unit(b, tol, "b")
     rel = dual_quaternion_product(dual_quaternion_conjugate(x), y)
-    return dual_quaternion_product(x, dual_quaternion_power(rel, t, tol=np.inf))
+    try:
+        return dual_quaternion_product(x, dual_quaternion_power(rel, t, tol=np.inf))
+    except ValueError as exc:
+        raise ValueError(str(exc).replace("dual_quaternion_power", "dual_quaternion_sclerp", 1)) from None
 
 
 # --------------------------------------------------------------------------- conversions
@@ -233,7 +267,7 @@ def dual_quaternion_from_screw_parameters(
     [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
     """
     qq, ss = _array(q, 3, "q"), _array(s_axis, 3, "s_axis")
-    hh = np.asarray(h, dtype=float)
+    hh = real_array(h, "h", "(...)").astype(np.float64)
     th = _array(theta, 0, "theta")
     if np.isnan(hh).any():
         raise ValueError("h: NaN entries")
@@ -241,11 +275,14 @@ def dual_quaternion_from_screw_parameters(
     if not (np.abs(norms - 1.0) <= 1e-9).all():
         raise ValueError(f"s_axis must be unit vectors; | |s| - 1 | up to {float(np.max(np.abs(norms - 1))):.3g}")
     pure = np.isinf(hh)
-    d = np.where(pure, th, np.where(pure, 0.0, hh) * th)
+    with np.errstate(over="ignore", invalid="ignore"):  # an infinite d is refused below, naming the index
+        d = np.where(pure, th, np.where(pure, 0.0, hh) * th)
     angle = np.where(pure, 0.0, th)
     shape = np.broadcast_shapes(qq.shape[:-1], ss.shape[:-1], d.shape)
-    parts = K.from_screw(*_split(qq), *_split(ss), d, np.cos(angle / 2), np.sin(angle / 2))  # type: ignore[call-arg]
-    return _stack(parts, shape)
+    with np.errstate(over="ignore", invalid="ignore"):
+        parts = K.from_screw(*_split(qq), *_split(ss), d, np.cos(angle / 2), np.sin(angle / 2))  # type: ignore[call-arg]
+        out = _stack(parts, shape)
+    return _finite(out, "dual_quaternion_from_screw_parameters", "the translation d = h theta or the moment q x s")
 
 
 def dual_quaternion_from_pq(pq: ArrayLike) -> FloatArray:
@@ -258,7 +295,9 @@ def dual_quaternion_from_pq(pq: ArrayLike) -> FloatArray:
     n = np.linalg.norm(arr[..., 3:], axis=-1)
     if not (np.abs(n - 1.0) <= 1e-9).all():
         raise ValueError(f"pq: the quaternion part must be unit; | |q| - 1 | up to {float(np.max(np.abs(n - 1))):.3g}")
-    return _stack(K.from_pq(*_split(arr)), arr.shape[:-1])
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _stack(K.from_pq(*_split(arr)), arr.shape[:-1])
+    return _finite(out, "dual_quaternion_from_pq", "the dual part (0, t) q / 2")
 
 
 def pq_from_dual_quaternion(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
@@ -268,4 +307,6 @@ def pq_from_dual_quaternion(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray
     [4.0, -3.0, 7.0, 0.5, 0.5, 0.5, 0.5]
     """
     r = _unit(dq, tol)
-    return _stack(K.pq(*_split(r)), r.shape[:-1])
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _stack(K.pq(*_split(r)), r.shape[:-1])
+    return _finite(out, "pq_from_dual_quaternion", "the translation 2 q_eps q*")
