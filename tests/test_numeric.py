@@ -356,7 +356,10 @@ def test_one_default_tolerance_for_float_input() -> None:
     assert {inspect.signature(f).parameters["tol"].default for f in fns} == {DEFAULT_FLOAT_TOL}
     assert nm.DEFAULT_TOL is DEFAULT_FLOAT_TOL
     fns = [nm.dual_quaternion_apply, nm.dual_quaternion_log, nm.pq_from_dual_quaternion]
-    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {DEFAULT_FLOAT_TOL}
+    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {None}  # the dtype's default:
+    from derivations.numeric.gufuncs import default_tol
+
+    assert default_tol(np.float64) == DEFAULT_FLOAT_TOL
 
 
 def test_cayley_factors_from_rotation4d_drift_and_reflection() -> None:

@@ -87,9 +87,11 @@ def test_numeric_dq_imports_no_sympy(modules_loaded_by) -> None:
         "derivations.core",
         "derivations.core.cayley_steps",
         "derivations.numeric",
+        "derivations.numeric._dq_elements",
         "derivations.numeric._dq_kernels",
         "derivations.numeric._generated",
         "derivations.numeric.dual_quaternion",
+        "derivations.numeric.gufuncs",
     ]  # numeric (its input check) and the sympy-free core module it imports, no sympy
 
 

@@ -104,7 +104,7 @@ def __getattr__(name: str) -> Any:
     """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use;
     the dual-quaternion algebra of :mod:`derivations.numeric.dual_quaternion` (``dual_quaternion_product``, ...);
     the old name ``cayley_factor_batch`` of :func:`cayley_factors_from_rotation4d`, with a DeprecationWarning."""
-    if name.startswith(("dual_quaternion_", "pq_from_")) and name != "dual_quaternion_normalize":
+    if name.startswith(("dual_quaternion_", "pq_from_", "check_unit_", "is_unit_")) and name != "dual_quaternion_normalize":
         from . import dual_quaternion as numeric_dq
 
         if name in numeric_dq.__all__:

@@ -25,12 +25,14 @@ part is refused (pytransform3d turns it into the identity).
 from __future__ import annotations
 
 from functools import cache
+from typing import Any
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from . import DEFAULT_TOL, real_array
 from . import _dq_kernels as K
+from . import gufuncs as G
 
 __all__ = [
     "DQ_TOL",
@@ -44,6 +46,12 @@ __all__ = [
     "dual_quaternion_from_screw_parameters",
     "dual_quaternion_from_pq",
     "pq_from_dual_quaternion",
+    "dual_quaternion_apply_line",
+    "dual_quaternion_left_matrix",
+    "dual_quaternion_right_matrix",
+    "dual_quaternion_adjoint",
+    "check_unit_dual_quaternion",
+    "is_unit_dual_quaternion",
 ]
 
 #: Default tolerance of the unit check: derivations.numeric.DEFAULT_TOL, the package's one default.
@@ -114,16 +122,13 @@ def _stack(parts: tuple[object, ...], shape: tuple[int, ...]) -> FloatArray:
     return out
 
 
-# --------------------------------------------------------------------------- algebra
+# --------------------------------------------------------------------------- the numpy path
 
 
-def dual_quaternion_product(a: ArrayLike, b: ArrayLike) -> FloatArray:
+def _np_product(a: ArrayLike, b: ArrayLike) -> FloatArray:
     """a b: Hamilton's product on both parts, eps**2 = 0 (pytransform3d's concatenate_dual_quaternions(a, b)).
 
     r(M1 M2) = r(M1) r(M2): apply b first, then a.  Defined for any dual quaternions (no unit check).
-
-    >>> dual_quaternion_product([0, 1, 0, 0, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0, 0, 0]).tolist()
-    [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]
     """
     x, y = _array(a, 8, "a"), _array(b, 8, "b")
     shape = np.broadcast_shapes(x.shape[:-1], y.shape[:-1])
@@ -140,24 +145,17 @@ def _conjugate_signs(kind: str) -> FloatArray:
     return out
 
 
-def dual_quaternion_conjugate(dq: ArrayLike, kind: str = "quaternion") -> FloatArray:
+def _np_conjugate(dq: ArrayLike, kind: str = "quaternion") -> FloatArray:
     """A conjugate: ``"quaternion"`` q* + eps q_eps* (the inverse motion; pytransform3d's dq_q_conj),
     ``"dual"`` q - eps q_eps (the left factor l of (48)) or ``"combined"`` q* - eps q_eps* (dq_conj).
-
-    >>> dual_quaternion_conjugate([1, 2, 3, 4, 5, 6, 7, 8]).tolist()
-    [1.0, -2.0, -3.0, -4.0, 5.0, -6.0, -7.0, -8.0]
     """
     if kind not in ("quaternion", "dual", "combined"):
         raise ValueError(f"kind must be 'quaternion', 'dual' or 'combined'; got {kind!r}")
     return _array(dq, 8, "dual quaternion") * _conjugate_signs(kind)
 
 
-def dual_quaternion_apply(dq: ArrayLike, points: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
-    """M p = R p + t for unit dq: the sandwich r (1 + eps p) (q* - eps q_eps*) (pytransform3d's dq_prod_vector).
-
-    >>> dual_quaternion_apply([0, 0, 0, 1, 0, 0, 0, 0], [[1.0, 0, 0], [0, 1.0, 0]]).round(12).tolist()
-    [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]
-    """
+def _np_apply(dq: ArrayLike, points: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
+    """M p = R p + t for unit dq: the sandwich r (1 + eps p) (q* - eps q_eps*) (pytransform3d's dq_prod_vector)."""
     r, p = _unit(dq, tol), _array(points, 3, "points")
     shape = np.broadcast_shapes(r.shape[:-1], p.shape[:-1])
     with np.errstate(over="ignore", invalid="ignore"):
@@ -181,14 +179,11 @@ def _scalar(closed: object, series: tuple[float, ...], arg: FloatArray, small: N
     return np.where(small, _horner(series, sx), closed(safe)[0])  # type: ignore[operator]
 
 
-def dual_quaternion_exp(Stheta: ArrayLike) -> FloatArray:
+def _np_exp(Stheta: ArrayLike) -> FloatArray:
     """exp(xi) with xi = (S theta) / 2 as a pure dual quaternion: C(x^) + S(x^) xi, x^ = -xi**2, (55).
 
     ``Stheta`` (..., 6) are exponential coordinates (omega theta, v theta); Taylor polynomials of C, S for
     |omega theta| / 2 < 0.5.
-
-    >>> dual_quaternion_exp([0, 0, 0, 2.0, 0, 0]).tolist()                      # a pure translation by (2, 0, 0)
-    [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
     """
     w = _array(Stheta, 6, "exponential coordinates") / 2.0
     with np.errstate(over="ignore", invalid="ignore"):
@@ -202,13 +197,10 @@ def dual_quaternion_exp(Stheta: ArrayLike) -> FloatArray:
     return _finite(out, "dual_quaternion_exp", "exp(S theta / 2)")
 
 
-def dual_quaternion_log(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
+def _np_log(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
     """Exponential coordinates 2 log(r) = theta^ n^ (..., 6) of unit dq, (55): theta in [0, pi] (sign w >= 0).
 
     log r = G(phi^) u^ with phi^ = atan2(|u^|, w^); Taylor polynomials of G, H for phi < 0.5.
-
-    >>> (dual_quaternion_log([0, 0, 0, 1, 0, 0, 0, 0]) / np.pi).tolist()       # half-turn about z
-    [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
     """
     r = _unit(dq, tol)
     r = np.where(r[..., :1] < 0, -r, r)
@@ -223,32 +215,24 @@ def dual_quaternion_log(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
     return _finite(out, "dual_quaternion_log", "2 log r")
 
 
-def dual_quaternion_power(dq: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
-    """r**t = exp(t log r): the screw of r with theta and d scaled by t (pytransform3d's dual_quaternion_power).
-
-    >>> dual_quaternion_power([1, 0, 0, 0, 0, 1, 0, 0], 0.5).tolist()          # half of a translation by 2
-    [1.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0]
-    """
+def _np_power(dq: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
+    """r**t = exp(t log r): the screw of r with theta and d scaled by t (pytransform3d's dual_quaternion_power)."""
     tt = _array(t, 0, "t")
     with np.errstate(over="ignore", invalid="ignore"):
-        scaled = dual_quaternion_log(dq, tol=tol) * tt[..., None]
+        scaled = _np_log(dq, tol=tol) * tt[..., None]
     _finite(scaled, "dual_quaternion_power", "t log r")
     try:
-        return dual_quaternion_exp(scaled)
+        return _np_exp(scaled)
     except ValueError as exc:
         raise ValueError(str(exc).replace("dual_quaternion_exp", "dual_quaternion_power", 1)) from None
 
 
-def dual_quaternion_sclerp(a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
-    """ScLERP a (a* b)**t: from a (t = 0) to b (t = 1) along the screw, the shorter way (a* b with w >= 0).
-
-    >>> dual_quaternion_sclerp([1, 0, 0, 0, 0, 0, 0, 0], [1, 0, 0, 0, 0, 1, 0, 0], 0.25).tolist()
-    [1.0, 0.0, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0]
-    """
+def _np_sclerp(a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
+    """ScLERP a (a* b)**t: from a (t = 0) to b (t = 1) along the screw, the shorter way (a* b with w >= 0)."""
     x, y = _unit(a, tol, "a"), _unit(b, tol, "b")
-    rel = dual_quaternion_product(dual_quaternion_conjugate(x), y)
+    rel = _np_product(_np_conjugate(x), y)
     try:
-        return dual_quaternion_product(x, dual_quaternion_power(rel, t, tol=np.inf))
+        return _np_product(x, _np_power(rel, t, tol=np.inf))
     except ValueError as exc:
         raise ValueError(str(exc).replace("dual_quaternion_power", "dual_quaternion_sclerp", 1)) from None
 
@@ -256,15 +240,10 @@ def dual_quaternion_sclerp(a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: flo
 # --------------------------------------------------------------------------- conversions
 
 
-def dual_quaternion_from_screw_parameters(
-    q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike
-) -> FloatArray:
+def _np_from_screw_parameters(q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike) -> FloatArray:
     """(55) from pytransform3d's screw parameters: point q, unit direction s_axis, pitch h, angle theta.
 
     d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis.
-
-    >>> dual_quaternion_from_screw_parameters([0, 0, 0], [1, 0, 0], np.inf, 2.0).tolist()
-    [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
     """
     qq, ss = _array(q, 3, "q"), _array(s_axis, 3, "s_axis")
     hh = real_array(h, "h", "(...)").astype(np.float64)
@@ -285,12 +264,8 @@ def dual_quaternion_from_screw_parameters(
     return _finite(out, "dual_quaternion_from_screw_parameters", "the translation d = h theta or the moment q x s")
 
 
-def dual_quaternion_from_pq(pq: ArrayLike) -> FloatArray:
-    """(t, q) (..., 7), q unit scalar first -> q + eps (0, t) q / 2 (pytransform3d's dual_quaternion_from_pq).
-
-    >>> dual_quaternion_from_pq([1.0, 2.0, 3.0, 1.0, 0, 0, 0]).tolist()
-    [1.0, 0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.5]
-    """
+def _np_from_pq(pq: ArrayLike) -> FloatArray:
+    """(t, q) (..., 7), q unit scalar first -> q + eps (0, t) q / 2 (pytransform3d's dual_quaternion_from_pq)."""
     arr = _array(pq, 7, "pq")
     n = np.linalg.norm(arr[..., 3:], axis=-1)
     if not (np.abs(n - 1.0) <= 1e-9).all():
@@ -300,13 +275,299 @@ def dual_quaternion_from_pq(pq: ArrayLike) -> FloatArray:
     return _finite(out, "dual_quaternion_from_pq", "the dual part (0, t) q / 2")
 
 
-def pq_from_dual_quaternion(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
+def _np_pq(dq: ArrayLike, *, tol: float = DQ_TOL) -> FloatArray:
+    """(t, q) with t = 2 q_eps q* (vector part) from unit dq (pytransform3d's pq_from_dual_quaternion)."""
+    r = _unit(dq, tol)
+    with np.errstate(over="ignore", invalid="ignore"):
+        out = _stack(K.pq(*_split(r)), r.shape[:-1])
+    return _finite(out, "pq_from_dual_quaternion", "the translation 2 q_eps q*")
+
+
+# --------------------------------------------------------------------------- the public batch algebra
+#
+# Each function below runs the generated per-element kernel of derivations.numeric._dq_elements (a numba gufunc,
+# plain Python for one pose, or the numpy path above) through derivations.numeric.gufuncs.run, which also serves
+# float32, arrays of other libraries and dask arrays.
+
+_P8, _P3, _P6, _P7, _S = (8,), (3,), (6,), (7,), ()
+_SPECS = {
+    "product": G.Spec("dual_quaternion_product", "product", (_P8, _P8), ("a", "b"), _P8, "the product"),
+    "apply": G.Spec(
+        "dual_quaternion_apply", "apply_point", (_P8, _P3), ("dq", "points"), _P3, "the moved point R p + t", (0,)
+    ),
+    "apply_line": G.Spec(
+        "dual_quaternion_apply_line", "apply_line", (_P8, _P6), ("dq", "lines"), _P6, "the moved line", (0,)
+    ),
+    "exp": G.Spec("dual_quaternion_exp", "exp", (_P6,), ("exponential coordinates",), _P8, "exp(S theta / 2)"),
+    "log": G.Spec("dual_quaternion_log", "log", (_P8,), ("dq",), _P6, "2 log r", (0,)),
+    "power": G.Spec("dual_quaternion_power", "power", (_P8, _S), ("dq", "t"), _P8, "exp(t log r)", (0,)),
+    "sclerp": G.Spec("dual_quaternion_sclerp", "sclerp", (_P8, _P8, _S), ("a", "b", "t"), _P8, "a (a* b)**t", (0, 1)),
+    "from_pq": G.Spec("dual_quaternion_from_pq", "from_pq", (_P7,), ("pq",), _P8, "the dual part (0, t) q / 2", (0,)),
+    "pq": G.Spec("pq_from_dual_quaternion", "pq", (_P8,), ("dq",), _P7, "the translation 2 q_eps q*", (0,)),
+    "left_matrix": G.Spec("dual_quaternion_left_matrix", "left_matrix", (_P8,), ("a",), (8, 8), "L(a)"),
+    "right_matrix": G.Spec("dual_quaternion_right_matrix", "right_matrix", (_P8,), ("b",), (8, 8), "R(b)"),
+    "adjoint": G.Spec("dual_quaternion_adjoint", "adjoint", (_P8,), ("dq",), (6, 6), "Ad(r)", (0,)),
+    "unit": G.Spec("check_unit_dual_quaternion", "unit_check", (_P8,), ("dq",), (1,), "the unit check", (0,)),
+}
+
+
+def dual_quaternion_product(a: ArrayLike, b: ArrayLike, *, out: np.ndarray | None = None) -> FloatArray:
+    """a b: Hamilton's product on both parts, eps**2 = 0 (pytransform3d's concatenate_dual_quaternions(a, b)).
+
+    r(M1 M2) = r(M1) r(M2): apply b first, then a.  Defined for any dual quaternions (no unit check); a NaN or
+    infinite input or result is refused (ValueError naming the batch index).
+
+    Parameters
+    ----------
+    a, b : array_like, shape (..., 8)
+        real part then dual part, scalar first; leading axes broadcast.
+    out : ndarray, optional
+        C-contiguous, of the result's shape and dtype.
+
+    Returns
+    -------
+    ndarray, shape (..., 8), float32 for float32 input, else float64 (or the input's array library).
+
+    Examples
+    --------
+    >>> dual_quaternion_product([0, 1, 0, 0, 0, 0, 0, 0], [0, 0, 1, 0, 0, 0, 0, 0]).tolist()
+    [0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0]
+    """
+    return G.run(
+        _SPECS["product"], (a, b), out=out, numpy_impl=lambda x, y, t: _np_product(x, y), public=dual_quaternion_product
+    )
+
+
+def dual_quaternion_conjugate(dq: ArrayLike, kind: str = "quaternion") -> Any:
+    """A conjugate: ``"quaternion"`` q* + eps q_eps* (the inverse motion; pytransform3d's dq_q_conj),
+    ``"dual"`` q - eps q_eps (the left factor l of (48)) or ``"combined"`` q* - eps q_eps* (dq_conj).
+
+    The signs are read off the exact conjugates; one multiplication, in the input's dtype and array library.
+
+    >>> dual_quaternion_conjugate([1, 2, 3, 4, 5, 6, 7, 8]).tolist()
+    [1.0, -2.0, -3.0, -4.0, 5.0, -6.0, -7.0, -8.0]
+    """
+    if kind not in ("quaternion", "dual", "combined"):
+        raise ValueError(f"kind must be 'quaternion', 'dual' or 'combined'; got {kind!r}")
+    xp = G._foreign((dq,))
+    if xp == "dask":
+        return dq * _conjugate_signs(kind).astype(dq.dtype if dq.dtype == np.float32 else np.float64)  # type: ignore[union-attr]
+    if xp is not None:
+        res = dual_quaternion_conjugate(G._to_numpy(dq), kind)  # type: ignore[arg-type]
+        return G._from_numpy(xp, res, (dq,))
+    from . import real_array
+
+    arr = real_array(dq, "dual quaternion", "(..., 8)")
+    if arr.ndim < 1 or arr.shape[-1] != 8:
+        raise ValueError(f"dual quaternion: expected shape (..., 8); got {arr.shape}")
+    dtype = G._dtype_of([arr], "dual_quaternion_conjugate")
+    arr = arr.astype(dtype, copy=False)
+    if not np.isfinite(arr).all():
+        raise ValueError(
+            f"dual quaternion: NaN or infinite entries at batch index {_first_bad(~np.isfinite(arr).all(-1))}"
+        )
+    return arr * _conjugate_signs(kind).astype(dtype)
+
+
+def dual_quaternion_apply(
+    dq: ArrayLike, points: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None
+) -> FloatArray:
+    """M p = R p + t for unit dq: the sandwich r (1 + eps p) (q* - eps q_eps*) (pytransform3d's dq_prod_vector).
+
+    ``tol`` (default :func:`derivations.numeric.gufuncs.default_tol` of the dtype) bounds | |q|^2 - 1 | and
+    |q . q_eps| / max(1, max_k |q_eps,k|), the unit conditions, checked in the same pass.
+
+    >>> dual_quaternion_apply([0, 0, 0, 1, 0, 0, 0, 0], [[1.0, 0, 0], [0, 1.0, 0]]).round(12).tolist()
+    [[-1.0, 0.0, 0.0], [0.0, -1.0, 0.0]]
+    """
+    return G.run(
+        _SPECS["apply"],
+        (dq, points),
+        tol=tol,
+        out=out,
+        numpy_impl=lambda r, p, t: _np_apply(r, p, tol=t),
+        public=dual_quaternion_apply,
+    )
+
+
+def dual_quaternion_apply_line(
+    dq: ArrayLike, lines: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None
+) -> FloatArray:
+    """Plücker lines (l, m) (..., 6), m = p x l, moved by unit dq: r (l + eps m) r* = R l + eps (R m + t x R l).
+
+    >>> dual_quaternion_apply_line([1, 0, 0, 0, 0, 0, 0, 0.5], [1.0, 0, 0, 0, 0, 0]).tolist()  # shift by z = 1
+    [1.0, 0.0, 0.0, 0.0, 1.0, 0.0]
+    """
+    return G.run(_SPECS["apply_line"], (dq, lines), tol=tol, out=out, public=dual_quaternion_apply_line)
+
+
+def dual_quaternion_exp(Stheta: ArrayLike, *, out: np.ndarray | None = None) -> FloatArray:
+    """exp(xi) with xi = (S theta) / 2 as a pure dual quaternion: C(x^) + S(x^) xi, x^ = -xi**2, (55).
+
+    ``Stheta`` (..., 6) are exponential coordinates (omega theta, v theta); Taylor polynomials of C, S for
+    |omega theta|**2 / 4 < 0.25.  A result beyond float64 is refused (ValueError naming the batch index).
+
+    >>> dual_quaternion_exp([0, 0, 0, 2.0, 0, 0]).tolist()                      # a pure translation by (2, 0, 0)
+    [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
+    """
+    return G.run(_SPECS["exp"], (Stheta,), out=out, numpy_impl=lambda w, t: _np_exp(w), public=dual_quaternion_exp)
+
+
+def dual_quaternion_log(dq: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None) -> FloatArray:
+    """Exponential coordinates 2 log(r) = theta^ n^ (..., 6) of unit dq, (55): theta in [0, pi] (sign w >= 0).
+
+    log r = G(phi^) u^ with phi^ = atan2(|u^|, w^); Taylor polynomials of G, H for phi < 0.5.
+
+    >>> (dual_quaternion_log([0, 0, 0, 1, 0, 0, 0, 0]) / np.pi).tolist()       # half-turn about z
+    [0.0, 0.0, 1.0, 0.0, 0.0, 0.0]
+    """
+    return G.run(
+        _SPECS["log"], (dq,), tol=tol, out=out, numpy_impl=lambda r, t: _np_log(r, tol=t), public=dual_quaternion_log
+    )
+
+
+def dual_quaternion_power(
+    dq: ArrayLike, t: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None
+) -> FloatArray:
+    """r**t = exp(t log r): the screw of r with theta and d scaled by t (pytransform3d's dual_quaternion_power).
+
+    >>> dual_quaternion_power([1, 0, 0, 0, 0, 1, 0, 0], 0.5).tolist()          # half of a translation by 2
+    [1.0, 0.0, 0.0, 0.0, 0.0, 0.5, 0.0, 0.0]
+    """
+    return G.run(
+        _SPECS["power"],
+        (dq, t),
+        tol=tol,
+        out=out,
+        numpy_impl=lambda r, s, u: _np_power(r, s, tol=u),
+        public=dual_quaternion_power,
+    )
+
+
+def dual_quaternion_sclerp(
+    a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None
+) -> FloatArray:
+    """ScLERP a (a* b)**t: from a (t = 0) to b (t = 1) along the screw, the shorter way (a* b with w >= 0).
+
+    >>> dual_quaternion_sclerp([1, 0, 0, 0, 0, 0, 0, 0], [1, 0, 0, 0, 0, 1, 0, 0], 0.25).tolist()
+    [1.0, 0.0, 0.0, 0.0, 0.0, 0.25, 0.0, 0.0]
+    """
+    return G.run(
+        _SPECS["sclerp"],
+        (a, b, t),
+        tol=tol,
+        out=out,
+        numpy_impl=lambda x, y, s, u: _np_sclerp(x, y, s, tol=u),
+        public=dual_quaternion_sclerp,
+    )
+
+
+def dual_quaternion_from_screw_parameters(
+    q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike
+) -> FloatArray:
+    """(55) from pytransform3d's screw parameters: point q, unit direction s_axis, pitch h, angle theta.
+
+    d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis.  (The numpy path
+    only; float32 input gives float32 output, computed in float64.)
+
+    >>> dual_quaternion_from_screw_parameters([0, 0, 0], [1, 0, 0], np.inf, 2.0).tolist()
+    [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
+    """
+    arrays = [np.asarray(x) if isinstance(x, np.ndarray) else x for x in (q, s_axis, h, theta)]
+    floats = [x.dtype for x in arrays if isinstance(x, np.ndarray) and x.dtype.kind == "f"]
+    res = _np_from_screw_parameters(q, s_axis, h, theta)
+    return res.astype(np.float32) if floats and all(d == np.float32 for d in floats) else res
+
+
+def dual_quaternion_from_pq(pq: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None) -> FloatArray:
+    """(t, q) (..., 7), q unit scalar first -> q + eps (0, t) q / 2 (pytransform3d's dual_quaternion_from_pq).
+
+    >>> dual_quaternion_from_pq([1.0, 2.0, 3.0, 1.0, 0, 0, 0]).tolist()
+    [1.0, 0.0, 0.0, 0.0, 0.0, 0.5, 1.0, 1.5]
+    """
+    return G.run(
+        _SPECS["from_pq"],
+        (pq,),
+        tol=tol,
+        out=out,
+        numpy_impl=lambda x, t: _np_from_pq(x),
+        public=dual_quaternion_from_pq,
+    )
+
+
+def pq_from_dual_quaternion(dq: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None) -> FloatArray:
     """(t, q) with t = 2 q_eps q* (vector part) from unit dq (pytransform3d's pq_from_dual_quaternion).
 
     >>> pq_from_dual_quaternion([0.5, 0.5, 0.5, 0.5, -2, -1.5, 0, 3.5]).tolist()  # (49) -> t of (46)
     [4.0, -3.0, 7.0, 0.5, 0.5, 0.5, 0.5]
     """
-    r = _unit(dq, tol)
+    return G.run(
+        _SPECS["pq"], (dq,), tol=tol, out=out, numpy_impl=lambda r, t: _np_pq(r, tol=t), public=pq_from_dual_quaternion
+    )
+
+
+def dual_quaternion_left_matrix(a: ArrayLike, *, out: np.ndarray | None = None) -> FloatArray:
+    """L(a) (..., 8, 8) with a b = L(a) b (dqrobotics' ``hamiplus8``): the left-isoclinic matrix (2) of Section II
+    over dual numbers, ``[[L(q), 0], [L(q_eps), L(q)]]`` in the (real, dual) blocks, read off the exact product.
+
+    >>> a, b = np.array([1.0, 2, 3, 4, 5, 6, 7, 8]), np.array([0.5, -1, 2, 0, 1, 0, -3, 2])
+    >>> bool(np.allclose(dual_quaternion_left_matrix(a) @ b, dual_quaternion_product(a, b)))
+    True
+    """
+    return G.run(_SPECS["left_matrix"], (a,), out=out, public=dual_quaternion_left_matrix)
+
+
+def dual_quaternion_right_matrix(b: ArrayLike, *, out: np.ndarray | None = None) -> FloatArray:
+    """R(b) (..., 8, 8) with a b = R(b) a (dqrobotics' ``haminus8``): the right-isoclinic matrix (3) over dual
+    numbers, read off the exact product.
+
+    >>> a, b = np.array([1.0, 2, 3, 4, 5, 6, 7, 8]), np.array([0.5, -1, 2, 0, 1, 0, -3, 2])
+    >>> bool(np.allclose(dual_quaternion_right_matrix(b) @ a, dual_quaternion_product(a, b)))
+    True
+    """
+    return G.run(_SPECS["right_matrix"], (b,), out=out, public=dual_quaternion_right_matrix)
+
+
+def dual_quaternion_adjoint(dq: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None) -> FloatArray:
+    """Ad(r) (..., 6, 6) on twists (omega, v): ``[[R, 0], [[t]_x R, R]]``, the Jacobian of the line sandwich
+    r (l + eps m) r* (a twist transforms as a Plücker line).
+
+    >>> Ad = dual_quaternion_adjoint([1, 0, 0, 0, 0, 0.5, 0, 0])                # translation by x = 1
+    >>> Ad[3:, :3].tolist()                                                    # [t]_x
+    [[0.0, 0.0, 0.0], [0.0, 0.0, -1.0], [0.0, 1.0, 0.0]]
+    """
+    return G.run(_SPECS["adjoint"], (dq,), tol=tol, out=out, public=dual_quaternion_adjoint)
+
+
+def check_unit_dual_quaternion(dq: ArrayLike, *, tol: float | None = None) -> None:
+    """ValueError naming the first batch index that is not a unit dual quaternion within ``tol`` (the scaled
+    unit conditions of :func:`dual_quaternion_apply`), or NaN/inf; None otherwise.
+
+    >>> check_unit_dual_quaternion([[1, 0, 0, 0, 0, 0, 0, 0], [2, 0, 0, 0, 0, 0, 0, 0]])  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    ValueError: check_unit_dual_quaternion: not a unit dual quaternion at batch index (1,): ...
+    """
+    G.run(_SPECS["unit"], (dq,), tol=tol)
+
+
+def is_unit_dual_quaternion(dq: ArrayLike, *, tol: float | None = None) -> NDArray[np.bool_]:
+    """The batch unit check as a boolean array (...): | |q|^2 - 1 | <= tol and |q . q_eps| / s <= tol with
+    s = max(1, max_k |q_eps,k|); NaN or infinite entries give False.
+
+    >>> is_unit_dual_quaternion([[1, 0, 0, 0, 0, 0, 0, 0], [2, 0, 0, 0, 0, 0, 0, 0], [1, 0, 0, 0, 1e200, 0, 0, 0]])
+    array([ True, False, False])
+    """
+    from . import real_array
+
+    arr = real_array(dq, "dq", "(..., 8)")
+    if arr.ndim < 1 or arr.shape[-1] != 8:
+        raise ValueError(f"dq: expected shape (..., 8); got {arr.shape}")
+    dtype = G._dtype_of([arr], "is_unit_dual_quaternion")
+    t = G._tol(tol, dtype, "is_unit_dual_quaternion")
+    q, e = arr[..., :4].astype(np.float64), arr[..., 4:].astype(np.float64)
     with np.errstate(over="ignore", invalid="ignore"):
-        out = _stack(K.pq(*_split(r)), r.shape[:-1])
-    return _finite(out, "pq_from_dual_quaternion", "the translation 2 q_eps q*")
+        scale = np.maximum(1.0, np.abs(e).max(axis=-1))
+        err_real = np.abs(np.einsum("...k,...k->...", q, q) - 1.0)
+        err_dual = np.abs(np.einsum("...k,...k->...", q, e / scale[..., None]))
+    return np.asarray((err_real <= t) & (err_dual <= t))

@@ -1,0 +1,384 @@
+"""The dual-quaternion batch kernels as NumPy generalized ufuncs, and the one dispatcher every batch function uses.
+
+The per-element kernels of :mod:`derivations.numeric._dq_elements` are generated from the exact class
+(``tools/gen_numeric_gufuncs.py``) with their checks fused in: each reads its inputs once, writes its results
+once and a status byte per element (input finite, unit within tol, result finite).  Three ways run them:
+
+* **numba**: compiled by ``numba.guvectorize`` into a generalized ufunc with a float32 and a float64 loop
+  (broadcasting, ``out=``; ``cache=True``, so a process loads the compiled code from disk);
+* **python**: one pose, ``(8,)`` input: the same function called as plain Python on lists (no array machinery);
+* **numpy**: the block code of :mod:`derivations.numeric.dual_quaternion` (kept, and tested against the others).
+
+Which runs: ``DERIVATIONS_NUMERIC_BACKEND`` ("numba" or "numpy") decides for every size; else one pose runs
+"python", and a batch runs "numba" once its gufunc is loaded in this process or once this batch, added to the
+elements the numpy path has done here, reaches :data:`derivations.numeric.NUMBA_BREAK_EVEN` (the ski-rental rule
+of :func:`derivations.numeric.backend`), else "numpy".
+
+Dtypes: float32 in, float32 out (all floating inputs float32), else float64; integers count as float64;
+float16 and longdouble are refused (TypeError) rather than cut.  The default tolerance of the unit check is
+:func:`default_tol` of the dtype.  Arrays of other libraries (torch, array-api-strict, any array with the array
+API and DLPack) are read through DLPack and the result is handed back in the same library, device and dtype;
+dask arrays go through :func:`dask.array.apply_gufunc` blockwise and stay lazy.
+
+>>> import numpy as np
+>>> x = np.array([0.0, 1, 0, 0, 0, 0, 0, 0], dtype=np.float32)
+>>> from derivations.numeric.dual_quaternion import dual_quaternion_product
+>>> dual_quaternion_product(x, x)
+array([-1.,  0.,  0.,  0.,  0.,  0.,  0.,  0.], dtype=float32)
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from functools import cache
+from typing import Any
+
+import numpy as np
+
+from . import _dq_elements as E
+
+__all__ = ["default_tol", "gufunc", "loaded", "run", "choose"]
+
+#: The status codes of the generated kernels.
+OK, ZERO, NOT_UNIT, BAD_INPUT, OVERFLOW = E.OK, E.ZERO, E.NOT_UNIT, E.BAD_INPUT, E.OVERFLOW
+
+_numpy_elements = 0  # elements this process has sent down the numpy path of the gufunc operations
+
+
+def default_tol(dtype: Any) -> float:
+    """The default tolerance of the unit checks for a dtype: DEFAULT_TOL (1e-9) for float64, and 1000 eps of a
+    narrower type (float32: 1.19e-4), whose rounding alone gives | |q|^2 - 1 | ~ 1e-7.
+
+    >>> default_tol(np.float64), round(default_tol(np.float32), 7)
+    (1e-09, 0.0001192)
+    """
+    from . import DEFAULT_TOL
+
+    eps = float(np.finfo(dtype).eps)
+    return max(float(DEFAULT_TOL), 1000.0 * eps)
+
+
+def _signatures(name: str) -> list[str]:
+    layout, has_tol = E.LAYOUTS[name]
+    n_in = layout.split("->")[0].count("(")
+    sigs = []
+    for t in ("float32", "float64"):
+        parts = ["float64" if has_tol and k == n_in - 1 else f"{t}[:]" for k in range(n_in)]
+        sigs.append(f"void({', '.join([*parts, f'{t}[:]', 'int8[:]'])})")
+    return sigs
+
+
+@cache
+def gufunc(name: str) -> Callable[..., Any]:
+    """The generalized ufunc of kernel ``name`` (numba, float32 and float64 loops, cached on disk).
+
+    >>> g = gufunc("product")
+    >>> x = np.array([0.0, 0, 1, 0, 0, 0, 0, 0])
+    >>> o, st = np.empty(8), np.empty((), np.int8)
+    >>> _ = g(x, x, o, st); o.tolist(), int(st)
+    ([-1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0], 0)
+    """
+    import numba
+
+    layout, _ = E.LAYOUTS[name]
+    return numba.guvectorize(_signatures(name), layout, nopython=True, cache=True)(getattr(E, name))  # type: ignore[no-any-return]
+
+
+_LOADED: set[str] = set()  # the kernels whose gufunc the dispatcher has loaded in this process
+
+
+def loaded(name: str) -> bool:
+    """True once the dispatcher has loaded the gufunc of ``name`` in this process.
+
+    >>> loaded("no such kernel")
+    False
+    """
+    return name in _LOADED
+
+
+_is_loaded = loaded
+
+
+def choose(name: str, n: int) -> str:
+    """ "numba", "numpy" or "python" for kernel ``name`` on ``n`` elements (the rule of the module docstring).
+
+    >>> choose("product", 1) in ("python", "numba", "numpy")
+    True
+    """
+    from . import NUMBA_BREAK_EVEN, _numba_available
+
+    env = os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "")
+    if env not in ("", "numba", "numpy"):
+        raise ValueError(f"DERIVATIONS_NUMERIC_BACKEND must be 'numba' or 'numpy'; got {env!r}")
+    if env == "numba" and _numba_available():
+        return "numba"
+    if env == "numpy":
+        return "numpy"
+    if n == 1 and not _is_loaded(name):
+        return "python"
+    if _numba_available() and (_is_loaded(name) or _numpy_elements + n >= NUMBA_BREAK_EVEN):
+        return "numba"
+    return "python" if n == 1 else "numpy"
+
+
+def _load(name: str) -> Callable[..., Any]:
+    g = gufunc(name)
+    _LOADED.add(name)
+    return g
+
+
+# --------------------------------------------------------------------------- inputs
+
+
+def _dtype_of(arrays: Sequence[np.ndarray], what: str) -> type:
+    floats = [a.dtype for a in arrays if a.dtype.kind == "f"]
+    for d in floats:
+        if d not in (np.float32, np.float64):
+            raise TypeError(
+                f"{what}: dtype {d} is not supported (float32 or float64); convert explicitly, e.g. "
+                "x.astype(np.float64), so that no precision is cut silently"
+            )
+    return np.float32 if floats and all(d == np.float32 for d in floats) else np.float64
+
+
+def first_index(bad: np.ndarray) -> tuple[int, ...]:
+    """The batch index of the first True of ``bad``."""
+    if bad.ndim == 0:
+        return ()
+    return tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), bad.shape))
+
+
+class Spec:
+    """What a public function passes to :func:`run`: its name, the kernel, the core shapes of its inputs
+    (``()`` for a scalar such as t), the core shape of its output, and what an overflow means."""
+
+    __slots__ = ("func", "kernel", "cores", "names", "out_core", "quantity", "unit_inputs", "dummy")
+
+    def __init__(
+        self,
+        func: str,
+        kernel: str,
+        cores: tuple[tuple[int, ...], ...],
+        names: tuple[str, ...],
+        out_core: tuple[int, ...],
+        quantity: str,
+        unit_inputs: tuple[int, ...] = (),
+    ) -> None:
+        self.func, self.kernel, self.cores, self.names = func, kernel, cores, names
+        self.out_core, self.quantity, self.unit_inputs = out_core, quantity, unit_inputs
+        layout = E.LAYOUTS[kernel][0].split("->")[0]
+        self.dummy = layout.count("(") - len(cores) - (1 if E.LAYOUTS[kernel][1] else 0)
+
+
+def _unit_errors(r: np.ndarray) -> tuple[float, float]:
+    q, e = r[:4].astype(np.float64), r[4:].astype(np.float64)
+    with np.errstate(over="ignore", invalid="ignore"):
+        scale = max(1.0, float(np.abs(e).max()))
+        return float(abs(q @ q - 1.0)), float(abs(q @ (e / scale)))
+
+
+def _raise(spec: Spec, status: np.ndarray, arrays: list[np.ndarray], batch: tuple[int, ...], tol: float) -> None:
+    bad = status != OK
+    k = first_index(bad)
+    code = int(status[k])
+    where = f"at batch index {k}"
+    if code == BAD_INPUT:
+        raise ValueError(f"{spec.func}: NaN or infinite entries {where}")
+    if code == OVERFLOW:
+        raise ValueError(
+            f"{spec.func}: overflow {where}: {spec.quantity} is beyond float64 (the result would be NaN or infinite)"
+        )
+    for i in spec.unit_inputs:
+        a = np.broadcast_to(arrays[i], batch + spec.cores[i])[k]
+        if spec.cores[i] == (7,):  # (t, q): the quaternion part must be unit
+            n = float(np.linalg.norm(a[3:].astype(np.float64)))
+            raise ValueError(
+                f"{spec.func}: the quaternion part must be unit {where}: | |q|^2 - 1 | = {abs(n * n - 1):.3g} > {tol:g}"
+            )
+        err_real, err_dual = _unit_errors(a)
+        label = f"{spec.names[i]}: " if len(spec.unit_inputs) > 1 else ""
+        if not np.any(a[:4]):
+            raise ValueError(f"{spec.func}: {label}zero real part {where} (not a rigid motion)")
+        if not (err_real <= tol and err_dual <= tol):
+            raise ValueError(
+                f"{spec.func}: {label}not a unit dual quaternion {where}: | |q|^2 - 1 | = {err_real:.3g}, "
+                f"|q . q_eps| / max(1, max_k |q_eps,k|) = {err_dual:.3g}, tol = {tol:g} "
+                "(normalize with derivations.numeric.dual_quaternion_normalize)"
+            )
+    if code == ZERO:
+        raise ValueError(f"{spec.func}: zero real part {where}")
+    raise ValueError(f"{spec.func}: not unit within tol = {tol:g} {where}")  # pragma: no cover
+
+
+def _tol(tol: object, dtype: type, func: str) -> float:
+    if tol is None:
+        return default_tol(dtype)
+    if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)) or not tol >= 0:
+        raise ValueError(f"{func}: tol must be a number >= 0; got {tol!r}")
+    return float(tol)
+
+
+# --------------------------------------------------------------------------- other array libraries
+
+
+def _foreign(args: Sequence[object]) -> Any:
+    """The array namespace of the first non-numpy array among ``args`` (array API), or None."""
+    for a in args:
+        if isinstance(a, (np.ndarray, np.generic, list, tuple, int, float)) or a is None:
+            continue
+        mod = type(a).__module__.split(".")[0]
+        if mod == "dask":
+            return "dask"
+        try:
+            import array_api_compat
+        except ImportError:  # pragma: no cover - a test dependency
+            return None
+        if array_api_compat.is_array_api_obj(a):
+            return array_api_compat.array_namespace(a)
+    return None
+
+
+def _to_numpy(a: object) -> object:
+    if isinstance(a, (np.ndarray, np.generic, list, tuple, int, float, str, bytes)) or a is None:
+        return a
+    if hasattr(a, "__dlpack__"):
+        try:
+            return np.from_dlpack(a)
+        except (TypeError, RuntimeError, BufferError) as exc:
+            raise TypeError(
+                f"cannot read a {type(a).__name__} through DLPack ({exc}); on an accelerator, move it to the host, "
+                "and detach tensors that require grad (no gradient flows through these kernels)"
+            ) from None
+    return a
+
+
+def _from_numpy(xp: Any, out: np.ndarray, like: Sequence[object]) -> Any:
+    import array_api_compat
+
+    ref = next(a for a in like if array_api_compat.is_array_api_obj(a) and not isinstance(a, np.ndarray))
+    return xp.asarray(out, device=array_api_compat.device(ref))
+
+
+def _dask(public: Callable[..., Any], spec: Spec, args: Sequence[object], kwargs: dict[str, Any]) -> Any:
+    """``public`` applied blockwise over the leading axes of dask arrays (lazy; core axes in one chunk)."""
+    import dask.array as da
+
+    arrs = []
+    for a, core in zip(args, spec.cores):
+        x = a if isinstance(a, da.Array) else da.asarray(np.asarray(a))
+        if core:
+            x = x.rechunk({x.ndim - 1 - k: -1 for k in range(len(core))})
+        arrs.append(x)
+    dtype = np.result_type(*(x.dtype for x in arrs))
+    dtype = np.float32 if dtype == np.float32 else np.float64
+    ins = ",".join("(" + ",".join(f"c{i}_{k}" for k in range(len(core))) + ")" for i, core in enumerate(spec.cores))
+    outs = "(" + ",".join(f"o_{k}" for k in range(len(spec.out_core))) + ")"
+    sizes = {f"o_{k}": n for k, n in enumerate(spec.out_core)}
+
+    def block(*xs: np.ndarray) -> np.ndarray:
+        return public(*xs, **kwargs)  # type: ignore[no-any-return]
+
+    return da.apply_gufunc(
+        block, f"{ins}->{outs}", *arrs, output_dtypes=dtype, output_sizes=sizes, vectorize=False, allow_rechunk=False
+    )
+
+
+# --------------------------------------------------------------------------- the dispatcher
+
+
+def run(
+    spec: Spec,
+    args: Sequence[object],
+    *,
+    tol: object = None,
+    out: np.ndarray | None = None,
+    numpy_impl: Callable[..., np.ndarray] | None = None,
+    public: Callable[..., Any] | None = None,
+) -> Any:
+    """Run ``spec.kernel`` on ``args`` with the checks of :class:`Spec`; the result (..., *spec.out_core)."""
+    xp = _foreign(args)
+    if xp is not None:
+        if xp == "dask":
+            if out is not None:
+                raise ValueError(f"{spec.func}: out= is not supported for dask arrays")
+            assert public is not None
+            return _dask(public, spec, args, {} if tol is None else {"tol": tol})
+        res = run(spec, [_to_numpy(a) for a in args], tol=tol, numpy_impl=numpy_impl)
+        res = _from_numpy(xp, res, args)
+        if out is not None:
+            raise ValueError(f"{spec.func}: out= is supported for numpy arrays only")
+        return res
+    from . import real_array
+
+    arrays = []
+    for a, core, nm in zip(args, spec.cores, spec.names):
+        want = "(..., " + ", ".join(map(str, core)) + ")" if core else "(...)"
+        arr = real_array(a, nm, want)
+        if core and (arr.ndim < len(core) or arr.shape[arr.ndim - len(core) :] != core):
+            raise ValueError(f"{nm}: expected shape {want}; got {arr.shape}")
+        arrays.append(arr)
+    dtype = _dtype_of(arrays, spec.func)
+    arrays = [a if a.dtype == dtype else a.astype(dtype) for a in arrays]
+    t = _tol(tol, dtype, spec.func)
+    try:
+        batch = np.broadcast_shapes(*(a.shape[: a.ndim - len(c)] for a, c in zip(arrays, spec.cores)))
+    except ValueError as exc:
+        raise ValueError(f"{spec.func}: batch shapes do not broadcast: {exc}") from None
+    shape = batch + spec.out_core
+    if out is not None:
+        if not isinstance(out, np.ndarray) or out.shape != shape or out.dtype != dtype or not out.flags.c_contiguous:
+            got = (getattr(out, "shape", None), getattr(out, "dtype", type(out).__name__))
+            raise ValueError(
+                f"{spec.func}: out must be a C-contiguous numpy array of shape {shape}, dtype {dtype}; got {got}"
+            )
+    n = int(np.prod(batch)) if batch else 1
+    how = choose(spec.kernel, n) if n else "numpy"
+    if how == "numpy" and numpy_impl is None:
+        how = "python" if n == 1 else ("numba" if _numba_ok() else "loop")
+    if how == "numpy":
+        global _numpy_elements
+        _numpy_elements += n
+        res = numpy_impl(*(a.astype(np.float64) for a in arrays), t)  # type: ignore[misc]
+        res = np.asarray(res).astype(dtype, copy=False)
+        if out is not None:
+            out[...] = res
+            return out
+        return res
+    k_out = int(np.prod(spec.out_core)) if spec.out_core else 1
+    has_tol = E.LAYOUTS[spec.kernel][1]
+    if how in ("python", "loop"):
+        res = np.empty((n, k_out), dtype=dtype) if out is None else out.reshape(n, k_out)
+        status = np.empty(n, dtype=np.int8)
+        fn = getattr(E, spec.kernel)
+        flat = [np.broadcast_to(a, batch + c).reshape(n, -1) for a, c in zip(arrays, spec.cores)]
+        dummy = [[0.0] * k_out] * spec.dummy
+        extra = [t] if has_tol else []
+        for i in range(n):
+            o, st = [0.0] * k_out, [OK]
+            try:
+                fn(*(f[i].tolist() for f in flat), *dummy, *extra, o, st)
+            except (ValueError, OverflowError):  # math.cos(inf) and the like: numba gives NaN, refused the same
+                st[0] = OVERFLOW
+            res[i] = o
+            status[i] = st[0]
+        if status.any():
+            _raise(spec, status.reshape(batch), arrays, batch, t)
+        return res.reshape(shape) if out is None else out
+    g = _load(spec.kernel)
+    res = out if out is not None else np.empty(shape, dtype=dtype)
+    status = np.empty(batch, dtype=np.int8)
+    view = res.reshape(batch + (k_out,)) if spec.out_core != (k_out,) else res
+    dummy = [np.empty(k_out, dtype=dtype)] * spec.dummy
+    g(*arrays, *dummy, *([np.float64(t)] if has_tol else []), view, status)
+    if status.any():
+        _raise(spec, status, arrays, batch, t)
+    if not np.shares_memory(view, res):  # a non-contiguous out= of a matrix result: reshape copied
+        res[...] = view.reshape(shape)
+    return res
+
+
+def _numba_ok() -> bool:
+    from . import _numba_available
+
+    return _numba_available()
