@@ -351,12 +351,12 @@ def test_one_default_tolerance_for_float_input() -> None:
 
     from derivations.core.cayley import check_rotation4d
 
-    fns = [cayley_factor, check_rotation4d, cayley_factors_from_rotation4d, dual_quaternion_from_homogeneous]
-    fns += [homogeneous_from_dual_quaternion, screw_parameters_from_dual_quaternion]
+    fns = [cayley_factor, check_rotation4d, cayley_factors_from_rotation4d, screw_parameters_from_dual_quaternion]
     assert {inspect.signature(f).parameters["tol"].default for f in fns} == {DEFAULT_FLOAT_TOL}
+    fns = [dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion]  # None: the dtype's default
     assert nm.DEFAULT_TOL is DEFAULT_FLOAT_TOL
-    fns = [nm.dual_quaternion_apply, nm.dual_quaternion_log, nm.pq_from_dual_quaternion]
-    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {None}  # the dtype's default:
+    fns += [nm.dual_quaternion_apply, nm.dual_quaternion_log, nm.pq_from_dual_quaternion]
+    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {None}
     from derivations.numeric.gufuncs import default_tol
 
     assert default_tol(np.float64) == DEFAULT_FLOAT_TOL

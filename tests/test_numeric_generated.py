@@ -48,7 +48,9 @@ def test_numeric_imports_no_sympy(modules_loaded_by) -> None:
         "derivations.core",
         "derivations.core.cayley_steps",
         "derivations.numeric",
+        "derivations.numeric._dq_elements",
         "derivations.numeric._generated",
+        "derivations.numeric.gufuncs",
     ]
 
 

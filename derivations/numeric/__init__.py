@@ -61,6 +61,12 @@ from numpy.typing import ArrayLike, NDArray
 from derivations.core.cayley_steps import DEFAULT_FLOAT_TOL, FloatArithmetic, factor_steps, largest_of_four
 
 from . import _generated as _gen
+from . import gufuncs as _gu
+
+_SPEC_T2DQ = _gu.Spec("dual_quaternion_from_homogeneous", "", ((4, 4),), ("T",), (8,), "the dual quaternion")
+_SPEC_DQ2T = _gu.Spec(
+    "homogeneous_from_dual_quaternion", "homogeneous", ((8,),), ("dq",), (4, 4), "the translation 2 q_eps q*", (0,)
+)
 
 __all__ = [
     "random_transforms",
@@ -104,7 +110,10 @@ def __getattr__(name: str) -> Any:
     """The sympy symbols of the generator (``M_SYMS``, ``Q_SYMS``, ``QE_SYMS``) and ``eps``, imported on use;
     the dual-quaternion algebra of :mod:`derivations.numeric.dual_quaternion` (``dual_quaternion_product``, ...);
     the old name ``cayley_factor_batch`` of :func:`cayley_factors_from_rotation4d`, with a DeprecationWarning."""
-    if name.startswith(("dual_quaternion_", "pq_from_", "check_unit_", "is_unit_")) and name != "dual_quaternion_normalize":
+    if (
+        name.startswith(("dual_quaternion_", "pq_from_", "check_unit_", "is_unit_"))
+        and name != "dual_quaternion_normalize"
+    ):
         from . import dual_quaternion as numeric_dq
 
         if name in numeric_dq.__all__:
@@ -486,7 +495,7 @@ def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: Fl
 
 
 def dual_quaternion_from_homogeneous(
-    T: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+    T: ArrayLike, *, tol: float | None = None, on_drift: DriftPolicy = "raise"
 ) -> FloatArray:
     """Unit dual quaternions of rigid motions: the right factor r of Cayley's factorization of F(T), (33), (61)-(64).
 
@@ -502,8 +511,9 @@ def dual_quaternion_from_homogeneous(
     ----------
     T : array_like, shape (..., 4, 4)
         homogeneous transforms (R t; 0 1) with R a rotation.
-    tol : float
-        largest accepted max |R^T R - I| and max |last row - (0, 0, 0, 1)| per element.
+    tol : float, optional
+        largest accepted max |R^T R - I| and max |last row - (0, 0, 0, 1)| per element; default
+        :func:`derivations.numeric.gufuncs.default_tol` of the dtype (1e-9 for float64, 1000 eps for float32).
     on_drift : {"raise", "project"}
         beyond ``tol``: raise ValueError naming the worst element, or replace R by its nearest rotation
         U V^T (SVD, Section V).  The last row, det R > 0 and :data:`PROJECTION_LIMIT` are checked with either
@@ -513,6 +523,8 @@ def dual_quaternion_from_homogeneous(
     -------
     dq : ndarray, shape (..., 8)
         (q0, q1, q2, q3, e0, e1, e2, e3): real part then dual part, scalar first; the largest |q_k| has q_k > 0.
+        float32 for float32 input (computed in float64), float64 otherwise; a dask array stays lazy and an
+        array of another library (torch, array-api-strict) comes back in that library.
 
     Raises
     ------
@@ -537,7 +549,16 @@ def dual_quaternion_from_homogeneous(
     >>> (dual_quaternion_from_homogeneous(bent, on_drift="project")[:4].round(6) + 0.0).tolist()  # R = U V^T
     [1.0, 0.0, 0.0, -0.00025]
     """
+    other = _gu.elsewhere(dual_quaternion_from_homogeneous, _SPEC_T2DQ, (T,), {"tol": tol, "on_drift": on_drift})
+    if other is not None:
+        return other  # type: ignore[no-any-return]
+    dtype = _gu.float_dtype(real_array(T, "homogeneous transform", "(..., 4, 4)"), "dual_quaternion_from_homogeneous")
+    tol = _gu.default_tol(dtype) if tol is None else tol
     _check_policy(tol, on_drift)
+    if dtype == np.float32:
+        return dual_quaternion_from_homogeneous(np.asarray(T, dtype=np.float64), tol=tol, on_drift=on_drift).astype(
+            np.float32
+        )
     flat, batch = _as_batch(T, (4, 4), "homogeneous transform")
     out = np.empty((flat.shape[0], 8))
     st = _dq_pass(flat, out, float(tol))
@@ -687,7 +708,7 @@ def _check_unit(flat: FloatArray, batch: tuple[int, ...], tol: float, on_drift: 
 
 
 def homogeneous_from_dual_quaternion(
-    dq: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+    dq: ArrayLike, *, tol: float | None = None, on_drift: DriftPolicy = "raise"
 ) -> FloatArray:
     """Homogeneous transforms from unit dual quaternions: F^{-1}(R^L(l) R^R(r)), l = (q, -q_eps), r = (q, q_eps).
 
@@ -724,13 +745,30 @@ def homogeneous_from_dual_quaternion(
            [ 0.,  1.,  0.,  7.],
            [ 0.,  0.,  0.,  1.]])
     """
+    other = _gu.elsewhere(homogeneous_from_dual_quaternion, _SPEC_DQ2T, (dq,), {"tol": tol, "on_drift": on_drift})
+    if other is not None:
+        return other  # type: ignore[no-any-return]
+    if on_drift == "raise":  # the generated gufunc: unit check, F^{-1} of (33) and the overflow check in one pass
+        try:
+            return _gu.run(_SPEC_DQ2T, (dq,), tol=tol, numpy_impl=_homogeneous_numpy)  # type: ignore[no-any-return]
+        except ValueError:  # the numpy path words the refusal as ever (drift, projection limit, overflow)
+            _homogeneous_numpy(dq, tol, on_drift)
+            raise
+    return _homogeneous_numpy(dq, tol, on_drift)
+
+
+def _homogeneous_numpy(dq: ArrayLike, tol: float | None, on_drift: DriftPolicy = "raise") -> FloatArray:
+    """The numpy path of :func:`homogeneous_from_dual_quaternion` (and its only path for ``on_drift="project"``)."""
+    arr = real_array(dq, "dual quaternion", "(..., 8)")
+    dtype = _gu.float_dtype(arr, "homogeneous_from_dual_quaternion")
+    tol = _gu.default_tol(dtype) if tol is None else tol
     _check_policy(tol, on_drift)
     flat, batch = _as_batch(dq, (8,), "dual quaternion")
     flat = _check_unit(flat, batch, tol, on_drift)
     with np.errstate(over="ignore", invalid="ignore"):
         out = _back_kernel(flat)
     _refuse_overflow(~np.isfinite(out).all(axis=1), batch, "dual quaternion", "the translation 2 q_eps q*")
-    return out.reshape(batch + (4, 4))
+    return out.reshape(batch + (4, 4)).astype(dtype, copy=False)
 
 
 def _back_kernel(flat: FloatArray) -> FloatArray:

@@ -167,8 +167,11 @@ class Spec:
     ) -> None:
         self.func, self.kernel, self.cores, self.names = func, kernel, cores, names
         self.out_core, self.quantity, self.unit_inputs = out_core, quantity, unit_inputs
-        layout = E.LAYOUTS[kernel][0].split("->")[0]
-        self.dummy = layout.count("(") - len(cores) - (1 if E.LAYOUTS[kernel][1] else 0)
+        if kernel in E.LAYOUTS:
+            layout = E.LAYOUTS[kernel][0].split("->")[0]
+            self.dummy = layout.count("(") - len(cores) - (1 if E.LAYOUTS[kernel][1] else 0)
+        else:  # a function with an implementation of its own (T -> dq): only its shapes are used
+            self.dummy = 0
 
 
 def _unit_errors(r: np.ndarray) -> tuple[float, float]:
@@ -284,6 +287,22 @@ def _dask(public: Callable[..., Any], spec: Spec, args: Sequence[object], kwargs
     )
 
 
+def elsewhere(public: Callable[..., Any], spec: Spec, args: Sequence[object], kwargs: dict[str, Any]) -> Any:
+    """For a function with an implementation of its own: ``public`` on dask arrays (blockwise, lazy) or on arrays
+    of another library (through DLPack, the result handed back in that library), or None for numpy input."""
+    xp = _foreign(args)
+    if xp is None:
+        return None
+    if xp == "dask":
+        return _dask(public, spec, args, kwargs)
+    return _from_numpy(xp, public(*(_to_numpy(a) for a in args), **kwargs), args)
+
+
+def float_dtype(x: np.ndarray, func: str) -> type:
+    """float32 for float32 input, float64 for other real input; TypeError for float16 and longdouble."""
+    return _dtype_of([x], func)
+
+
 # --------------------------------------------------------------------------- the dispatcher
 
 
@@ -370,7 +389,8 @@ def run(
     status = np.empty(batch, dtype=np.int8)
     view = res.reshape(batch + (k_out,)) if spec.out_core != (k_out,) else res
     dummy = [np.empty(k_out, dtype=dtype)] * spec.dummy
-    g(*arrays, *dummy, *([np.float64(t)] if has_tol else []), view, status)
+    with np.errstate(all="ignore"):  # overflow is reported by the status byte, naming the batch index
+        g(*arrays, *dummy, *([np.float64(t)] if has_tol else []), view, status)
     if status.any():
         _raise(spec, status, arrays, batch, t)
     if not np.shares_memory(view, res):  # a non-contiguous out= of a matrix result: reshape copied
