@@ -264,11 +264,11 @@ def _np_from_screw_parameters(q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, the
     return _finite(out, "dual_quaternion_from_screw_parameters", "the translation d = h theta or the moment q x s")
 
 
-def _np_from_pq(pq: ArrayLike) -> FloatArray:
+def _np_from_pq(pq: ArrayLike, tol: float = 1e-9) -> FloatArray:
     """(t, q) (..., 7), q unit scalar first -> q + eps (0, t) q / 2 (pytransform3d's dual_quaternion_from_pq)."""
     arr = _array(pq, 7, "pq")
     n = np.linalg.norm(arr[..., 3:], axis=-1)
-    if not (np.abs(n - 1.0) <= 1e-9).all():
+    if not (np.abs(n - 1.0) <= tol).all():
         raise ValueError(f"pq: the quaternion part must be unit; | |q| - 1 | up to {float(np.max(np.abs(n - 1))):.3g}")
     with np.errstate(over="ignore", invalid="ignore"):
         out = _stack(K.from_pq(*_split(arr)), arr.shape[:-1])
@@ -490,7 +490,7 @@ def dual_quaternion_from_pq(pq: ArrayLike, *, tol: float | None = None, out: np.
         (pq,),
         tol=tol,
         out=out,
-        numpy_impl=lambda x, t: _np_from_pq(x),
+        numpy_impl=lambda x, t: _np_from_pq(x, t),
         public=dual_quaternion_from_pq,
     )
 
