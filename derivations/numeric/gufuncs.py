@@ -29,6 +29,7 @@ array([-1.,  0.,  0.,  0.,  0.,  0.,  0.,  0.], dtype=float32)
 
 from __future__ import annotations
 
+import math
 import os
 from collections.abc import Callable, Sequence
 from functools import cache
@@ -40,10 +41,20 @@ from . import _dq_elements as E
 
 __all__ = ["default_tol", "gufunc", "loaded", "run", "choose"]
 
+_F64 = np.dtype(np.float64)
+_FLOATS = (_F64, np.dtype(np.float32))
+
 #: The status codes of the generated kernels.
 OK, ZERO, NOT_UNIT, BAD_INPUT, OVERFLOW = E.OK, E.ZERO, E.NOT_UNIT, E.BAD_INPUT, E.OVERFLOW
 
 _numpy_elements = 0  # elements this process has sent down the numpy path of the gufunc operations
+
+
+@cache
+def _default_tol(dtype: np.dtype) -> float:
+    from . import DEFAULT_TOL
+
+    return max(float(DEFAULT_TOL), 1000.0 * float(np.finfo(dtype).eps))
 
 
 def default_tol(dtype: Any) -> float:
@@ -53,10 +64,7 @@ def default_tol(dtype: Any) -> float:
     >>> default_tol(np.float64), round(default_tol(np.float32), 7)
     (1e-09, 0.0001192)
     """
-    from . import DEFAULT_TOL
-
-    eps = float(np.finfo(dtype).eps)
-    return max(float(DEFAULT_TOL), 1000.0 * eps)
+    return _default_tol(np.dtype(dtype))
 
 
 def _signatures(name: str) -> list[str]:
@@ -115,26 +123,29 @@ def choose(name: str, n: int) -> str:
         return "numba"
     if env == "numpy":
         return "numpy"
-    if n == 1 and not _is_loaded(name):
+    if n == 1:
         return "python"
     if _numba_available() and (_is_loaded(name) or _numpy_elements + n >= NUMBA_BREAK_EVEN):
         return "numba"
-    return "python" if n == 1 else "numpy"
+    return "numpy"
 
 
 def _load(name: str) -> Callable[..., Any]:
+    """The numpy ufunc inside the gufunc of ``name`` (numba's Python-level ``__call__`` costs tens of us a call)."""
     g = gufunc(name)
     _LOADED.add(name)
-    return g
+    return getattr(g, "ufunc", g)
 
 
 # --------------------------------------------------------------------------- inputs
 
 
 def _dtype_of(arrays: Sequence[np.ndarray], what: str) -> type:
+    if all(a.dtype == _F64 for a in arrays):
+        return np.float64
     floats = [a.dtype for a in arrays if a.dtype.kind == "f"]
     for d in floats:
-        if d not in (np.float32, np.float64):
+        if d not in _FLOATS:
             raise TypeError(
                 f"{what}: dtype {d} is not supported (float32 or float64); convert explicitly, e.g. "
                 "x.astype(np.float64), so that no precision is cut silently"
@@ -153,7 +164,7 @@ class Spec:
     """What a public function passes to :func:`run`: its name, the kernel, the core shapes of its inputs
     (``()`` for a scalar such as t), the core shape of its output, and what an overflow means."""
 
-    __slots__ = ("func", "kernel", "cores", "names", "out_core", "quantity", "unit_inputs", "dummy")
+    __slots__ = ("func", "kernel", "cores", "names", "out_core", "quantity", "unit_inputs", "dummy", "size")
 
     def __init__(
         self,
@@ -167,6 +178,7 @@ class Spec:
     ) -> None:
         self.func, self.kernel, self.cores, self.names = func, kernel, cores, names
         self.out_core, self.quantity, self.unit_inputs = out_core, quantity, unit_inputs
+        self.size = math.prod(out_core)
         if kernel in E.LAYOUTS:
             layout = E.LAYOUTS[kernel][0].split("->")[0]
             self.dummy = layout.count("(") - len(cores) - (1 if E.LAYOUTS[kernel][1] else 0)
@@ -306,6 +318,41 @@ def float_dtype(x: np.ndarray, func: str) -> type:
 # --------------------------------------------------------------------------- the dispatcher
 
 
+def _one_pose(spec: Spec, args: Sequence[object], tol: object) -> Any:
+    """The plain-Python path for one pose: every argument a float64 or float32 ndarray of exactly its core shape
+    (or a Python float for a scalar); None when the arguments are not of that form or the kernel refuses (the
+    general path then names the problem)."""
+    dtype: Any = None
+    lists = []
+    for a, core in zip(args, spec.cores):
+        if type(a) is np.ndarray:
+            if a.shape != core or a.dtype not in _FLOATS:
+                return None
+            if dtype is None or a.dtype == np.float64:
+                dtype = a.dtype
+            lists.append(a.tolist() if core else [float(a)])
+        elif type(a) is float and not core:
+            lists.append([a])
+        else:
+            return None
+    if dtype is None:
+        return None
+    t = _tol(tol, dtype, spec.func) if E.LAYOUTS[spec.kernel][1] else None
+    o = [0.0] * spec.size
+    st = [OK]
+    extra = [[0.0] * spec.size] * spec.dummy + ([t] if t is not None else [])
+    try:
+        getattr(E, spec.kernel)(*lists, *extra, o, st)
+    except (ValueError, OverflowError):  # math.cos(inf) and the like: the general path refuses it
+        return None
+    if st[0] != OK:
+        return None
+    res = np.array(o, dtype=dtype)
+    return res if len(spec.out_core) == 1 else res.reshape(spec.out_core)
+
+
+
+
 def run(
     spec: Spec,
     args: Sequence[object],
@@ -316,6 +363,10 @@ def run(
     public: Callable[..., Any] | None = None,
 ) -> Any:
     """Run ``spec.kernel`` on ``args`` with the checks of :class:`Spec`; the result (..., *spec.out_core)."""
+    if out is None and os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "") == "":
+        one = _one_pose(spec, args, tol)
+        if one is not None:
+            return one
     xp = _foreign(args)
     if xp is not None:
         if xp == "dask":
@@ -323,25 +374,29 @@ def run(
                 raise ValueError(f"{spec.func}: out= is not supported for dask arrays")
             assert public is not None
             return _dask(public, spec, args, {} if tol is None else {"tol": tol})
-        res = run(spec, [_to_numpy(a) for a in args], tol=tol, numpy_impl=numpy_impl)
-        res = _from_numpy(xp, res, args)
         if out is not None:
             raise ValueError(f"{spec.func}: out= is supported for numpy arrays only")
-        return res
+        res = run(spec, [_to_numpy(a) for a in args], tol=tol, numpy_impl=numpy_impl)
+        return _from_numpy(xp, res, args)
     from . import real_array
 
     arrays = []
     for a, core, nm in zip(args, spec.cores, spec.names):
-        want = "(..., " + ", ".join(map(str, core)) + ")" if core else "(...)"
-        arr = real_array(a, nm, want)
+        if type(a) is np.ndarray and a.dtype in _FLOATS:
+            arr = a
+        else:
+            want = "(..., " + ", ".join(map(str, core)) + ")" if core else "(...)"
+            arr = real_array(a, nm, want)
         if core and (arr.ndim < len(core) or arr.shape[arr.ndim - len(core) :] != core):
+            want = "(..., " + ", ".join(map(str, core)) + ")"
             raise ValueError(f"{nm}: expected shape {want}; got {arr.shape}")
         arrays.append(arr)
     dtype = _dtype_of(arrays, spec.func)
     arrays = [a if a.dtype == dtype else a.astype(dtype) for a in arrays]
     t = _tol(tol, dtype, spec.func)
+    shapes = [a.shape[: a.ndim - len(c)] for a, c in zip(arrays, spec.cores)]
     try:
-        batch = np.broadcast_shapes(*(a.shape[: a.ndim - len(c)] for a, c in zip(arrays, spec.cores)))
+        batch = shapes[0] if all(b == shapes[0] for b in shapes) else np.broadcast_shapes(*shapes)
     except ValueError as exc:
         raise ValueError(f"{spec.func}: batch shapes do not broadcast: {exc}") from None
     shape = batch + spec.out_core
@@ -351,7 +406,7 @@ def run(
             raise ValueError(
                 f"{spec.func}: out must be a C-contiguous numpy array of shape {shape}, dtype {dtype}; got {got}"
             )
-    n = int(np.prod(batch)) if batch else 1
+    n = math.prod(batch)
     how = choose(spec.kernel, n) if n else "numpy"
     if how == "numpy" and numpy_impl is None:
         how = "python" if n == 1 else ("numba" if _numba_ok() else "loop")
@@ -364,7 +419,7 @@ def run(
             out[...] = res
             return out
         return res
-    k_out = int(np.prod(spec.out_core)) if spec.out_core else 1
+    k_out = spec.size
     has_tol = E.LAYOUTS[spec.kernel][1]
     if how in ("python", "loop"):
         res = np.empty((n, k_out), dtype=dtype) if out is None else out.reshape(n, k_out)
@@ -387,13 +442,13 @@ def run(
     g = _load(spec.kernel)
     res = out if out is not None else np.empty(shape, dtype=dtype)
     status = np.empty(batch, dtype=np.int8)
-    view = res.reshape(batch + (k_out,)) if spec.out_core != (k_out,) else res
+    view = res.reshape(batch + (k_out,)) if len(spec.out_core) != 1 else res
     dummy = [np.empty(k_out, dtype=dtype)] * spec.dummy
     with np.errstate(all="ignore"):  # overflow is reported by the status byte, naming the batch index
         g(*arrays, *dummy, *([np.float64(t)] if has_tol else []), view, status)
     if status.any():
         _raise(spec, status, arrays, batch, t)
-    if not np.shares_memory(view, res):  # a non-contiguous out= of a matrix result: reshape copied
+    if view is not res and view.base is None:  # a non-contiguous out= of a matrix result: reshape copied
         res[...] = view.reshape(shape)
     return res
 
