@@ -118,7 +118,7 @@ def table(n: int, repeat: int) -> None:
         times = best_of_interleaved(fns, repeat)
         ms = {k: v * 1e3 for k, v in times.items()}
 
-        def cell(k: str, w: int) -> str:
+        def cell(k: str, w: int, ms: dict[str, float] = ms) -> str:
             return f"{ms[k]:{w}.2f}" if k in ms else f"{'-':>{w}}"
 
         ratio = f"{times['pt3d'] / times['ours']:9.1f}" if "pt3d" in times else f"{'-':>9}"

@@ -285,8 +285,7 @@ def _dask(public: Callable[..., Any], spec: Spec, args: Sequence[object], kwargs
         if core:
             x = x.rechunk({x.ndim - 1 - k: -1 for k in range(len(core))})
         arrs.append(x)
-    dtype = np.result_type(*(x.dtype for x in arrs))
-    dtype = np.float32 if dtype == np.float32 else np.float64
+    dtype: Any = np.float32 if np.result_type(*(x.dtype for x in arrs)) == np.float32 else np.float64
     ins = ",".join("(" + ",".join(f"c{i}_{k}" for k in range(len(core))) + ")" for i, core in enumerate(spec.cores))
     outs = "(" + ",".join(f"o_{k}" for k in range(len(spec.out_core))) + ")"
     sizes = {f"o_{k}": n for k, n in enumerate(spec.out_core)}
@@ -351,8 +350,6 @@ def _one_pose(spec: Spec, args: Sequence[object], tol: object) -> Any:
     return res if len(spec.out_core) == 1 else res.reshape(spec.out_core)
 
 
-
-
 def run(
     spec: Spec,
     args: Sequence[object],
@@ -386,7 +383,7 @@ def run(
             arr = a
         else:
             want = "(..., " + ", ".join(map(str, core)) + ")" if core else "(...)"
-            arr = real_array(a, nm, want)
+            arr = real_array(a, nm, want)  # type: ignore[arg-type]
         if core and (arr.ndim < len(core) or arr.shape[arr.ndim - len(core) :] != core):
             want = "(..., " + ", ".join(map(str, core)) + ")"
             raise ValueError(f"{nm}: expected shape {want}; got {arr.shape}")
@@ -443,9 +440,9 @@ def run(
     res = out if out is not None else np.empty(shape, dtype=dtype)
     status = np.empty(batch, dtype=np.int8)
     view = res.reshape(batch + (k_out,)) if len(spec.out_core) != 1 else res
-    dummy = [np.empty(k_out, dtype=dtype)] * spec.dummy
+    dummies: list[np.ndarray] = [np.empty(k_out, dtype=dtype)] * spec.dummy
     with np.errstate(all="ignore"):  # overflow is reported by the status byte, naming the batch index
-        g(*arrays, *dummy, *([np.float64(t)] if has_tol else []), view, status)
+        g(*arrays, *dummies, *([np.float64(t)] if has_tol else []), view, status)
     if status.any():
         _raise(spec, status, arrays, batch, t)
     if view is not res and view.base is None:  # a non-contiguous out= of a matrix result: reshape copied
