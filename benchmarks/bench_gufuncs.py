@@ -4,6 +4,8 @@ one pose against dqrobotics; a dask pipeline out of core.
 
 Best of ``--repeat`` wall-clock times, the contenders taking turns.  Columns: times in ms (us for one pose);
 ``ours/copy`` is our time over the time of copying the input and writing the output once (the memory floor);
+``numba ref`` is a plain numba loop: the bare product or R p + t, and for the screw operations only their
+transcendental functions (sqrt, atan2, sin, cos per pose: the compute floor that a copy does not show);
 ``pt3d/ours`` > 1 means we are faster.  The load average is printed beside the figures (the machine is shared).
 
 Run:  python benchmarks/bench_gufuncs.py  [--n 1000000] [--repeat 5] [--dask 1000000,10000000]
@@ -12,6 +14,7 @@ Run:  python benchmarks/bench_gufuncs.py  [--n 1000000] [--repeat 5] [--dask 100
 from __future__ import annotations
 
 import argparse
+import math
 import os
 import sys
 import time
@@ -59,6 +62,17 @@ def plain_apply(r, p, o):  # R p + t from the rotation matrix and t = 2 q_eps q*
         o[i, 2] = 2 * (x * z - y * w) * px + 2 * (y * z + x * w) * py + (1 - 2 * (x * x + y * y)) * pz + tz
 
 
+@numba.njit(cache=True)
+def plain_math(x, o, k):  # the floor of a screw operation: k rounds of sqrt, atan2, sin, cos per pose, no algebra
+    for i in range(x.shape[0]):
+        a = x[i, 0]
+        for _ in range(k):
+            s = math.sqrt(a * a + x[i, 1] * x[i, 1])
+            a = math.atan2(s, x[i, 2]) + math.sin(a) * math.cos(s)
+        for j in range(o.shape[1]):
+            o[i, j] = a
+
+
 def _copy(ins: list[np.ndarray], out_shape: tuple[int, ...]) -> object:
     bufs = [np.empty_like(a) for a in ins]
     out = np.empty(out_shape)
@@ -90,7 +104,15 @@ def table(n: int, repeat: int) -> None:
         "dq -> pq": (D.pq_from_dual_quaternion, (r,), ptr.pqs_from_dual_quaternions, (r,), (n, 7)),
         "adjoint": (D.dual_quaternion_adjoint, (r,), None, None, (n, 6, 6)),
     }
-    plain = {"product": (plain_product, (r, s)), "apply (points)": (plain_apply, (r, p))}
+    plain = {
+        "product": (plain_product, (r, s)),
+        "apply (points)": (plain_apply, (r, p)),
+        # screw operations: the transcendental functions alone (exp: 1 round, log: 1, power and ScLERP: 2)
+        "exp": (lambda x, o: plain_math(x, o, 1), (xi,)),
+        "log": (lambda x, o: plain_math(x, o, 1), (r,)),
+        "power": (lambda x, o: plain_math(x, o, 2), (r,)),
+        "ScLERP": (lambda x, o: plain_math(x, o, 2), (r,)),
+    }
     print(f"\nn = {n:,} poses, best of {repeat} (ms); load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}")
     head = f"{'operation':16} {'ours':>8} {'numpy path':>10} {'pt3d':>8} {'numba ref':>9} {'copy':>7}"
     print(head + f" {'ours/copy':>9} {'pt3d/ours':>9}")
@@ -144,13 +166,22 @@ def one_pose(repeat: int) -> None:
     except ImportError:  # pragma: no cover
         peer = {}
     print(f"\none pose, best of {repeat} x 2000 calls (us); load average {os.getloadavg()[0]:.2f}")
-    print(f"{'operation':10} {'ours':>8} {'path':>7} {'dqrobotics':>10}")
+    print(f"{'operation':10} {'python path':>11} {'numba per pose':>14} {'dqrobotics':>10}")
+    loaded, G._LOADED = G._LOADED, set()  # the first SINGLE_BREAK_EVEN calls of a fresh process: plain Python
+    single, G._SINGLE = G._SINGLE, {}
+    python = {}
+    for name, f in fns.items():
+        f()
+        python[name] = best_of_interleaved({"ours": f}, repeat, number=2000)["ours"]
+    G._LOADED, G._SINGLE = loaded | set(G._LOADED), single
+    os.environ["DERIVATIONS_NUMERIC_BACKEND"] = "numba"  # after them: the per-pose numba function
+    G._single_calls.clear()
     for name, f in fns.items():
         f()
         t = best_of_interleaved({"ours": f, **({"peer": peer[name]} if name in peer else {})}, repeat, number=2000)
-        how = G.choose({"apply": "apply_point", "dq -> T": "homogeneous"}.get(name, name), 1)
         dq = f"{t['peer'] * 1e6:10.2f}" if "peer" in t else f"{'-':>10}"
-        print(f"{name:10} {t['ours'] * 1e6:8.2f} {how:>7} {dq}")
+        print(f"{name:10} {python[name] * 1e6:11.2f} {t['ours'] * 1e6:14.2f} {dq}")
+    os.environ["DERIVATIONS_NUMERIC_BACKEND"] = ""
 
 
 def dask_throughput(sizes: list[int], chunk: int) -> None:

@@ -417,3 +417,22 @@ def test_homogeneous_level_functions() -> None:
     np.testing.assert_allclose(homogeneous_sclerp(T, T[::-1], 1.0), T[::-1], atol=1e-11)
     half = homogeneous_sclerp(np.eye(4), T, 0.5)
     np.testing.assert_allclose(half @ half, T, atol=1e-11)
+
+
+def test_one_pose_switches_to_numba_once_it_pays(monkeypatch: pytest.MonkeyPatch) -> None:
+    a, b = _unit(2)
+    monkeypatch.delenv("DERIVATIONS_NUMERIC_BACKEND", raising=False)
+    monkeypatch.setattr(G, "SINGLE_BREAK_EVEN", 3)
+    monkeypatch.setattr(G, "_SINGLE", {})
+    monkeypatch.setattr(G, "_single_calls", {})
+    monkeypatch.setattr(G, "_LOADED", set())
+    first = D.dual_quaternion_sclerp(a, b, 0.3)
+    assert "sclerp" not in G._SINGLE  # plain Python while loading numba would not pay
+    D.dual_quaternion_sclerp(a, b, 0.3)
+    later = D.dual_quaternion_sclerp(a, b, 0.3)
+    assert "sclerp" in G._SINGLE
+    np.testing.assert_allclose(later, first, rtol=1e-15, atol=1e-15)
+    with pytest.raises(ValueError, match="b: not a unit dual quaternion"):  # refusals through the general path
+        D.dual_quaternion_sclerp(a, 2 * b, 0.3)
+    a32 = a.astype(np.float32)
+    assert D.dual_quaternion_product(a32, a32).dtype == np.float32  # float32 stays on the plain-Python path

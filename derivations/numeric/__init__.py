@@ -745,15 +745,17 @@ def homogeneous_from_dual_quaternion(
            [ 0.,  1.,  0.,  7.],
            [ 0.,  0.,  0.,  1.]])
     """
+    if on_drift == "raise":  # the generated gufunc: unit check, F^{-1} of (33) and the overflow check in one pass
+        try:
+            return _gu.run(  # type: ignore[no-any-return]
+                _SPEC_DQ2T, (dq,), tol=tol, numpy_impl=_homogeneous_numpy, public=homogeneous_from_dual_quaternion
+            )
+        except ValueError:  # the numpy path words the refusal as ever (drift, projection limit, overflow)
+            _homogeneous_numpy(_gu._to_numpy(dq), tol, on_drift)  # type: ignore[arg-type]
+            raise
     other = _gu.elsewhere(homogeneous_from_dual_quaternion, _SPEC_DQ2T, (dq,), {"tol": tol, "on_drift": on_drift})
     if other is not None:
         return other  # type: ignore[no-any-return]
-    if on_drift == "raise":  # the generated gufunc: unit check, F^{-1} of (33) and the overflow check in one pass
-        try:
-            return _gu.run(_SPEC_DQ2T, (dq,), tol=tol, numpy_impl=_homogeneous_numpy)  # type: ignore[no-any-return]
-        except ValueError:  # the numpy path words the refusal as ever (drift, projection limit, overflow)
-            _homogeneous_numpy(dq, tol, on_drift)
-            raise
     return _homogeneous_numpy(dq, tol, on_drift)
 
 

@@ -9,8 +9,10 @@ once and a status byte per element (input finite, unit within tol, result finite
 * **python**: one pose, ``(8,)`` input: the same function called as plain Python on lists (no array machinery);
 * **numpy**: the block code of :mod:`derivations.numeric.dual_quaternion` (kept, and tested against the others).
 
-Which runs: ``DERIVATIONS_NUMERIC_BACKEND`` ("numba" or "numpy") decides for every size; else one pose runs
-"python", and a batch runs "numba" once its gufunc is loaded in this process or once this batch, added to the
+Which runs: one pose ((8,) arrays, no ``out=``) runs "python", and the same function compiled by numba once
+:data:`SINGLE_BREAK_EVEN` calls have made loading it pay (or once the process has loaded the kernel's gufunc,
+or ``DERIVATIONS_NUMERIC_BACKEND=numba``); for a batch ``DERIVATIONS_NUMERIC_BACKEND`` ("numba" or "numpy")
+decides; else a batch runs "numba" once its gufunc is loaded in this process or once this batch, added to the
 elements the numpy path has done here, reaches :data:`derivations.numeric.NUMBA_BREAK_EVEN` (the ski-rental rule
 of :func:`derivations.numeric.backend`), else "numpy".
 
@@ -42,7 +44,8 @@ from . import _dq_elements as E
 __all__ = ["default_tol", "gufunc", "loaded", "run", "choose"]
 
 _F64 = np.dtype(np.float64)
-_FLOATS = (_F64, np.dtype(np.float32))
+_F32 = np.dtype(np.float32)
+_FLOATS = (_F64, _F32)
 
 #: The status codes of the generated kernels.
 OK, ZERO, NOT_UNIT, BAD_INPUT, OVERFLOW = E.OK, E.ZERO, E.NOT_UNIT, E.BAD_INPUT, E.OVERFLOW
@@ -160,11 +163,30 @@ def first_index(bad: np.ndarray) -> tuple[int, ...]:
     return tuple(int(i) for i in np.unravel_index(int(np.argmax(bad)), bad.shape))
 
 
+def _no_kernel(*args: object) -> None:  # pragma: no cover - a Spec for shapes only is never run
+    raise TypeError("this operation has no generated per-element kernel")
+
+
 class Spec:
     """What a public function passes to :func:`run`: its name, the kernel, the core shapes of its inputs
     (``()`` for a scalar such as t), the core shape of its output, and what an overflow means."""
 
-    __slots__ = ("func", "kernel", "cores", "names", "out_core", "quantity", "unit_inputs", "dummy", "size")
+    __slots__ = (
+        "func",
+        "kernel",
+        "cores",
+        "names",
+        "out_core",
+        "quantity",
+        "unit_inputs",
+        "dummy",
+        "size",
+        "fn",
+        "has_tol",
+        "dummies",
+        "zero_dummies",
+        "flat_out",
+    )
 
     def __init__(
         self,
@@ -184,6 +206,11 @@ class Spec:
             self.dummy = layout.count("(") - len(cores) - (1 if E.LAYOUTS[kernel][1] else 0)
         else:  # a function with an implementation of its own (T -> dq): only its shapes are used
             self.dummy = 0
+        self.fn: Callable[..., None] = getattr(E, kernel, _no_kernel)
+        self.has_tol = bool(E.LAYOUTS[kernel][1]) if kernel in E.LAYOUTS else False
+        self.dummies = [[0.0] * self.size] * self.dummy
+        self.zero_dummies = [np.zeros(self.size)] * self.dummy  # read by no kernel: they only fix a core size
+        self.flat_out = len(out_core) == 1
 
 
 def _unit_errors(r: np.ndarray) -> tuple[float, float]:
@@ -317,37 +344,82 @@ def float_dtype(x: np.ndarray, func: str) -> type:
 # --------------------------------------------------------------------------- the dispatcher
 
 
+#: One-pose calls of a kernel after which its per-pose numba function pays for loading (about 0.3 s from the cache
+#: on disk, saved at about 3 us a call): the ski-rental rule of the batches, counted in calls.
+SINGLE_BREAK_EVEN = 100_000
+_single_calls: dict[str, int] = {}
+_SINGLE: dict[str, Callable[..., Any]] = {}
+
+
+def _single_jit(name: str) -> Callable[..., Any] | None:
+    """The per-pose kernel compiled by numba once it pays (or numba is forced, or the process already loaded the
+    kernel's gufunc); None while the plain-Python path is the better buy."""
+    jit = _SINGLE.get(name)
+    if jit is not None:
+        return jit
+    calls = _single_calls.get(name, 0) + 1
+    _single_calls[name] = calls
+    # the environment is read on the first call and every 1000th (reading it costs about a microsecond)
+    env = os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "") if calls % 1000 == 1 or calls >= SINGLE_BREAK_EVEN else ""
+    if env == "numpy" or not (calls >= SINGLE_BREAK_EVEN or env == "numba" or name in _LOADED):
+        return None
+    from . import _numba_available
+
+    if not _numba_available():
+        return None
+    import numba
+
+    jit = numba.njit(cache=True, nogil=True)(getattr(E, name))
+    _SINGLE[name] = jit
+    return jit
+
+
 def _one_pose(spec: Spec, args: Sequence[object], tol: object) -> Any:
-    """The plain-Python path for one pose: every argument a float64 or float32 ndarray of exactly its core shape
-    (or a Python float for a scalar); None when the arguments are not of that form or the kernel refuses (the
-    general path then names the problem)."""
+    """One pose: every argument a float64 or float32 ndarray of exactly its core shape (or a Python float for a
+    scalar) runs the generated kernel as plain Python on lists, or compiled by numba once that pays
+    (:data:`SINGLE_BREAK_EVEN`; float64 C-contiguous input); None when the arguments are not of that form or the
+    kernel refuses (the general path then names the problem)."""
     dtype: Any = None
-    lists = []
+    contiguous = True
     for a, core in zip(args, spec.cores):
         if type(a) is np.ndarray:
-            if a.shape != core or a.dtype not in _FLOATS:
+            d = a.dtype
+            if a.shape != core or not (d is _F64 or d is _F32):
                 return None
-            if dtype is None or a.dtype == np.float64:
-                dtype = a.dtype
-            lists.append(a.tolist() if core else [float(a)])
-        elif type(a) is float and not core:
-            lists.append([a])
-        else:
+            if dtype is not _F64:
+                dtype = d
+            contiguous = contiguous and a.flags.c_contiguous
+        elif type(a) is not float or core:
             return None
     if dtype is None:
         return None
-    t = _tol(tol, dtype, spec.func) if E.LAYOUTS[spec.kernel][1] else None
-    o = [0.0] * spec.size
-    st = [OK]
-    extra = [[0.0] * spec.size] * spec.dummy + ([t] if t is not None else [])
+    t = _tol(tol, dtype, spec.func) if spec.has_tol else None
+    jit = _single_jit(spec.kernel) if dtype is _F64 and contiguous else None
+    if jit is not None:
+        o = np.empty(spec.size)
+        st = np.zeros(1, dtype=np.int8)
+        ins = [a if core else np.array([a], dtype=_F64) for a, core in zip(args, spec.cores)]
+        if t is None:
+            jit(*ins, *spec.zero_dummies, o, st)
+        else:
+            jit(*ins, *spec.zero_dummies, t, o, st)
+        if st[0]:
+            return None
+        return o if spec.flat_out else o.reshape(spec.out_core)
+    lists = [a.tolist() if core else [float(a)] for a, core in zip(args, spec.cores)]  # type: ignore[attr-defined, arg-type]
+    out = [0.0] * spec.size
+    stl = [OK]
     try:
-        getattr(E, spec.kernel)(*lists, *extra, o, st)
+        if t is None:
+            spec.fn(*lists, *spec.dummies, out, stl)
+        else:
+            spec.fn(*lists, *spec.dummies, t, out, stl)
     except (ValueError, OverflowError):  # math.cos(inf) and the like: the general path refuses it
         return None
-    if st[0] != OK:
+    if stl[0]:
         return None
-    res = np.array(o, dtype=dtype)
-    return res if len(spec.out_core) == 1 else res.reshape(spec.out_core)
+    res = np.array(out, dtype=dtype)
+    return res if spec.flat_out else res.reshape(spec.out_core)
 
 
 def run(
@@ -360,7 +432,7 @@ def run(
     public: Callable[..., Any] | None = None,
 ) -> Any:
     """Run ``spec.kernel`` on ``args`` with the checks of :class:`Spec`; the result (..., *spec.out_core)."""
-    if out is None and os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "") == "":
+    if out is None:  # one pose: plain Python whatever the backend (the general path words any refusal)
         one = _one_pose(spec, args, tol)
         if one is not None:
             return one
