@@ -127,6 +127,7 @@ def _calls(n: int) -> dict[str, tuple]:
         "homogeneous": (nm.homogeneous_from_dual_quaternion, (r,)),
         "left_matrix": (D.dual_quaternion_left_matrix, (r,)),
         "adjoint": (D.dual_quaternion_adjoint, (r,)),
+        "normalize": (nm.dual_quaternion_normalize, (RNG.normal(size=(n, 8)),)),
     }
 
 

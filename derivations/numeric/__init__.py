@@ -64,6 +64,7 @@ from . import _generated as _gen
 from . import gufuncs as _gu
 
 _SPEC_T2DQ = _gu.Spec("dual_quaternion_from_homogeneous", "", ((4, 4),), ("T",), (8,), "the dual quaternion")
+_SPEC_NORMALIZE = _gu.Spec("dual_quaternion_normalize", "normalize", ((8,),), ("dq",), (8,), "the normalized dual part")
 _SPEC_DQ2T = _gu.Spec(
     "homogeneous_from_dual_quaternion", "homogeneous", ((8,),), ("dq",), (4, 4), "the translation 2 q_eps q*", (0,)
 )
@@ -388,6 +389,17 @@ def dual_quaternion_normalize(dq: ArrayLike) -> FloatArray:
     >>> dual_quaternion_normalize([2.0, 0, 0, 0, 0, 2.0, 0, 0])
     array([1., 0., 0., 0., 0., 1., 0., 0.])
     """
+    try:  # the generated kernel (gufunc, or plain Python for one pose); float32 stays float32
+        return _gu.run(  # type: ignore[no-any-return]
+            _SPEC_NORMALIZE, (dq,), numpy_impl=lambda x, t: _normalize_numpy(x), public=dual_quaternion_normalize
+        )
+    except ValueError:  # the numpy path words the refusal as ever
+        _normalize_numpy(_gu._to_numpy(dq))  # type: ignore[arg-type]
+        raise
+
+
+def _normalize_numpy(dq: ArrayLike) -> FloatArray:
+    """The numpy path of :func:`dual_quaternion_normalize`."""
     flat, batch = _as_batch(dq, (8,), "dual quaternion")
     _check_finite(flat, batch, "dual quaternion")
     with np.errstate(over="ignore"):

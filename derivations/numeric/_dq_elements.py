@@ -606,6 +606,9 @@ def normalize(x, o, st):
     if not _qq > 0.0:
         st[0] = 1
         return
+    if not _qq <= 1.7976931348623157e308:  # |q|^2 beyond float64: q / |q| would be 0, silently
+        st[0] = 4
+        return
     _nm0_0 = 1/math.sqrt(_qq)
     _nm0_1 = (0.5)*(2*a0*a4 + 2*a1*a5 + 2*a2*a6 + 2*a3*a7)/_qq**(1.5)
     o_0 = _nm0_0*a0

@@ -239,12 +239,12 @@ def _raise(spec: Spec, status: np.ndarray, arrays: list[np.ndarray], batch: tupl
                 f"{spec.func}: the quaternion part must be unit {where}: | |q|^2 - 1 | = {abs(n * n - 1):.3g} > {tol:g}"
             )
         err_real, err_dual = _unit_errors(a)
-        label = f"{spec.names[i]}: " if len(spec.unit_inputs) > 1 else ""
+        what = spec.names[i] if len(spec.unit_inputs) > 1 else "dual quaternion"  # as the numpy path words it
         if not np.any(a[:4]):
-            raise ValueError(f"{spec.func}: {label}zero real part {where} (not a rigid motion)")
+            raise ValueError(f"{what}: zero real part {where} (not a rigid motion)")
         if not (err_real <= tol and err_dual <= tol):
             raise ValueError(
-                f"{spec.func}: {label}not a unit dual quaternion {where}: | |q|^2 - 1 | = {err_real:.3g}, "
+                f"{what}: not a unit dual quaternion {where}: | |q|^2 - 1 | = {err_real:.3g}, "
                 f"|q . q_eps| / max(1, max_k |q_eps,k|) = {err_dual:.3g}, tol = {tol:g} "
                 "(normalize with derivations.numeric.dual_quaternion_normalize)"
             )
@@ -414,7 +414,11 @@ def _one_pose(spec: Spec, args: Sequence[object], tol: object) -> Any:
             spec.fn(*lists, *spec.dummies, out, stl)
         else:
             spec.fn(*lists, *spec.dummies, t, out, stl)
-    except (ValueError, OverflowError):  # math.cos(inf) and the like: the general path refuses it
+    except (
+        ValueError,
+        OverflowError,
+        ZeroDivisionError,
+    ):  # math.cos(inf), x / 0.0 and the like: the general path refuses it
         return None
     if stl[0]:
         return None
@@ -501,7 +505,11 @@ def run(
             o, st = [0.0] * k_out, [OK]
             try:
                 fn(*(f[i].tolist() for f in flat), *dummy, *extra, o, st)
-            except (ValueError, OverflowError):  # math.cos(inf) and the like: numba gives NaN, refused the same
+            except (
+                ValueError,
+                OverflowError,
+                ZeroDivisionError,
+            ):  # math.cos(inf), x / 0.0 and the like: numba gives NaN, refused the same
                 st[0] = OVERFLOW
             res[i] = o
             status[i] = st[0]
