@@ -235,6 +235,11 @@ def test_other_float_types_are_refused_not_cut(dtype: type) -> None:
         D.dual_quaternion_product(x, x)
     with pytest.raises(TypeError, match="not supported"):
         nm.dual_quaternion_from_homogeneous(np.eye(4).astype(dtype))
+    for f in (nm.screw_parameters_from_dual_quaternion, nm.homogeneous_from_dual_quaternion, D.dual_quaternion_log):
+        with pytest.raises(TypeError, match="not supported"):
+            f(x)
+    with pytest.raises(TypeError, match="not supported"):
+        nm.cayley_factors_from_rotation4d(np.eye(4).astype(dtype))
 
 
 def test_out_argument(monkeypatch: pytest.MonkeyPatch) -> None:

@@ -259,6 +259,10 @@ def real_array(x: ArrayLike, what: str, shape: str) -> np.ndarray:
 
     >>> real_array([[1, 2]], "points", "(..., 2)").dtype.kind
     'i'
+    >>> real_array(np.ones(2, np.float16), "points", "(..., 2)")  # doctest: +ELLIPSIS
+    Traceback (most recent call last):
+    ...
+    TypeError: points: dtype float16 is not supported (float32 or float64); ...
     """
     if isinstance(x, (str, bytes)):
         raise TypeError(f"{what}: expected a numeric array, got {type(x).__name__}")
@@ -273,6 +277,11 @@ def real_array(x: ArrayLike, what: str, shape: str) -> np.ndarray:
             raise TypeError(f"{what}: entries must be real numbers; {exc}") from None
     if arr.dtype.kind not in "iuf":
         raise TypeError(f"{what}: expected a real numeric array, got dtype {arr.dtype}")
+    if arr.dtype.kind == "f" and arr.dtype.itemsize not in (4, 8):
+        raise TypeError(
+            f"{what}: dtype {arr.dtype} is not supported (float32 or float64); convert explicitly, e.g. "
+            "x.astype(np.float64), so that no precision is cut silently"
+        )
     return arr
 
 
