@@ -219,6 +219,9 @@ def test_float32_in_float32_out(backend: str, monkeypatch: pytest.MonkeyPatch) -
             a32 = (r,) + a32[1:] if fn != "sclerp" else (r, r[::-1].copy(), a32[2])
         out = f(*a32)
         assert out.dtype == np.float32, fn
+    assert D.dual_quaternion_power(r, 0.5).dtype == np.float32  # a Python number is weak
+    assert D.dual_quaternion_sclerp(r, r, 0.25).dtype == np.float32
+    assert D.dual_quaternion_power(r, np.float64(0.5)).dtype == np.float64  # a float64 array is not
     back = nm.homogeneous_from_dual_quaternion(r)
     assert back.dtype == np.float32
     np.testing.assert_allclose(back, T, atol=1e-5)

@@ -464,9 +464,12 @@ def run(
             want = "(..., " + ", ".join(map(str, core)) + ")"
             raise ValueError(f"{nm}: expected shape {want}; got {arr.shape}")
         arrays.append(arr)
-    dtype = _dtype_of(arrays, spec.func)
-    arrays = [a if a.dtype == dtype else a.astype(dtype) for a in arrays]
-    t = _tol(tol, dtype, spec.func)
+    # Python numbers are weak (as in NumPy 2): dual_quaternion_power(float32 dq, 0.5) stays float32
+    strong = [arr for arr, a in zip(arrays, args) if type(a) not in (int, float)]
+    dtype = _dtype_of(strong or arrays, spec.func)
+    coarsest = _F32 if any(a.dtype == _F32 for a in strong) else dtype  # the default tol follows the least
+    arrays = [a if a.dtype == dtype else a.astype(dtype) for a in arrays]  # precise input (float32 data in float64)
+    t = _tol(tol, coarsest, spec.func)
     shapes = [a.shape[: a.ndim - len(c)] for a, c in zip(arrays, spec.cores)]
     try:
         batch = shapes[0] if all(b == shapes[0] for b in shapes) else np.broadcast_shapes(*shapes)
