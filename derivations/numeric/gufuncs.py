@@ -253,7 +253,7 @@ def _raise(spec: Spec, status: np.ndarray, arrays: list[np.ndarray], batch: tupl
     raise ValueError(f"{spec.func}: not unit within tol = {tol:g} {where}")  # pragma: no cover
 
 
-def _tol(tol: object, dtype: type, func: str) -> float:
+def _tol(tol: object, dtype: Any, func: str) -> float:
     if tol is None:
         return default_tol(dtype)
     if isinstance(tol, bool) or not isinstance(tol, (int, float, np.integer, np.floating)) or not tol >= 0:
