@@ -273,6 +273,7 @@ def test_torch_tensors_come_back_as_tensors() -> None:
     assert isinstance(T, torch.Tensor) and T.shape == (6, 4, 4)
     assert isinstance(nm.dual_quaternion_from_homogeneous(T), torch.Tensor)
     assert isinstance(D.dual_quaternion_conjugate(r), torch.Tensor)
+    assert isinstance(D.is_unit_dual_quaternion(r), torch.Tensor)
     with pytest.raises(TypeError, match="DLPack"):
         D.dual_quaternion_product(r.requires_grad_(True), r)
 
@@ -309,6 +310,10 @@ def test_dask_arrays_stay_lazy_and_agree() -> None:
     lazy = D.dual_quaternion_log(bad)  # refused on compute, not before
     with pytest.raises(ValueError, match="not a unit dual quaternion"):
         lazy.compute()
+    flags = D.is_unit_dual_quaternion(bad)
+    assert isinstance(flags, da.Array) and flags.compute().tolist() == [True] * 1000 + [False]
+    with pytest.raises(TypeError, match="is_unit_dual_quaternion"):
+        D.check_unit_dual_quaternion(bad)
 
 
 def _pipeline_on_cluster(n: int, chunk: int) -> None:

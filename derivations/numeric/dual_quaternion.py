@@ -548,6 +548,11 @@ def check_unit_dual_quaternion(dq: ArrayLike, *, tol: float | None = None) -> No
     ...
     ValueError: dual quaternion: not a unit dual quaternion at batch index (1,): ...
     """
+    if G._foreign((dq,)) == "dask":
+        raise TypeError(
+            "check_unit_dual_quaternion: a dask array would have to be computed here; use is_unit_dual_quaternion "
+            "(lazy, blockwise), or the motion functions, which check blockwise as they compute"
+        )
     G.run(_SPECS["unit"], (dq,), tol=tol)
 
 
@@ -558,6 +563,11 @@ def is_unit_dual_quaternion(dq: ArrayLike, *, tol: float | None = None) -> NDArr
     >>> is_unit_dual_quaternion([[1, 0, 0, 0, 0, 0, 0, 0], [2, 0, 0, 0, 0, 0, 0, 0], [1, 0, 0, 0, 1e200, 0, 0, 0]])
     array([ True, False, False])
     """
+    xp = G._foreign((dq,))
+    if xp == "dask":
+        return dq.map_blocks(is_unit_dual_quaternion, tol=tol, drop_axis=dq.ndim - 1, dtype=bool)  # type: ignore[union-attr, no-any-return]
+    if xp is not None:
+        return G._from_numpy(xp, is_unit_dual_quaternion(G._to_numpy(dq), tol=tol), (dq,))  # type: ignore[arg-type]
     from . import real_array
 
     arr = real_array(dq, "dq", "(..., 8)")
