@@ -17,10 +17,9 @@ from collections.abc import Iterator
 from pathlib import Path
 
 import pytest
-import sympy as sp
 
 from derivations import cli as build
-from derivations.claims import Fix, Record
+from derivations.claims import Record, verify
 from derivations.cli import main
 from derivations.paper import read_manuscript, shipped
 from derivations.render.correct import corrected_manuscript, unified_diff
@@ -201,23 +200,23 @@ def test_the_corrected_manuscript_keeps_the_line_endings_and_the_diff_applies(
 
 
 def test_a_multi_line_display_keeps_its_crlf_inside() -> None:
-    """The corrected cell's line keeps its CRLF, and so do the display's other lines."""
-    src = "Intro\n\n\\begin{equation}\n\\begin{pmatrix} 1 & 0 \\\\\n0 & -t \\end{pmatrix} \\tag{7}\n\\end{equation}\n"
-    m = read_manuscript(src, format="latex")
-    t = sp.Symbol("t", real=True)
-    rec = Record(
-        id="(7)", label="(7)", section="II", title="", status="erratum", method="", seconds=0.0,
-        printed_latex=None, note="", correction="", expect="", printed_keys=("(7)",),
-        fixes=[Fix(matrix=0, derived=sp.Matrix([[1, 0], [0, t]]))],
-    )  # fmt: skip
+    """The corrected lines of a display written over several lines keep their CRLF, and so do its other lines:
+    the erratum (29), its matrix rows one per line."""
+    ref = shipped()
+    item = ref.resolve("(29)")
+    lines = item.text.replace(" \\\\ ", " \\\\\n")
+    assert lines.count("\n") > 4
+    src = ref.source[: item.span[0]] + lines + ref.source[item.span[1] :]
+    m = read_manuscript(src)
+    records = verify("(29)", paper=m)
+    assert [r.status for r in records] == ["erratum"]
     raw = src.replace("\n", "\r\n")
-    out, uncorrected = corrected_manuscript(m, [rec], original=raw)
-    assert uncorrected == []
-    assert out == raw.replace("0 & -t", "0 & t")
-    assert unified_diff(raw, out, "p.tex").splitlines(keepends=True)[6:8] == [
-        "-0 & -t \\end{pmatrix} \\tag{7}\r\n",
-        "+0 & t \\end{pmatrix} \\tag{7}\r\n",
-    ]
+    out, uncorrected = corrected_manuscript(m, records, original=raw)
+    assert uncorrected == [] and out != raw
+    assert re.findall(r"\r\n|\r|\n", out) == re.findall(r"\r\n|\r|\n", raw)  # every line keeps its CRLF
+    changed = [d for d in unified_diff(raw, out, "p.md").splitlines(keepends=True)[2:] if d[0] in "+-"]
+    assert changed and all(d.endswith("\r\n") for d in changed)
+    assert len(changed) < lines.count("\n")  # only the corrected rows change, not the whole display
 
 
 def test_a_latex_manuscript_with_crlf(tmp_path, proving) -> None:

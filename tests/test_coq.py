@@ -11,7 +11,7 @@ from pathlib import Path
 import pytest
 
 from derivations.cli import render
-from derivations.render.coq import PRELUDE, PROOFS_DIR, export, lemma_base, section_file
+from derivations.render.coq import PRELUDE, PROOFS_DIR, STANDARD_AXIOMS, audit, export, lemma_base, section_file
 
 COQC = shutil.which("coqc")
 needs_coq = pytest.mark.skipif(COQC is None, reason="coqc not on PATH (.ci/run installs Debian's coq)")
@@ -60,6 +60,39 @@ def test_every_exported_file_compiles(tmp_path, proofs):
     failed = [(f, p.stdout[-2000:] + p.stderr[-2000:]) for f, p in results if p.returncode != 0]
     assert not failed, failed
     assert all((tmp_path / (f[:-2] + ".vo")).is_file() for f in files)
+    # every lemma rests on the Reals' standard axioms only
+    names = [n for f in files for n in re.findall(r"^Lemma (\w+) :", proofs[f"{PROOFS_DIR}/{f}"].decode(), re.M)]
+    script = "".join(f"Require Import {f[:-2]}.\n" for f in files)
+    script += "".join(f"Print Assumptions {n}.\n" for n in names)
+    (tmp_path / "Assumptions.v").write_text(script)
+    proc = _coqc(tmp_path, "Assumptions.v")
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    listed = set(re.findall(r"^(\S+)\s*$", proc.stdout, re.M)) - {"Axioms:"}
+    assert proc.stdout.count("Axioms:") + proc.stdout.count("Closed under the global context") == len(names)
+    assert listed <= STANDARD_AXIOMS, sorted(listed - STANDARD_AXIOMS)
+
+
+@pytest.mark.parametrize(
+    ("text", "why"),
+    [
+        ("Lemma a : 1 = 2. Proof. Admitted.", "'Admitted'"),
+        ("Axiom cheat : False.", "'Axiom'"),
+        ("Parameter x : R.", "'Parameter'"),
+        ("Lemma a : 1 = 2. Abort.", "'Abort'"),
+        ("(* a comment *) *) Axiom cheat : False. (*", "outside any comment"),
+        ("(* never closed", "not closed"),
+        ('Load "evil".', "a string"),
+    ],
+)
+def test_the_audit_refuses_what_proves_nothing(text, why):
+    with pytest.raises(ValueError, match=re.escape(why)):
+        audit("x.v", text)
+
+
+def test_words_in_comments_are_not_refused():
+    audit(
+        "x.v", "(* the printed (4) is an Axiom of nothing; Admitted never *) Lemma a : 1 = 1. Proof. reflexivity. Qed."
+    )
 
 
 def _one_lemma(proofs: dict[str, bytes], records, claim_id: str) -> tuple[str, str]:

@@ -828,7 +828,8 @@ def _looks_like_latex(text: str) -> bool:
 
 def parse_manuscript(text: str, *, format: str | None = None, name: str = "<text>") -> Manuscript:
     """Read a manuscript from its text (Markdown as extracted, or LaTeX; by default LaTeX when the text has
-    ``equation``/``align`` environments, ``\\tag`` or ``\\documentclass``).
+    ``equation``/``align`` environments, ``\\tag`` or ``\\documentclass``).  Line endings are read as Python's
+    text mode reads them (``\\r\\n`` and ``\\r`` as ``\\n``).
 
     >>> m = parse_manuscript(r"\\begin{equation} x = y \\tag{7} \\end{equation} and $a = b$ % $c = d$")
     >>> [(it.kind, it.number, it.text) for it in m.items]
@@ -838,6 +839,7 @@ def parse_manuscript(text: str, *, format: str | None = None, name: str = "<text
         raise TypeError(f"parse_manuscript takes the manuscript's text, got {type(text).__name__}")
     if len(text) > MAX_BYTES:
         raise ManuscriptError(f"{name}: {len(text):,} characters: too large to read (at most {MAX_BYTES:,})")
+    text = text.replace("\r\n", "\n").replace("\r", "\n")  # line endings as Python's text mode reads them
     fmt = format or ("latex" if _looks_like_latex(text) else "markdown")
     if fmt not in ("markdown", "latex"):
         raise ValueError(f"format must be 'markdown' or 'latex', got {fmt!r}")

@@ -39,6 +39,8 @@ __all__ = [
     "sections_of",
     "PROOFS_DIR",
     "CHECK_COMMAND",
+    "STANDARD_AXIOMS",
+    "audit",
 ]
 
 PROOFS_DIR = "proofs"
@@ -321,8 +323,64 @@ def project(sections: Sequence[str]) -> dict[str, bytes]:
     }
 
 
+#: What ``Print Assumptions`` may list for an exported lemma: the axioms of Coq's classical Reals, nothing else.
+STANDARD_AXIOMS = frozenset(
+    {
+        "ClassicalDedekindReals.sig_forall_dec",
+        "ClassicalDedekindReals.sig_not_dec",
+        "FunctionalExtensionality.functional_extensionality_dep",
+    }
+)
+
+#: Vernacular that would let a file claim what it does not prove (or declare what it should define).
+_FORBIDDEN = re.compile(
+    r"\b(Admitted|Admit|admit|Abort|Axiom|Axioms|Conjecture|Parameter|Parameters|Hypothesis|Hypotheses|"
+    r"Variable|Variables|Context|Declare|Extract|Load|Cd|Redirect|Drop)\b"
+)
+
+
+def audit(name: str, text: str) -> None:
+    """Refuse an exported file that could pass without proving its lemmas: a comment that is not closed or a
+    ``*)`` outside any comment (a break-out), or, outside comments and strings, ``Admitted``, ``Axiom``,
+    ``Parameter``, ``Abort`` and the like (ValueError naming the file, line and word).
+
+    >>> audit("ok.v", "(* a (* nested *) comment *) Lemma x : 1 = 1. Proof. reflexivity. Qed.")
+    >>> audit("bad.v", "(* closed *) *) Axiom x : False.")
+    Traceback (most recent call last):
+    ...
+    ValueError: bad.v:1: '*)' outside any comment
+    """
+    code = []
+    depth, i, line = 0, 0, 1
+    while i < len(text):
+        two = text[i : i + 2]
+        if two == "(*":
+            depth, i = depth + 1, i + 2
+            continue
+        if two == "*)":
+            if depth == 0:
+                raise ValueError(f"{name}:{line}: '*)' outside any comment")
+            depth, i = depth - 1, i + 2
+            continue
+        ch = text[i]
+        line += ch == "\n"
+        if ch == '"' and depth == 0:
+            raise ValueError(f"{name}:{line}: a string in an exported file")
+        code.append(ch if depth == 0 or ch == "\n" else " ")
+        i += 1
+    if depth:
+        raise ValueError(f"{name}: a comment is not closed")
+    for n, row in enumerate("".join(code).split("\n"), 1):
+        m = _FORBIDDEN.search(row)
+        if m:
+            raise ValueError(f"{name}:{n}: {m.group(0)!r} in an exported file")
+
+
 def export(records: Sequence[Any]) -> dict[str, bytes]:
-    """{relative path: bytes} of ``proofs/``: one .v per section, a _CoqProject and a Makefile."""
+    """{relative path: bytes} of ``proofs/``: one .v per section, a _CoqProject and a Makefile; each .v
+    passes :func:`audit`."""
     sections = sections_of(records)
     files = {section_file(s): section_source(records, s) for s in sections}
+    for path, data in files.items():
+        audit(path, data.decode("utf-8"))
     return {**files, **project(sections)}
