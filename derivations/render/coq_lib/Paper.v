@@ -9,13 +9,19 @@
    decision procedures `ring`/`field`, with no search tactics, no axioms of
    our own and nothing left unproved.
 
+   Layout: 1 definitions and tactics (matrices, determinants), 2 the
+   paper's objects and claims of Section II, 3 generic matrix algebra,
+   4 dual numbers and dual matrices.  Section 2 comes right after the
+   definitions so that a changed entry of (2), (3), A_i or B_i is rejected
+   within seconds.
+
    Compile with:  coqc -q Paper.v   (Coq 8.16) *)
 
 From Coq Require Import Reals Ring Field.
 Open Scope R_scope.
 
 (* ------------------------------------------------------------------------ *)
-(* 1. Real 3x3 and 4x4 matrices                                              *)
+(* 1. Real 4x4 and 3x3 matrices: definitions, tactics, determinants        *)
 (* ------------------------------------------------------------------------ *)
 
 (* Design: a matrix is a record of 16 (resp. 9) real fields rather than a
@@ -112,40 +118,11 @@ Ltac mat_ring := intros; apply M4_ext; cbn; ring.
    in the context (field's side conditions are closed by `assumption`). *)
 Ltac mat_field := intros; apply M4_ext; cbn; field; try assumption.
 
-(* Associativity: each of the 16 entries is an instance of one polynomial
-   identity, proved once by `ring` (mat_ring proves mmul_assoc directly
-   too, but ~6 times slower: 16 ring calls on 48 variables). *)
-Lemma mmul_assoc_entry : forall a1 a2 a3 a4 b11 b12 b13 b14 b21 b22 b23 b24
-    b31 b32 b33 b34 b41 b42 b43 b44 c1 c2 c3 c4 : R,
-    (a1 * b11 + a2 * b21 + a3 * b31 + a4 * b41) * c1
-  + (a1 * b12 + a2 * b22 + a3 * b32 + a4 * b42) * c2
-  + (a1 * b13 + a2 * b23 + a3 * b33 + a4 * b43) * c3
-  + (a1 * b14 + a2 * b24 + a3 * b34 + a4 * b44) * c4
-  = a1 * (b11 * c1 + b12 * c2 + b13 * c3 + b14 * c4)
-  + a2 * (b21 * c1 + b22 * c2 + b23 * c3 + b24 * c4)
-  + a3 * (b31 * c1 + b32 * c2 + b33 * c3 + b34 * c4)
-  + a4 * (b41 * c1 + b42 * c2 + b43 * c3 + b44 * c4).
-Proof. intros; ring. Qed.
-Lemma mmul_assoc : forall A B C : M4, (A *m B) *m C = A *m (B *m C).
-Proof. intros; apply M4_ext; cbn; apply mmul_assoc_entry. Qed.
+(* Identity laws (used by the product tables (12), (13) below). *)
 Lemma mmul_I4_l : forall A : M4, I4 *m A = A.
 Proof. mat_ring. Qed.
 Lemma mmul_I4_r : forall A : M4, A *m I4 = A.
 Proof. mat_ring. Qed.
-Lemma madd_O4_l : forall A : M4, O4 +m A = A.
-Proof. mat_ring. Qed.
-Lemma mtr_mmul : forall A B : M4, mtr (A *m B) = mtr B *m mtr A.
-Proof. mat_ring. Qed.
-Lemma mmul_madd_distr_l : forall A B C : M4, A *m (B +m C) = A *m B +m A *m C.
-Proof. mat_ring. Qed.
-Lemma mmul_madd_distr_r : forall A B C : M4, (A +m B) *m C = A *m C +m B *m C.
-Proof. mat_ring. Qed.
-Lemma madd_assoc : forall A B C : M4, A +m (B +m C) = A +m B +m C.
-Proof. mat_ring. Qed.
-Lemma madd_comm : forall A B : M4, A +m B = B +m A.
-Proof. mat_ring. Qed.
-Lemma mscale_inv : forall (c : R) (A : M4), c <> 0 -> (/ c) *s (c *s A) = A.
-Proof. mat_field. Qed.
 
 (* 3x3 matrices: product, transpose, identity, determinant. *)
 Record M3 : Type := mkM3 {
@@ -216,129 +193,14 @@ Lemma det4_mtr : forall A : M4, det4 (mtr A) = det4 A.
 Proof. intros; unfold det4, det3; cbn; ring. Qed.
 
 (* ------------------------------------------------------------------------ *)
-(* 2. Dual numbers and 4x4 dual matrices                                     *)
+(* 2. The paper's isoclinic matrices and bases (Section II)                  *)
 (* ------------------------------------------------------------------------ *)
 
-(* A dual number a + eps b, eps^2 = 0 (Section IV of the paper). *)
-Record D : Type := mkD { re : R; du : R }.
-
-Lemma D_ext : forall x y : D, re x = re y -> du x = du y -> x = y.
-Proof. intros [] []; simpl; intros; subst; reflexivity. Qed.
-
-Definition dadd (x y : D) : D := mkD (re x + re y) (du x + du y).
-(* (a + eps b)(c + eps d) = ac + eps (ad + bc) *)
-Definition dmul (x y : D) : D := mkD (re x * re y) (re x * du y + du x * re y).
-Definition dneg (x : D) : D := mkD (- re x) (- du x).
-Definition dsub (x y : D) : D := mkD (re x - re y) (du x - du y).
-Definition dscale (c : R) (x : D) : D := mkD (c * re x) (c * du x).
-Definition D0 : D := mkD 0 0.
-Definition D1 : D := mkD 1 0.
-(* The dual unit eps. *)
-Definition eps : D := mkD 0 1.
-
-Declare Scope D_scope.
-Delimit Scope D_scope with D.
-Notation "x +d y" := (dadd x y) (at level 50, left associativity) : D_scope.
-Notation "x -d y" := (dsub x y) (at level 50, left associativity) : D_scope.
-Notation "x *d y" := (dmul x y) (at level 40, left associativity) : D_scope.
-Open Scope D_scope.
-
-Ltac dual_ring := intros; apply D_ext; cbn; ring.
-
-(* eps^2 = 0, the defining property of the dual unit. *)
-Lemma eps_sq : dmul eps eps = D0.
-Proof. dual_ring. Qed.
-
-Lemma dmul_comm : forall x y : D, x *d y = y *d x.
-Proof. dual_ring. Qed.
-Lemma dmul_assoc : forall x y z : D, x *d (y *d z) = x *d y *d z.
-Proof. dual_ring. Qed.
-Lemma dual_decomp : forall x : D, x = mkD (re x) 0 +d eps *d mkD (du x) 0.
-Proof. dual_ring. Qed.
-
-(* D is a commutative ring (with Leibniz equality, by D_ext), so `ring`
-   also works directly on expressions of dual numbers. *)
-Lemma D_ring_theory : ring_theory D0 D1 dadd dmul dsub dneg (@eq D).
-Proof. constructor; dual_ring. Qed.
-Add Ring D_ring : D_ring_theory.
-
-Lemma D_ring_example : forall x y : D, (x +d y) *d (x -d y) = x *d x -d y *d y.
-Proof. intros; ring. Qed.
-
-(* Dual 4x4 matrices, represented as a pair (real part, dual part) of real
-   matrices: X = mre X + eps mdu X.  Why this and not a record of 16 dual
-   entries: with the pair, the product
-     (A + eps B)(C + eps D) = AC + eps (AD + BC)
-   is written with mmul/madd, every lemma about dual matrices reduces (by
-   M4D_ext) to two M4 equations that `mat_ring` proves over R, and the
-   lemmas and tactics of Section 1 are reused unchanged.  A record of 16 D
-   entries would need 64-term entries of dadd/dmul and, for `ring`, the
-   ring structure on D, then a second reduction to R.  `m4d_get_mul` below
-   proves that the pair's product is the entrywise dual-number product, so
-   nothing is lost by the choice. *)
-Record M4D : Type := mkM4D { mre : M4; mdu : M4 }.
-
-Lemma M4D_ext : forall X Y : M4D, mre X = mre Y -> mdu X = mdu Y -> X = Y.
-Proof. intros [] []; simpl; intros; subst; reflexivity. Qed.
-
-Definition dmmul (X Y : M4D) : M4D :=
-  mkM4D (mre X *m mre Y) (mre X *m mdu Y +m mdu X *m mre Y).
-Definition dmadd (X Y : M4D) : M4D := mkM4D (mre X +m mre Y) (mdu X +m mdu Y).
-Definition dmsub (X Y : M4D) : M4D := mkM4D (mre X -m mre Y) (mdu X -m mdu Y).
-Definition dmscale (c : D) (X : M4D) : M4D :=
-  mkM4D (re c *s mre X) (re c *s mdu X +m du c *s mre X).
-Definition DI4 : M4D := mkM4D I4 O4.
-Definition DO4 : M4D := mkM4D O4 O4.
-(* eps times the identity. *)
-Definition Deps4 : M4D := mkM4D O4 I4.
-
-Notation "X *md Y" := (dmmul X Y) (at level 40, left associativity) : M4_scope.
-Notation "X +md Y" := (dmadd X Y) (at level 50, left associativity) : M4_scope.
-
-Ltac dmat_ring := intros; apply M4D_ext; cbn [mre mdu dmmul dmadd dmsub dmscale DI4 DO4 Deps4];
-  apply M4_ext; cbn; ring.
-
-(* Proved from the M4 lemmas: `dmat_ring` would also do, in about 10 s. *)
-Lemma dmmul_assoc : forall X Y Z : M4D, (X *md Y) *md Z = X *md (Y *md Z).
-Proof.
-  intros [Xr Xd] [Yr Yd] [Zr Zd]; apply M4D_ext; cbn [mre mdu dmmul].
-  - apply mmul_assoc.
-  - rewrite !mmul_madd_distr_l, !mmul_madd_distr_r, !mmul_assoc, !madd_assoc.
-    reflexivity.
-Qed.
-Lemma dmmul_DI4_l : forall X : M4D, DI4 *md X = X.
-Proof. dmat_ring. Qed.
-Lemma dmmul_DI4_r : forall X : M4D, X *md DI4 = X.
-Proof. dmat_ring. Qed.
-Lemma Deps4_sq : Deps4 *md Deps4 = DO4.
-Proof. dmat_ring. Qed.
-
-(* Entry (i, j) of a real matrix (1-based; 0 outside 1..4) and of a dual
-   matrix, to relate the pair representation to dual-number entries. *)
-Definition m4get (A : M4) (i j : nat) : R :=
-  match i, j with
-  | 1, 1 => m11 A | 1, 2 => m12 A | 1, 3 => m13 A | 1, 4 => m14 A
-  | 2, 1 => m21 A | 2, 2 => m22 A | 2, 3 => m23 A | 2, 4 => m24 A
-  | 3, 1 => m31 A | 3, 2 => m32 A | 3, 3 => m33 A | 3, 4 => m34 A
-  | 4, 1 => m41 A | 4, 2 => m42 A | 4, 3 => m43 A | 4, 4 => m44 A
-  | _, _ => 0%R
-  end%nat.
-
-Definition m4dget (X : M4D) (i j : nat) : D := mkD (m4get (mre X) i j) (m4get (mdu X) i j).
-
-(* The product of dual matrices is the matrix product over the dual numbers. *)
-Lemma m4d_get_mul : forall (X Y : M4D) (i j : nat),
-  m4dget (X *md Y) i j =
-      m4dget X i 1 *d m4dget Y 1 j +d m4dget X i 2 *d m4dget Y 2 j
-   +d m4dget X i 3 *d m4dget Y 3 j +d m4dget X i 4 *d m4dget Y 4 j.
-Proof.
-  intros X Y i j.
-  destruct i as [|[|[|[|[|i]]]]]; destruct j as [|[|[|[|[|j]]]]]; apply D_ext; cbn; ring.
-Qed.
-
-(* ------------------------------------------------------------------------ *)
-(* 3. The paper's isoclinic matrices and bases (Section II)                  *)
-(* ------------------------------------------------------------------------ *)
+(* NOTE for users: the standard library's Reals also defines a constant
+   `A1` (Coq.Reals.Cos_rel.A1 : R -> nat -> R).  Inside this file the
+   paper's A1 below shadows it; a file that does `Require Import Reals`
+   AFTER importing this library gets Reals' A1 back -- import Reals first,
+   or write `Paper.A1`. *)
 
 (* (2): the left-isoclinic rotation matrix R^L, entrywise as printed. *)
 Definition RL (l0 l1 l2 l3 : R) : M4 := mkM4
@@ -576,6 +438,170 @@ Proof.
     rewrite H; ring.
 Qed.
 
+(* ------------------------------------------------------------------------ *)
+(* 3. Algebra of 4x4 matrices (generic lemmas)                              *)
+(* ------------------------------------------------------------------------ *)
+
+(* Associativity: each of the 16 entries is an instance of one polynomial
+   identity, proved once by `ring` (mat_ring proves mmul_assoc directly
+   too, but ~6 times slower: 16 ring calls on 48 variables). *)
+Lemma mmul_assoc_entry : forall a1 a2 a3 a4 b11 b12 b13 b14 b21 b22 b23 b24
+    b31 b32 b33 b34 b41 b42 b43 b44 c1 c2 c3 c4 : R,
+    (a1 * b11 + a2 * b21 + a3 * b31 + a4 * b41) * c1
+  + (a1 * b12 + a2 * b22 + a3 * b32 + a4 * b42) * c2
+  + (a1 * b13 + a2 * b23 + a3 * b33 + a4 * b43) * c3
+  + (a1 * b14 + a2 * b24 + a3 * b34 + a4 * b44) * c4
+  = a1 * (b11 * c1 + b12 * c2 + b13 * c3 + b14 * c4)
+  + a2 * (b21 * c1 + b22 * c2 + b23 * c3 + b24 * c4)
+  + a3 * (b31 * c1 + b32 * c2 + b33 * c3 + b34 * c4)
+  + a4 * (b41 * c1 + b42 * c2 + b43 * c3 + b44 * c4).
+Proof. intros; ring. Qed.
+Lemma mmul_assoc : forall A B C : M4, (A *m B) *m C = A *m (B *m C).
+Proof. intros; apply M4_ext; cbn; apply mmul_assoc_entry. Qed.
+Lemma madd_O4_l : forall A : M4, O4 +m A = A.
+Proof. mat_ring. Qed.
+Lemma mtr_mmul : forall A B : M4, mtr (A *m B) = mtr B *m mtr A.
+Proof. mat_ring. Qed.
+(* Distributivity, likewise from one entry identity each (mat_ring: ~5x slower). *)
+Lemma mmul_madd_distr_entry : forall a1 a2 a3 a4 b1 b2 b3 b4 c1 c2 c3 c4 : R,
+  a1 * (b1 + c1) + a2 * (b2 + c2) + a3 * (b3 + c3) + a4 * (b4 + c4)
+  = a1 * b1 + a2 * b2 + a3 * b3 + a4 * b4 + (a1 * c1 + a2 * c2 + a3 * c3 + a4 * c4).
+Proof. intros; ring. Qed.
+Lemma mmul_madd_distr_entry_r : forall a1 a2 a3 a4 b1 b2 b3 b4 c1 c2 c3 c4 : R,
+  (a1 + b1) * c1 + (a2 + b2) * c2 + (a3 + b3) * c3 + (a4 + b4) * c4
+  = a1 * c1 + a2 * c2 + a3 * c3 + a4 * c4 + (b1 * c1 + b2 * c2 + b3 * c3 + b4 * c4).
+Proof. intros; ring. Qed.
+Lemma mmul_madd_distr_l : forall A B C : M4, A *m (B +m C) = A *m B +m A *m C.
+Proof. intros; apply M4_ext; cbn; apply mmul_madd_distr_entry. Qed.
+Lemma mmul_madd_distr_r : forall A B C : M4, (A +m B) *m C = A *m C +m B *m C.
+Proof. intros; apply M4_ext; cbn; apply mmul_madd_distr_entry_r. Qed.
+Lemma madd_assoc : forall A B C : M4, A +m (B +m C) = A +m B +m C.
+Proof. mat_ring. Qed.
+Lemma madd_comm : forall A B : M4, A +m B = B +m A.
+Proof. mat_ring. Qed.
+Lemma mscale_inv : forall (c : R) (A : M4), c <> 0 -> (/ c) *s (c *s A) = A.
+Proof. mat_field. Qed.
+
+(* ------------------------------------------------------------------------ *)
+(* 4. Dual numbers and 4x4 dual matrices                                     *)
+(* ------------------------------------------------------------------------ *)
+
+(* A dual number a + eps b, eps^2 = 0 (Section IV of the paper). *)
+Record D : Type := mkD { re : R; du : R }.
+
+Lemma D_ext : forall x y : D, re x = re y -> du x = du y -> x = y.
+Proof. intros [] []; simpl; intros; subst; reflexivity. Qed.
+
+Definition dadd (x y : D) : D := mkD (re x + re y) (du x + du y).
+(* (a + eps b)(c + eps d) = ac + eps (ad + bc) *)
+Definition dmul (x y : D) : D := mkD (re x * re y) (re x * du y + du x * re y).
+Definition dneg (x : D) : D := mkD (- re x) (- du x).
+Definition dsub (x y : D) : D := mkD (re x - re y) (du x - du y).
+Definition dscale (c : R) (x : D) : D := mkD (c * re x) (c * du x).
+Definition D0 : D := mkD 0 0.
+Definition D1 : D := mkD 1 0.
+(* The dual unit eps. *)
+Definition eps : D := mkD 0 1.
+
+Declare Scope D_scope.
+Delimit Scope D_scope with D.
+Notation "x +d y" := (dadd x y) (at level 50, left associativity) : D_scope.
+Notation "x -d y" := (dsub x y) (at level 50, left associativity) : D_scope.
+Notation "x *d y" := (dmul x y) (at level 40, left associativity) : D_scope.
+Open Scope D_scope.
+
+Ltac dual_ring := intros; apply D_ext; cbn; ring.
+
+(* eps^2 = 0, the defining property of the dual unit. *)
+Lemma eps_sq : dmul eps eps = D0.
+Proof. dual_ring. Qed.
+
+Lemma dmul_comm : forall x y : D, x *d y = y *d x.
+Proof. dual_ring. Qed.
+Lemma dmul_assoc : forall x y z : D, x *d (y *d z) = x *d y *d z.
+Proof. dual_ring. Qed.
+Lemma dual_decomp : forall x : D, x = mkD (re x) 0 +d eps *d mkD (du x) 0.
+Proof. dual_ring. Qed.
+
+(* D is a commutative ring (with Leibniz equality, by D_ext), so `ring`
+   also works directly on expressions of dual numbers. *)
+Lemma D_ring_theory : ring_theory D0 D1 dadd dmul dsub dneg (@eq D).
+Proof. constructor; dual_ring. Qed.
+Add Ring D_ring : D_ring_theory.
+
+Lemma D_ring_example : forall x y : D, (x +d y) *d (x -d y) = x *d x -d y *d y.
+Proof. intros; ring. Qed.
+
+(* Dual 4x4 matrices, represented as a pair (real part, dual part) of real
+   matrices: X = mre X + eps mdu X.  Why this and not a record of 16 dual
+   entries: with the pair, the product
+     (A + eps B)(C + eps D) = AC + eps (AD + BC)
+   is written with mmul/madd, every lemma about dual matrices reduces (by
+   M4D_ext) to two M4 equations that `mat_ring` proves over R, and the
+   lemmas and tactics of Section 1 are reused unchanged.  A record of 16 D
+   entries would need 64-term entries of dadd/dmul and, for `ring`, the
+   ring structure on D, then a second reduction to R.  `m4d_get_mul` below
+   proves that the pair's product is the entrywise dual-number product, so
+   nothing is lost by the choice. *)
+Record M4D : Type := mkM4D { mre : M4; mdu : M4 }.
+
+Lemma M4D_ext : forall X Y : M4D, mre X = mre Y -> mdu X = mdu Y -> X = Y.
+Proof. intros [] []; simpl; intros; subst; reflexivity. Qed.
+
+Definition dmmul (X Y : M4D) : M4D :=
+  mkM4D (mre X *m mre Y) (mre X *m mdu Y +m mdu X *m mre Y).
+Definition dmadd (X Y : M4D) : M4D := mkM4D (mre X +m mre Y) (mdu X +m mdu Y).
+Definition dmsub (X Y : M4D) : M4D := mkM4D (mre X -m mre Y) (mdu X -m mdu Y).
+Definition dmscale (c : D) (X : M4D) : M4D :=
+  mkM4D (re c *s mre X) (re c *s mdu X +m du c *s mre X).
+Definition DI4 : M4D := mkM4D I4 O4.
+Definition DO4 : M4D := mkM4D O4 O4.
+(* eps times the identity. *)
+Definition Deps4 : M4D := mkM4D O4 I4.
+
+Notation "X *md Y" := (dmmul X Y) (at level 40, left associativity) : M4_scope.
+Notation "X +md Y" := (dmadd X Y) (at level 50, left associativity) : M4_scope.
+
+Ltac dmat_ring := intros; apply M4D_ext; cbn [mre mdu dmmul dmadd dmsub dmscale DI4 DO4 Deps4];
+  apply M4_ext; cbn; ring.
+
+(* Proved from the M4 lemmas: `dmat_ring` would also do, in about 10 s. *)
+Lemma dmmul_assoc : forall X Y Z : M4D, (X *md Y) *md Z = X *md (Y *md Z).
+Proof.
+  intros [Xr Xd] [Yr Yd] [Zr Zd]; apply M4D_ext; cbn [mre mdu dmmul].
+  - apply mmul_assoc.
+  - rewrite !mmul_madd_distr_l, !mmul_madd_distr_r, !mmul_assoc, !madd_assoc.
+    reflexivity.
+Qed.
+Lemma dmmul_DI4_l : forall X : M4D, DI4 *md X = X.
+Proof. dmat_ring. Qed.
+Lemma dmmul_DI4_r : forall X : M4D, X *md DI4 = X.
+Proof. dmat_ring. Qed.
+Lemma Deps4_sq : Deps4 *md Deps4 = DO4.
+Proof. dmat_ring. Qed.
+
+(* Entry (i, j) of a real matrix (1-based; 0 outside 1..4) and of a dual
+   matrix, to relate the pair representation to dual-number entries. *)
+Definition m4get (A : M4) (i j : nat) : R :=
+  match i, j with
+  | 1, 1 => m11 A | 1, 2 => m12 A | 1, 3 => m13 A | 1, 4 => m14 A
+  | 2, 1 => m21 A | 2, 2 => m22 A | 2, 3 => m23 A | 2, 4 => m24 A
+  | 3, 1 => m31 A | 3, 2 => m32 A | 3, 3 => m33 A | 3, 4 => m34 A
+  | 4, 1 => m41 A | 4, 2 => m42 A | 4, 3 => m43 A | 4, 4 => m44 A
+  | _, _ => 0%R
+  end%nat.
+
+Definition m4dget (X : M4D) (i j : nat) : D := mkD (m4get (mre X) i j) (m4get (mdu X) i j).
+
+(* The product of dual matrices is the matrix product over the dual numbers. *)
+Lemma m4d_get_mul : forall (X Y : M4D) (i j : nat),
+  m4dget (X *md Y) i j =
+      m4dget X i 1 *d m4dget Y 1 j +d m4dget X i 2 *d m4dget Y 2 j
+   +d m4dget X i 3 *d m4dget Y 3 j +d m4dget X i 4 *d m4dget Y 4 j.
+Proof.
+  intros X Y i j.
+  destruct i as [|[|[|[|[|i]]]]]; destruct j as [|[|[|[|[|j]]]]]; apply D_ext; cbn; ring.
+Qed.
 (* Errata: none in the statements formalised here.  (2), (3), the A_i, B_i
    printed below (7), (8), and (7)-(14) all hold as printed for these
    matrices, so no "printed:" variant is needed in this file.
