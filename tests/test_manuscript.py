@@ -235,9 +235,19 @@ def _verdict(rec) -> tuple:
 @pytest.mark.parametrize("claim", COMPARED, ids=[c.id for c in COMPARED])
 def test_a_one_character_change_in_its_display_changes_the_verdict(claim, records):
     base = records[claim.id]
-    said = claim.printed_keys[0].startswith("sentence: ")  # a sentence is found, not compared
-    assert base.comparisons > 0 or said, f"{claim.id} reads {claim.printed_keys} but compares nothing with them"
     m = shipped()
+    key = claim.printed_keys[0]
+    if key.startswith("sentence: "):  # a sentence is found, not compared: a changed word loses it
+        item = m.resolve(key)
+        assert SENTENCES[key] in prose_words(item.text)
+        word = SENTENCES[key].split()[-1]
+        spots = [item.span[0] + k.start() for k in re.finditer(re.escape(word), item.text)]
+        assert spots and any(
+            run_claim(claim, read_manuscript(m.source[:at] + "x" + m.source[at + 1 :])).status == "unread"
+            for at in spots
+        )
+        return
+    assert base.comparisons > 0, f"{claim.id} reads {claim.printed_keys} but compares nothing with them"
     item = m.resolve(claim.printed_keys[0])
     start, end = item.span
     tried = 0

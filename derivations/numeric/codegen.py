@@ -157,7 +157,7 @@ def _block_program(
     an earlier row are copied; constant rows are filled once per buffer (``<NAME>_CONSTANT_ROWS``).
     """
     inputs = [sp.Symbol(f"a{k}") for k in range(len(syms))]
-    exprs = [sp.sympify(e).xreplace(dict(zip(syms, inputs))) for e in exprs]
+    exprs = [sp.sympify(e, strict=True).xreplace(dict(zip(syms, inputs))) for e in exprs]
     if expand:
         exprs = [sp.expand(e) for e in exprs]
     temps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("t"), order="none")
