@@ -18,6 +18,8 @@ COQC = shutil.which("coqc")
 needs_coq = pytest.mark.skipif(COQC is None, reason="coqc not on PATH (Debian's coq package provides it)")
 
 LIBRARY = Path(__file__).resolve().parents[1] / "derivations" / "render" / "coq_lib" / "Paper.v"
+#: the matrix operations and dual numbers Paper.v is stated over (compiled first)
+MATRICES = LIBRARY.with_name("Matrices.v")
 TIMEOUT = 120
 
 #: Commands that would let a statement stand without proof, and the search tactics the library does without.
@@ -81,7 +83,7 @@ NAMES = (
 
 def _coqc(folder: Path, *args: str) -> list[str]:
     assert COQC is not None
-    return [COQC, "-q", "-Q", str(folder), "Paper", *args]
+    return [COQC, "-q", "-R", str(folder), "Paper", *args]
 
 
 def _tampered(text: str) -> str:
@@ -97,6 +99,9 @@ def compiled(tmp_path_factory):
     good = tmp_path_factory.mktemp("coq_lib")
     bad = tmp_path_factory.mktemp("coq_lib_tampered")
     text = LIBRARY.read_text(encoding="utf-8")
+    for folder in (good, bad):
+        (folder / "Matrices.v").write_text(MATRICES.read_text(encoding="utf-8"), encoding="utf-8")
+        subprocess.run(_coqc(folder, "Matrices.v"), cwd=folder, check=True, capture_output=True, timeout=TIMEOUT)
     (good / "Paper.v").write_text(text, encoding="utf-8")
     (bad / "Paper.v").write_text(_tampered(text), encoding="utf-8")
     tampered = subprocess.Popen(
@@ -112,13 +117,14 @@ def compiled(tmp_path_factory):
 
 
 def test_the_library_names_the_papers_objects():
-    text = LIBRARY.read_text(encoding="utf-8")
+    text = LIBRARY.read_text(encoding="utf-8") + MATRICES.read_text(encoding="utf-8")
     missing = [n for n in NAMES if not re.search(rf"^{re.escape(n)}\b", text, re.MULTILINE)]
     assert not missing, missing
 
 
-def test_no_forbidden_command_or_search_tactic():
-    text = LIBRARY.read_text(encoding="utf-8")
+@pytest.mark.parametrize("library", [LIBRARY, MATRICES], ids=lambda p: p.name)
+def test_no_forbidden_command_or_search_tactic(library):
+    text = library.read_text(encoding="utf-8")
     found = [(w, text[: m.start()].count("\n") + 1) for w in FORBIDDEN for m in re.finditer(rf"\b{w}\b", text)]
     assert not found, f"forbidden words (word, line): {found}"
 
