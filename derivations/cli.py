@@ -71,6 +71,7 @@ from .claims import CLAIM_SECONDS, STATUSES, Record, labels, select, summary, ve
 from .core._parallel import WorkerDiedError, default_jobs, fork_map
 from .paper import Manuscript, read_manuscript, shipped
 from .render.coq import PROOFS_DIR, section_file
+from .render.coq import library as coq_library
 from .render.coq import project as coq_project
 from .render.coq import section_source as coq_section
 from .render.coq import sections_of as coq_sections
@@ -197,6 +198,7 @@ def render(
     files["paper_corrected.diff"] = (header + unified_diff(original, corrected, name)).encode("utf-8")
     files["report.json"] = built["report.json"]
     files.update({name: built[name] for name in sections})  # proofs/: derivations.render.coq
+    files.update(coq_library(records))
     files.update(coq_project(list(sections.values())))
     return files
 

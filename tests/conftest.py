@@ -26,6 +26,9 @@ SLOW_BY_NAME = (
     "test_notebook_07_works_for_other_matrices",  # executes a notebook
     "test_offline_site",  # renders the site, opens it in Chromium
     "test_every_exported_file_compiles",  # coqc on every certificate
+    "test_a_flipped_sign_in_one_lemma_is_rejected",  # coqc, after the whole export is checked
+    "test_a_changed_definition_is_rejected",  # coqc on Defs.v and Section II
+    "test_the_kernel_rejects_every_verdict_a_wrong_product_changed",  # a faulty build, then coqc
     "during_pdflatex",  # real builds interrupted while pdflatex runs
 )
 

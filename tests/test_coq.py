@@ -1,20 +1,31 @@
-"""The Coq export: every exported file compiles with coqc, and a tampered lemma does not."""
+"""The Coq export: every exported file compiles with coqc, each lemma states its claim over the paper's
+definitions (never a syntactic identity), and Coq rejects what is changed: a lemma's statement, a definition, or a
+build whose algebra was made wrong."""
 
 from __future__ import annotations
 
 import re
 import shutil
 import subprocess
-from concurrent.futures import ThreadPoolExecutor
+import time
 from pathlib import Path
 
 import pytest
 
 from derivations.cli import render
-from derivations.render.coq import PRELUDE, PROOFS_DIR, STANDARD_AXIOMS, audit, export, lemma_base, section_file
+from derivations.render.coq import (
+    PRELUDE,
+    PROOFS_DIR,
+    STANDARD_AXIOMS,
+    audit,
+    export,
+    lemma_base,
+    section_file,
+)
 
 COQC = shutil.which("coqc")
 needs_coq = pytest.mark.skipif(COQC is None, reason="coqc not on PATH (.ci/run installs Debian's coq)")
+TIMEOUT = 900
 
 
 @pytest.fixture(scope="module")
@@ -23,15 +34,51 @@ def proofs(records):
 
 
 def _coqc(folder: Path, name: str) -> subprocess.CompletedProcess[str]:
-    return subprocess.run([COQC, "-q", name], cwd=folder, capture_output=True, text=True, timeout=600)
+    return subprocess.run(
+        [COQC, "-q", "-R", ".", "Paper", name], cwd=folder, capture_output=True, text=True, timeout=TIMEOUT
+    )
+
+
+def _write(folder: Path, proofs: dict[str, bytes]) -> None:
+    for name, data in proofs.items():
+        (folder / Path(name).name).write_bytes(data)
+
+
+@pytest.fixture(scope="module")
+def compiled(tmp_path_factory, proofs):
+    """The exported folder, checked as its Makefile says (``make -j2``): the folder, the result, the seconds."""
+    folder = tmp_path_factory.mktemp("proofs")
+    _write(folder, proofs)
+    start = time.perf_counter()
+    result = subprocess.run(["make", "-j2", "-k"], cwd=folder, capture_output=True, text=True, timeout=TIMEOUT)
+    return folder, result, time.perf_counter() - start
+
+
+def _lemmas(text: str) -> dict[str, str]:
+    """name -> the lemma's text, statement to Qed."""
+    out = {}
+    for m in re.finditer(r"^Lemma (\w+)\b", text, re.M):
+        out[m.group(1)] = text[m.start() : text.index("Qed.", m.start()) + len("Qed.")]
+    return out
+
+
+def _conclusion(lemma: str) -> list[str]:
+    """The statement's conclusion (after the hypotheses), split at its conjunctions."""
+    statement = lemma[: lemma.index("\nProof.")]
+    statement = statement.split(":", 1)[1]
+    body = statement.split(",", 1)[1] if statement.lstrip().startswith("forall") else statement
+    lines = [ln.strip() for ln in body.strip().rstrip(".").split("\n")]
+    conclusion = [ln for ln in lines if not ln.endswith("->")]
+    return [part.strip() for part in " ".join(conclusion).split(" /\\ ")]
 
 
 def test_the_build_writes_proofs_beside_the_tables(records):
     files = render(list(records.values()), total_seconds=0.0)
     names = [n for n in files if n.startswith(PROOFS_DIR + "/")]
     assert f"{PROOFS_DIR}/_CoqProject" in names and f"{PROOFS_DIR}/Makefile" in names
-    sections = list(dict.fromkeys(r.section for r in records.values()))
-    assert sorted(n for n in names if n.endswith(".v")) == sorted(section_file(s) for s in sections)
+    assert f"{PROOFS_DIR}/Matrices.v" in names and f"{PROOFS_DIR}/Defs.v" in names
+    sections = list(dict.fromkeys(r.section for r in records.values() if r.lemmas))
+    assert sorted(n for n in names if Path(n).name.startswith("section_")) == sorted(section_file(s) for s in sections)
 
 
 def test_every_lemma_named_in_the_report_is_in_its_section_file(records, proofs):
@@ -42,30 +89,67 @@ def test_every_lemma_named_in_the_report_is_in_its_section_file(records, proofs)
             assert f"\nLemma {name} :" in text, (rec.id, name)
             assert name not in seen, f"lemma {name} exported twice"
             seen.add(name)
-    assert {"eq23_K2", "table_I_Rx_left", "eq48_eq49_redundancy_check1"} <= seen
+    assert {"eq23_K2", "eq9", "eq19_print2_refuted", "eq42_check1"} <= seen
 
 
-def test_no_search_tactics(proofs):
+def test_no_lemma_states_a_syntactic_identity(proofs):
+    """A lemma whose every equation has the same text on both sides certifies nothing."""
+    identities = []
     for name, data in proofs.items():
-        assert not re.search(rb"\b(nsatz|psatz|lra|nra|lia|nia)\b", data), name
+        for lemma_name, lemma in _lemmas(data.decode()).items():
+            parts = _conclusion(lemma)
+            sides = [p.split(" = ", 1) for p in parts]
+            if all(len(s) == 2 and s[0].strip() == s[1].strip() for s in sides):
+                identities.append(f"{name}: {lemma_name}")
+    assert not identities, identities
+
+
+def test_the_claims_of_sections_II_and_III_are_stated_over_the_definitions(proofs):
+    """(9) is A_1 A_2 A_3 = -I over the definitions of A_i, K_2 of (23) is the printed combination of R^L and the
+    A_i R^L, and the errata (19)-(22) are refuted at a point where Coq computes E_k from its definition."""
+    two = _lemmas(proofs[section_file("II")].decode())
+    assert "(mneg I4) = ((A_1 *m A_2) *m A_3)" in _conclusion(two["eq9"])
+    three = _lemmas(proofs[section_file("III")].decode())
+    k2 = " ".join(_conclusion(three["eq23_K2"]))
+    assert "(RL l_0 l_1 l_2 l_3)" in k2 and "(A_1 *m (RL l_0 l_1 l_2 l_3))" in k2
+    for n in (19, 20, 21, 22):
+        assert re.search(rf"<> E_{n - 18}\.?$", _conclusion(three[f"eq{n}_print2_refuted"])[-1]), n
+    defs = proofs[f"{PROOFS_DIR}/Defs.v"].decode()
+    assert "Definition A_1 : M4 := RL 0 1 0 0." in defs
+    assert "Definition D_1 : M4 := A_1 *m Binv_1." in defs
+    assert "Lemma Binv_1_inverse : B_1 *m Binv_1 = I4." in defs
+
+
+def test_search_tactics_only_in_closed_refutations(proofs):
+    """``lra`` closes the rational arithmetic of an erratum's counterexample (a closed statement), nothing else."""
+    for name, data in proofs.items():
+        if not name.endswith(".v") or name.endswith("Matrices.v"):
+            continue
+        for lemma_name, lemma in _lemmas(data.decode()).items():
+            assert not re.search(r"\b(nsatz|psatz|nra|lia|nia)\b", lemma), lemma_name
+            if re.search(r"\blra\b", lemma):
+                assert lemma_name.endswith("_refuted") and "forall" not in lemma.split("Proof.")[0], lemma_name
+
+
+def test_the_exported_library_is_the_checked_in_one(proofs):
+    library = Path(__file__).resolve().parents[1] / "derivations" / "render" / "coq_lib" / "Matrices.v"
+    assert proofs[f"{PROOFS_DIR}/Matrices.v"] == library.read_bytes()
 
 
 @needs_coq
-def test_every_exported_file_compiles(tmp_path, proofs):
-    for name, data in proofs.items():
-        (tmp_path / Path(name).name).write_bytes(data)
+def test_every_exported_file_compiles(compiled, proofs):
+    folder, result, seconds = compiled
+    assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     files = sorted(Path(n).name for n in proofs if n.endswith(".v"))
-    with ThreadPoolExecutor(max_workers=2) as pool:
-        results = list(pool.map(lambda f: (f, _coqc(tmp_path, f)), files))
-    failed = [(f, p.stdout[-2000:] + p.stderr[-2000:]) for f, p in results if p.returncode != 0]
-    assert not failed, failed
-    assert all((tmp_path / (f[:-2] + ".vo")).is_file() for f in files)
+    assert all((folder / (f[:-2] + ".vo")).is_file() for f in files)
+    print(f"coqc, make -j2: {seconds:.1f} s for {len(files)} files")  # the figure the README reports
     # every lemma rests on the Reals' standard axioms only
-    names = [n for f in files for n in re.findall(r"^Lemma (\w+) :", proofs[f"{PROOFS_DIR}/{f}"].decode(), re.M)]
-    script = "".join(f"Require Import {f[:-2]}.\n" for f in files)
+    sections = [f for f in files if f.startswith("section_")]
+    names = [n for f in sections for n in re.findall(r"^Lemma (\w+) :", proofs[f"{PROOFS_DIR}/{f}"].decode(), re.M)]
+    script = "".join(f"Require Import {f[:-2]}.\n" for f in sections)
     script += "".join(f"Print Assumptions {n}.\n" for n in names)
-    (tmp_path / "Assumptions.v").write_text(script)
-    proc = _coqc(tmp_path, "Assumptions.v")
+    (folder / "Assumptions.v").write_text(script)
+    proc = _coqc(folder, "Assumptions.v")
     assert proc.returncode == 0, proc.stderr[-2000:]
     listed = set(re.findall(r"^(\S+)\s*$", proc.stdout, re.M)) - {"Axioms:"}
     assert proc.stdout.count("Axioms:") + proc.stdout.count("Closed under the global context") == len(names)
@@ -98,15 +182,17 @@ def test_words_in_comments_are_not_refused():
 def _one_lemma(proofs: dict[str, bytes], records, claim_id: str) -> tuple[str, str]:
     rec = records[claim_id]
     base = lemma_base(rec.id, rec.label)
-    name = next(n for n in rec.certificate["lemmas"] if n in (base, base + "_print1"))
+    name = next(n for n in rec.certificate["lemmas"] if n == base or re.fullmatch(rf"{base}_print\d+", n))
     text = proofs[section_file(rec.section)].decode()
     start = text.index(f"Lemma {name} :")
     return name, text[start : text.index("Qed.", start) + len("Qed.")] + "\n"
 
 
 @needs_coq
-@pytest.mark.parametrize("claim_id", ["K2", "(30)"])  # by ring alone; with the cofactors of (4) and c^2 + s^2 = 1
-def test_a_flipped_sign_in_one_lemma_is_rejected(tmp_path, proofs, records, claim_id):
+@pytest.mark.parametrize("claim_id", ["K2", "(30)"])  # over the definitions of E_j; with the cofactors of (4)
+def test_a_flipped_sign_in_one_lemma_is_rejected(compiled, proofs, records, claim_id):
+    tmp_path, result, _ = compiled
+    assert result.returncode == 0, result.stdout[-2000:]
     _name, lemma = _one_lemma(proofs, records, claim_id)
     (tmp_path / "Intact.v").write_text(PRELUDE + lemma)
     assert _coqc(tmp_path, "Intact.v").returncode == 0
@@ -116,10 +202,100 @@ def test_a_flipped_sign_in_one_lemma_is_rejected(tmp_path, proofs, records, clai
     k = next(i for i, g in enumerate(goals) if " = " in g and g.split(" = ", 1)[1].rstrip(" /\\.") != "0")
     lhs, rhs = goals[k].split(" = ", 1)
     tail = " /\\" if rhs.endswith(" /\\") else "."
-    goals[k] = f"{lhs} = - ({rhs[: -len(tail)]}){tail}"
+    matrix = re.search(r"\*m|mkM4|\bI4\b|\b[A-Z]_\d\b", rhs)
+    goals[k] = f"{lhs} = {'mneg' if matrix else '-'} ({rhs[: -len(tail)]}){tail}"
     tampered = head + "\n" + "\n".join(goals) + body[body.index("Proof.") :]
     assert tampered != lemma
     (tmp_path / "Tampered.v").write_text(PRELUDE + tampered)
     proc = _coqc(tmp_path, "Tampered.v")
     assert proc.returncode != 0
     assert "Error" in proc.stdout + proc.stderr
+
+
+def _tampered_defs(defs: str) -> str:
+    """Defs.v with one entry of (2) changed: entry (1, 2) of R^L, hence of A_3, from - x4 to x4."""
+    new, count = re.subn(r"(Definition RL \(x1 x2 x3 x4 : R\) : M4 := mkM4\n  x1 )\(- x4\)", r"\g<1>x4", defs)
+    assert count == 1, "R^L's first row not found as expected"
+    return new
+
+
+@needs_coq
+def test_a_changed_definition_is_rejected(tmp_path, proofs):
+    """One entry of R^L changed in Defs.v: Coq rejects the lemmas of what is checked about the definitions (the
+    entries of A_i), and a section's lemmas over A_i, stated with the tampered definitions, fail too."""
+    _write(tmp_path, proofs)
+    defs = proofs[f"{PROOFS_DIR}/Defs.v"].decode()
+    (tmp_path / "Defs.v").write_text(_tampered_defs(defs))
+    assert _coqc(tmp_path, "Matrices.v").returncode == 0
+    proc = _coqc(tmp_path, "Defs.v")
+    assert proc.returncode != 0, "coqc accepted Defs.v with an entry of R^L changed"
+    line = int(re.search(r"line (\d+)", proc.stdout + proc.stderr).group(1))
+    first_use = next(i for i, row in enumerate(defs.splitlines(), 1) if row.startswith("Lemma A_"))
+    assert line >= first_use, proc.stdout + proc.stderr
+    # without the lemmas about the definitions, the claims' lemmas are what rejects the change
+    rows = _tampered_defs(defs).splitlines()
+    entries = {k for k, row in enumerate(rows) if re.match(r"Lemma \w+_entries :", row)}
+    bare = "\n".join(row for k, row in enumerate(rows) if k not in entries and k - 1 not in entries)
+    (tmp_path / "Defs.v").write_text(bare + "\n")
+    assert _coqc(tmp_path, "Defs.v").returncode == 0, "the definitions alone should compile"
+    proc = _coqc(tmp_path, "section_II.v")
+    out = proc.stdout + proc.stderr
+    assert proc.returncode != 0, "coqc accepted Section II's lemmas over a changed R^L"
+    assert "was not found" not in out and "Error" in out, out
+
+
+#: A build with one of sympy's operations made wrong: every exact 4 x 4 product gets 1 added to its entry (1, 2),
+#: after the bases are computed.  It prints {claim: [status, lemmas, section]} and writes the export.
+FAULTY_BUILD = """
+import json, pathlib, sys
+from sympy.matrices.repmatrix import RepMatrix
+import derivations.core.algebra
+from derivations.claims import verify_all
+from derivations.render.coq import export
+right = RepMatrix._eval_matrix_mul
+def wrong(self, other):
+    out = right(self, other)
+    if out.shape != (4, 4):
+        return out
+    m = out.as_mutable()
+    m[0, 1] = m[0, 1] + 1
+    return type(out)(m)
+RepMatrix._eval_matrix_mul = wrong
+records = verify_all(sys.argv[2:], jobs=1)
+for name, data in export(records).items():
+    (pathlib.Path(sys.argv[1]) / pathlib.Path(name).name).write_bytes(data)
+print(json.dumps({r.id: [r.status, [n for n, *_ in r.lemmas], r.section] for r in records}))
+"""
+FAULT_CLAIMS = ("(9)", "(10)", "(11)", "(12)", "(13)", "(14)", "B from D", "K2", "E table", "(19)")
+
+
+@needs_coq
+def test_the_kernel_rejects_every_verdict_a_wrong_product_changed(tmp_path, records):
+    """Whatever the faulty build reports, coqc rejects the certificate of every claim whose verdict the fault
+    changed: Coq computes the products from the definitions, not from sympy."""
+    import json
+    import sys
+
+    proc = subprocess.run(
+        [sys.executable, "-c", FAULTY_BUILD, str(tmp_path), *FAULT_CLAIMS],
+        capture_output=True,
+        text=True,
+        timeout=TIMEOUT,
+        cwd=Path(__file__).resolve().parents[1],
+    )
+    assert proc.returncode == 0, proc.stderr[-3000:]
+    faulty = json.loads(proc.stdout.strip().splitlines()[-1])
+    changed = {cid: v for cid, v in faulty.items() if v[0] != records[cid].status}
+    assert len(changed) >= 5, faulty  # the fault is seen: (9)-(13) at least become errata
+    for name in ("Matrices.v", "Defs.v"):
+        assert _coqc(tmp_path, name).returncode == 0, name
+    accepted = []
+    for cid, (_status, lemmas, section) in changed.items():
+        text = _lemmas((tmp_path / Path(section_file(section)).name).read_text())
+        rejected = False
+        for k, name in enumerate(lemmas):
+            (tmp_path / f"One{k}.v").write_text(PRELUDE + text[name] + "\n")
+            rejected = rejected or _coqc(tmp_path, f"One{k}.v").returncode != 0
+        if not rejected:
+            accepted.append(cid)
+    assert not accepted, f"coqc accepted the certificates of changed verdicts: {accepted}"

@@ -513,46 +513,67 @@ def lemma_base(claim_id: str, label: str) -> str:
 
 def claim_certificate(
     claim_id: str, label: str, status: str, checks: Sequence[Any], against_print: Sequence[Any]
-) -> tuple[dict[str, Any], tuple[tuple[str, Certificate, str], ...]]:
-    """The ``certificate`` field of a claim's record and its lemmas (name, certificate, role).
+) -> tuple[dict[str, Any], tuple[tuple[str, Certificate | None, str, Any], ...]]:
+    """The ``certificate`` field of a claim's record and its lemmas (name, certificate, role, statement).
 
-    ``checks`` are the proofs of the derivation, ``against_print`` the comparisons with the printed
-    form (each with its ``proof``).  Every proof that holds and has a certificate becomes a lemma; the
-    field is ``{"kind": "coq", "lemmas": [...]}`` when every proof that holds has one, else
-    ``{"kind": "none", "reason": ...}`` (listing the lemmas it has, if any).  The comparison of an
-    erratum does not hold: it has no lemma (its counterexample is in the record), which the field notes.
+    ``checks`` are the proofs of the derivation, ``against_print`` the comparisons with the printed form.  A
+    comparison made from terms is stated over the paper's definitions (``statement``: a
+    :class:`~derivations.proof.coq_terms.TermStatement`, the certificate giving only the proof's cofactors);
+    one whose members read the same on both sides checked how the display is read and states nothing (no
+    lemma); an erratum's comparison becomes its counterexample (a
+    :class:`~derivations.proof.coq_terms.Refutation`, no certificate).  Other proofs state their entries as
+    sympy evaluated them (``statement`` None), except those whose every entry is the same on both sides, which
+    would certify nothing.  The field is ``{"kind": "coq", "lemmas": [...]}`` when every proof and every
+    refuted comparison has a lemma, else ``{"kind": "none", "reason": ...}`` (listing the lemmas it has).
     """
+    from derivations.proof.coq_terms import NoCoqFormError, refutation, term_statement
+
     base = lemma_base(claim_id, label)
-    proofs = [(f"{base}_check{k}", p, f"check {k}") for k, p in enumerate(checks, 1)]
+    proofs: list[tuple[str, Any, str, Any]] = [
+        (f"{base}_check{k}", p, f"check {k}", None) for k, p in enumerate(checks, 1)
+    ]
     for k, cmp in enumerate(against_print, 1):
         name = base if len(against_print) == 1 else f"{base}_print{k}"
-        proofs.append((name, cmp.proof, "derived against printed" + ("" if len(against_print) == 1 else f" {k}")))
+        proofs.append((name, cmp.proof, "derived against printed" + ("" if len(against_print) == 1 else f" {k}"), cmp))
     if not proofs:
         return {"kind": "none", "reason": "no proof (nothing to compare)"}, ()
-    lemmas: list[tuple[str, Certificate, str]] = []
+    lemmas: list[tuple[str, Certificate | None, str, Any]] = []
     missing: list[str] = []
-    differs = ""
-    for name, p, role in proofs:
+    for name, p, role, cmp in proofs:
         if not p.holds:
-            differs = "the printed form differs (erratum; see its counterexample): no lemma for that comparison"
+            try:
+                given = tuple((p.counterexample or {}).get("values", {}).get("constraints") or ())
+                lemmas.append((f"{name}_refuted", None, f"{role}: the printed form differs", refutation(cmp, given)))
+            except (NoCoqFormError, AttributeError, TypeError) as exc:
+                missing.append(f"{role}: the counterexample has no Coq statement ({exc})")
             continue
         parts = p.parts or (p,)
         for j, part in enumerate(parts, 1):
             part_name = name if len(parts) == 1 else f"{name}_part{j}"
             part_role = role if len(parts) == 1 else f"{role}, part {j}"
-            if part.certificate is None:
+            cert = part.certificate
+            if cert is None:
                 missing.append(f"{part_role} ({part.method}): {part.uncertified or 'no certificate'}")
-            else:
-                lemmas.append((part_name, part.certificate, part_role))
-    names = [n for n, _, _ in lemmas]
+                continue
+            stmt = None
+            if cmp is not None and getattr(cmp, "terms", None) is not None and len(parts) == 1:
+                try:
+                    stmt = term_statement(cmp, cert)
+                except NoCoqFormError:
+                    stmt = False
+                if stmt is None:  # the members read as the derivation names them: a reading, no statement
+                    continue
+            if stmt is False or stmt is None:
+                if all(e.trivial for e in cert.entries):
+                    continue  # the same on both sides as sympy left them: nothing to certify
+                stmt = None
+            lemmas.append((part_name, cert, part_role, stmt))
+    names = [n for n, _, _, _ in lemmas]
     out: dict[str, Any]
     if lemmas and not missing:
-        out = {"kind": "coq", "lemmas": names}
-        if differs:
-            out["note"] = differs
-        return out, tuple(lemmas)
-    reasons = missing + ([differs] if differs else [])
-    out = {"kind": "none", "reason": "; ".join(reasons) if reasons else "no proof holds"}
+        return {"kind": "coq", "lemmas": names}, tuple(lemmas)
+    reasons = missing or ["every proof states what sympy already reduced to the same expression"]
+    out = {"kind": "none", "reason": "; ".join(reasons)}
     if names:
         out["lemmas"] = names
     return out, tuple(lemmas)

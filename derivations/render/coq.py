@@ -22,11 +22,13 @@ from __future__ import annotations
 
 import re
 from collections.abc import Iterable, Sequence
+from pathlib import Path
 from typing import Any
 
 import sympy as sp
 
 from derivations.proof.certificate import Certificate, claim_certificate, lemma_base
+from derivations.proof.coq_terms import UNIT_ORDER, Refutation, TermStatement, coq_names, coq_term
 
 __all__ = [
     "lemma_base",
@@ -34,6 +36,9 @@ __all__ = [
     "lemma",
     "claim_certificate",
     "export",
+    "library",
+    "definitions",
+    "refutation_lemma",
     "project",
     "section_source",
     "sections_of",
@@ -45,11 +50,16 @@ __all__ = [
 
 PROOFS_DIR = "proofs"
 #: the one-line check of every exported file (run in the proofs folder)
-CHECK_COMMAND = 'for f in *.v; do coqc -q "$f" || exit 1; done'
+CHECK_COMMAND = 'for f in Matrices.v Defs.v section_*.v; do coqc -q -R . Paper "$f" || exit 1; done'
+
+#: The checked-in library of matrix operations and dual numbers that Defs.v and the lemmas are stated with
+MATRICES = Path(__file__).with_name("coq_lib") / "Matrices.v"
 
 PRELUDE = """\
-Require Import Reals.
+From Coq Require Import Reals Lra.
+Require Import Matrices Defs.
 Open Scope R_scope.
+Open Scope M4_scope.
 
 (* t ^ 2 + 1 is positive: the denominators of the half-angle forms (Table I) *)
 Lemma sq1_pos (t : R) : 0 < t ^ 2 + 1.
@@ -61,104 +71,22 @@ Ltac pos := repeat first [apply Rmult_lt_0_compat | apply pow_lt]; first [apply 
 (* the side conditions of field: each denominator is nonzero by an assumption in context, as written or
    equal to it by ring (field writes t ^ 2 * s ^ 2 as (t * s) ^ 2) *)
 Ltac nz1 := match goal with H : ?Y <> 0 |- ?X <> 0 => replace X with Y by ring; exact H end.
-Ltac nz := repeat split; first [assumption | nz1].
+(* Coq computes a statement over the definitions: unfold them, reduce the entries, keep powers, roots and
+   sines as written (the certificate's facts name them so) *)
+Ltac compute_entries := unfold det4, det3; cbn -[pow sqrt sin cos].
+
+Ltac nz := repeat split; first [assumption | nz1 | discrR].
 """
 
-_RESERVED = {"R", "S", "O", "sin", "cos", "sqrt", "PI", "exp", "ln", "pow", "fun", "forall", "let", "in", "if"}
-_RESERVED |= {"then", "else", "match", "end", "Type", "Prop", "Set", "as", "at", "with", "return", "Rsqr", "IZR"}
 
+def lemma(name: str, cert: Certificate, comment: str = "", statement: TermStatement | None = None) -> str:
+    """The Coq lemma (statement and proof) of one certificate.
 
-def _ident(name: str, taken: set[str]) -> str:
-    base = name if re.fullmatch(r"[A-Za-z][A-Za-z0-9_]*", name) and name not in _RESERVED else None
-    if base is None:
-        base = "v_" + (re.sub(r"[^A-Za-z0-9_]", "_", name) or "x")
-    out, k = base, 1
-    while out in taken:
-        k += 1
-        out = f"{base}{k}"
-    taken.add(out)
-    return out
-
-
-def coq_term(e: sp.Expr, names: dict[sp.Symbol, str], memo: dict[sp.Expr, str] | None = None) -> str:
-    """e as a Coq term over R (compound terms parenthesized); ``names`` maps symbols to Coq text.
-
-    ``memo`` (for one ``names``) keeps the terms already written: a certificate repeats its subterms.
-
-    >>> x = sp.Symbol("x")
-    >>> coq_term(x**2 / 3 - 1, {x: "x"})
-    '(((x ^ 2) / 3) - 1)'
-    """
-    e = sp.sympify(e, strict=True)
-    if memo is None:
-        memo = {}
-    hit = memo.get(e)
-    if hit is None:
-        hit = memo[e] = _coq_term(e, names, memo)
-    return hit
-
-
-def _coq_term(e: sp.Expr, names: dict[sp.Symbol, str], memo: dict[sp.Expr, str]) -> str:
-    if e.is_Symbol:
-        return names[e]
-    if e.is_Integer:
-        return str(int(e)) if e >= 0 else f"(- {-int(e)})"
-    if e.is_Rational:
-        s = f"({abs(e.p)} / {e.q})"
-        return s if e.p > 0 else f"(- {s})"
-    if e is sp.pi:
-        return "PI"
-    if e.is_Add:
-        terms = e.as_ordered_terms()
-        out = coq_term(terms[0], names, memo)
-        for t in terms[1:]:
-            if t.could_extract_minus_sign():
-                out += " - " + coq_term(-t, names, memo)
-            else:
-                out += " + " + coq_term(t, names, memo)
-        return f"({out})"
-    if e.is_Mul:
-        c, rest = e.as_coeff_Mul()
-        if c < 0:
-            return f"(- {coq_term(-e, names, memo)})"
-        num: list[str] = [] if c.p == 1 else [str(c.p)]
-        den: list[str] = [] if c.q == 1 else [str(c.q)]
-        for f in sp.Mul.make_args(rest):
-            if f.is_Pow and f.exp.is_Integer and f.exp < 0:
-                den.append(coq_term(f.base ** (-f.exp), names, memo))
-            else:
-                num.append(coq_term(f, names, memo))
-        top = " * ".join(num) if num else "1"
-        if not den:
-            return f"({top})" if len(num) > 1 else top
-        bottom = " * ".join(den)
-        return f"({top} / {bottom if len(den) == 1 else '(' + bottom + ')'})"
-    if e.is_Pow:
-        b, x = e.args
-        if x.is_Integer:
-            if x > 0:
-                return f"({coq_term(b, names, memo)} ^ {int(x)})"
-            return f"(/ {coq_term(b ** (-x), names, memo)})"
-        if x == sp.Rational(1, 2):
-            return f"(sqrt {coq_term(b, names, memo)})"
-        if x.is_Rational and x.q == 2:
-            return coq_term(sp.sqrt(b) ** x.p, names, memo)
-    if isinstance(e, (sp.sin, sp.cos)):
-        return f"({type(e).__name__} {coq_term(e.args[0], names, memo)})"
-    raise ValueError(f"no Coq term for {e!r}")
-
-
-def _names(cert: Certificate) -> dict[sp.Symbol, str]:
-    taken = set(_RESERVED) | {"x_"}
-    names = {v: _ident(v.name, taken) for v in cert.variables()}
-    for s, a in cert.atoms:
-        names[s] = coq_term(a, names)
-    return names
-
-
-def lemma(name: str, cert: Certificate, comment: str = "") -> str:
-    """The Coq lemma (statement and proof) of one certificate."""
-    names = _names(cert)
+    With ``statement`` (the comparison's terms over the paper's definitions) the lemma states it, and the
+    certificate gives the proof: its hypotheses, its facts and, entry by entry, the cofactors that ``ring`` or
+    ``field`` checks after Coq has unfolded the definitions and computed.  Without, it states the certificate's
+    entries (the derivation's own checks, which sympy evaluated)."""
+    names = coq_names(cert)
     memo: dict[sp.Expr, str] = {}
 
     def t(e: sp.Expr) -> str:
@@ -224,18 +152,21 @@ def lemma(name: str, cert: Certificate, comment: str = "") -> str:
         return f"{t(e.lhs)} = {rhs}"
 
     goals = [goal_of(e) for e in cert.entries]
-    repeated = {g for g in goals if goals.count(g) > 1}
+    repeated = {g for g in goals if goals.count(g) > 1} if statement is None else set()
     tactics: list[str] = []
     proved: dict[str, str] = {}  # an entry stated more than once is proved once (an assert), then reused
     for e, goal in zip(cert.entries, goals):
-        if e.trivial:
+        if e.trivial and statement is None:
             tactics.append("reflexivity")
             continue
         if goal in proved:
             tactics.append(f"exact {proved[goal]}")
             continue
         used = [(c, g) for c, g in zip(e.cofactors, fact_names) if c != 0]
-        rf = "field; nz" if "/" in goal or any("/" in t(c) for c, _ in used) else "ring"
+        divides = "/" in goal or any("/" in t(c) for c, _ in used)
+        if statement is not None:
+            divides = divides or any("/" in a + b for a, b in (*statement.goals, *statement.definitions))
+        rf = "field; nz" if divides else "ring"
         if not used:
             tac = rf
         else:
@@ -247,6 +178,9 @@ def lemma(name: str, cert: Certificate, comment: str = "") -> str:
             steps.append(f"assert ({proved[goal]} : {goal}) by ({tac}).")
             tac = f"exact {proved[goal]}"
         tactics.append(tac)
+    if statement is not None:
+        goals, tactics = _term_goals(statement, tactics)
+        variables = list(dict.fromkeys(variables + list(statement.variables)))
     out = []
     if comment:
         out.append(f"(* {comment} *)")
@@ -267,6 +201,62 @@ def lemma(name: str, cert: Certificate, comment: str = "") -> str:
             out.append(f"  split; [{tac} |].")
         else:
             out.append(f"  {tac}.")
+    out.append("Qed.")
+    return "\n".join(out) + "\n"
+
+
+def _term_goals(statement: TermStatement, entry_tactics: list[str]) -> tuple[list[str], list[str]]:
+    """The goals of a term statement (a tuple's components each a goal) and the tactic of each: unfold the
+    definitions and compute (``apply M4_ext; cbn``), then the tactic of each entry, in row-major order."""
+    goals: list[str] = []
+    tactics: list[str] = []
+    # D_i and E_k by their entries (each proved from its definition in Defs.v): products of E's computed from
+    # D_i = A_i B_i^T take field minutes; A_i and B_i are unfolded and computed
+    units = [k for k, _ in statement.definitions if k in UNIT_ORDER and k[0] in "DE"]
+    for (text, kind), (first, count) in zip(statement.goals, statement.slices):
+        entry = entry_tactics[first : first + count]
+        used = [k for k in units if re.search(rf"\b{k}\b", text)]
+        if used:
+            rewrite = "rewrite " + ", ".join(f"?{k}_entries" for k in used) + "; "
+        else:
+            rewrite = ""
+        if kind.startswith("tuple"):
+            goals.extend(text.split(" /\\ "))
+            tactics.extend(f"{rewrite}compute_entries; {t}" for t in entry)
+            continue
+        goals.append(text)
+        if kind == "R":
+            tactics.append(f"{rewrite}compute_entries; {entry[0]}")
+            continue
+        ext = "M4_ext" if kind == "M4" else "M3_ext"
+        if len(set(entry)) == 1:
+            tactics.append(f"{rewrite}apply {ext}; compute_entries; {_group(entry[0])}")
+        else:
+            tactics.append(f"{rewrite}apply {ext}; compute_entries; [" + " | ".join(entry) + "]")
+    return goals, tactics
+
+
+def _group(tac: str) -> str:
+    return f"({tac})" if ";" in tac else tac
+
+
+def refutation_lemma(name: str, ref: Refutation, comment: str = "") -> str:
+    """The Coq lemma of an erratum: at the counterexample's rational point the constraints hold and the printed
+    member differs from the derived one (Coq computes both from the definitions; ``lra`` closes the rational
+    arithmetic of a closed statement)."""
+    parts = [*ref.constraints, f"{ref.statement}"]
+    out = [f"(* {comment} *)"] if comment else []
+    if ref.point:
+        out.append("(* at " + ", ".join(f"{v} = {x}" for v, x in ref.point) + " *)")
+    out.append(f"Lemma {name} :")
+    out.append("  " + " /\\\n  ".join(parts) + ".")
+    out.append("Proof.")
+    for _ in ref.constraints:
+        out.append("  split; [field |].")
+    if ref.projection:
+        out.append(f"  intro H; apply (f_equal {ref.projection}) in H; cbn in H; lra.")
+    else:
+        out.append("  intro H; cbn in H; lra.")
     out.append("Qed.")
     return "\n".join(out) + "\n"
 
@@ -296,28 +286,75 @@ def sections_of(records: Iterable[Any]) -> list[str]:
     return list(dict.fromkeys(r.section for r in records if getattr(r, "lemmas", ())))
 
 
+def _lemma_text(r: Any, name: str, cert: Certificate | None, role: str, statement: Any) -> str:
+    where = f"{r.label}, claim {r.id!r}: {role}"
+    if isinstance(statement, Refutation):
+        return refutation_lemma(name, statement, f"{where}; the counterexample, computed by Coq")
+    how = "stated over the definitions" if statement is not None else "as sympy evaluated the two sides"
+    return lemma(name, cert, f"{where}; method {cert.method}, {how}", statement)  # type: ignore[arg-type]
+
+
 def section_source(records: Iterable[Any], section: str) -> bytes:
     """The .v file of one section: the prelude, then one lemma per certificate of its claims."""
-    lemmas = [
-        lemma(name, cert, f"{r.label}, claim {r.id!r}: {role}; method {cert.method}")
-        for r in records
-        if r.section == section
-        for name, cert, role in getattr(r, "lemmas", ())
-    ]
+    lemmas = [_lemma_text(r, *item) for r in records if r.section == section for item in getattr(r, "lemmas", ())]
     head = f"(* Section {section} of the paper: certificates exported by derivations.render.coq *)\n\n" + PRELUDE
-    return (head + "\n" + "\n".join(lemmas)).encode("utf-8")
+    text = head + "\n" + "\n".join(lemmas)
+    audit(section_file(section), text)
+    return text.encode("utf-8")
+
+
+def definitions(records: Iterable[Any]) -> list[tuple[str, str]]:
+    """The definitions every exported lemma is stated over, merged from the records: the functions (by name),
+    then the units in the order of their definitions.  ValueError when two claims define a name differently."""
+    merged: dict[str, str] = {}
+    for r in records:
+        for item in getattr(r, "lemmas", ()):
+            stmt = item[3]
+            for ident, text in getattr(stmt, "definitions", ()):
+                if merged.setdefault(ident, text) != text:
+                    raise ValueError(f"{ident} is defined in two ways (claim {r.id!r} and an earlier one)")
+    units = [k for k in UNIT_ORDER if k in merged]
+    return [(k, merged[k]) for k in sorted(set(merged) - set(units))] + [(k, merged[k]) for k in units]
+
+
+DEFS_HEAD = """\
+(* Defs.v: the paper's objects that the exported lemmas are stated over, written by derivations.render.coq
+   from the derivation's definitions: the isoclinic matrices (2), (3) and the motions of Table I as functions of
+   their parameters, A_i and B_i as the coefficient matrices (7), (8), D_i with the witness of the inverse it
+   names, E_k by (19)-(22). *)
+
+From Coq Require Import Reals.
+Require Import Matrices.
+Open Scope R_scope.
+Open Scope M4_scope.
+
+"""
+
+
+def defs_source(records: Iterable[Any]) -> bytes:
+    """Defs.v: :func:`definitions`, each once (it passes :func:`audit`)."""
+    text = DEFS_HEAD + "\n\n".join(text for _, text in definitions(records)) + "\n"
+    audit(f"{PROOFS_DIR}/Defs.v", text)
+    return text.encode("utf-8")
+
+
+def library(records: Iterable[Any]) -> dict[str, bytes]:
+    """``proofs/Matrices.v`` (the checked-in library of matrix operations) and ``proofs/Defs.v``."""
+    return {f"{PROOFS_DIR}/Matrices.v": MATRICES.read_bytes(), f"{PROOFS_DIR}/Defs.v": defs_source(records)}
 
 
 def project(sections: Sequence[str]) -> dict[str, bytes]:
-    """The _CoqProject and Makefile that check the sections' files."""
+    """The _CoqProject and Makefile that check the library, the definitions and the sections' files."""
     vs = sorted(section_file(s).split("/", 1)[1] for s in sections)
     return {
-        f"{PROOFS_DIR}/_CoqProject": ("-R . Paper\n" + "\n".join(vs) + "\n").encode("utf-8"),
+        f"{PROOFS_DIR}/_CoqProject": ("-R . Paper\nMatrices.v\nDefs.v\n" + "\n".join(vs) + "\n").encode("utf-8"),
         f"{PROOFS_DIR}/Makefile": (
-            "# check every certificate: make (or, without make: " + CHECK_COMMAND + ")\n"
+            "# check every certificate: make -j2 (or, without make: " + CHECK_COMMAND + ")\n"
             "COQC ?= coqc\n"
             "all: " + " ".join(v[:-2] + ".vo" for v in vs) + "\n"
-            "%.vo: %.v\n\t$(COQC) -q $<\n"
+            "Defs.vo: Matrices.vo\n"
+            + "".join(f"{v[:-2]}.vo: Defs.vo\n" for v in vs)
+            + "%.vo: %.v\n\t$(COQC) -q -R . Paper $<\n"
             "clean:\n\trm -f *.vo *.vok *.vos *.glob .*.aux\n"
         ).encode("utf-8"),
     }
@@ -377,10 +414,8 @@ def audit(name: str, text: str) -> None:
 
 
 def export(records: Sequence[Any]) -> dict[str, bytes]:
-    """{relative path: bytes} of ``proofs/``: one .v per section, a _CoqProject and a Makefile; each .v
-    passes :func:`audit`."""
+    """{relative path: bytes} of ``proofs/``: the library (Matrices.v, checked in), the definitions (Defs.v),
+    one .v per section, a _CoqProject and a Makefile; each generated .v passes :func:`audit`."""
     sections = sections_of(records)
-    files = {section_file(s): section_source(records, s) for s in sections}
-    for path, data in files.items():
-        audit(path, data.decode("utf-8"))
+    files = {**library(records), **{section_file(s): section_source(records, s) for s in sections}}
     return {**files, **project(sections)}
