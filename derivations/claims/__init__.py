@@ -30,6 +30,7 @@ data, tables) changes a status and fails CI.
 from __future__ import annotations
 
 import contextvars
+import dataclasses
 import importlib
 import os
 import pkgutil
@@ -57,6 +58,7 @@ __all__ = [
     "all_of",
     "compare",
     "compare_terms",
+    "prove_terms",
     "prove",
     "up_to_sign",
     "Record",
@@ -214,6 +216,27 @@ def prove(lhs: Any, rhs: Any, method: str, **options: Any) -> Proof:
     True
     """
     return prove_equal(lhs, rhs, method, **_with_given(method, options))
+
+
+def prove_terms(lhs: Any, rhs: Any, method: str, env: Any = None, **options: Any) -> Proof:
+    """A check of the derivation stated as terms over the paper's named objects (a term, or a list of them, on
+    each side), evaluated under ``env`` and decided as by :func:`prove`; the proof keeps the terms, so that its
+    certificate states the check as the paper does (:mod:`derivations.proof.coq_terms`).
+
+    >>> from derivations.core.terms import Term
+    >>> a = [Term.named("A", i) for i in (1, 2, 3)]
+    >>> p = prove_terms(a[0] * a[1], a[2], "expand")
+    >>> p.holds, p.terms[0] == a[0] * a[1]
+    (True, True)
+    """
+    from derivations.core.terms import Env, evaluate
+
+    e = env if env is not None else Env()
+
+    def value(t: Any) -> Any:
+        return [value(x) for x in t] if isinstance(t, list) else evaluate(t, e.with_(covered=None))
+
+    return dataclasses.replace(prove(value(lhs), value(rhs), method, **options), terms=(lhs, rhs, e))
 
 
 def all_of(*proofs: Proof) -> Proof:

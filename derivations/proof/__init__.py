@@ -37,6 +37,7 @@ from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field, replace
+from typing import Any
 
 import sympy as sp
 
@@ -92,6 +93,9 @@ class Proof:
     uncertified: str = field(default="", compare=False, repr=False)
     #: a proof made of several (each with its own certificate), as claims.all_of makes
     parts: tuple[Proof, ...] = field(default=(), compare=False, repr=False)
+    #: the two sides as terms over the paper's named objects and their environment, when the check was made
+    #: from terms (:func:`derivations.claims.prove_terms`): what its certificate states
+    terms: tuple[Any, Any, Any] | None = field(default=None, compare=False, repr=False)
 
     def __bool__(self) -> bool:
         return self.holds

@@ -530,7 +530,8 @@ def claim_certificate(
 
     base = lemma_base(claim_id, label)
     proofs: list[tuple[str, Any, str, Any]] = [
-        (f"{base}_check{k}", p, f"check {k}", None) for k, p in enumerate(checks, 1)
+        (f"{base}_check{k}", p, f"check {k}", p if getattr(p, "terms", None) is not None else None)
+        for k, p in enumerate(checks, 1)
     ]
     for k, cmp in enumerate(against_print, 1):
         name = base if len(against_print) == 1 else f"{base}_print{k}"

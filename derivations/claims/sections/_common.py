@@ -16,6 +16,7 @@ from sympy import ImmutableMatrix
 
 from derivations.claims import Comparison, Outcome, all_of, compare, prove, up_to_sign
 from derivations.claims import compare_terms as _compare_terms
+from derivations.claims import prove_terms as _prove_terms
 from derivations.core.algebra import L_SYMS, R_SYMS, left_isoclinic, quaternion_product, right_isoclinic
 from derivations.core.motions import ELEMENTARY_MOTIONS, translation
 from derivations.core.terms import Env, Term, real_symbol
@@ -35,6 +36,8 @@ __all__ = [
     "compare",
     "compare_terms",
     "prove",
+    "prove_terms",
+    "term_of",
     "prove_equal",
     "up_to_sign",
     "L_SYMS",
@@ -103,6 +106,36 @@ PAPER = Env(
 def compare_terms(form: PrintedForm, printed: Any, derived: Any, method: str, env: Env | None = None, **kw: Any):  # noqa: ANN201
     """:func:`derivations.claims.compare_terms` with the paper's names (:data:`PAPER`) by default."""
     return _compare_terms(form, printed, derived, method, env if env is not None else PAPER, **kw)
+
+
+def prove_terms(lhs: Any, rhs: Any, method: str, env: Env | None = None, **kw: Any) -> Proof:
+    """:func:`derivations.claims.prove_terms` with the paper's names (:data:`PAPER`) by default."""
+    return _prove_terms(lhs, rhs, method, env if env is not None else PAPER, **kw)
+
+
+def term_of(e: Any) -> Term:
+    """A sympy polynomial (the Hamilton product of (1)'s quaternions, say) as a term over the paper's symbols.
+
+    >>> from derivations.core.terms import evaluate
+    >>> a, b = L_SYMS[:2]
+    >>> evaluate(term_of(a * b - 2 * a**2), Env()) == a * b - 2 * a**2
+    True
+    """
+    e = sp.sympify(e, strict=True)
+    if e.is_Symbol:
+        return symbol(e)
+    if e.is_Rational:
+        return Term.num(e)
+    if e.is_Add:
+        return Term("add", tuple(term_of(a) for a in e.as_ordered_terms()))
+    if e.is_Mul:
+        c, rest = e.as_coeff_Mul()
+        if c < 0:
+            return -term_of(-e)
+        return Term("mul", tuple(term_of(f) for f in ((c,) if c != 1 else ()) + sp.Mul.make_args(rest)))
+    if e.is_Pow and e.exp.is_Integer and e.exp > 0:
+        return term_of(e.base) ** Term.num(e.exp)
+    raise ValueError(f"no term for {e!r}")
 
 
 def call(head: str, *args: object) -> Term:

@@ -18,6 +18,7 @@ from ._common import (
     members,
     named,
     prove,
+    prove_terms,
     read_chain,
     statements,
     symbol,
@@ -95,7 +96,7 @@ def _d_inverse(p: PrintedForms) -> Outcome:
         comparisons.append(compare_terms(p[0], [lhs, rhs], [named("D", i)] * 2, "expand", at))
     return Outcome(
         [ImmutableMatrix(d.inv()) for d in D_],
-        checks=[prove([d * d for d in D_], [I4] * 3, "expand")],
+        checks=[prove_terms([named("D", i) * named("D", i) for i in (1, 2, 3)], [named("I")] * 3, "expand")],
         against_print=comparisons,
         printed=[p.value(rhs, PAPER.with_(indices={"i": i})) for i in (1, 2, 3)],
         note="read for i = 1, 2, 3: each inverse, computed, is D_i itself",
@@ -261,9 +262,12 @@ def _eq23(p: PrintedForms) -> Outcome:
     printed="sentence: E_i R",
 )
 def _ei_r(p: PrintedForms) -> Outcome:
-    lhs = [e * R_FULL for e in E_]
     rhs = [e * k for e, k in zip(E_, K_)]
-    return Outcome(rhs, checks=prove(lhs, rhs, "expand"))
+    k_env = Q_ENV.with_(names={f"K_{k + 1}": t for k, t in enumerate(K_TERMS)})
+    es = [named("E", k) for k in (1, 2, 3, 4)]
+    lhs_t = [e * R_GENERIC for e in es]
+    rhs_t = [e * named("K", k) for k, e in enumerate(es, 1)]
+    return Outcome(rhs, checks=prove_terms(lhs_t, rhs_t, "expand", k_env))
 
 
 __all__ = ["R_FULL", "Q_TERMS", "K_TERMS", "call", "sp", "L_SYMS"]

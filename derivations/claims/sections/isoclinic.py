@@ -31,10 +31,12 @@ from ._common import (
     members,
     named,
     prove,
+    prove_terms,
     read_chain,
     statements,
     sym,
     symbol,
+    term_of,
     unit_norm_l,
     unit_norm_r,
     unit_table,
@@ -357,9 +359,12 @@ def _prop1(p: PrintedForms) -> Outcome:
     rc = right_coefficients(rr)
     return Outcome(
         (ll, rr),
-        checks=prove(
-            [ll, rr],
-            [left_isoclinic(quaternion_product(L1, L2)), right_isoclinic(quaternion_product(R1, R2))],
+        checks=prove_terms(
+            [call("RL", *L1) * call("RL", *L2), call("RR", *R1) * call("RR", *R2)],
+            [
+                call("RL", *(term_of(x) for x in quaternion_product(L1, L2))),
+                call("RR", *(term_of(x) for x in quaternion_product(R1, R2))),
+            ],
             "expand",
         ),
         note="R^L(a) R^L(b) = R^L(a b) and R^R(c) R^R(e) = R^R(c e), Hamilton products (the same order for both); "
@@ -376,7 +381,9 @@ def _prop1(p: PrintedForms) -> Outcome:
 )
 def _prop2(p: PrintedForms) -> Outcome:
     lr = left_isoclinic(L1) * right_isoclinic(R1)
-    return Outcome(lr, checks=prove(lr, right_isoclinic(R1) * left_isoclinic(L1), "expand"))
+    return Outcome(
+        lr, checks=prove_terms(call("RL", *L1) * call("RR", *R1), call("RR", *R1) * call("RL", *L1), "expand")
+    )
 
 
 @claim(
@@ -388,7 +395,7 @@ def _prop2(p: PrintedForms) -> Outcome:
 )
 def _prop3(p: PrintedForms) -> Outcome:
     gens = list(A_) + list(B_)
-    skew = [prove(g.T, -g, "expand") for g in gens]
+    skew = [prove_terms(named(x, i).T, -named(x, i), "expand") for x in "AB" for i in (1, 2, 3)]
     rank = sp.Matrix([list(g) for g in gens]).rank()
     # the image of (l, r) -> R^L R^R is a compact connected subgroup of SO(4) whose Lie algebra
     # contains the six independent skew matrices A_i, B_i: all of so(4) (dimension 6), hence all of SO(4).
