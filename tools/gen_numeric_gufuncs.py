@@ -37,6 +37,8 @@ sys.path.insert(0, str(ROOT / "tools"))
 from gen_numeric_dq import EXP_TERMS, EXP_X_MAX, LOG_PHI_MAX, LOG_TERMS, _taylor  # noqa: E402
 
 from derivations.core.algebra import left_isoclinic, right_isoclinic  # noqa: E402
+from derivations.core.cayley import cayley_w  # noqa: E402
+from derivations.core.cayley_steps import factor_steps  # noqa: E402
 from derivations.core.dual import Dual, DualMatrix, dsqrt  # noqa: E402
 from derivations.core.dual_quaternion import (  # noqa: E402
     DualQuaternion,
@@ -44,6 +46,7 @@ from derivations.core.dual_quaternion import (  # noqa: E402
     exp_series_functions,
     log_series_functions,
 )
+from derivations.numeric.codegen import M_SYMS, _rotation4d_check_exprs  # noqa: E402
 
 TARGET = ROOT / "derivations" / "numeric" / "_dq_elements.py"
 
@@ -210,6 +213,59 @@ def _product_block(b: _Block, x: list[str], y: list[str], out: list[str]) -> Non
     p = DualQuaternion(a[:4], a[4:]) * DualQuaternion(c[:4], c[4:])
     sub = {**dict(zip(a, (sp.Symbol(n, real=True) for n in x))), **dict(zip(c, (sp.Symbol(n, real=True) for n in y)))}
     b.emit([e.subs(sub) for e in (*p.real, *p.dual)], out)
+
+
+class _Generic(DualQuaternion):
+    """The exact class on symbols: its formulas, with the unit conditions (checked by the kernels) assumed."""
+
+    def _require_unit(self, constraints: tuple[sp.Expr, ...] = ()) -> None:
+        return None
+
+
+class _PivotCode:
+    """The arithmetic of (62)-(65) as kernel code for a fixed pivot (i, j): the values are sympy expressions in
+    the kernel's locals (the root of (63) is the local ``_li``, the r_{j-1} of (64) the locals ``_r0``..``_r3``)."""
+
+    def __init__(self) -> None:
+        self.root: sp.Expr | None = None
+
+    def tidy(self, x: sp.Expr) -> sp.Expr:
+        return x
+
+    def sqrt(self, x: sp.Expr) -> sp.Symbol:
+        self.root = x
+        return sp.Symbol("_li", positive=True)
+
+    def row(self, p: list[list[sp.Expr]], i: int) -> list[sp.Expr]:
+        return list(p[i])
+
+    def column(self, p: list[list[sp.Expr]], j: int) -> list[sp.Expr]:
+        return [p[k][j] for k in range(4)]
+
+    def pick(self, xs: list[sp.Expr], j: int) -> sp.Symbol:
+        return sp.Symbol(f"_r{j}", real=True)
+
+    def quotients(self, xs: list[sp.Expr], d: sp.Expr, skip: int | None = None, keep: object = None) -> list:
+        return [keep if k == skip else x / d for k, x in enumerate(xs)]
+
+    def pivot_row(self, square, how: tuple[int, int]) -> tuple[int, sp.Expr]:  # noqa: ANN001
+        return how[0] - 1, square(how[0] - 1)
+
+    def pivot_column(self, r: object, p_i: object, square: object, how: tuple[int, int]) -> int:
+        return how[1] - 1
+
+
+def _largest(b: _Block, names: list[str], indent: int, body) -> None:  # noqa: ANN001
+    """if/elif on the largest of four locals (the first on ties, as numpy.argmax), ``body(k, indent)`` in each."""
+    conds = [
+        f"{names[0]} >= {names[1]} and {names[0]} >= {names[2]} and {names[0]} >= {names[3]}",
+        f"{names[1]} >= {names[2]} and {names[1]} >= {names[3]}",
+        f"{names[2]} >= {names[3]}",
+        None,
+    ]
+    for k, cond in enumerate(conds):
+        b.raw(f"{'if' if k == 0 else 'elif'} {cond}:" if cond else "else:", indent)
+        body(k, indent + 1)
 
 
 def _names(prefix: str, n: int) -> list[str]:
@@ -396,6 +452,142 @@ def generate() -> str:
     b.emit(adj, _names("o_", 36))
     _write(b, _names("o_", 36))
     add("adjoint", ["x", "dummy"], "(n),(k),()->(k),()", "Ad(r) on twists (omega, v), row-major 6x6.", b, True)
+
+    # the screw parameters (56)-(59): theta^ = theta + eps d, n^ = n + eps m read off (55) by the exact class
+    # (DualQuaternion.screw: dual root, dual atan2, dual division), in pytransform3d's grammar (q, s_axis, h, theta)
+    asy = _syms("a", 8)
+    s_loc = sp.Symbol("_s", positive=True)  # |q_vec| > 0 off the pure translations
+    u1 = sp.Symbol("a1", positive=True)  # so that the exact class decides the vector part nonzero
+    th_e, d_e, n_e, m_e = _Generic((asy[0], u1, *asy[2:4]), asy[4:]).screw()
+    uu = u1**2 + asy[2] ** 2 + asy[3] ** 2
+    back = {u1: asy[1]}
+
+    def _in_s(e: sp.Expr) -> sp.Expr:  # the powers of |q_vec|^2 in the local _s = |q_vec|
+        e = sp.sympify(e).replace(lambda x: x.is_Pow and x.base == uu, lambda x: s_loc ** (2 * x.exp))
+        return sp.factor_terms(sp.together(e)).xreplace(back)
+
+    b = _Block("sw")
+    _read(b, "x", a8)
+    _check_finite(b, a8, BAD_INPUT)
+    _check_unit(b, a8)
+    b.raw("_sg = -1.0 if a0 < 0.0 else 1.0  # q0 >= 0: theta in [0, pi]")
+    b.raw(", ".join(a8) + " = " + ", ".join(f"_sg*{x}" for x in a8))
+    b.raw("_s = math.sqrt(a1*a1 + a2*a2 + a3*a3)")
+    b.emit([_in_s(th_e)], ["_th"], expand=False)
+    b.raw("if _th < 2.220446049250313e-16:  # a pure translation: pytransform3d's s_axis = t / |t|, h = inf")
+    b.emit(list(A.translation()), ["_t0", "_t1", "_t2"], indent=2)
+    b.raw("_dist = math.sqrt(_t0*_t0 + _t1*_t1 + _t2*_t2)", 2)
+    b.raw("if _dist < 2.220446049250313e-16:", 2)
+    b.raw("_n0, _n1, _n2 = 1.0, 0.0, 0.0", 3)
+    b.raw("else:", 2)
+    b.raw("_n0, _n1, _n2 = _t0/_dist, _t1/_dist, _t2/_dist", 3)
+    b.raw("_p0, _p1, _p2 = 0.0, 0.0, 0.0", 2)
+    b.raw("_h = math.inf", 2)
+    b.raw("_th = _dist", 2)
+    b.raw("else:")
+    b.emit(
+        [_in_s(e) for e in (d_e, *n_e, *m_e)], ["_d", "_n0", "_n1", "_n2", "_m0", "_m1", "_m2"], expand=False, indent=2
+    )
+    b.raw("_p0 = _n1*_m2 - _n2*_m1  # the point n x m of the axis nearest the origin", 2)
+    b.raw("_p1 = _n2*_m0 - _n0*_m2", 2)
+    b.raw("_p2 = _n0*_m1 - _n1*_m0", 2)
+    b.raw("_h = _d/_th", 2)
+    b.raw("if not (_p0 + _p1 + _p2 + _n0 + _n1 + _n2) * 0.0 == 0.0 or _h != _h:")
+    b.raw(f"st[0] = {OVERFLOW}", 2)
+    b.raw("return", 2)
+    for k, nme in enumerate(["_p0", "_p1", "_p2", "_n0", "_n1", "_n2", "_h", "_th"]):
+        b.raw(f"o[{k}] = {nme} + 0.0")
+    b.raw(f"st[0] = {OK}")
+    add(
+        "screw",
+        ["x"],
+        "(n),()->(n),()",
+        "(q, s_axis, h, theta) of (56)-(59): the point n x m, the direction n, the pitch d / theta and theta.",
+        b,
+        True,
+    )
+
+    # the screw motion (55) from pytransform3d's screw parameters: moment q x n, d = h theta (h = inf: d = theta)
+    th_s, d_s = sp.Symbol("_ang", real=True), sp.Symbol("_d", real=True)
+    qs, ns = _syms("q", 3), _syms("n", 3)
+    mom = [qs[1] * ns[2] - qs[2] * ns[1], qs[2] * ns[0] - qs[0] * ns[2], qs[0] * ns[1] - qs[1] * ns[0]]
+    fs = _Generic.from_screw(th_s, d_s, ns, mom)
+    b = _Block("fs")
+    _read(b, "x", _names("q", 3))
+    _read(b, "y", _names("n", 3))
+    b.raw("h = z[0]")
+    b.raw("theta = w[0]")
+    _check_finite(b, [*_names("q", 3), *_names("n", 3), "theta"], BAD_INPUT)
+    b.raw("if h != h:")
+    b.raw(f"st[0] = {BAD_INPUT}", 2)
+    b.raw("return", 2)
+    b.raw("if not abs(math.sqrt(n0*n0 + n1*n1 + n2*n2) - 1.0) <= 1e-09:")
+    b.raw(f"st[0] = {NOT_UNIT}", 2)
+    b.raw("return", 2)
+    b.raw("if h == math.inf or h == -math.inf:  # a pure translation by theta along n")
+    b.raw("_d = theta", 2)
+    b.raw("_ang = 0.0", 2)
+    b.raw("else:")
+    b.raw("_d = h*theta", 2)
+    b.raw("_ang = theta", 2)
+    b.emit([*fs.real, *fs.dual], _names("o_", 8), expand=False)
+    _write(b, _names("o_", 8))
+    add(
+        "from_screw",
+        ["x", "y", "z", "w", "dummy"],
+        "(m),(m),(),(),(n)->(n),()",
+        "(55) from pytransform3d's screw parameters: point q, unit direction n, pitch h, angle theta.",
+        b,
+        False,
+    )
+
+    # Cayley's factorization S = R^L(l) R^R(r) of a 4D rotation, (60)-(65): the checks S^T S - I and det S,
+    # p = W(S) / 4 of (61), then the steps of factor_steps for the pivot chosen per element
+    m16 = [s.name for s in M_SYMS]
+    psy = [[sp.Symbol(f"_p{i}{j}", real=True) for j in range(4)] for i in range(4)]
+    w = cayley_w(sp.Matrix(4, 4, M_SYMS))
+    b = _Block("cf")
+    _read(b, "x", m16)
+    _check_finite(b, m16, BAD_INPUT)
+    checks = _rotation4d_check_exprs()
+    b.emit(checks, [*_names("_g", 10), "_det"], expand=False)
+    b.raw("_err = max(" + ", ".join(f"abs(_g{k})" for k in range(10)) + ")  # max |S^T S - I|")
+    b.emit([w[i, j] / 4 for i in range(4) for j in range(4)], [x.name for row in psy for x in row])
+    squares = [sum(x * x for x in row) for row in psy]  # (62) with |r| = 1
+    b.emit(squares, _names("_sq", 4), expand=False)
+
+    def _row(i: int, indent: int) -> None:
+        arith = _PivotCode()
+        _, r = factor_steps(psy, arith, (i + 1, 1))
+        if sp.expand(arith.root - squares[i]) != 0:  # pragma: no cover
+            raise ArithmeticError("(63) is not the root of the pivot row's square")
+        b.raw(f"_li = math.sqrt(_sq{i})  # (63), the positive root", indent)
+        b.emit(list(r), _names("_r", 4), expand=False, indent=indent)  # (64)
+        b.raw("_c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)", indent)
+
+        def _column(j: int, ind: int) -> None:
+            ll, _ = factor_steps(psy, _PivotCode(), (i + 1, j + 1))
+            b.emit(list(ll), _names("_l", 4), expand=False, indent=ind)  # (65)
+
+        _largest(b, _names("_c", 4), indent, _column)
+
+    _largest(b, _names("_sq", 4), 1, _row)
+    out8 = [*_names("_l", 4), *_names("_r", 4)]
+    _check_finite(b, [*out8, "_err", "_det"], OVERFLOW)
+    b.raw("if not (_det > 0.0 and _err <= tol):  # a reflection, or drift beyond tol")
+    b.raw(f"st[0] = {NOT_UNIT}", 2)
+    b.raw("return", 2)
+    for k, nme in enumerate(out8):
+        b.raw(f"o[{k}] = {nme} + 0.0")
+    b.raw(f"st[0] = {OK}")
+    add(
+        "cayley",
+        ["x", "dummy"],
+        "(m),(n),()->(n),()",
+        "(l, r) with S = R^L(l) R^R(r), (60)-(65): l_{i-1} > 0 at the pivot row of largest norm.",
+        b,
+        True,
+    )
 
     # the unit check alone: st is the status, o[0] the larger of the two errors
     b = _Block("uc")

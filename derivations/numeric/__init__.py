@@ -20,7 +20,9 @@ Homogeneous transforms -> dual quaternions run in one pass over the input, check
 compiled by numba (``cache=True``: compiled once per installation) when numba is installed, else numpy code on
 blocks of a few thousand elements in component-major layout (temporaries in cache, pivots by comparisons and
 ``numpy.take``); :func:`backend` says which runs (``DERIVATIONS_NUMERIC_BACKEND=numpy`` or ``numba`` chooses).
-The other functions run the numpy block code.
+The way back, the screw parameters, Cayley's factorization of 4D rotations and the normalization run the
+generated per-element kernels of :mod:`derivations.numeric.gufuncs` (numba gufuncs, plain Python for one element,
+the numpy block code kept as their numpy path) with ``on_drift="raise"``; ``"project"`` runs the numpy path.
 
 Conventions: quaternions scalar first; a dual quaternion is an array (..., 8) ``(q0, q1, q2, q3, e0, e1, e2,
 e3)``, real part then dual part: the right factor r of Cayley's factorization of F(M), which is the unit dual
@@ -68,6 +70,10 @@ _SPEC_NORMALIZE = _gu.Spec("dual_quaternion_normalize", "normalize", ((8,),), ("
 _SPEC_DQ2T = _gu.Spec(
     "homogeneous_from_dual_quaternion", "homogeneous", ((8,),), ("dq",), (4, 4), "the translation 2 q_eps q*", (0,)
 )
+_SPEC_SCREW = _gu.Spec(
+    "screw_parameters_from_dual_quaternion", "screw", ((8,),), ("dual quaternion",), (8,), "the screw axis"
+)
+_SPEC_CAYLEY = _gu.Spec("cayley_factors_from_rotation4d", "cayley", ((4, 4),), ("4D rotation",), (8,), "l and r")
 
 __all__ = [
     "random_transforms",
@@ -435,14 +441,16 @@ def _refuse_overflow(bad: Any, batch: tuple[int, ...], what: str, quantity: str)
 
 
 def cayley_factors_from_rotation4d(
-    S: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+    S: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise", out: np.ndarray | None = None
 ) -> tuple[FloatArray, FloatArray]:
     """Cayley's factorization S = R^L(l) R^R(r) of a batch of 4D rotations, appendix (60)-(65).
 
     W(S) of (61) gives 4 l_{i-1} r_{j-1} = w_ij.  Per element the pivot row i is the row of W of largest
     norm; l_{i-1} = +sqrt(sum_j w_ij**2) / 4 (63, positive root), r_{j-1} = w_ij / (4 l_{i-1}) (64); the pivot
     column j is the largest |r_{j-1}| and l_{k-1} = w_kj / (4 r_{j-1}) (65).  The same algorithm and sign as
-    :func:`derivations.core.cayley.cayley_factor` with ``pivot="largest"``, vectorized.
+    :func:`derivations.core.cayley.cayley_factor` with ``pivot="largest"``: the generated kernel ``cayley`` of
+    :mod:`derivations.numeric.gufuncs` runs the steps of :func:`derivations.core.cayley_steps.factor_steps` per
+    element, with the checks, in one pass (``on_drift="project"``: the numpy path, those steps on blocks).
 
     Parameters
     ----------
@@ -453,11 +461,16 @@ def cayley_factors_from_rotation4d(
     on_drift : {"raise", "project"}
         beyond ``tol``: raise ValueError naming the worst element, or replace the element by its nearest
         rotation U V^T (SVD, Section V).  Beyond :data:`PROJECTION_LIMIT` refused with either policy.
+    out : ndarray, shape (..., 8), optional
+        C-contiguous, of the result's dtype: receives (l, r) packed; l and r are the views ``out[..., :4]`` and
+        ``out[..., 4:]``.
 
     Returns
     -------
     l, r : ndarray, shape (..., 4) each
-        scalar-first coefficients with S = left_isoclinic(l) @ right_isoclinic(r); l_{i-1} > 0 at the pivot.
+        scalar-first coefficients with S = left_isoclinic(l) @ right_isoclinic(r); l_{i-1} > 0 at the pivot;
+        float32 for float32 input, else float64 (a dask array stays lazy, an array of another library comes
+        back in that library).
 
     Raises
     ------
@@ -476,10 +489,33 @@ def cayley_factors_from_rotation4d(
     ([[0.988771, 0.0, 0.0, 0.149438], [1.0, 0.0, 0.0, 0.0]], [[0.988771, 0.0, 0.0, 0.149438], [1.0, 0.0, 0.0, 0.0]])
     """
     _check_policy(tol, on_drift)
+    lr = _cayley_packed(S, tol=tol, on_drift=on_drift, out=out)
+    return lr[..., :4], lr[..., 4:]
+
+
+def _cayley_packed(
+    S: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise", out: np.ndarray | None = None
+) -> Any:
+    """(l, r) packed, (..., 8): the kernel for ``on_drift="raise"``, else the numpy path."""
+    if on_drift == "raise":
+        try:
+            return _gu.run(_SPEC_CAYLEY, (S,), tol=tol, out=out, numpy_impl=_cayley_numpy, public=_cayley_packed)
+        except ValueError:  # the numpy path words the refusal as ever
+            _cayley_numpy(_gu._to_numpy(S), tol)  # type: ignore[arg-type]
+            raise
+    other = _gu.elsewhere(_cayley_packed, _SPEC_CAYLEY, (S,), {"tol": tol, "on_drift": on_drift})
+    if other is not None:
+        return other
+    return _into(out, _cayley_numpy(S, tol, on_drift), S, "cayley_factors_from_rotation4d")
+
+
+def _cayley_numpy(S: ArrayLike, tol: float, on_drift: DriftPolicy = "raise") -> FloatArray:
+    """The numpy path of :func:`cayley_factors_from_rotation4d`: (l, r) packed, (..., 8)."""
     flat, batch = _as_batch(S, (4, 4), "4D rotation")
     n = flat.shape[0]
     err, det = np.empty(n), np.empty(n)
-    l_out, r_out = np.empty((n, 4)), np.empty((n, 4))
+    lr = np.empty((n, 8))
+    l_out, r_out = lr[:, :4], lr[:, 4:]
     with np.errstate(all="ignore"):  # NaN/inf/overflow are reported after the loop
         _cayley_kernel(flat, err, det, l_out, r_out)
     if not (np.isfinite(err).all() and np.isfinite(det).all() and np.isfinite(l_out).all()):
@@ -492,8 +528,8 @@ def cayley_factors_from_rotation4d(
         if on_drift == "raise" or not err.max() <= PROJECTION_LIMIT:
             _raise_drift(err, batch, tol, "max |S^T S - I|")
         fixed = _nearest_rotation(flat[bad].reshape(-1, 4, 4))
-        l_out[bad], r_out[bad] = cayley_factors_from_rotation4d(fixed, tol=np.inf)
-    return l_out.reshape(batch + (4,)), r_out.reshape(batch + (4,))
+        lr[bad] = _cayley_numpy(fixed, np.inf).reshape(-1, 8)
+    return lr.reshape(batch + (8,))
 
 
 def _cayley_kernel(flat: FloatArray, err: FloatArray, det: FloatArray, l_out: FloatArray, r_out: FloatArray) -> None:
@@ -832,15 +868,19 @@ class ScrewParameters(NamedTuple):
 
 
 def screw_parameters_from_dual_quaternion(
-    dq: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise"
+    dq: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise", out: np.ndarray | None = None
 ) -> ScrewParameters:
     """Screw parameters by identifying the dual quaternion with (55): cos(theta^/2), n^ sin(theta^/2), (56)-(59).
 
     theta^ = theta + eps d and n^ = n + eps m follow in dual arithmetic (sqrt, atan2 and division of dual
-    numbers, generated from :mod:`derivations.core.dual`): theta^/2 = atan2(|q_vec + eps e_vec|, q0 + eps e0) and
-    n^ = (q_vec + eps e_vec) / sin(theta^/2).  The sign of dq is chosen so that q0 >= 0 (theta in [0, pi]);
-    the point of the axis nearest the origin is n x m.  A pure translation (theta below machine epsilon) gets
-    pytransform3d's convention: s_axis = t / |t|, q = 0, h = inf, theta = |t|.
+    numbers; the expressions of :meth:`derivations.core.dual_quaternion.DualQuaternion.screw`):
+    theta^/2 = atan2(|q_vec + eps e_vec|, q0 + eps e0) and n^ = (q_vec + eps e_vec) / sin(theta^/2).  The sign of
+    dq is chosen so that q0 >= 0 (theta in [0, pi]); the point of the axis nearest the origin is n x m.  A pure
+    translation (theta below machine epsilon) gets pytransform3d's convention: s_axis = t / |t|, q = 0,
+    h = inf, theta = |t|.
+
+    One pass per element (the generated kernel ``screw`` of :mod:`derivations.numeric.gufuncs`: unit check, sign,
+    the parameters and the overflow check); ``on_drift="project"`` runs the numpy path.
 
     Parameters
     ----------
@@ -848,11 +888,16 @@ def screw_parameters_from_dual_quaternion(
         unit dual quaternions, real part then dual part, scalar first.
     tol, on_drift :
         as for :func:`homogeneous_from_dual_quaternion`.
+    out : ndarray, shape (..., 8), optional
+        C-contiguous, of the result's dtype: receives (q, s_axis, h, theta) packed, and the fields of the result
+        are views of it (``q = out[..., 0:3]``, ``s_axis = out[..., 3:6]``, ``h = out[..., 6]``,
+        ``theta = out[..., 7]``).
 
     Returns
     -------
     ScrewParameters
-        (q, s_axis, h, theta), with properties ``d`` and ``moment``.
+        (q, s_axis, h, theta), with properties ``d`` and ``moment``; float32 for float32 input, else float64 (a
+        dask array stays lazy, an array of another library comes back in that library).
 
     Examples
     --------
@@ -864,6 +909,40 @@ def screw_parameters_from_dual_quaternion(
     array([1., 1., 1.])
     """
     _check_policy(tol, on_drift)
+    res = _screw_packed(dq, tol=tol, on_drift=on_drift, out=out)
+    return ScrewParameters(res[..., 0:3], res[..., 3:6], res[..., 6], res[..., 7])
+
+
+def _screw_packed(
+    dq: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise", out: np.ndarray | None = None
+) -> Any:
+    """(q, s_axis, h, theta) packed, (..., 8): the kernel for ``on_drift="raise"``, else the numpy path."""
+    if on_drift == "raise":
+        try:
+            return _gu.run(_SPEC_SCREW, (dq,), tol=tol, out=out, numpy_impl=_screw_numpy, public=_screw_packed)
+        except ValueError:  # the numpy path words the refusal as ever
+            _screw_numpy(_gu._to_numpy(dq), tol)  # type: ignore[arg-type]
+            raise
+    other = _gu.elsewhere(_screw_packed, _SPEC_SCREW, (dq,), {"tol": tol, "on_drift": on_drift})
+    if other is not None:
+        return other
+    return _into(out, _screw_numpy(dq, tol, on_drift), dq, "screw_parameters_from_dual_quaternion")
+
+
+def _into(out: np.ndarray | None, res: FloatArray, x: Any, func: str) -> FloatArray:
+    """The numpy path's result in the input's dtype (float32 stays float32), written to ``out`` if given."""
+    res = res.astype(_gu.float_dtype(real_array(x, "input", "(...)"), func), copy=False)
+    if out is None:
+        return res
+    if not isinstance(out, np.ndarray) or out.shape != res.shape or out.dtype != res.dtype:
+        got = (getattr(out, "shape", None), getattr(out, "dtype", type(out).__name__))
+        raise ValueError(f"{func}: out must be a numpy array of shape {res.shape}, dtype {res.dtype}; got {got}")
+    out[...] = res
+    return out
+
+
+def _screw_numpy(dq: ArrayLike, tol: float, on_drift: DriftPolicy = "raise") -> FloatArray:
+    """The numpy path of :func:`screw_parameters_from_dual_quaternion`: (q, s_axis, h, theta) packed, (..., 8)."""
     flat, batch = _as_batch(dq, (8,), "dual quaternion")
     flat = _check_unit(flat, batch, tol, on_drift)
     flat = np.where(flat[:, :1] < 0, -flat, flat)  # q0 >= 0: theta in [0, pi]
@@ -875,7 +954,8 @@ def screw_parameters_from_dual_quaternion(
     q = np.cross(n, m)
     theta = np.broadcast_to(theta, s.shape).copy()
     pure = theta < np.finfo(float).eps
-    h = np.asarray(d, dtype=float) / np.where(pure, 1.0, theta)
+    with np.errstate(divide="ignore", invalid="ignore", over="ignore"):
+        h = np.asarray(d, dtype=float) / np.where(pure, 1.0, theta)
     if pure.any():
         with np.errstate(over="ignore", invalid="ignore"):  # overflow is refused below
             t = _back_kernel(flat[pure])[:, [3, 7, 11]]  # the translation, read through F^{-1}
@@ -885,7 +965,8 @@ def screw_parameters_from_dual_quaternion(
         n[pure], q[pure], h[pure], theta[pure] = axis, 0.0, np.inf, dist
     finite = np.isfinite(q).all(axis=1) & np.isfinite(n).all(axis=1) & ~np.isnan(h)
     _refuse_overflow(~finite, batch, "dual quaternion", "the screw axis")
-    return ScrewParameters(q.reshape(batch + (3,)), n.reshape(batch + (3,)), h.reshape(batch), theta.reshape(batch))
+    out = np.concatenate([q, n, h[:, None], theta[:, None]], axis=1)
+    return out.reshape(batch + (8,))
 
 
 def random_transforms(n: int, seed: int = 0, scale: float = 3.0) -> FloatArray:

@@ -26,6 +26,9 @@ LAYOUTS = {
     'left_matrix': ('(n),(k)->(k),()', False),
     'right_matrix': ('(n),(k)->(k),()', False),
     'adjoint': ('(n),(k),()->(k),()', True),
+    'screw': ('(n),()->(n),()', True),
+    'from_screw': ('(m),(m),(),(),(n)->(n),()', False),
+    'cayley': ('(m),(n),()->(n),()', True),
     'unit_check': ('(n),(k),()->(k),()', True),
 }
 
@@ -1048,6 +1051,351 @@ def adjoint(x, dummy, tol, o, st):
     o[33] = o_33 + 0.0
     o[34] = o_34 + 0.0
     o[35] = o_35 + 0.0
+    st[0] = 0
+
+
+def screw(x, tol, o, st):
+    """(q, s_axis, h, theta) of (56)-(59): the point n x m, the direction n, the pitch d / theta and theta."""
+    a0, a1, a2, a3, a4, a5, a6, a7 = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7]
+    if not (a0 + a1 + a2 + a3 + a4 + a5 + a6 + a7) * 0.0 == 0.0:
+        st[0] = 3
+        return
+    _qq = a0*a0 + a1*a1 + a2*a2 + a3*a3
+    _sc = max(1.0, abs(a4), abs(a5), abs(a6), abs(a7))
+    _qe = abs(a0*(a4/_sc) + a1*(a5/_sc) + a2*(a6/_sc) + a3*(a7/_sc))
+    if not _qq > 0.0:
+        st[0] = 1
+        return
+    if not (abs(_qq - 1.0) <= tol and _qe <= tol):
+        st[0] = 2
+        return
+    _sg = -1.0 if a0 < 0.0 else 1.0  # q0 >= 0: theta in [0, pi]
+    a0, a1, a2, a3, a4, a5, a6, a7 = _sg*a0, _sg*a1, _sg*a2, _sg*a3, _sg*a4, _sg*a5, _sg*a6, _sg*a7
+    _s = math.sqrt(a1*a1 + a2*a2 + a3*a3)
+    _th = 2*math.atan2(_s, a0)
+    if _th < 2.220446049250313e-16:  # a pure translation: pytransform3d's s_axis = t / |t|, h = inf
+        _sw1_0 = 2*a5
+        _sw1_1 = 2*a1
+        _sw1_2 = 2*a2
+        _sw1_3 = 2*a6
+        _t0 = _sw1_0*a0 - _sw1_1*a4 + _sw1_2*a7 - _sw1_3*a3
+        _t1 = _sw1_0*a3 - _sw1_1*a7 - _sw1_2*a4 + _sw1_3*a0
+        _t2 = -_sw1_0*a2 + _sw1_1*a6 + 2*a0*a7 - 2*a3*a4
+        _dist = math.sqrt(_t0*_t0 + _t1*_t1 + _t2*_t2)
+        if _dist < 2.220446049250313e-16:
+            _n0, _n1, _n2 = 1.0, 0.0, 0.0
+        else:
+            _n0, _n1, _n2 = _t0/_dist, _t1/_dist, _t2/_dist
+        _p0, _p1, _p2 = 0.0, 0.0, 0.0
+        _h = math.inf
+        _th = _dist
+    else:
+        _sw2_0 = 1.0/(_s)
+        _sw2_1 = a1*a5
+        _sw2_2 = a2*a6
+        _sw2_3 = a3*a7
+        _sw2_4 = (_s*_s)
+        _sw2_5 = 1.0/(_s*_s*_s)
+        _sw2_6 = _sw2_1 + _sw2_2 + _sw2_3
+        _d = 2*_sw2_0*(_sw2_1*a0 + _sw2_2*a0 + _sw2_3*a0 - _sw2_4*a4)/((a0*a0) + (a1*a1) + (a2*a2) + (a3*a3))
+        _n0 = _sw2_0*a1
+        _n1 = _sw2_0*a2
+        _n2 = _sw2_0*a3
+        _m0 = _sw2_5*(_sw2_4*a5 - _sw2_6*a1)
+        _m1 = _sw2_5*(_sw2_4*a6 - _sw2_6*a2)
+        _m2 = _sw2_5*(_sw2_4*a7 - _sw2_6*a3)
+        _p0 = _n1*_m2 - _n2*_m1  # the point n x m of the axis nearest the origin
+        _p1 = _n2*_m0 - _n0*_m2
+        _p2 = _n0*_m1 - _n1*_m0
+        _h = _d/_th
+    if not (_p0 + _p1 + _p2 + _n0 + _n1 + _n2) * 0.0 == 0.0 or _h != _h:
+        st[0] = 4
+        return
+    o[0] = _p0 + 0.0
+    o[1] = _p1 + 0.0
+    o[2] = _p2 + 0.0
+    o[3] = _n0 + 0.0
+    o[4] = _n1 + 0.0
+    o[5] = _n2 + 0.0
+    o[6] = _h + 0.0
+    o[7] = _th + 0.0
+    st[0] = 0
+
+
+def from_screw(x, y, z, w, dummy, o, st):
+    """(55) from pytransform3d's screw parameters: point q, unit direction n, pitch h, angle theta."""
+    q0, q1, q2 = x[0], x[1], x[2]
+    n0, n1, n2 = y[0], y[1], y[2]
+    h = z[0]
+    theta = w[0]
+    if not (q0 + q1 + q2 + n0 + n1 + n2 + theta) * 0.0 == 0.0:
+        st[0] = 3
+        return
+    if h != h:
+        st[0] = 3
+        return
+    if not abs(math.sqrt(n0*n0 + n1*n1 + n2*n2) - 1.0) <= 1e-09:
+        st[0] = 2
+        return
+    if h == math.inf or h == -math.inf:  # a pure translation by theta along n
+        _d = theta
+        _ang = 0.0
+    else:
+        _d = h*theta
+        _ang = theta
+    _fs0_0 = (0.5)*_ang
+    _fs0_1 = math.cos(_fs0_0)
+    _fs0_2 = math.sin(_fs0_0)
+    _fs0_3 = _fs0_2*n0
+    _fs0_4 = _fs0_2*n1
+    _fs0_5 = _fs0_2*n2
+    _fs0_6 = (0.5)*_d
+    _fs0_7 = _fs0_1*_fs0_6
+    o_0 = _fs0_1
+    o_1 = _fs0_3
+    o_2 = _fs0_4
+    o_3 = _fs0_5
+    o_4 = -_fs0_2*_fs0_6
+    o_5 = -_fs0_4*q2 + _fs0_5*q1 + _fs0_7*n0
+    o_6 = _fs0_3*q2 - _fs0_5*q0 + _fs0_7*n1
+    o_7 = -_fs0_3*q1 + _fs0_4*q0 + _fs0_7*n2
+    if not (o_0 + o_1 + o_2 + o_3 + o_4 + o_5 + o_6 + o_7) * 0.0 == 0.0:
+        st[0] = 4
+        return
+    o[0] = o_0 + 0.0
+    o[1] = o_1 + 0.0
+    o[2] = o_2 + 0.0
+    o[3] = o_3 + 0.0
+    o[4] = o_4 + 0.0
+    o[5] = o_5 + 0.0
+    o[6] = o_6 + 0.0
+    o[7] = o_7 + 0.0
+    st[0] = 0
+
+
+def cayley(x, dummy, tol, o, st):
+    """(l, r) with S = R^L(l) R^R(r), (60)-(65): l_{i-1} > 0 at the pivot row of largest norm."""
+    m_11, m_12, m_13, m_14, m_21, m_22, m_23, m_24, m_31, m_32, m_33, m_34, m_41, m_42, m_43, m_44 = x[0], x[1], x[2], x[3], x[4], x[5], x[6], x[7], x[8], x[9], x[10], x[11], x[12], x[13], x[14], x[15]
+    if not (m_11 + m_12 + m_13 + m_14 + m_21 + m_22 + m_23 + m_24 + m_31 + m_32 + m_33 + m_34 + m_41 + m_42 + m_43 + m_44) * 0.0 == 0.0:
+        st[0] = 3
+        return
+    _cf0_0 = m_21*m_22
+    _cf0_1 = m_31*m_33
+    _cf0_2 = m_41*m_44
+    _cf0_3 = m_32*m_33
+    _cf0_4 = m_42*m_44
+    _cf0_5 = _cf0_0 + m_23*m_31 + m_24*m_41
+    _cf0_6 = _cf0_1 + m_21*m_32 + m_34*m_41
+    _cf0_7 = _cf0_2 + m_21*m_42 + m_31*m_43
+    _cf0_8 = m_33 + m_44
+    _cf0_9 = -_cf0_8
+    _cf0_10 = m_34*m_43
+    _cf0_11 = m_23*m_32 + m_24*m_42
+    _g0 = (m_11*m_11) + (m_21*m_21) + (m_31*m_31) + (m_41*m_41) - 1
+    _g1 = _cf0_0 + m_11*m_12 + m_31*m_32 + m_41*m_42
+    _g2 = _cf0_1 + m_11*m_13 + m_21*m_23 + m_41*m_43
+    _g3 = _cf0_2 + m_11*m_14 + m_21*m_24 + m_31*m_34
+    _g4 = (m_12*m_12) + (m_22*m_22) + (m_32*m_32) + (m_42*m_42) - 1
+    _g5 = _cf0_3 + m_12*m_13 + m_22*m_23 + m_42*m_43
+    _g6 = _cf0_4 + m_12*m_14 + m_22*m_24 + m_32*m_34
+    _g7 = (m_13*m_13) + (m_23*m_23) + (m_33*m_33) + (m_43*m_43) - 1
+    _g8 = m_13*m_14 + m_23*m_24 + m_33*m_34 + m_43*m_44
+    _g9 = (m_14*m_14) + (m_24*m_24) + (m_34*m_34) + (m_44*m_44) - 1
+    _det = -m_11*(-_cf0_11*_cf0_9 - m_22*(-_cf0_10 + m_33*m_44) - m_23*(_cf0_3 + m_34*m_42) - m_24*(_cf0_4 + m_32*m_43)) - m_12*(_cf0_5*m_22 + _cf0_6*m_23 + _cf0_7*m_24) - m_13*(_cf0_5*m_32 + _cf0_6*m_33 + _cf0_7*m_34) - m_14*(_cf0_5*m_42 + _cf0_6*m_43 + _cf0_7*m_44) + (-_cf0_8 - m_22)*(-_cf0_5*m_12 - _cf0_6*m_13 - _cf0_7*m_14) + (-m_12*m_21 - m_13*m_31 - m_14*m_41)*(-_cf0_10 - _cf0_11 - _cf0_9*m_22 + m_33*m_44)
+    _err = max(abs(_g0), abs(_g1), abs(_g2), abs(_g3), abs(_g4), abs(_g5), abs(_g6), abs(_g7), abs(_g8), abs(_g9))  # max |S^T S - I|
+    _cf1_0 = (0.25)*m_22
+    _cf1_1 = (0.25)*m_33
+    _cf1_2 = (0.25)*m_11
+    _cf1_3 = _cf1_2 + (0.25)*m_44
+    _cf1_4 = (0.25)*m_23
+    _cf1_5 = -_cf1_4
+    _cf1_6 = (0.25)*m_32
+    _cf1_7 = (0.25)*m_41
+    _cf1_8 = (0.25)*m_14
+    _cf1_9 = -_cf1_7 + _cf1_8
+    _cf1_10 = (0.25)*m_31
+    _cf1_11 = -_cf1_10
+    _cf1_12 = (0.25)*m_24
+    _cf1_13 = (0.25)*m_42
+    _cf1_14 = (0.25)*m_13
+    _cf1_15 = -_cf1_13 + _cf1_14
+    _cf1_16 = -0.25*m_21
+    _cf1_17 = (0.25)*m_34
+    _cf1_18 = -_cf1_17
+    _cf1_19 = (0.25)*m_12
+    _cf1_20 = (0.25)*m_43
+    _cf1_21 = _cf1_19 + _cf1_20
+    _cf1_22 = -0.25*m_32
+    _cf1_23 = -_cf1_0
+    _cf1_24 = -_cf1_1
+    _cf1_25 = (0.25)*m_21
+    _cf1_26 = -_cf1_12
+    _cf1_27 = _cf1_13 + _cf1_14
+    _cf1_28 = _cf1_19 - _cf1_20
+    _cf1_29 = _cf1_2 - 0.25*m_44
+    _cf1_30 = _cf1_7 + _cf1_8
+    _p00 = _cf1_0 + _cf1_1 + _cf1_3
+    _p01 = _cf1_5 + _cf1_6 + _cf1_9
+    _p02 = _cf1_11 + _cf1_12 + _cf1_15
+    _p03 = -_cf1_16 - _cf1_18 - _cf1_21
+    _p10 = -_cf1_22 - _cf1_4 - _cf1_9
+    _p11 = _cf1_23 + _cf1_24 + _cf1_3
+    _p12 = _cf1_17 + _cf1_21 + _cf1_25
+    _p13 = _cf1_10 + _cf1_15 + _cf1_26
+    _p20 = _cf1_11 + _cf1_26 + _cf1_27
+    _p21 = _cf1_18 + _cf1_25 + _cf1_28
+    _p22 = -_cf1_1 - _cf1_23 - _cf1_29
+    _p23 = _cf1_30 + _cf1_4 + _cf1_6
+    _p30 = -_cf1_16 - _cf1_17 - _cf1_28
+    _p31 = _cf1_10 + _cf1_12 + _cf1_27
+    _p32 = -_cf1_22 - _cf1_30 - _cf1_5
+    _p33 = -_cf1_0 - _cf1_24 - _cf1_29
+    _sq0 = (_p00*_p00) + (_p01*_p01) + (_p02*_p02) + (_p03*_p03)
+    _sq1 = (_p10*_p10) + (_p11*_p11) + (_p12*_p12) + (_p13*_p13)
+    _sq2 = (_p20*_p20) + (_p21*_p21) + (_p22*_p22) + (_p23*_p23)
+    _sq3 = (_p30*_p30) + (_p31*_p31) + (_p32*_p32) + (_p33*_p33)
+    if _sq0 >= _sq1 and _sq0 >= _sq2 and _sq0 >= _sq3:
+        _li = math.sqrt(_sq0)  # (63), the positive root
+        _cf3_0 = 1.0/(_li)
+        _r0 = _cf3_0*_p00
+        _r1 = _cf3_0*_p01
+        _r2 = _cf3_0*_p02
+        _r3 = _cf3_0*_p03
+        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
+        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
+            _cf4_0 = 1.0/(_r0)
+            _l0 = _li
+            _l1 = _cf4_0*_p10
+            _l2 = _cf4_0*_p20
+            _l3 = _cf4_0*_p30
+        elif _c1 >= _c2 and _c1 >= _c3:
+            _cf5_0 = 1.0/(_r1)
+            _l0 = _li
+            _l1 = _cf5_0*_p11
+            _l2 = _cf5_0*_p21
+            _l3 = _cf5_0*_p31
+        elif _c2 >= _c3:
+            _cf6_0 = 1.0/(_r2)
+            _l0 = _li
+            _l1 = _cf6_0*_p12
+            _l2 = _cf6_0*_p22
+            _l3 = _cf6_0*_p32
+        else:
+            _cf7_0 = 1.0/(_r3)
+            _l0 = _li
+            _l1 = _cf7_0*_p13
+            _l2 = _cf7_0*_p23
+            _l3 = _cf7_0*_p33
+    elif _sq1 >= _sq2 and _sq1 >= _sq3:
+        _li = math.sqrt(_sq1)  # (63), the positive root
+        _cf8_0 = 1.0/(_li)
+        _r0 = _cf8_0*_p10
+        _r1 = _cf8_0*_p11
+        _r2 = _cf8_0*_p12
+        _r3 = _cf8_0*_p13
+        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
+        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
+            _cf9_0 = 1.0/(_r0)
+            _l0 = _cf9_0*_p00
+            _l1 = _li
+            _l2 = _cf9_0*_p20
+            _l3 = _cf9_0*_p30
+        elif _c1 >= _c2 and _c1 >= _c3:
+            _cf10_0 = 1.0/(_r1)
+            _l0 = _cf10_0*_p01
+            _l1 = _li
+            _l2 = _cf10_0*_p21
+            _l3 = _cf10_0*_p31
+        elif _c2 >= _c3:
+            _cf11_0 = 1.0/(_r2)
+            _l0 = _cf11_0*_p02
+            _l1 = _li
+            _l2 = _cf11_0*_p22
+            _l3 = _cf11_0*_p32
+        else:
+            _cf12_0 = 1.0/(_r3)
+            _l0 = _cf12_0*_p03
+            _l1 = _li
+            _l2 = _cf12_0*_p23
+            _l3 = _cf12_0*_p33
+    elif _sq2 >= _sq3:
+        _li = math.sqrt(_sq2)  # (63), the positive root
+        _cf13_0 = 1.0/(_li)
+        _r0 = _cf13_0*_p20
+        _r1 = _cf13_0*_p21
+        _r2 = _cf13_0*_p22
+        _r3 = _cf13_0*_p23
+        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
+        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
+            _cf14_0 = 1.0/(_r0)
+            _l0 = _cf14_0*_p00
+            _l1 = _cf14_0*_p10
+            _l2 = _li
+            _l3 = _cf14_0*_p30
+        elif _c1 >= _c2 and _c1 >= _c3:
+            _cf15_0 = 1.0/(_r1)
+            _l0 = _cf15_0*_p01
+            _l1 = _cf15_0*_p11
+            _l2 = _li
+            _l3 = _cf15_0*_p31
+        elif _c2 >= _c3:
+            _cf16_0 = 1.0/(_r2)
+            _l0 = _cf16_0*_p02
+            _l1 = _cf16_0*_p12
+            _l2 = _li
+            _l3 = _cf16_0*_p32
+        else:
+            _cf17_0 = 1.0/(_r3)
+            _l0 = _cf17_0*_p03
+            _l1 = _cf17_0*_p13
+            _l2 = _li
+            _l3 = _cf17_0*_p33
+    else:
+        _li = math.sqrt(_sq3)  # (63), the positive root
+        _cf18_0 = 1.0/(_li)
+        _r0 = _cf18_0*_p30
+        _r1 = _cf18_0*_p31
+        _r2 = _cf18_0*_p32
+        _r3 = _cf18_0*_p33
+        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
+        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
+            _cf19_0 = 1.0/(_r0)
+            _l0 = _cf19_0*_p00
+            _l1 = _cf19_0*_p10
+            _l2 = _cf19_0*_p20
+            _l3 = _li
+        elif _c1 >= _c2 and _c1 >= _c3:
+            _cf20_0 = 1.0/(_r1)
+            _l0 = _cf20_0*_p01
+            _l1 = _cf20_0*_p11
+            _l2 = _cf20_0*_p21
+            _l3 = _li
+        elif _c2 >= _c3:
+            _cf21_0 = 1.0/(_r2)
+            _l0 = _cf21_0*_p02
+            _l1 = _cf21_0*_p12
+            _l2 = _cf21_0*_p22
+            _l3 = _li
+        else:
+            _cf22_0 = 1.0/(_r3)
+            _l0 = _cf22_0*_p03
+            _l1 = _cf22_0*_p13
+            _l2 = _cf22_0*_p23
+            _l3 = _li
+    if not (_l0 + _l1 + _l2 + _l3 + _r0 + _r1 + _r2 + _r3 + _err + _det) * 0.0 == 0.0:
+        st[0] = 4
+        return
+    if not (_det > 0.0 and _err <= tol):  # a reflection, or drift beyond tol
+        st[0] = 2
+        return
+    o[0] = _l0 + 0.0
+    o[1] = _l1 + 0.0
+    o[2] = _l2 + 0.0
+    o[3] = _l3 + 0.0
+    o[4] = _r0 + 0.0
+    o[5] = _r1 + 0.0
+    o[6] = _r2 + 0.0
+    o[7] = _r3 + 0.0
     st[0] = 0
 
 

@@ -308,6 +308,14 @@ _SPECS = {
     "right_matrix": G.Spec("dual_quaternion_right_matrix", "right_matrix", (_P8,), ("b",), (8, 8), "R(b)"),
     "adjoint": G.Spec("dual_quaternion_adjoint", "adjoint", (_P8,), ("dq",), (6, 6), "Ad(r)", (0,)),
     "unit": G.Spec("check_unit_dual_quaternion", "unit_check", (_P8,), ("dq",), (1,), "the unit check", (0,)),
+    "from_screw": G.Spec(
+        "dual_quaternion_from_screw_parameters",
+        "from_screw",
+        (_P3, _P3, _S, _S),
+        ("q", "s_axis", "h", "theta"),
+        _P8,
+        "the translation d = h theta or the moment q x s",
+    ),
 }
 
 
@@ -463,20 +471,30 @@ def dual_quaternion_sclerp(
 
 
 def dual_quaternion_from_screw_parameters(
-    q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike
+    q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike, *, out: np.ndarray | None = None
 ) -> FloatArray:
     """(55) from pytransform3d's screw parameters: point q, unit direction s_axis, pitch h, angle theta.
 
-    d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis.  (The numpy path
-    only; float32 input gives float32 output, computed in float64.)
+    d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis.  The expressions
+    are those of :meth:`derivations.core.dual_quaternion.DualQuaternion.from_screw`, in one pass per element with
+    the checks (finite q, s_axis, theta; h not NaN; | |s_axis| - 1 | <= 1e-9; the result finite).  Leading axes
+    broadcast; float32 input gives float32 output.
 
     >>> dual_quaternion_from_screw_parameters([0, 0, 0], [1, 0, 0], np.inf, 2.0).tolist()
     [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
     """
-    arrays = [np.asarray(x) if isinstance(x, np.ndarray) else x for x in (q, s_axis, h, theta)]
-    floats = [x.dtype for x in arrays if isinstance(x, np.ndarray) and x.dtype.kind == "f"]
-    res = _np_from_screw_parameters(q, s_axis, h, theta)
-    return res.astype(np.float32) if floats and all(d == np.float32 for d in floats) else res
+    args = (q, s_axis, h, theta)
+    try:
+        return G.run(  # type: ignore[no-any-return]
+            _SPECS["from_screw"],
+            args,
+            out=out,
+            numpy_impl=lambda a, b, c, d, t: _np_from_screw_parameters(a, b, c, d),
+            public=dual_quaternion_from_screw_parameters,
+        )
+    except ValueError:  # the numpy path words the refusal as ever
+        _np_from_screw_parameters(*(G._to_numpy(x) for x in args))  # type: ignore[arg-type]
+        raise
 
 
 def dual_quaternion_from_pq(pq: ArrayLike, *, tol: float | None = None, out: np.ndarray | None = None) -> FloatArray:

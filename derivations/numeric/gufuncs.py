@@ -398,7 +398,7 @@ def _one_pose(spec: Spec, args: Sequence[object], tol: object) -> Any:
     if jit is not None:
         o = np.empty(spec.size)
         st = np.zeros(1, dtype=np.int8)
-        ins = [a if core else np.array([a], dtype=_F64) for a, core in zip(args, spec.cores)]
+        ins = [a.reshape(-1) if core else np.array([a], dtype=_F64) for a, core in zip(args, spec.cores)]  # type: ignore[union-attr]
         if t is None:
             jit(*ins, *spec.zero_dummies, o, st)
         else:
@@ -406,7 +406,7 @@ def _one_pose(spec: Spec, args: Sequence[object], tol: object) -> Any:
         if st[0]:
             return None
         return o if spec.flat_out else o.reshape(spec.out_core)
-    lists = [a.tolist() if core else [float(a)] for a, core in zip(args, spec.cores)]  # type: ignore[attr-defined, arg-type]
+    lists = [a.ravel().tolist() if core else [float(a)] for a, core in zip(args, spec.cores)]  # type: ignore[attr-defined, arg-type]
     out = [0.0] * spec.size
     stl = [OK]
     try:
@@ -524,8 +524,12 @@ def run(
     status = np.empty(batch, dtype=np.int8)
     view = res.reshape(batch + (k_out,)) if len(spec.out_core) != 1 else res
     dummies: list[np.ndarray] = [np.empty(k_out, dtype=dtype)] * spec.dummy
+    # a matrix input (a 4x4 core) is read by the kernel as its 16 entries, row-major
+    ins = [
+        a.reshape(a.shape[: a.ndim - len(c)] + (math.prod(c),)) if len(c) > 1 else a for a, c in zip(arrays, spec.cores)
+    ]
     with np.errstate(all="ignore"):  # overflow is reported by the status byte, naming the batch index
-        g(*arrays, *dummies, *([np.float64(t)] if has_tol else []), view, status)
+        g(*ins, *dummies, *([np.float64(t)] if has_tol else []), view, status)
     if status.any():
         _raise(spec, status, arrays, batch, t)
     if view is not res and view.base is None:  # a non-contiguous out= of a matrix result: reshape copied
