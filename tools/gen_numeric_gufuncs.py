@@ -521,7 +521,7 @@ def generate() -> str:
     b.raw("if h != h:")
     b.raw(f"st[0] = {BAD_INPUT}", 2)
     b.raw("return", 2)
-    b.raw("if not abs(math.sqrt(n0*n0 + n1*n1 + n2*n2) - 1.0) <= 1e-09:")
+    b.raw("if not abs(math.sqrt(n0*n0 + n1*n1 + n2*n2) - 1.0) <= tol:")
     b.raw(f"st[0] = {NOT_UNIT}", 2)
     b.raw("return", 2)
     b.raw("if h == math.inf or h == -math.inf:  # a pure translation by theta along n")
@@ -535,10 +535,10 @@ def generate() -> str:
     add(
         "from_screw",
         ["x", "y", "z", "w", "dummy"],
-        "(m),(m),(),(),(n)->(n),()",
+        "(m),(m),(),(),(n),()->(n),()",
         "(55) from pytransform3d's screw parameters: point q, unit direction n, pitch h, angle theta.",
         b,
-        False,
+        True,
     )
 
     # Cayley's factorization S = R^L(l) R^R(r) of a 4D rotation, (60)-(65): the checks S^T S - I and det S,

@@ -27,7 +27,7 @@ LAYOUTS = {
     'right_matrix': ('(n),(k)->(k),()', False),
     'adjoint': ('(n),(k),()->(k),()', True),
     'screw': ('(n),()->(n),()', True),
-    'from_screw': ('(m),(m),(),(),(n)->(n),()', False),
+    'from_screw': ('(m),(m),(),(),(n),()->(n),()', True),
     'cayley': ('(m),(n),()->(n),()', True),
     'unit_check': ('(n),(k),()->(k),()', True),
 }
@@ -1122,7 +1122,7 @@ def screw(x, tol, o, st):
     st[0] = 0
 
 
-def from_screw(x, y, z, w, dummy, o, st):
+def from_screw(x, y, z, w, dummy, tol, o, st):
     """(55) from pytransform3d's screw parameters: point q, unit direction n, pitch h, angle theta."""
     q0, q1, q2 = x[0], x[1], x[2]
     n0, n1, n2 = y[0], y[1], y[2]
@@ -1134,7 +1134,7 @@ def from_screw(x, y, z, w, dummy, o, st):
     if h != h:
         st[0] = 3
         return
-    if not abs(math.sqrt(n0*n0 + n1*n1 + n2*n2) - 1.0) <= 1e-09:
+    if not abs(math.sqrt(n0*n0 + n1*n1 + n2*n2) - 1.0) <= tol:
         st[0] = 2
         return
     if h == math.inf or h == -math.inf:  # a pure translation by theta along n

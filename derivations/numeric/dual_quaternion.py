@@ -240,10 +240,12 @@ def _np_sclerp(a: ArrayLike, b: ArrayLike, t: ArrayLike, *, tol: float = DQ_TOL)
 # --------------------------------------------------------------------------- conversions
 
 
-def _np_from_screw_parameters(q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike) -> FloatArray:
+def _np_from_screw_parameters(
+    q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike, tol: float = DQ_TOL
+) -> FloatArray:
     """(55) from pytransform3d's screw parameters: point q, unit direction s_axis, pitch h, angle theta.
 
-    d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis.
+    d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis; | |s| - 1 | <= tol.
     """
     qq, ss = _array(q, 3, "q"), _array(s_axis, 3, "s_axis")
     hh = real_array(h, "h", "(...)").astype(np.float64)
@@ -251,7 +253,7 @@ def _np_from_screw_parameters(q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, the
     if np.isnan(hh).any():
         raise ValueError("h: NaN entries")
     norms = np.linalg.norm(ss, axis=-1)
-    if not (np.abs(norms - 1.0) <= 1e-9).all():
+    if not (np.abs(norms - 1.0) <= tol).all():
         raise ValueError(f"s_axis must be unit vectors; | |s| - 1 | up to {float(np.max(np.abs(norms - 1))):.3g}")
     pure = np.isinf(hh)
     with np.errstate(over="ignore", invalid="ignore"):  # an infinite d is refused below, naming the index
@@ -471,14 +473,21 @@ def dual_quaternion_sclerp(
 
 
 def dual_quaternion_from_screw_parameters(
-    q: ArrayLike, s_axis: ArrayLike, h: ArrayLike, theta: ArrayLike, *, out: np.ndarray | None = None
+    q: ArrayLike,
+    s_axis: ArrayLike,
+    h: ArrayLike,
+    theta: ArrayLike,
+    *,
+    tol: float | None = None,
+    out: np.ndarray | None = None,
 ) -> FloatArray:
     """(55) from pytransform3d's screw parameters: point q, unit direction s_axis, pitch h, angle theta.
 
     d = h theta, the moment is q x s_axis; h = inf is a pure translation by theta along s_axis.  The expressions
     are those of :meth:`derivations.core.dual_quaternion.DualQuaternion.from_screw`, in one pass per element with
-    the checks (finite q, s_axis, theta; h not NaN; | |s_axis| - 1 | <= 1e-9; the result finite).  Leading axes
-    broadcast; float32 input gives float32 output.
+    the checks (finite q, s_axis, theta; h not NaN; | |s_axis| - 1 | <= tol, by default
+    :func:`derivations.numeric.gufuncs.default_tol` of the dtype; the result finite).  Leading axes broadcast;
+    float32 input gives float32 output.
 
     >>> dual_quaternion_from_screw_parameters([0, 0, 0], [1, 0, 0], np.inf, 2.0).tolist()
     [1.0, 0.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0]
@@ -488,12 +497,19 @@ def dual_quaternion_from_screw_parameters(
         return G.run(  # type: ignore[no-any-return]
             _SPECS["from_screw"],
             args,
+            tol=tol,
             out=out,
-            numpy_impl=lambda a, b, c, d, t: _np_from_screw_parameters(a, b, c, d),
+            numpy_impl=_np_from_screw_parameters,
             public=dual_quaternion_from_screw_parameters,
         )
     except ValueError:  # the numpy path words the refusal as ever
-        _np_from_screw_parameters(*(G._to_numpy(x) for x in args))  # type: ignore[arg-type]
+        nps = [G._to_numpy(x) for x in args]
+        try:
+            floats = [np.asarray(x) for x in nps if not isinstance(x, (int, float))]
+            t = G._tol(tol, G._dtype_of(floats, "dual_quaternion_from_screw_parameters"), "")
+        except (TypeError, ValueError):  # the numpy path names what is wrong with the input
+            t = DQ_TOL
+        _np_from_screw_parameters(*nps, t)  # type: ignore[arg-type]
         raise
 
 
