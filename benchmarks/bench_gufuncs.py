@@ -5,10 +5,12 @@ one pose against dqrobotics; a dask pipeline out of core.
 Best of ``--repeat`` wall-clock times, the contenders taking turns.  Columns: times in ms (us for one pose);
 ``ours/copy`` is our time over the time of copying the input and writing the output once (the memory floor);
 ``numba ref`` is a plain numba loop: the bare product or R p + t, and for the screw operations only their
-transcendental functions (sqrt, atan2, sin, cos per pose: the compute floor that a copy does not show);
+transcendental functions (sqrt, atan2, sin, cos per pose: the compute floor that a copy does not show; the
+screw parameters (56)-(59) and the screw motion (55) from them: one round);
 ``pt3d/ours`` > 1 means we are faster.  The load average is printed beside the figures (the machine is shared).
 
-Run:  python benchmarks/bench_gufuncs.py  [--n 1000000] [--repeat 5] [--dask 1000000,10000000]
+Run:  python benchmarks/bench_gufuncs.py  [--n 1000000] [--repeat 5] [--dask 1000000,10000000] [--ops screw,Cayley]
+(``--ops``: only the rows whose name contains one of the words; ``--dask ""`` and ``--no-one-pose`` skip those parts)
 """
 
 from __future__ import annotations
@@ -85,7 +87,17 @@ def _copy(ins: list[np.ndarray], out_shape: tuple[int, ...]) -> object:
     return run
 
 
-def table(n: int, repeat: int) -> None:
+def _rotations4d(n: int) -> np.ndarray:
+    """n random 4D rotations R^L(l) R^R(r) (the 4x4 blocks of the product matrices of unit quaternions)."""
+    q = np.random.default_rng(4).normal(size=(2, n, 4))
+    q /= np.linalg.norm(q, axis=-1, keepdims=True)
+    z = np.zeros((n, 4))
+    left = D.dual_quaternion_left_matrix(np.concatenate([q[0], z], axis=1))[:, :4, :4]
+    right = D.dual_quaternion_right_matrix(np.concatenate([q[1], z], axis=1))[:, :4, :4]
+    return np.ascontiguousarray(left @ right)
+
+
+def table(n: int, repeat: int, only: list[str] | None = None) -> None:
     T = nm.random_transforms(n, seed=1)
     r = nm.dual_quaternion_from_homogeneous(T)
     s = nm.dual_quaternion_from_homogeneous(nm.random_transforms(n, seed=2))
@@ -104,6 +116,26 @@ def table(n: int, repeat: int) -> None:
         "dq -> pq": (D.pq_from_dual_quaternion, (r,), ptr.pqs_from_dual_quaternions, (r,), (n, 7)),
         "adjoint": (D.dual_quaternion_adjoint, (r,), None, None, (n, 6, 6)),
     }
+    sp_ = nm.screw_parameters_from_dual_quaternion(r)
+    sargs = (np.ascontiguousarray(sp_.q), np.ascontiguousarray(sp_.s_axis), sp_.h.copy(), sp_.theta.copy())
+    S = _rotations4d(n)
+    ops["screw params"] = (
+        nm.screw_parameters_from_dual_quaternion,
+        (r,),
+        ptr.screw_parameters_from_dual_quaternions,
+        (r,),
+        (n, 8),
+    )
+    ops["dq from screw"] = (
+        D.dual_quaternion_from_screw_parameters,
+        sargs,
+        ptr.dual_quaternions_from_screw_parameters,
+        sargs,
+        (n, 8),
+    )
+    ops["Cayley 4D"] = (nm.cayley_factors_from_rotation4d, (S,), None, None, (n, 8))
+    if only:
+        ops = {k: v for k, v in ops.items() if any(w.lower() in k.lower() for w in only)}
     plain = {
         "product": (plain_product, (r, s)),
         "apply (points)": (plain_apply, (r, p)),
@@ -112,6 +144,8 @@ def table(n: int, repeat: int) -> None:
         "log": (lambda x, o: plain_math(x, o, 1), (r,)),
         "power": (lambda x, o: plain_math(x, o, 2), (r,)),
         "ScLERP": (lambda x, o: plain_math(x, o, 2), (r,)),
+        "screw params": (lambda x, o: plain_math(x, o, 1), (r,)),
+        "dq from screw": (lambda x, o: plain_math(x, o, 1), (r,)),
     }
     print(f"\nn = {n:,} poses, best of {repeat} (ms); load average {os.getloadavg()[0]:.2f} {os.getloadavg()[1]:.2f}")
     head = f"{'operation':16} {'ours':>8} {'numpy path':>10} {'pt3d':>8} {'numba ref':>9} {'copy':>7}"
@@ -213,11 +247,15 @@ def main() -> None:
     ap.add_argument("--repeat", type=int, default=5)
     ap.add_argument("--dask", default="1000000,10000000")
     ap.add_argument("--chunk", type=int, default=1_000_000)
+    ap.add_argument("--ops", default="", help="comma-separated words: only the rows whose name contains one")
+    ap.add_argument("--no-one-pose", action="store_true")
     args = ap.parse_args()
     print(f"numba {numba.__version__}, numpy {np.__version__}, {os.cpu_count()} cores")
+    only = [w for w in args.ops.split(",") if w]
     for n in (int(x) for x in args.n.split(",")):
-        table(n, args.repeat)
-    one_pose(args.repeat)
+        table(n, args.repeat, only)
+    if not args.no_one_pose:
+        one_pose(args.repeat)
     if args.dask:
         dask_throughput([int(x) for x in args.dask.split(",")], args.chunk)
 

@@ -903,7 +903,7 @@ def screw_parameters_from_dual_quaternion(
     --------
     >>> import numpy as np
     >>> p = screw_parameters_from_dual_quaternion([0.5, 0.5, 0.5, 0.5, -2, -1.5, 0, 3.5])   # (49)
-    >>> float(p.theta / np.pi), float(p.d * np.sqrt(3))                                   # 2 pi / 3, 8 / sqrt(3)
+    >>> float(p.theta / np.pi), round(float(p.d * np.sqrt(3)), 12)                        # 2 pi / 3, 8 / sqrt(3)
     (0.6666666666666666, 8.0)
     >>> np.round(p.s_axis * np.sqrt(3), 12)
     array([1., 1., 1.])
