@@ -509,7 +509,7 @@ def dual_quaternion_from_screw_parameters(
             t = G._tol(tol, G._dtype_of(floats, "dual_quaternion_from_screw_parameters"), "")
         except (TypeError, ValueError):  # the numpy path names what is wrong with the input
             t = DQ_TOL
-        _np_from_screw_parameters(*nps, t)  # type: ignore[arg-type]
+        _np_from_screw_parameters(nps[0], nps[1], nps[2], nps[3], t)  # type: ignore[arg-type]
         raise
 
 

@@ -398,7 +398,7 @@ def _one_pose(spec: Spec, args: Sequence[object], tol: object) -> Any:
     if jit is not None:
         o = np.empty(spec.size)
         st = np.zeros(1, dtype=np.int8)
-        ins = [a.reshape(-1) if core else np.array([a], dtype=_F64) for a, core in zip(args, spec.cores)]  # type: ignore[union-attr]
+        ins = [a.reshape(-1) if core else np.array([a], dtype=_F64) for a, core in zip(args, spec.cores)]  # type: ignore[attr-defined]
         if t is None:
             jit(*ins, *spec.zero_dummies, o, st)
         else:
