@@ -223,10 +223,18 @@ class _Generic(DualQuaternion):
 
 
 class _PivotCode:
-    """The arithmetic of (62)-(65) as kernel code for a fixed pivot (i, j): the values are sympy expressions in
-    the kernel's locals (the root of (63) is the local ``_li``, the r_{j-1} of (64) the locals ``_r0``..``_r3``)."""
+    """The arithmetic of (62)-(65) as kernel code: the values are sympy expressions in the kernel's locals.
+
+    The pivots are the float arithmetic's "largest" (the row of largest norm, then the largest |r_{j-1}|, the first
+    on ties), chosen per element without a jump: the pivot row is the one-hot weights ``_w0``..``_w3`` and the
+    selected row ``_pr0``..``_pr3``, its square ``_sqi``; the pivot column the weights ``_v0``..``_v3``, the column
+    ``_pc0``..``_pc3`` and ``_rj`` = r_{j-1}.  (A data-dependent branch per element costs a mispredicted jump.)
+    """
+
+    ROW, COLUMN = "i", "j"  # the pivots, symbolic: selected by the weights
 
     def __init__(self) -> None:
+        self.squares: list[sp.Expr] = []
         self.root: sp.Expr | None = None
 
     def tidy(self, x: sp.Expr) -> sp.Expr:
@@ -236,36 +244,44 @@ class _PivotCode:
         self.root = x
         return sp.Symbol("_li", positive=True)
 
-    def row(self, p: list[list[sp.Expr]], i: int) -> list[sp.Expr]:
-        return list(p[i])
+    def row(self, p: list[list[sp.Expr]], i: object) -> list[sp.Expr]:
+        if i == self.ROW:
+            return [sp.Symbol(f"_pr{k}", real=True) for k in range(4)]
+        return list(p[i])  # type: ignore[call-overload]
 
-    def column(self, p: list[list[sp.Expr]], j: int) -> list[sp.Expr]:
-        return [p[k][j] for k in range(4)]
+    def column(self, p: object, j: object) -> list[sp.Symbol]:
+        return [sp.Symbol(f"_pc{k}", real=True) for k in range(4)]
 
-    def pick(self, xs: list[sp.Expr], j: int) -> sp.Symbol:
-        return sp.Symbol(f"_r{j}", real=True)
+    def pick(self, xs: object, j: object) -> sp.Symbol:
+        return sp.Symbol("_rj", real=True)
 
-    def quotients(self, xs: list[sp.Expr], d: sp.Expr, skip: int | None = None, keep: object = None) -> list:
-        return [keep if k == skip else x / d for k, x in enumerate(xs)]
+    def quotients(self, xs: list[sp.Expr], d: sp.Expr, skip: object = None, keep: object = None) -> list:
+        if skip is None:
+            return [x / d for x in xs]
+        w = [sp.Symbol(f"_w{k}", real=True) for k in range(4)]  # keep at the pivot row, x / d elsewhere
+        return [w[k] * keep + (1 - w[k]) * (x / d) for k, x in enumerate(xs)]
 
-    def pivot_row(self, square, how: tuple[int, int]) -> tuple[int, sp.Expr]:  # noqa: ANN001
-        return how[0] - 1, square(how[0] - 1)
+    def pivot_row(self, square, how: object) -> tuple[str, sp.Symbol]:  # noqa: ANN001
+        self.squares = [square(k) for k in range(4)]
+        return self.ROW, sp.Symbol("_sqi", positive=True)
 
-    def pivot_column(self, r: object, p_i: object, square: object, how: tuple[int, int]) -> int:
-        return how[1] - 1
+    def pivot_column(self, r: object, p_i: object, square: object, how: object) -> str:
+        return self.COLUMN
 
 
-def _largest(b: _Block, names: list[str], indent: int, body) -> None:  # noqa: ANN001
-    """if/elif on the largest of four locals (the first on ties, as numpy.argmax), ``body(k, indent)`` in each."""
-    conds = [
-        f"{names[0]} >= {names[1]} and {names[0]} >= {names[2]} and {names[0]} >= {names[3]}",
-        f"{names[1]} >= {names[2]} and {names[1]} >= {names[3]}",
-        f"{names[2]} >= {names[3]}",
-        None,
-    ]
-    for k, cond in enumerate(conds):
-        b.raw(f"{'if' if k == 0 else 'elif'} {cond}:" if cond else "else:", indent)
-        body(k, indent + 1)
+def _one_hot(b: _Block, x: list[str], c: str, w: str, best: str) -> None:
+    """Weights ``w0``..``w3``: 1.0 at the largest of the four locals ``x`` (the first on ties, as numpy.argmax and
+    largest_of_four), 0.0 elsewhere, and ``best`` the largest; comparisons and max only, no jump."""
+    b.raw(f"{c}1 = 1.0*({x[1]} > {x[0]})")
+    b.raw(f"{best} = max({x[0]}, {x[1]})")
+    b.raw(f"{c}2 = 1.0*({x[2]} > {best})")
+    b.raw(f"{best} = max({best}, {x[2]})")
+    b.raw(f"{c}3 = 1.0*({x[3]} > {best})")
+    b.raw(f"{best} = max({best}, {x[3]})")
+    b.raw(f"{w}3 = {c}3")
+    b.raw(f"{w}2 = {c}2*(1.0 - {c}3)")
+    b.raw(f"{w}1 = {c}1*(1.0 - {c}2)*(1.0 - {c}3)")
+    b.raw(f"{w}0 = (1.0 - {c}1)*(1.0 - {c}2)*(1.0 - {c}3)")
 
 
 def _names(prefix: str, n: int) -> list[str]:
@@ -542,10 +558,17 @@ def generate() -> str:
     )
 
     # Cayley's factorization S = R^L(l) R^R(r) of a 4D rotation, (60)-(65): the checks S^T S - I and det S,
-    # p = W(S) / 4 of (61), then the steps of factor_steps for the pivot chosen per element
+    # p = W(S) / 4 of (61), then the steps of factor_steps with the pivot selected per element
     m16 = [s.name for s in M_SYMS]
     psy = [[sp.Symbol(f"_p{i}{j}", real=True) for j in range(4)] for i in range(4)]
     w = cayley_w(sp.Matrix(4, 4, M_SYMS))
+    arith = _PivotCode()
+    l_fs, r_fs = factor_steps(psy, arith, "largest")
+    if arith.root != sp.Symbol("_sqi", positive=True):  # pragma: no cover
+        raise ArithmeticError("(63) is not the root of the pivot row's square")
+    wr = [sp.Symbol(f"_w{k}", real=True) for k in range(4)]
+    wc = [sp.Symbol(f"_v{k}", real=True) for k in range(4)]
+    rs = [sp.Symbol(f"_r{k}", real=True) for k in range(4)]
     b = _Block("cf")
     _read(b, "x", m16)
     _check_finite(b, m16, BAD_INPUT)
@@ -553,25 +576,16 @@ def generate() -> str:
     b.emit(checks, [*_names("_g", 10), "_det"], expand=False)
     b.raw("_err = max(" + ", ".join(f"abs(_g{k})" for k in range(10)) + ")  # max |S^T S - I|")
     b.emit([w[i, j] / 4 for i in range(4) for j in range(4)], [x.name for row in psy for x in row])
-    squares = [sum(x * x for x in row) for row in psy]  # (62) with |r| = 1
-    b.emit(squares, _names("_sq", 4), expand=False)
-
-    def _row(i: int, indent: int) -> None:
-        arith = _PivotCode()
-        _, r = factor_steps(psy, arith, (i + 1, 1))
-        if sp.expand(arith.root - squares[i]) != 0:  # pragma: no cover
-            raise ArithmeticError("(63) is not the root of the pivot row's square")
-        b.raw(f"_li = math.sqrt(_sq{i})  # (63), the positive root", indent)
-        b.emit(list(r), _names("_r", 4), expand=False, indent=indent)  # (64)
-        b.raw("_c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)", indent)
-
-        def _column(j: int, ind: int) -> None:
-            ll, _ = factor_steps(psy, _PivotCode(), (i + 1, j + 1))
-            b.emit(list(ll), _names("_l", 4), expand=False, indent=ind)  # (65)
-
-        _largest(b, _names("_c", 4), indent, _column)
-
-    _largest(b, _names("_sq", 4), 1, _row)
+    b.emit(arith.squares, _names("_sq", 4), expand=False)  # (62) with |r| = 1
+    _one_hot(b, _names("_sq", 4), "_ci", "_w", "_sqi")  # the pivot row: the largest norm
+    b.emit([sum(wr[i] * psy[i][k] for i in range(4)) for k in range(4)], _names("_pr", 4), expand=False)
+    b.raw("_li = math.sqrt(_sqi)  # (63), the positive root")
+    b.emit(list(r_fs), _names("_r", 4), expand=False)  # (64)
+    b.raw("_a0, _a1, _a2, _a3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)")
+    _one_hot(b, _names("_a", 4), "_cj", "_v", "_aj")  # the pivot column: the largest |r_{j-1}|
+    b.emit([sum(wc[j] * rs[j] for j in range(4))], ["_rj"], expand=False)
+    b.emit([sum(wc[j] * psy[k][j] for j in range(4)) for k in range(4)], _names("_pc", 4), expand=False)
+    b.emit(list(l_fs), _names("_l", 4), expand=False)  # (65), l_{i-1} of (63) at the pivot row
     out8 = [*_names("_l", 4), *_names("_r", 4)]
     _check_finite(b, [*out8, "_err", "_det"], OVERFLOW)
     b.raw("if not (_det > 0.0 and _err <= tol):  # a reflection, or drift beyond tol")

@@ -1254,134 +1254,47 @@ def cayley(x, dummy, tol, o, st):
     _sq1 = (_p10*_p10) + (_p11*_p11) + (_p12*_p12) + (_p13*_p13)
     _sq2 = (_p20*_p20) + (_p21*_p21) + (_p22*_p22) + (_p23*_p23)
     _sq3 = (_p30*_p30) + (_p31*_p31) + (_p32*_p32) + (_p33*_p33)
-    if _sq0 >= _sq1 and _sq0 >= _sq2 and _sq0 >= _sq3:
-        _li = math.sqrt(_sq0)  # (63), the positive root
-        _cf3_0 = 1.0/(_li)
-        _r0 = _cf3_0*_p00
-        _r1 = _cf3_0*_p01
-        _r2 = _cf3_0*_p02
-        _r3 = _cf3_0*_p03
-        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
-        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
-            _cf4_0 = 1.0/(_r0)
-            _l0 = _li
-            _l1 = _cf4_0*_p10
-            _l2 = _cf4_0*_p20
-            _l3 = _cf4_0*_p30
-        elif _c1 >= _c2 and _c1 >= _c3:
-            _cf5_0 = 1.0/(_r1)
-            _l0 = _li
-            _l1 = _cf5_0*_p11
-            _l2 = _cf5_0*_p21
-            _l3 = _cf5_0*_p31
-        elif _c2 >= _c3:
-            _cf6_0 = 1.0/(_r2)
-            _l0 = _li
-            _l1 = _cf6_0*_p12
-            _l2 = _cf6_0*_p22
-            _l3 = _cf6_0*_p32
-        else:
-            _cf7_0 = 1.0/(_r3)
-            _l0 = _li
-            _l1 = _cf7_0*_p13
-            _l2 = _cf7_0*_p23
-            _l3 = _cf7_0*_p33
-    elif _sq1 >= _sq2 and _sq1 >= _sq3:
-        _li = math.sqrt(_sq1)  # (63), the positive root
-        _cf8_0 = 1.0/(_li)
-        _r0 = _cf8_0*_p10
-        _r1 = _cf8_0*_p11
-        _r2 = _cf8_0*_p12
-        _r3 = _cf8_0*_p13
-        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
-        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
-            _cf9_0 = 1.0/(_r0)
-            _l0 = _cf9_0*_p00
-            _l1 = _li
-            _l2 = _cf9_0*_p20
-            _l3 = _cf9_0*_p30
-        elif _c1 >= _c2 and _c1 >= _c3:
-            _cf10_0 = 1.0/(_r1)
-            _l0 = _cf10_0*_p01
-            _l1 = _li
-            _l2 = _cf10_0*_p21
-            _l3 = _cf10_0*_p31
-        elif _c2 >= _c3:
-            _cf11_0 = 1.0/(_r2)
-            _l0 = _cf11_0*_p02
-            _l1 = _li
-            _l2 = _cf11_0*_p22
-            _l3 = _cf11_0*_p32
-        else:
-            _cf12_0 = 1.0/(_r3)
-            _l0 = _cf12_0*_p03
-            _l1 = _li
-            _l2 = _cf12_0*_p23
-            _l3 = _cf12_0*_p33
-    elif _sq2 >= _sq3:
-        _li = math.sqrt(_sq2)  # (63), the positive root
-        _cf13_0 = 1.0/(_li)
-        _r0 = _cf13_0*_p20
-        _r1 = _cf13_0*_p21
-        _r2 = _cf13_0*_p22
-        _r3 = _cf13_0*_p23
-        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
-        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
-            _cf14_0 = 1.0/(_r0)
-            _l0 = _cf14_0*_p00
-            _l1 = _cf14_0*_p10
-            _l2 = _li
-            _l3 = _cf14_0*_p30
-        elif _c1 >= _c2 and _c1 >= _c3:
-            _cf15_0 = 1.0/(_r1)
-            _l0 = _cf15_0*_p01
-            _l1 = _cf15_0*_p11
-            _l2 = _li
-            _l3 = _cf15_0*_p31
-        elif _c2 >= _c3:
-            _cf16_0 = 1.0/(_r2)
-            _l0 = _cf16_0*_p02
-            _l1 = _cf16_0*_p12
-            _l2 = _li
-            _l3 = _cf16_0*_p32
-        else:
-            _cf17_0 = 1.0/(_r3)
-            _l0 = _cf17_0*_p03
-            _l1 = _cf17_0*_p13
-            _l2 = _li
-            _l3 = _cf17_0*_p33
-    else:
-        _li = math.sqrt(_sq3)  # (63), the positive root
-        _cf18_0 = 1.0/(_li)
-        _r0 = _cf18_0*_p30
-        _r1 = _cf18_0*_p31
-        _r2 = _cf18_0*_p32
-        _r3 = _cf18_0*_p33
-        _c0, _c1, _c2, _c3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
-        if _c0 >= _c1 and _c0 >= _c2 and _c0 >= _c3:
-            _cf19_0 = 1.0/(_r0)
-            _l0 = _cf19_0*_p00
-            _l1 = _cf19_0*_p10
-            _l2 = _cf19_0*_p20
-            _l3 = _li
-        elif _c1 >= _c2 and _c1 >= _c3:
-            _cf20_0 = 1.0/(_r1)
-            _l0 = _cf20_0*_p01
-            _l1 = _cf20_0*_p11
-            _l2 = _cf20_0*_p21
-            _l3 = _li
-        elif _c2 >= _c3:
-            _cf21_0 = 1.0/(_r2)
-            _l0 = _cf21_0*_p02
-            _l1 = _cf21_0*_p12
-            _l2 = _cf21_0*_p22
-            _l3 = _li
-        else:
-            _cf22_0 = 1.0/(_r3)
-            _l0 = _cf22_0*_p03
-            _l1 = _cf22_0*_p13
-            _l2 = _cf22_0*_p23
-            _l3 = _li
+    _ci1 = 1.0*(_sq1 > _sq0)
+    _sqi = max(_sq0, _sq1)
+    _ci2 = 1.0*(_sq2 > _sqi)
+    _sqi = max(_sqi, _sq2)
+    _ci3 = 1.0*(_sq3 > _sqi)
+    _sqi = max(_sqi, _sq3)
+    _w3 = _ci3
+    _w2 = _ci2*(1.0 - _ci3)
+    _w1 = _ci1*(1.0 - _ci2)*(1.0 - _ci3)
+    _w0 = (1.0 - _ci1)*(1.0 - _ci2)*(1.0 - _ci3)
+    _pr0 = _p00*_w0 + _p10*_w1 + _p20*_w2 + _p30*_w3
+    _pr1 = _p01*_w0 + _p11*_w1 + _p21*_w2 + _p31*_w3
+    _pr2 = _p02*_w0 + _p12*_w1 + _p22*_w2 + _p32*_w3
+    _pr3 = _p03*_w0 + _p13*_w1 + _p23*_w2 + _p33*_w3
+    _li = math.sqrt(_sqi)  # (63), the positive root
+    _cf4_0 = 1.0/(_li)
+    _r0 = _cf4_0*_pr0
+    _r1 = _cf4_0*_pr1
+    _r2 = _cf4_0*_pr2
+    _r3 = _cf4_0*_pr3
+    _a0, _a1, _a2, _a3 = abs(_r0), abs(_r1), abs(_r2), abs(_r3)
+    _cj1 = 1.0*(_a1 > _a0)
+    _aj = max(_a0, _a1)
+    _cj2 = 1.0*(_a2 > _aj)
+    _aj = max(_aj, _a2)
+    _cj3 = 1.0*(_a3 > _aj)
+    _aj = max(_aj, _a3)
+    _v3 = _cj3
+    _v2 = _cj2*(1.0 - _cj3)
+    _v1 = _cj1*(1.0 - _cj2)*(1.0 - _cj3)
+    _v0 = (1.0 - _cj1)*(1.0 - _cj2)*(1.0 - _cj3)
+    _rj = _r0*_v0 + _r1*_v1 + _r2*_v2 + _r3*_v3
+    _pc0 = _p00*_v0 + _p01*_v1 + _p02*_v2 + _p03*_v3
+    _pc1 = _p10*_v0 + _p11*_v1 + _p12*_v2 + _p13*_v3
+    _pc2 = _p20*_v0 + _p21*_v1 + _p22*_v2 + _p23*_v3
+    _pc3 = _p30*_v0 + _p31*_v1 + _p32*_v2 + _p33*_v3
+    _cf7_0 = 1.0/(_rj)
+    _l0 = _cf7_0*_pc0*(1 - _w0) + _li*_w0
+    _l1 = _cf7_0*_pc1*(1 - _w1) + _li*_w1
+    _l2 = _cf7_0*_pc2*(1 - _w2) + _li*_w2
+    _l3 = _cf7_0*_pc3*(1 - _w3) + _li*_w3
     if not (_l0 + _l1 + _l2 + _l3 + _r0 + _r1 + _r2 + _r3 + _err + _det) * 0.0 == 0.0:
         st[0] = 4
         return
