@@ -161,14 +161,23 @@ def test_cayley_factors_equal_the_exact_factorization(backend: str) -> None:
         np.testing.assert_allclose(np.concatenate([l1, r1]), np.concatenate([l_num[k], r_num[k]]), atol=1e-15)
 
 
-def test_cayley_factors_pivot_on_ties_is_the_first() -> None:
-    """S = I: every row of W has norm 1 (ties everywhere); the first row and column are taken, l = r = 1."""
-    for backend in BACKENDS:
-        with pytest.MonkeyPatch.context() as mp:
-            mp.setenv("DERIVATIONS_NUMERIC_BACKEND", backend)
-            l, r = nm.cayley_factors_from_rotation4d(np.stack([np.eye(4), -np.eye(4)]))
-            assert l.tolist() == [[1.0, 0, 0, 0], [1.0, 0, 0, 0]]
-            assert r.tolist() == [[1.0, 0, 0, 0], [-1.0, 0, 0, 0]]
+def test_cayley_factors_pivot_on_ties_is_the_first(backend: str) -> None:
+    """l = (1, -1, -1, -1) / 2, r = (1, 1, -1, 1) / 2: every p_ij = l_{i-1} r_{j-1} is +-1/4, exact in floats, so the
+    four rows of W tie; the first row is the pivot, l_0 > 0 (the exact factorization with pivot (1, 1)), where
+    any other would give (-l, -r).  (Ties between columns change only the rounding.)"""
+    half = sp.Rational(1, 2)
+    lq, rq = (half, -half, -half, -half), (half, half, -half, half)
+    m = left_isoclinic(lq) * right_isoclinic(rq)
+    l_ex, r_ex = cayley_factor(m, pivot=(1, 1))
+    want = [float(x) for x in (*l_ex, *r_ex)]
+    assert want == [0.5, -0.5, -0.5, -0.5, 0.5, 0.5, -0.5, 0.5]
+    S = np.array(m, dtype=float)
+    for x in (S, np.stack([S, S])):  # one matrix (plain Python, or numba per element) and a batch
+        l, r = nm.cayley_factors_from_rotation4d(x)
+        np.testing.assert_array_equal(np.concatenate([l, r], axis=-1), np.broadcast_to(want, l.shape[:-1] + (8,)))
+    l, r = nm.cayley_factors_from_rotation4d(np.stack([np.eye(4), -np.eye(4)]))
+    assert l.tolist() == [[1.0, 0, 0, 0], [1.0, 0, 0, 0]]
+    assert r.tolist() == [[1.0, 0, 0, 0], [-1.0, 0, 0, 0]]
 
 
 # ---------------------------------------------------------------- every path gives the same
