@@ -243,6 +243,25 @@ def test_numba_numpy_and_python_paths_agree(name: str, monkeypatch: pytest.Monke
         monkeypatch.setenv("DERIVATIONS_NUMERIC_BACKEND", "numpy")
 
 
+def test_the_rule_for_loading_numba(monkeypatch: pytest.MonkeyPatch) -> None:
+    """A small batch in a fresh process runs the numpy path; once the numpy path has done NUMBA_BREAK_EVEN
+    elements (the ski-rental rule of derivations.numeric.backend) the kernel's gufunc is loaded."""
+    if not nm._numba_available():  # pragma: no cover - numba is a test dependency
+        pytest.fail("numba is not installed")
+    r, S = _random_unit(100), _random_rotations4d(100)
+    monkeypatch.delenv("DERIVATIONS_NUMERIC_BACKEND", raising=False)
+    monkeypatch.setattr(G, "_LOADED", set())
+    monkeypatch.setattr(G, "_numpy_elements", 0)
+    nm.screw_parameters_from_dual_quaternion(r)
+    nm.cayley_factors_from_rotation4d(S)
+    assert not G.loaded("screw") and not G.loaded("cayley")
+    assert G._numpy_elements == 200
+    monkeypatch.setattr(G, "_numpy_elements", nm.NUMBA_BREAK_EVEN - 50)
+    nm.screw_parameters_from_dual_quaternion(r)
+    nm.cayley_factors_from_rotation4d(S)
+    assert G.loaded("screw") and G.loaded("cayley")
+
+
 def test_against_pytransform3d() -> None:
     ptr = pytest.importorskip("pytransform3d.trajectories")
     r = nm.dual_quaternion_from_homogeneous(nm.random_transforms(2000, seed=8))
