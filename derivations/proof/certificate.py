@@ -540,13 +540,18 @@ def claim_certificate(
         return {"kind": "none", "reason": "no proof (nothing to compare)"}, ()
     lemmas: list[tuple[str, Certificate | None, str, Any]] = []
     missing: list[str] = []
+    skipped: list[str] = []  # proofs with no statement over the definitions, which sympy reduced to X = X
     for name, p, role, cmp in proofs:
         if not p.holds:
             try:
                 given = tuple((p.counterexample or {}).get("values", {}).get("constraints") or ())
                 lemmas.append((f"{name}_refuted", None, f"{role}: the printed form differs", refutation(cmp, given)))
-            except (NoCoqFormError, AttributeError, TypeError) as exc:
+            except NoCoqFormError as exc:
                 missing.append(f"{role}: the counterexample has no Coq statement ({exc})")
+            except (AttributeError, TypeError):  # cmp.terms is None
+                missing.append(
+                    f"{role}: not compared as terms, so its counterexample has no statement over the definitions"
+                )
             continue
         parts = p.parts or (p,)
         for j, part in enumerate(parts, 1):
@@ -557,23 +562,26 @@ def claim_certificate(
                 missing.append(f"{part_role} ({part.method}): {part.uncertified or 'no certificate'}")
                 continue
             stmt = None
+            why = "not made from terms"
             if cmp is not None and getattr(cmp, "terms", None) is not None and len(parts) == 1:
                 try:
                     stmt = term_statement(cmp, cert)
-                except NoCoqFormError:
-                    stmt = False
-                if stmt is None:  # the members read as the derivation names them: a reading, no statement
-                    continue
-            if stmt is False or stmt is None:
-                if all(e.trivial for e in cert.entries):
-                    continue  # the same on both sides as sympy left them: nothing to certify
-                stmt = None
+                    if stmt is None:  # the members read as the derivation names them: a reading, no statement
+                        continue
+                except NoCoqFormError as exc:
+                    why = str(exc)
+            if stmt is None and all(e.trivial for e in cert.entries):  # the same on both sides as sympy left them
+                skipped.append(f"{part_role} ({part.method}): {why}")
+                continue
             lemmas.append((part_name, cert, part_role, stmt))
     names = [n for n, _, _, _ in lemmas]
     out: dict[str, Any]
     if lemmas and not missing:
         return {"kind": "coq", "lemmas": names}, tuple(lemmas)
-    reasons = missing or ["every proof states what sympy already reduced to the same expression"]
+    reasons = missing or [
+        "no statement over the definitions, and as sympy evaluated them both sides are the same expression: "
+        + "; ".join(skipped)
+    ]
     out = {"kind": "none", "reason": "; ".join(reasons)}
     if names:
         out["lemmas"] = names

@@ -30,7 +30,7 @@ from typing import Any
 import sympy as sp
 
 from derivations.core.algebra import E_SIGNS, left_isoclinic, right_isoclinic
-from derivations.core.dual import has_eps
+from derivations.core.dual import eps, has_eps, split_dual
 from derivations.core.terms import Env, EvaluationError, Term, evaluate, key, real_symbol, symbol_name
 
 __all__ = [
@@ -77,7 +77,9 @@ def kind_of(v: Any) -> str:
         else:
             raise NoCoqFormError(f"a {v.shape[0]} x {v.shape[1]} matrix")
         if any(has_eps(x) for x in v):
-            raise NoCoqFormError("a dual matrix")
+            if kind != "M4":
+                raise NoCoqFormError("a dual 3 x 3 matrix")
+            return "M4D"
         return kind
     if isinstance(v, tuple):
         return "tuple"
@@ -85,7 +87,7 @@ def kind_of(v: Any) -> str:
         return "fn"
     if isinstance(v, sp.Basic):
         if has_eps(v):
-            raise NoCoqFormError("a dual number")
+            return "D"
         if v.has(sp.zoo, sp.oo, sp.nan, sp.I):
             raise NoCoqFormError(f"the value {v}")
         return "R"
@@ -168,24 +170,25 @@ class Definitions:
         self.used.add(k)
         for dep in _UNIT_USES.get(k, ()):
             if dep in _CORE_FUNCTIONS:
-                self.function(dep, 4, _CORE_FUNCTIONS[dep])
+                self.function(dep, ("R",) * 4, _CORE_FUNCTIONS[dep])
             else:
                 self._use(dep)
 
-    def function(self, k: str, arity: int, f: Callable[..., Any]) -> str:
+    def function(self, k: str, kinds: tuple[str, ...], f: Callable[..., Any]) -> str:
+        """The Coq name of function ``k`` of the environment, applied to arguments of ``kinds`` (``R`` or
+        ``M4``); its definition is written from its value at fresh parameters."""
         ident = coq_ident(k)
         known = self.functions.get(ident)
-        if known is not None and known[0] != arity:
-            raise NoCoqFormError(f"{k} is applied to {arity} and to {known[0]} arguments")
+        if known is not None and known[0] != kinds:
+            raise NoCoqFormError(f"{k} is applied to arguments of kinds {kinds} and {known[0]}")
         if known is None:
-            params = [sp.Symbol(f"x{i}", real=True) for i in range(1, arity + 1)]
             try:
-                value = f(*params)
-            except (ValueError, TypeError, ArithmeticError, IndexError) as exc:
+                value = f(*_parameters(kinds)[0])
+            except (ValueError, TypeError, ArithmeticError, IndexError, EvaluationError) as exc:
                 raise NoCoqFormError(f"{k} has no value at symbolic parameters: {exc}") from None
-            if not isinstance(value, sp.MatrixBase) or kind_of(sp.ImmutableMatrix(value)) not in ("M4", "M3"):
+            if not isinstance(value, sp.MatrixBase) or kind_of(sp.ImmutableMatrix(value)) not in ("M4", "M3", "M4D"):
                 raise NoCoqFormError(f"{k} is not a square matrix")
-            self.functions[ident] = (arity, f)
+            self.functions[ident] = (kinds, f)
         self.used.add(ident)
         return ident
 
@@ -194,21 +197,23 @@ class Definitions:
         order of their definitions (each after what it names)."""
         out: list[tuple[str, str]] = []
         for ident in sorted(self.functions):
-            arity, f = self.functions[ident]
-            params = [sp.Symbol(f"x{i}", real=True) for i in range(1, arity + 1)]
+            kinds, f = self.functions[ident]
+            params, names, binders = _parameters(kinds)
             value = sp.ImmutableMatrix(f(*params))
-            names = {p: p.name for p in params}
-            typ = "M4" if value.shape == (4, 4) else "M3"
-            rows = [
-                " ".join(coq_term(value[i, j], names) for j in range(value.shape[1])) for i in range(value.shape[0])
-            ]
-            what = _WHAT.get(ident, f"{ident} of the paper, as a function of its {arity} parameter(s)")
-            text = [
-                f"(* {what} *)",
-                f"Definition {ident} ({' '.join(names[p] for p in params)} : R) : {typ} := mk{typ}",
-            ]
-            text.extend("  " + r for r in rows[:-1])
-            text.append("  " + rows[-1] + ".")
+            typ = kind_of(value)
+            if set(kinds) == {"R"}:
+                binders = "(" + " ".join(f"x{i}" for i in range(1, len(kinds) + 1)) + " : R)"
+            what = _WHAT.get(ident, f"{ident} of the paper, as a function of its parameters")
+            text = [f"(* {what} *)"]
+            if typ in ("M4", "M3"):
+                side = value.shape[0]
+                text.append(f"Definition {ident} {binders} : {typ} := mk{typ}")
+                rows = [" ".join(coq_term(value[i, j], names) for j in range(side)) for i in range(side)]
+                text.extend("  " + r for r in rows[:-1])
+                text.append("  " + rows[-1] + ".")
+            else:
+                text.append(f"Definition {ident} {binders} : {typ} :=")
+                text.append("  " + _literal(value, names) + ".")
             out.append((ident, "\n".join(text)))
         for k in _UNIT_DEFINITIONS:
             if k not in self.used or k in ("I", "0"):
@@ -230,6 +235,39 @@ class Definitions:
     def unfold_list(self) -> list[str]:
         """Every definition a statement may have used, for ``unfold``."""
         return sorted(self.used)
+
+
+def _parameters(kinds: tuple[str, ...]) -> tuple[list[Any], dict[sp.Symbol, str], str]:
+    """Fresh parameters of a function of ``kinds``: the sympy arguments, the Coq text of their symbols, the
+    binders (``(x1 x2 : R)``, ``(M1 : M4)``)."""
+    args: list[Any] = []
+    names: dict[sp.Symbol, str] = {}
+    binders: list[str] = []
+    for i, kind in enumerate(kinds, 1):
+        if kind == "R":
+            x = sp.Symbol(f"x{i}", real=True)
+            args.append(x)
+            names[x] = x.name
+            binders.append(f"({x.name} : R)")
+        elif kind == "M4":
+            cells = [sp.Symbol(f"M{i}_{r}{c}", real=True) for r in range(1, 5) for c in range(1, 5)]
+            args.append(sp.ImmutableMatrix(4, 4, cells))
+            names.update({x: f"(m{x.name[-2:]} M{i})" for x in cells})
+            binders.append(f"(M{i} : M4)")
+        else:
+            raise NoCoqFormError(f"a function of a {kind}")
+    return args, names, " ".join(binders)
+
+
+def _literal(m: sp.MatrixBase, names: dict[sp.Symbol, str]) -> str:
+    """A matrix as ``mkM4 ...``, ``mkM3 ...`` or, with entries a + eps b, ``mkM4D (mkM4 a...) (mkM4 b...)``."""
+    typ = kind_of(m)
+    if typ == "M4D":
+        parts = [split_dual(sp.expand(x)) for x in m]
+        re_ = " ".join(coq_term(a, names) for a, _ in parts)
+        du = " ".join(coq_term(b, names) for _, b in parts)
+        return f"(mkM4D (mkM4 {re_}) (mkM4 {du}))"
+    return f"(mk{typ} " + " ".join(coq_term(x, names) for x in m) + ")"
 
 
 def _is_fn(v: Any) -> bool:
@@ -262,12 +300,15 @@ class _Writer:
         return coq_term(e, self.names)
 
     def literal(self, m: sp.MatrixBase) -> str:
-        typ = kind_of(m)
-        return f"(mk{typ} " + " ".join(self.scalar(x) for x in m) + ")"
+        for x in m:
+            self.scalar(sp.expand(x).subs(eps, 0))  # name the symbols
+        return _literal(m, self.names)
 
     def write(self, t: Term) -> str:
         if not isinstance(t, Term):
             raise NoCoqFormError(f"a {type(t).__name__} where a term was expected")
+        if self.kind(t) == "D":
+            return self.dual_number(t)
         method = getattr(self, "op_" + t.op, None)
         if method is None:
             raise NoCoqFormError(f"a {t.op} (no Coq form here)")
@@ -298,8 +339,8 @@ class _Writer:
     def named(self, k: str, t: Term) -> str:
         if k in self.env.names:
             v = self.env.names[k]
-            if isinstance(v, Term):
-                return "(" + self.write(v) + ")"
+            if isinstance(v, Term):  # its definition, inline (compound terms are written parenthesized)
+                return self.write(v)
             if _is_fn(v):
                 raise NoCoqFormError(f"{k} is a function: it must be applied")
             if isinstance(v, sp.MatrixBase):
@@ -321,6 +362,14 @@ class _Writer:
             for a, text in parts[1:]:
                 out += f" - {self.write(a.args[0])}" if a.op == "neg" else f" + {text}"
             return f"({out})"
+        if kind == "M4D":
+            out = None
+            for a, text in parts:
+                if self.kind(a) == "R":
+                    continue  # a printed 0 beside matrices, as read
+                text = self.dual(a, text)
+                out = text if out is None else f"(dmadd {out} {text})"
+            return out or "DO4"
         add = {"M4": "madd", "M3": "m3add"}[kind]
         mats = [s for a, s in parts if self.kind(a) == kind]  # a printed 0 beside matrices is dropped, as read
         out = mats[0]
@@ -335,7 +384,20 @@ class _Writer:
             return f"(- {inner})"
         if kind == "M4":
             return f"(mneg {inner})"
+        if kind == "M4D":
+            return f"(dmscale (mkD (- 1) 0) {inner})"
         raise NoCoqFormError(f"the negation of a {kind}")
+
+    def dual_number(self, t: Term) -> str:
+        """A printed dual number a + eps b with rational a, b (the (0.5 + 2 eps) of (48)): ``(mkD a b)``."""
+        a, b = split_dual(sp.expand(self.value(t)))
+        if not (sp.sympify(a).is_Rational and sp.sympify(b).is_Rational):
+            raise NoCoqFormError("a dual number of symbols")
+        return f"(mkD {coq_term(a, {})} {coq_term(b, {})})"
+
+    def dual(self, t: Term, text: str) -> str:
+        """A 4 x 4 matrix written as a dual one (a real matrix has dual part 0)."""
+        return f"(mkM4D {text} O4)" if self.kind(t) == "M4" else text
 
     def op_mul(self, t: Term) -> str:
         factors = list(t.args)
@@ -348,17 +410,34 @@ class _Writer:
             if f.op in ("name", "sym"):
                 fk = key(f, self.env.indices)
                 v = self.env.names.get(fk)
-                if _is_fn(v):
+                if v is not None and _is_fn(v):
                     arg = factors[k + 1]
                     args = list(arg.args if arg.op == "tuple" else arg.args[:1])
-                    ident = self.defs.function(fk, len(args), v)
+                    ident = self.defs.function(fk, tuple(self.kind(a) for a in args), v)
                     texts.append((f"({ident} " + " ".join(self.write(a) for a in args) + ")", self.kind_call(f, arg)))
                     k += 2
                     continue
             texts.append((self.write(f), self.kind(f)))
             k += 1
-        scalars = [s for s, kd in texts if kd == "R"]
-        mats = [(s, kd) for s, kd in texts if kd != "R"]
+        scalars = [s for s, kd in texts if kd in ("R", "D")]
+        mats = [(s, kd) for s, kd in texts if kd not in ("R", "D")]
+        duals = any(kd == "D" for _, kd in texts)
+        if mats and (duals or any(kd == "M4D" for _, kd in mats)):
+            if any(kd not in ("M4", "M4D") for _, kd in mats):
+                raise NoCoqFormError("a product of a dual matrix and another shape")
+            ds = [s if kd == "M4D" else f"(mkM4D {s} O4)" for s, kd in mats]
+            out = ds[0]
+            for s in ds[1:]:
+                out = f"({out} *md {s})"
+            coeffs = [s if kd == "D" else f"(mkD {s} 0)" for s, kd in texts if kd in ("R", "D")]
+            if coeffs:
+                c = coeffs[0]
+                for x in coeffs[1:]:
+                    c = f"(dmul {c} {x})"
+                out = f"(dmscale {c} {out})"
+            return out
+        if duals:
+            raise NoCoqFormError("a product of dual numbers")
         if any(kd not in ("M4", "M3") for _, kd in mats):
             raise NoCoqFormError("a product of a tuple")
         if len({kd for _, kd in mats}) > 1:
@@ -441,6 +520,8 @@ class _Writer:
     def op_matrix(self, t: Term) -> str:
         v = self.value(t)
         typ = kind_of(v)
+        if typ == "M4D":  # a printed dual matrix: each cell a + eps b as read, split into the two parts
+            return self.literal(v)
         cells = [c for r in t.args for c in r.args]
         if any(self.kind(c) != "R" for c in cells):
             raise NoCoqFormError("a block matrix")
@@ -465,8 +546,8 @@ def statement(printed: Term, derived: Term, env: Env, defs: Definitions, names: 
                 raise NoCoqFormError("a tuple of matrices")
             eqs.append(text)
         return " /\\ ".join(eqs), f"tuple:{len(eqs)}"
-    if kp == "fn":
-        raise NoCoqFormError("a function compared")
+    if kp in ("fn", "D"):
+        raise NoCoqFormError(f"a {'function' if kp == 'fn' else 'dual number'} compared")
     return f"{w.write(printed)} = {w.write(derived)}", kp
 
 
@@ -577,7 +658,7 @@ def _coq_term(e: sp.Expr, names: dict[sp.Symbol, str], memo: dict[sp.Expr, str])
 # --- the statements of a comparison -------------------------------------------------------------------
 
 #: entries of one compared object of each kind, in the order of the proof's entries (row-major)
-_ENTRIES = {"M4": 16, "M3": 9, "R": 1}
+_ENTRIES = {"M4": 16, "M3": 9, "R": 1, "M4D": 16}
 
 
 def _entry_count(kind: str) -> int:
@@ -627,7 +708,7 @@ def term_statement(cmp: Any, cert: Any) -> TermStatement | None:
     the same Coq text (the comparison checked how the display is read, and states nothing).  NoCoqFormError when
     a term has no Coq form, or when the goals do not have the certificate's entries."""
     ps, ds, env = _pairs(cmp)
-    if cert.small is not None:
+    if cert.small is not None and cert.method != "dual":
         raise NoCoqFormError("a first-order comparison (its remainder is not in the terms)")
     defs = Definitions(env)
     names = coq_names(cert)
@@ -641,6 +722,8 @@ def term_statement(cmp: Any, cert: Any) -> TermStatement | None:
     if "sqrt" in texts or re.search(r"\((cos|sin) \(- ", texts):
         # sympy squares a root and moves a sign out of cos, sin as it builds them; Coq does neither
         raise NoCoqFormError("a root or an odd argument that sympy simplified as it evaluated")
+    if cert.method == "dual" and (cert.facts or any(k != "M4D" for _, k in goals)):
+        raise NoCoqFormError("a dual comparison under hypotheses, or of other than dual 4 x 4 matrices")
     if sum(counts) != len(cert.entries):
         raise NoCoqFormError(f"the goals have {sum(counts)} entries, the proof {len(cert.entries)}")
     kept = []

@@ -72,8 +72,8 @@ Ltac pos := repeat first [apply Rmult_lt_0_compat | apply pow_lt]; first [apply 
    equal to it by ring (field writes t ^ 2 * s ^ 2 as (t * s) ^ 2) *)
 Ltac nz1 := match goal with H : ?Y <> 0 |- ?X <> 0 => replace X with Y by ring; exact H end.
 (* Coq computes a statement over the definitions: unfold them, reduce the entries, keep powers, roots and
-   sines as written (the certificate's facts name them so) *)
-Ltac compute_entries := unfold det4, det3; cbn -[pow sqrt sin cos].
+   sines as written (the certificate's facts name them so); cos (PI / 2) and sin (PI / 2) by the Reals' lemmas *)
+Ltac compute_entries := unfold det4, det3; cbn -[pow sqrt sin cos]; rewrite ?cos_PI2, ?sin_PI2.
 
 Ltac nz := repeat split; first [assumption | nz1 | discrR].
 """
@@ -180,7 +180,8 @@ def lemma(name: str, cert: Certificate, comment: str = "", statement: TermStatem
         tactics.append(tac)
     if statement is not None:
         goals, tactics = _term_goals(statement, tactics)
-        variables = list(dict.fromkeys(variables + list(statement.variables)))
+        said = " ".join(goals + [h for _, h in hyps] + steps)
+        variables = [v for v in dict.fromkeys(variables + list(statement.variables)) if re.search(rf"\b{v}\b", said)]
     out = []
     if comment:
         out.append(f"(* {comment} *)")
@@ -227,6 +228,9 @@ def _term_goals(statement: TermStatement, entry_tactics: list[str]) -> tuple[lis
         goals.append(text)
         if kind == "R":
             tactics.append(f"{rewrite}compute_entries; {entry[0]}")
+            continue
+        if kind == "M4D":  # the real part's 16 entries, then the dual part's, each by the same tactic
+            tactics.append(f"{rewrite}apply M4D_ext; apply M4_ext; compute_entries; {_group(entry[0])}")
             continue
         ext = "M4_ext" if kind == "M4" else "M3_ext"
         if len(set(entry)) == 1:
@@ -290,8 +294,10 @@ def _lemma_text(r: Any, name: str, cert: Certificate | None, role: str, statemen
     where = f"{r.label}, claim {r.id!r}: {role}"
     if isinstance(statement, Refutation):
         return refutation_lemma(name, statement, f"{where}; the counterexample, computed by Coq")
+    if cert is None:
+        raise ValueError(f"lemma {name} has neither a certificate nor a refutation")
     how = "stated over the definitions" if statement is not None else "as sympy evaluated the two sides"
-    return lemma(name, cert, f"{where}; method {cert.method}, {how}", statement)  # type: ignore[arg-type]
+    return lemma(name, cert, f"{where}; method {cert.method}, {how}", statement)
 
 
 def section_source(records: Iterable[Any], section: str) -> bytes:

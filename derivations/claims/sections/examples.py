@@ -25,10 +25,24 @@ from derivations.core.motions import (
     translation_along,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
-from derivations.core.terms import Env, key
+from derivations.core.terms import Env, Term, key
 from derivations.paper import UnreadError
 
-from ._common import Hypotheses, Outcome, PrintedForms, compare, members, prove, prove_equal, screw_factors, sym, syms
+from ._common import (
+    PAPER,
+    Hypotheses,
+    Outcome,
+    PrintedForms,
+    call,
+    compare,
+    compare_terms,
+    members,
+    prove,
+    prove_equal,
+    screw_factors,
+    sym,
+    syms,
+)
 
 SEC = "VII"
 theta, d, q, delta = sym("theta"), sym("d"), sym("q"), sym("delta")
@@ -139,6 +153,15 @@ def example_m() -> ImmutableMatrix:
     return ImmutableMatrix(translation((4, -3, 7)) * rotation_y(sp.pi / 2) * rotation_z(sp.pi / 2))
 
 
+#: M of (46) as a term: the translation T(4, -3, 7) of Table II's motions, then R_y(pi/2) R_z(pi/2)
+EXAMPLE_M = call("T", 4, -3, 7) * call("R_y", Term("const", (), "pi") / 2) * call("R_z", Term("const", (), "pi") / 2)
+
+
+def _F_ANY(m: Any) -> ImmutableMatrix:  # noqa: N802 - the paper's F
+    """F of (33) as a formula in the entries of any 4 x 4 matrix (what its Coq definition states)."""
+    return F(ImmutableMatrix(m), check=False)
+
+
 #: T_x, T_y, T_z, R_x, R_y, R_z of Table I as the printed (46) names them (the right-handed R_y)
 MOTIONS = Env(names=dict(ELEMENTARY_MOTIONS))
 
@@ -157,12 +180,12 @@ def printed_motion_product(p: PrintedForms, index: int) -> ImmutableMatrix:
 @claim("(46)", label="(46)", section=SEC, title="M = T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)", printed="(46)")
 def _eq46(p: PrintedForms) -> Outcome:
     printed = ImmutableMatrix(p.read(2))
-    lhs = p.read(0, Env(names={"M": example_m()}))
-    product = printed_motion_product(p, 1)
-    as_written = compare([lhs, product], [example_m(), example_m()], "expand")
+    named_m, product, matrix = members(p[0], 3, "M = product of motions = matrix")
+    env = PAPER.with_(names={"M": EXAMPLE_M})
+    as_written = compare_terms(p[0], [named_m, product], [EXAMPLE_M, EXAMPLE_M], "expand", env)
     return Outcome(
         example_m(),
-        against_print=[as_written, compare(printed, example_m(), "expand")],
+        against_print=[as_written, compare_terms(p[0], matrix, EXAMPLE_M, "expand", env)],
         # the printed matrix can be corrected cell by cell; a wrong factor of the product cannot
         fixes=[Fix(matrix=0, derived=example_m())] if as_written.holds else [],
         printed=printed,
@@ -172,12 +195,14 @@ def _eq46(p: PrintedForms) -> Outcome:
 
 @claim("(47)", label="(47)", section=SEC, title="F(M), the 4D rotation of (46)", printed="(47)")
 def _eq47(p: PrintedForms) -> Outcome:
-    members(p[0], 2, "M~ = matrix")
+    named_m, matrix = members(p[0], 2, "M~ = matrix")
     printed = ImmutableMatrix(p.read(1))
     derived = F(example_m())
+    f_of_m = call("calF", EXAMPLE_M)  # (33) applied to (46)
+    env = PAPER.with_(names={"calF": _F_ANY, "M~": f_of_m})
     return Outcome(
         derived,
-        against_print=compare([p.read(0, example_env()), printed], [derived, derived], "expand"),
+        against_print=compare_terms(p[0], [named_m, matrix], [f_of_m, f_of_m], "expand", env),
         fixes=[Fix(matrix=0, derived=derived)],
         printed=printed,
     )
@@ -247,12 +272,13 @@ def _eq49(p: PrintedForms) -> Outcome:
     printed="M tilde product",
 )
 def _m_product(p: PrintedForms) -> Outcome:
-    members(p[0], 3, "M~ = M~^L M~^R = product of the quaternions")
+    ms = members(p[0], 3, "M~ = M~^L M~^R = product of the quaternions")
     printed = truncate(p.read(2))
-    env = example_env().with_(dual=True)
+    env = PAPER.with_(names={**_example_names(), "calF": _F_ANY}, dual=True)
+    f_of_m = call("calF", EXAMPLE_M)  # (47): (33) applied to (46)
     return Outcome(
         printed,
-        against_print=compare([p.read(k, env) for k in range(3)], [F(example_m())] * 3, "dual"),
+        against_print=compare_terms(p[0], ms, [f_of_m] * 3, "dual", env),
         printed=printed,
         note="the printed product, expanded and reduced modulo eps^2 (shown), is (47)",
     )
