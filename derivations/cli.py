@@ -1,10 +1,18 @@
 """What ``python build_paper_tables.py`` runs: prove the claims, write LaTeX, a report, the Coq certificates
 (``proofs/``) and (if possible) a PDF.
 
-Usage::
+Usage (``derivations`` is the installed command; ``python -m derivations`` and ``python build_paper_tables.py``
+run the same)::
 
-    python build_paper_tables.py [--paper FILE] [--out DIR] [--only LABEL ...] [--check] [--quiet] [--no-pdf]
-                                 [--fail-on-errata]
+    derivations [build] [--paper FILE] [--out DIR] [--only LABEL ...] [--check] [--quiet] [--no-pdf]
+                        [--fail-on-errata] [--list]
+    derivations check [PAPER] [--format text|json|github|sarif] [--only LABEL ...] [--list]
+
+``derivations check PAPER`` proves every claim against that manuscript (default: the shipped transcription),
+writes nothing, and prints one line per erratum, unread or failed claim at the manuscript's file, line and column,
+then a summary (:mod:`derivations.render.diagnostics`; ``--format`` json, github for workflow annotations, sarif
+for code scanning); exit 1 when there is any, 0 when every claim is verified or a definition.  ``--list`` prints
+every claim (its label, id, the place of its printed forms in the manuscript and its title) and proves nothing.
 
 ``--paper FILE`` checks that manuscript (Markdown as extracted, or LaTeX) instead of the shipped
 transcription; the build then also writes ``paper_corrected.md`` (or ``.tex``), the manuscript with every
@@ -61,15 +69,17 @@ import shutil
 import signal
 import subprocess
 import sys
+import textwrap
 import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
 from typing import NoReturn
 
-from .claims import CLAIM_SECONDS, STATUSES, Record, labels, select, summary, verify_all
+from .claims import CLAIM_SECONDS, STATUSES, Record, labels, registry, select, summary, verify_all
 from .core._parallel import WorkerDiedError, default_jobs, fork_map
-from .paper import Manuscript, read_manuscript, shipped
+from .paper import Manuscript, UnreadError, read_manuscript, shipped
+from .render import diagnostics
 from .render.coq import PROOFS_DIR, section_file
 from .render.coq import library as coq_library
 from .render.coq import project as coq_project
@@ -79,12 +89,15 @@ from .render.correct import corrected_manuscript, diff_name, read_as_written, un
 from .render.latex import FRAGMENT_ORDER, compile_pdf, document, failed_log_path, fragment
 from .render.report import report_json
 
-__all__ = ["main", "render", "PAPER", "write_outputs", "BuildBusyError"]
+__all__ = ["main", "render", "PAPER", "write_outputs", "BuildBusyError", "list_claims"]
 
 PAPER = 'F. Thomas, "Approaching Dual Quaternions From Matrix Algebra", IEEE Transactions on Robotics'
 EXIT_OK, EXIT_FAILED, EXIT_USAGE = 0, 1, 2
 EXIT_SIGINT, EXIT_SIGTERM = 128 + signal.SIGINT, 128 + signal.SIGTERM
 PDF = "paper_tables.pdf"
+#: the program's name in messages and --help (set by :func:`main`: ``derivations``, ``build_paper_tables.py``, ...)
+PROG = "derivations"
+_prog = PROG
 
 DESCRIPTION = (
     "Prove the claims of F. Thomas, 'Approaching Dual Quaternions From Matrix Algebra', and write LaTeX tables, "
@@ -123,8 +136,31 @@ def _seconds(text: str) -> float:
     return value
 
 
-def _parser() -> argparse.ArgumentParser:
-    p = _Parser(prog="build_paper_tables.py", description=DESCRIPTION)
+def _epilog(prog: str) -> str:
+    return (
+        "commands:\n"
+        f"  {prog} check [PAPER]\n"
+        "      prove the claims against PAPER (default: the shipped transcription), write nothing, print a line\n"
+        "      per erratum, unread or failed claim (file:line:col: message) and a summary; exit 1 when there is\n"
+        f"      any (--format text|json|github|sarif; see {prog} check --help)\n"
+        f"  {prog} [build]\n"
+        "      the build (the default), with the options above\n"
+        f"  {prog} --list\n"
+        "      the claims: label, id, the place of the printed forms in the manuscript, title"
+    )
+
+
+def _parser(prog: str | None = None) -> argparse.ArgumentParser:
+    prog = prog or _prog
+    base = prog.removesuffix(" build")
+    p = _Parser(
+        prog=prog,
+        usage=f"{base} [build] [options]\n       {base} check [PAPER] [--format FORMAT] [--only LABEL ...]\n"
+        f"       {base} --list [--paper FILE]",
+        description=textwrap.fill(DESCRIPTION, 100),
+        epilog=_epilog(base),
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+    )
     p.add_argument(
         "--paper",
         metavar="FILE",
@@ -152,6 +188,50 @@ def _parser() -> argparse.ArgumentParser:
         "--fail-on-errata",
         action="store_true",
         help="exit 1 when any claim is an erratum, unread or failed (for an author's CI), naming them on stderr",
+    )
+    p.add_argument(
+        "--list",
+        action="store_true",
+        help="print every claim (label, id, place of its printed forms in the manuscript, title); prove nothing",
+    )
+    return p
+
+
+def _check_parser(prog: str) -> argparse.ArgumentParser:
+    p = _Parser(
+        prog=f"{prog} check",
+        description="Prove every claim against a manuscript and print what an author must fix, as a compiler "
+        "reports errors: one line per erratum, unread or failed claim at the manuscript's file:line:col (entries "
+        "numbered from 1, printed and derived as sympy prints them, the values at an exact counterexample), then a "
+        "summary.  Writes nothing.  Exit status: 0 every claim verified or a definition, 1 an erratum, an unread "
+        "or a failed claim, 2 bad arguments.",
+    )
+    p.add_argument(
+        "paper",
+        nargs="?",
+        metavar="PAPER",
+        help="the manuscript: Markdown as extracted, or LaTeX (default: the shipped transcription)",
+    )
+    p.add_argument(
+        "--format",
+        choices=diagnostics.FORMATS,
+        default="text",
+        help="text (file:line:col: message), json, github (workflow annotations) or sarif (SARIF 2.1.0); default: text",
+    )
+    p.add_argument(
+        "--only", nargs="+", metavar="LABEL", help="check only these labels or claim ids, e.g. '(23)' 'Table I'"
+    )
+    p.add_argument(
+        "--claim-seconds",
+        type=_seconds,
+        default=CLAIM_SECONDS,
+        metavar="S",
+        help=f"stop a claim after S seconds and report it unread (default: {CLAIM_SECONDS:g})",
+    )
+    p.add_argument(
+        "--list",
+        action="store_true",
+        help="print every claim (label, id, place of its printed forms in PAPER, title); prove nothing",
     )
     return p
 
@@ -470,41 +550,136 @@ def _on_sigterm(signum: int, frame: object) -> None:
     raise _Terminated()
 
 
-def main(argv: Sequence[str] | None = None) -> int:
-    """Command-line entry point; returns the exit status (130 after Ctrl-C, 143 after SIGTERM)."""
+def main(argv: Sequence[str] | None = None, prog: str = PROG) -> int:
+    """Command-line entry point (the ``derivations`` command); returns the exit status (130 after Ctrl-C, 143
+    after SIGTERM).  ``argv`` defaults to ``sys.argv[1:]``; a first argument ``check`` runs
+    :func:`check`'s command, ``build`` (or none) the build; ``prog`` is the name messages and ``--help`` give
+    the program (``build_paper_tables.py`` and ``python -m derivations`` pass theirs)."""
+    global _prog
+    args = list(sys.argv[1:] if argv is None else argv)
     in_main_thread = threading.current_thread() is threading.main_thread()
     previous = signal.signal(signal.SIGTERM, _on_sigterm) if in_main_thread else None
+    before, _prog = _prog, prog
     try:
-        return _main(argv)
+        if args[:1] == ["check"]:
+            return _main_check(args[1:])
+        if args[:1] == ["build"]:
+            return _main(args[1:], f"{prog} build")
+        return _main(args)
     except KeyboardInterrupt:
-        print("build_paper_tables.py: interrupted (SIGINT); earlier outputs left as they were", file=sys.stderr)
+        print(f"{_prog}: interrupted (SIGINT); earlier outputs left as they were", file=sys.stderr)
         return EXIT_SIGINT
     except _Terminated:
-        print("build_paper_tables.py: terminated (SIGTERM); earlier outputs left as they were", file=sys.stderr)
+        print(f"{_prog}: terminated (SIGTERM); earlier outputs left as they were", file=sys.stderr)
         return EXIT_SIGTERM
     except WorkerDiedError as exc:  # kill -9, the out-of-memory killer, os._exit in a claim
-        print(f"build_paper_tables.py: {exc}; earlier outputs left as they were", file=sys.stderr)
+        print(f"{_prog}: {exc}; earlier outputs left as they were", file=sys.stderr)
         return EXIT_FAILED
     finally:
+        _prog = before
         if in_main_thread:
             signal.signal(signal.SIGTERM, previous)
 
 
 def _error(msg: str) -> int:
-    print(f"build_paper_tables.py: error: {msg}", file=sys.stderr)
+    print(f"{_prog}: error: {msg}", file=sys.stderr)
     return EXIT_USAGE
 
 
-def _main(argv: Sequence[str] | None) -> int:
+def _unknown_labels(wanted: Sequence[str] | None) -> str | None:
+    """Why ``--only`` names no claim (the labels unknown, and how to list the known ones), or None."""
+    if not wanted:
+        return None
     try:
-        args = _parser().parse_args(list(argv) if argv is not None else None)
+        select(wanted)
+    except ValueError:
+        known = set(labels()) | {c.id for c in registry()}
+        unknown = [w for w in wanted if w not in known]
+        files = [w for w in unknown if Path(w).is_file()]
+        if files:  # derivations check --only (26) paper.md: --only took the manuscript too
+            return (
+                f"{files[0]!r} is a file, not a label: put the manuscript before --only "
+                f"({_prog} check PAPER --only LABEL)"
+            )
+        return (
+            f"unknown label(s): {', '.join(repr(w) for w in unknown)}; labels look like '(23)', 'Table I', '(12)' "
+            f"or a claim's id such as 'Table I R_y left': list them with {_prog} --list"
+        )
+    return None
+
+
+def list_claims(manuscript: Manuscript) -> str:
+    """Every claim, one line each, as a compiler names places: ``file:line:col: LABEL [ID]: TITLE`` at its first
+    printed form (the others it reads, and the forms not found, follow in parentheses); nothing is proved.
+
+    >>> print(list_claims(shipped()).splitlines()[0])  # doctest: +ELLIPSIS
+    derivations/paper/transcription.md:7:3: (1): A 4D rotation in its two invariant planes
+    """
+    name = _shown_path(manuscript.name) if manuscript.name and manuscript.name != "<text>" else "<manuscript>"
+    lines = []
+    for c in registry():
+        places, missing = [], []
+        for k in c.printed_keys:
+            try:
+                places.append((k, _shown_path(manuscript.resolve(k).where())))
+            except UnreadError:
+                missing.append(k)
+        head = places[0][1] if places else name
+        who = c.label if c.id == c.label else f"{c.label} [{c.id}]"
+        file = head.rsplit(":", 2)[0]
+        more = [f"also {k} at {w.removeprefix(file + ':')}" for k, w in places[1:]]
+        more += [f"{k} not found" for k in missing]
+        if not c.printed_keys:
+            more.append("no printed form")
+        lines.append(f"{head}: {who}: {c.title}" + (f" ({'; '.join(more)})" if more else "") + "\n")
+    return "".join(lines)
+
+
+def _shown_path(where: str) -> str:
+    """A ``file:line:col`` with the file relative to the current folder when it lies inside it."""
+    try:
+        return Path(where).relative_to(Path.cwd()).as_posix()
+    except ValueError:
+        return where
+
+
+def _main_check(argv: Sequence[str]) -> int:
+    """``derivations check [PAPER]``: the diagnostics of a manuscript on stdout, exit 1 when there is any."""
+    try:
+        args = _check_parser(_prog).parse_args(list(argv))
+    except _UsageError as exc:
+        return _error(str(exc))
+    why = _unknown_labels(args.only)
+    if why:
+        return _error(why)
+    paper = _read_paper(args.paper)
+    if isinstance(paper, str):
+        return _error(paper)
+    manuscript = paper[0]
+    if args.list:
+        sys.stdout.write(list_claims(manuscript))
+        return EXIT_OK
+    records = verify_all(args.only, paper=manuscript, timeout=args.claim_seconds)
+    sys.stdout.write(diagnostics.render(records, args.format, manuscript))
+    sys.stdout.flush()
+    return EXIT_FAILED if diagnostics.findings(records, manuscript) else EXIT_OK
+
+
+def _main(argv: Sequence[str] | None, prog: str | None = None) -> int:
+    try:
+        args = _parser(prog).parse_args(list(argv) if argv is not None else None)
     except _UsageError as exc:
         return _error(str(exc))
     out = Path(args.out)
-    try:
-        select(args.only)
-    except ValueError as exc:
-        return _error(str(exc))
+    why = _unknown_labels(args.only)
+    if why:
+        return _error(why)
+    if args.list:
+        paper = _read_paper(args.paper)
+        if isinstance(paper, str):
+            return _error(paper)
+        sys.stdout.write(list_claims(paper[0]))
+        return EXIT_OK
     if args.check and args.only:
         return _error("--check compares every table with DIR, --only builds none: use one or the other")
     if args.check:
@@ -553,7 +728,7 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
         print(msg, file=sys.stderr if args.quiet else sys.stdout, flush=True)
 
     def notice(msg: str) -> None:  # what the user must know even with --quiet
-        print(f"build_paper_tables.py: {msg}", file=sys.stderr, flush=True)
+        print(f"{_prog}: {msg}", file=sys.stderr, flush=True)
 
     def progress(rec: Record) -> None:
         say(f"{rec.label:>22}  {rec.status:<10} {rec.seconds * 1000:8.1f} ms  {rec.id}")
@@ -563,9 +738,9 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
     total = time.perf_counter() - start
     counts = summary(records)["counts"]
     tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES))
-    for r in records:
-        if r.status == "unread":
-            print(f"UNREAD {r.label} ({r.id}): {r.residual}", file=sys.stderr)
+    for f in diagnostics.findings(records, manuscript):  # errata and unread as file:line:col: message
+        if f.status != "failed":
+            print(f"{f.where()}: {f.message}", file=sys.stderr)
     findings = [r for r in records if r.status in ("erratum", "unread", "failed")]
     errata_exit = EXIT_FAILED if args.fail_on_errata and findings else EXIT_OK
     if args.fail_on_errata and findings:
@@ -589,8 +764,7 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
             print(f"differs: {out / name}", file=sys.stderr)
         if differ:
             print(
-                f"--check: {len(differ)} file(s) differ from {out}; regenerate with "
-                f"python build_paper_tables.py --out {out} --no-pdf",
+                f"--check: {len(differ)} file(s) differ from {out}; regenerate with {_prog} --out {out} --no-pdf",
                 file=sys.stderr,
             )
             return EXIT_FAILED
@@ -604,7 +778,7 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
     try:
         wrote_pdf = write_outputs(files, out, pdf=not args.no_pdf, say=notice)
     except (RuntimeError, OSError, subprocess.TimeoutExpired) as exc:
-        print(f"build_paper_tables.py: {exc}\noutputs in {out} left as they were", file=sys.stderr)
+        print(f"{_prog}: {exc}\noutputs in {out} left as they were", file=sys.stderr)
         return EXIT_FAILED
     if had_pdf and not wrote_pdf:
         why = "--no-pdf" if args.no_pdf else "no PDF compiled"
@@ -621,4 +795,4 @@ __all__ += ["FRAGMENT_ORDER", "labels", "output_lock"]
 
 
 if __name__ == "__main__":  # python -m derivations.cli
-    sys.exit(main())
+    sys.exit(main(prog="python -m derivations.cli"))
