@@ -73,7 +73,9 @@ def test_a_removed_display_is_unread_and_fails_the_author_build(tmp_path, capsys
     paper.write_text(m.source[: item.span[0] - 2] + m.source[item.span[1] + 2 :], encoding="utf-8")
     assert main(["--paper", str(paper), "--only", "(38)", "--quiet", "--fail-on-errata"]) == 1
     err = capsys.readouterr().err
-    assert "UNREAD (38) ((38)): (38) not found in the manuscript" in err
+    line = next(ln for ln in err.splitlines() if "unread (38)" in ln)  # file:line:col: unread (38): ...
+    assert line.startswith(f"{paper}:") and "looked for display (38) after (37)" in line
+    assert "(38) not found in the manuscript" in line
 
 
 def test_a_missing_manuscript_is_a_usage_error(tmp_path, capsys):

@@ -1133,6 +1133,19 @@ def _errata(records: Sequence[Any]) -> str:
             )
             + _counterexample(r)
         )
+    if not items:  # an empty description environment is a LaTeX error ("perhaps a missing \item")
+        unread = sum(1 for r in records if r.status in ("unread", "failed"))
+        rest = (
+            f" {unread} claim{' was' if unread == 1 else 's were'} not read or not decided (see their entries)."
+            if unread
+            else ""
+        )
+        return (
+            _header("Errata: printed beside derived")
+            + "\\section*{Errata}\nNone: every printed form that was compared is as derived."
+            + rest
+            + " The derivation decides.\n"
+        )
     return (
         _header("Errata: printed beside derived")
         + "\\section*{Errata}\nEach entry: the correction, the printed form (as transcribed from the paper and read) "

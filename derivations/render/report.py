@@ -3,6 +3,12 @@
 The format lives here, in one place: :data:`REPORT_FIELDS` names what each claim carries, :func:`record_json`
 writes one record, :func:`report_json` the whole file (byte-identical for the same records, times aside).
 
+Indices are 1-based, as the paper numbers rows, columns and members: an erratum's ``counterexample.where`` is
+``[row, column]`` of the entry that differs (``[member, row, column]`` when the claim compares several matrices,
+``[component]`` for a tuple), e.g. ``[2, 3, 2]`` for the (3,2) entry of the display's second member;
+``located`` holds ``file:line:column`` (1-based) of each printed form.  The records themselves
+(:class:`~derivations.claims.Record`) keep Python's 0-based indices.
+
 >>> from derivations.claims import verify
 >>> rec = record_json(verify("(23)")[0])
 >>> rec["status"], sorted(set(REPORT_FIELDS) - set(rec))
@@ -58,9 +64,7 @@ def record_json(rec: Record) -> dict[str, Any]:
         "derived_latex": record_latex(rec),
         "note": rec.note,
         "correction": rec.correction,
-        "counterexample": {k: v for k, v in rec.counterexample.items() if k != "values"}
-        if rec.counterexample
-        else rec.counterexample,
+        "counterexample": _counterexample(rec.counterexample),
         "certificate": rec.certificate,
         "printed_srepr": _srepr(rec.printed),
         "derived_srepr": _srepr(rec.derived),
@@ -98,6 +102,16 @@ def provenance() -> dict[str, Any]:
         commit = ""
     versions = {"python": platform.python_version(), "sympy": sympy.__version__, "derivations": __version__}
     return {"versions": versions, "source_commit": commit or "unknown"}
+
+
+def _counterexample(ce: dict[str, Any] | None) -> dict[str, Any] | None:
+    """The record's counterexample for report.json: its ``where`` 1-based, the sympy objects left out."""
+    if not ce:
+        return ce
+    out = {k: v for k, v in ce.items() if k != "values"}
+    if out.get("where") is not None:
+        out["where"] = [int(k) + 1 for k in out["where"]]
+    return out
 
 
 def _srepr(obj: Any) -> str | None:
