@@ -602,7 +602,7 @@ def _unknown_labels(wanted: Sequence[str] | None) -> str | None:
                 f"({_prog} check PAPER --only LABEL)"
             )
         return (
-            f"unknown label(s): {', '.join(repr(w) for w in unknown)}; labels look like '(23)', 'Table I', '(12)' "
+            f"unknown label(s): {', '.join(unknown)}; labels look like '(23)', 'Table I', '(12)' "
             f"or a claim's id such as 'Table I R_y left': list them with {_prog} --list"
         )
     return None
@@ -738,8 +738,9 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
     total = time.perf_counter() - start
     counts = summary(records)["counts"]
     tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES))
-    for f in diagnostics.findings(records, manuscript):  # errata and unread as file:line:col: message
-        if f.status != "failed":
+    detail = not args.quiet or bool(args.only) or args.fail_on_errata  # errata in detail; unread always
+    for f in diagnostics.findings(records, manuscript):  # as file:line:col: message
+        if f.status == "unread" or (f.status == "erratum" and detail):
             print(f"{f.where()}: {f.message}", file=sys.stderr)
     findings = [r for r in records if r.status in ("erratum", "unread", "failed")]
     errata_exit = EXIT_FAILED if args.fail_on_errata and findings else EXIT_OK

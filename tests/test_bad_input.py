@@ -1507,13 +1507,13 @@ BUILD_ROWS = [
     ),
     (
         "a write error (ENOSPC) on the 5th file written to `.build-out.new`",
-        "exit 1: `build_paper_tables.py: [Errno 28] No space left on device` / `outputs in DIR left as they "
+        "exit 1: `derivations: [Errno 28] No space left on device` / `outputs in DIR left as they "
         "were`; every earlier output byte-identical, no `.build-*` left",
         "test_a_write_error_leaves_every_output_as_it_was",
     ),
     (
         "pdflatex fails (an undefined command in errata.tex)",
-        "exit 1: `build_paper_tables.py: pdflatex failed on paper_tables.tex:` + log tail / `outputs in DIR left "
+        "exit 1: `derivations: pdflatex failed on paper_tables.tex:` + log tail / `outputs in DIR left "
         "as they were`; every earlier output byte-identical",
         "test_a_latex_error_leaves_every_output_as_it_was",
     ),
@@ -1686,16 +1686,17 @@ def markdown_table() -> str:
         out.append(f"| {_cell(c.what)} | {_cell(_outcome(c.call))} | `test_refused[{c.id}]` |")
     for c in NUMERIC_CASES:
         out.append(f"| numeric: {_cell(c.what)} | {_cell(_outcome(c.call))} | `test_numeric_refused[{c.id}]` |")
-    out += ["", "## Command line (`build_paper_tables.py`)\n", "| input tried | what it gets | test |", "|---|---|---|"]
+    out += ["", "## Command line (`derivations`, also run as `build_paper_tables.py`)\n"]
+    out += ["| input tried | what it gets | test |", "|---|---|---|"]
     with tempfile.TemporaryDirectory() as tmp, _not_proving():
         places = _places(Path(tmp))
         for cid, argv, _, _ in CLI_CASES:
             real = _argv(argv, places, Path(tmp))
             shown = " ".join(a.replace(str(tmp), "TMP").replace("x" * 300, "x...x (300 x)") for a in real)
             got = _cli_outcome(real).replace(str(tmp), "TMP").replace("x" * 300, "x...x (300 x)")
-            out.append(f"| `build_paper_tables.py {_cell(shown)}` | {_cell(got)} | `test_cli_refuses[{cid}]` |")
+            out.append(f"| `derivations {_cell(shown)}` | {_cell(got)} | `test_cli_refuses[{cid}]` |")
     out.append(
-        "| `--out RO/out`, RO a read-only folder (non-root only) | exit 2: `build_paper_tables.py: error: cannot "
+        "| `--out RO/out`, RO a read-only folder (non-root only) | exit 2: `derivations: error: cannot "
         "write to RO/out: RO is not writable` | `test_cli_refuses_a_read_only_folder` |"
     )
     out += ["", "## A failed build leaves earlier outputs as they were\n", "| what fails | what it gets | test |"]

@@ -220,5 +220,6 @@ def test_the_build_runs_as_a_module(module: str) -> None:
     """python -m derivations (and the module path of earlier releases, with a note naming the new one)."""
     done = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 0, done.stderr
-    assert done.stdout.startswith("usage: build_paper_tables.py")
+    prog = "python -m derivations" if module == "derivations" else "python -m derivations.cli"
+    assert done.stdout.startswith(f"usage: {prog} [build] [options]")  # the program that runs, by its name
     assert ("is now python -m derivations.cli" in done.stderr) == (module == "derivations.build")

@@ -217,7 +217,7 @@ def test_list_in_another_manuscript(planted, capsys) -> None:
 def test_an_unknown_label_says_how_to_list_them(capsys) -> None:
     assert main(["check", "--only", "(99)"], prog="derivations") == 2
     err = capsys.readouterr().err
-    assert "derivations: error: unknown label(s): '(99)'" in err and "derivations --list" in err
+    assert "derivations: error: unknown label(s): (99);" in err and "derivations --list" in err
     assert main(["--only", "Table IX"], prog="build_paper_tables.py") == 2
     assert "list them with build_paper_tables.py --list" in capsys.readouterr().err
 

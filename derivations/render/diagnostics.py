@@ -27,7 +27,7 @@ import json
 import re
 from collections.abc import Iterable, Sequence
 from dataclasses import asdict, dataclass, field
-from pathlib import PurePath, PurePosixPath
+from pathlib import Path, PurePath, PurePosixPath
 from typing import Any
 
 import sympy as sp
@@ -148,11 +148,22 @@ def _entry(rec: Record) -> tuple[str, str, str]:
 
 
 def _location(located: str) -> tuple[str, int | None, int | None]:
-    """``source:line:column`` (the source may hold colons) as (source, line, column)."""
+    """``source:line:column`` (the source may hold colons) as (source, line, column), the source relative to
+    the current folder when it lies inside it (as CI annotations and SARIF want it: relative to the checkout)."""
     parts = located.rsplit(":", 2)
     if len(parts) == 3 and parts[1].isdigit() and parts[2].isdigit():
-        return parts[0], int(parts[1]), int(parts[2])
-    return located, None, None
+        return _relative(parts[0]), int(parts[1]), int(parts[2])
+    return _relative(located), None, None
+
+
+def _relative(file: str) -> str:
+    p = Path(file)
+    if not p.is_absolute():
+        return file
+    try:
+        return p.relative_to(Path.cwd()).as_posix()
+    except (ValueError, OSError):
+        return file
 
 
 def _looked_for(key: str, m: Manuscript | None) -> tuple[str, str | None]:
@@ -229,7 +240,7 @@ def finding(rec: Record, manuscript: Manuscript | None = None, *, source: str | 
 def _source(m: Manuscript | None) -> str:
     if m is None or not m.name or m.name == "<text>":
         return "<manuscript>"
-    return m.name
+    return _relative(m.name)
 
 
 def findings(records: Iterable[Record], manuscript: Manuscript | None = None) -> list[Finding]:
