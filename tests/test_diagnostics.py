@@ -254,3 +254,36 @@ def test_the_installed_command_is_main() -> None:
         finally:
             sys.argv = old
     assert exc.value.code == 0
+
+
+#: TeX and shell a manuscript may carry: none of it may reach a diagnostic, in any format
+PAYLOADS = [
+    r"\input{/etc/hostname}",
+    r"\immediate\write18{touch pwned}",
+    r"\csname input\endcsname{/etc/passwd}",
+    r"\catcode`\^=7 x",
+    "\\begin{verbatim}payload\\end{verbatim}",
+    "@pwned",
+]
+
+
+@pytest.mark.parametrize("payload", PAYLOADS)
+def test_no_manuscript_text_reaches_a_diagnostic(payload, tmp_path) -> None:
+    m = shipped()
+    item = m.resolve("(9)")
+    start, end = item.span
+    display = m.source[start:end].replace(r"= -\mathbf{I},", r"= -\mathbf{I} " + payload + ",")
+    assert display != m.source[start:end]
+    paper = tmp_path / "paper.md"
+    paper.write_text(m.source[:start] + display + m.source[end:], encoding="utf-8")
+    manuscript = read_manuscript(paper)
+    recs = verify_all(["(9)"], paper=manuscript)
+    assert [r.status for r in recs] == ["unread"]
+    (f,) = diagnostics.findings(recs, manuscript)
+    column = item.column + display.index(payload)  # the reader stops at the payload: the line points there
+    assert (f.line, f.column) == (item.line, column)
+    words = {w for w in re.split(r"[\\{}\s`^=]+", payload) if len(w) > 2} - {"input", "begin", "end"}
+    for fmt in diagnostics.FORMATS:
+        out = diagnostics.render(recs, fmt, manuscript)
+        assert payload not in out and "\\" + payload.lstrip("\\").split("{")[0] not in out
+        assert not any(w in out for w in words), (fmt, [w for w in words if w in out])

@@ -35,6 +35,7 @@ import sympy as sp
 from derivations import __version__
 from derivations.claims import STATUSES, Record, summary
 from derivations.paper import LOCATORS, Manuscript, UnreadError
+from derivations.paper.tex import TexError, tokens
 
 __all__ = ["Finding", "FORMATS", "findings", "text", "github", "sarif", "json_report", "render", "summary_line"]
 
@@ -91,6 +92,35 @@ def _clean(s: str) -> str:
     """A string safe on one line of a terminal or a CI log: control characters (escape sequences, newlines)
     escaped as Python writes them."""
     return re.sub(r"[\x00-\x1f\x7f-\x9f\u2028\u2029]", lambda m: m.group(0).encode("unicode_escape").decode(), s)
+
+
+def _known(tex: str) -> bool:
+    """Whether a piece of text reads as tokens of the paper's notation (the grammar's, never the manuscript's)."""
+    try:
+        tokens(tex)
+    except TexError:
+        return False
+    return True
+
+
+def _reason(residual: str) -> str:
+    r"""A reader's reason with what the manuscript may have put in it left out: a command outside the paper's
+    notation (``\input``), a quoted piece longer than one character that is not notation, an environment's name.
+
+    >>> _reason("(4) (p.md:13:25): \\input is not a command of the paper's notation")
+    "(4) (p.md:13:25): a command is not one of the paper's notation"
+    >>> _reason("unexpected '&' at p.md:3:4; 'l_0' at p.md:3:9; 'rm -rf /' at p.md:4:1")
+    "unexpected '&' at p.md:3:4; 'l_0' at p.md:3:9; '...' at p.md:4:1"
+    """
+    out = re.sub(r"\\[A-Za-z]+ is not a command of", "a command is not one of", residual)
+    out = re.sub(r"\\[A-Za-z]+", lambda m: m.group(0) if _known(m.group(0)) else "a command", out)
+    out = re.sub(
+        r"(?<![A-Za-z])'((?:[^'\\]|\\.)*)'",
+        lambda m: m.group(0) if len(m.group(1)) <= 1 or _known(m.group(1)) else "'...'",
+        out,
+    )
+    out = re.sub(r"the environment \S+ is not", "the environment is not", out)
+    return _clean(out)
 
 
 def _expr(obj: Any) -> str:
@@ -226,14 +256,22 @@ def finding(rec: Record, manuscript: Manuscript | None = None, *, source: str | 
         )  # fmt: skip
     if rec.status == "unread":
         looked = [_looked_for(k, manuscript) for k in rec.printed_keys]
-        what = "; ".join(w + (f" (at {p})" if p else "") for w, p in looked) or "no printed form"
-        if not rec.located:
+        if rec.located:  # found, not read: at the token the reader stopped at, when it says which
+            what = "; ".join(w.split(" after ")[0] for w, _ in looked)
+            at = re.search(r"\(([^()]*):(\d+):(\d+)\)", rec.residual)
+            reason = rec.residual
+            if at and at.group(1) == rec.located[0].rsplit(":", 2)[0]:
+                line, col = int(at.group(2)), int(at.group(3))
+                reason = reason.replace(f" ({at.group(1)}:{at.group(2)}:{at.group(3)})", "", 1)
+            msg = f"{head}: cannot read {what}: {_reason(reason)}"
+        else:
+            what = "; ".join(w + (f" (at {p})" if p else "") for w, p in looked) or "no printed form"
             places = [p for _, p in looked if p]
             if places:
                 file, line, col = _location(places[0])
-        msg = f"{head}: looked for {what}: {_clean(rec.residual)}"
+            msg = f"{head}: looked for {what}: {_reason(rec.residual)}"
         return Finding(file, line, col, rec.status, SEVERITY[rec.status], rec.id, rec.label, rec.title, msg)
-    msg = f"{head}: {_clean(rec.title)}: {_clean(rec.residual)} (the toolkit's problem, not the manuscript's)"
+    msg = f"{head}: {_clean(rec.title)}: {_reason(rec.residual)} (the toolkit's problem, not the manuscript's)"
     return Finding(file, line, col, rec.status, SEVERITY[rec.status], rec.id, rec.label, rec.title, msg)
 
 
