@@ -212,17 +212,21 @@ def test_a_flipped_sign_in_one_lemma_is_rejected(compiled, proofs, records, clai
     assert "Error" in proc.stdout + proc.stderr
 
 
-def _tampered_defs(defs: str) -> str:
-    """Defs.v with one entry of (2) changed: entry (1, 2) of R^L, hence of A_3, from - x4 to x4."""
+def _tampered_defs(defs: str, with_entries: bool = False) -> str:
+    """Defs.v with one entry of (2) changed: entry (1, 2) of R^L, hence of A_3, from - x4 to x4; with
+    ``with_entries``, A_3's entries lemma is changed to match, so that Defs.v compiles."""
     new, count = re.subn(r"(Definition RL \(x1 x2 x3 x4 : R\) : M4 := mkM4\n  x1 )\(- x4\)", r"\g<1>x4", defs)
     assert count == 1, "R^L's first row not found as expected"
+    if with_entries:
+        new, count = re.subn(r"(Lemma A_3_entries : A_3 = mkM4 0 )\(- 1\)", r"\g<1>1", new)
+        assert count == 1, "A_3's entries not found as expected"
     return new
 
 
 @needs_coq
 def test_a_changed_definition_is_rejected(tmp_path, proofs):
-    """One entry of R^L changed in Defs.v: Coq rejects the lemmas of what is checked about the definitions (the
-    entries of A_i), and a section's lemmas over A_i, stated with the tampered definitions, fail too."""
+    """One entry of R^L changed in Defs.v: Coq rejects the lemma of what is checked about the definitions (the
+    entries of A_3); with that lemma changed to match, Defs.v compiles and the claims' lemmas over A_3 fail."""
     _write(tmp_path, proofs)
     defs = proofs[f"{PROOFS_DIR}/Defs.v"].decode()
     (tmp_path / "Defs.v").write_text(_tampered_defs(defs))
@@ -232,15 +236,11 @@ def test_a_changed_definition_is_rejected(tmp_path, proofs):
     line = int(re.search(r"line (\d+)", proc.stdout + proc.stderr).group(1))
     first_use = next(i for i, row in enumerate(defs.splitlines(), 1) if row.startswith("Lemma A_"))
     assert line >= first_use, proc.stdout + proc.stderr
-    # without the lemmas about the definitions, the claims' lemmas are what rejects the change
-    rows = _tampered_defs(defs).splitlines()
-    entries = {k for k, row in enumerate(rows) if re.match(r"Lemma \w+_entries :", row)}
-    bare = "\n".join(row for k, row in enumerate(rows) if k not in entries and k - 1 not in entries)
-    (tmp_path / "Defs.v").write_text(bare + "\n")
-    assert _coqc(tmp_path, "Defs.v").returncode == 0, "the definitions alone should compile"
+    (tmp_path / "Defs.v").write_text(_tampered_defs(defs, with_entries=True))
+    assert _coqc(tmp_path, "Defs.v").returncode == 0, "the consistently changed definitions should compile"
     proc = _coqc(tmp_path, "section_II.v")
     out = proc.stdout + proc.stderr
-    assert proc.returncode != 0, "coqc accepted Section II's lemmas over a changed R^L"
+    assert proc.returncode != 0, "coqc accepted Section II's lemmas over a changed A_3"
     assert "was not found" not in out and "Error" in out, out
 
 

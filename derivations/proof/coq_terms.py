@@ -132,7 +132,14 @@ _CORE_FUNCTIONS: dict[str, Callable[..., Any]] = {
 }
 
 
-_WHAT = {"RL": "(2): the left-isoclinic matrix R^L", "RR": "(3): the right-isoclinic matrix R^R"}
+_WHAT = {
+    "RL": "(2): the left-isoclinic matrix R^L",
+    "RR": "(3): the right-isoclinic matrix R^R",
+    **{f"R_{a}": f"Table I: the rotation about the {a} axis" for a in "xyz"},
+    **{f"T_{a}": f"Table II: the translation along the {a} axis" for a in "xyz"},
+    "T": "the translation T(t) of a point by t",
+    "calF": "(33): the map F of a homogeneous matrix to a dual 4D rotation, eps its dual part",
+}
 
 
 def _unit_matrix(k: str) -> sp.ImmutableMatrix | None:

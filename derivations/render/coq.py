@@ -211,9 +211,9 @@ def _term_goals(statement: TermStatement, entry_tactics: list[str]) -> tuple[lis
     definitions and compute (``apply M4_ext; cbn``), then the tactic of each entry, in row-major order."""
     goals: list[str] = []
     tactics: list[str] = []
-    # D_i and E_k by their entries (each proved from its definition in Defs.v): products of E's computed from
-    # D_i = A_i B_i^T take field minutes; A_i and B_i are unfolded and computed
-    units = [k for k, _ in statement.definitions if k in UNIT_ORDER and k[0] in "DE"]
+    # the units by their entries, each proved from its definition in Defs.v (products of E's computed from
+    # D_i = A_i B_i^T through R^L, R^R would take field minutes)
+    units = [k for k, _ in statement.definitions if k in UNIT_ORDER and k[0] in "ABDE"]
     for (text, kind), (first, count) in zip(statement.goals, statement.slices):
         entry = entry_tactics[first : first + count]
         used = [k for k in units if re.search(rf"\b{k}\b", text)]
