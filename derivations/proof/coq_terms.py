@@ -161,7 +161,7 @@ class Definitions:
 
     env: Env
     used: set[str] = field(default_factory=set)
-    functions: dict[str, tuple[int, Callable[..., Any]]] = field(default_factory=dict)
+    functions: dict[str, tuple[tuple[str, ...], Callable[..., Any]]] = field(default_factory=dict)
 
     def unit(self, k: str) -> str:
         if k not in _UNIT_DEFINITIONS:
@@ -370,13 +370,13 @@ class _Writer:
                 out += f" - {self.write(a.args[0])}" if a.op == "neg" else f" + {text}"
             return f"({out})"
         if kind == "M4D":
-            out = None
+            acc: str | None = None
             for a, text in parts:
                 if self.kind(a) == "R":
                     continue  # a printed 0 beside matrices, as read
                 text = self.dual(a, text)
-                out = text if out is None else f"(dmadd {out} {text})"
-            return out or "DO4"
+                acc = text if acc is None else f"(dmadd {acc} {text})"
+            return acc or "DO4"
         add = {"M4": "madd", "M3": "m3add"}[kind]
         mats = [s for a, s in parts if self.kind(a) == kind]  # a printed 0 beside matrices is dropped, as read
         out = mats[0]

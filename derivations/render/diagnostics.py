@@ -258,11 +258,11 @@ def finding(rec: Record, manuscript: Manuscript | None = None, *, source: str | 
         looked = [_looked_for(k, manuscript) for k in rec.printed_keys]
         if rec.located:  # found, not read: at the token the reader stopped at, when it says which
             what = "; ".join(w.split(" after ")[0] for w, _ in looked)
-            at = re.search(r"\(([^()]*):(\d+):(\d+)\)", rec.residual)
+            found = re.search(r"\(([^()]*):(\d+):(\d+)\)", rec.residual)
             reason = rec.residual
-            if at and at.group(1) == rec.located[0].rsplit(":", 2)[0]:
-                line, col = int(at.group(2)), int(at.group(3))
-                reason = reason.replace(f" ({at.group(1)}:{at.group(2)}:{at.group(3)})", "", 1)
+            if found and found.group(1) == rec.located[0].rsplit(":", 2)[0]:
+                line, col = int(found.group(2)), int(found.group(3))
+                reason = reason.replace(f" ({found.group(1)}:{found.group(2)}:{found.group(3)})", "", 1)
             msg = f"{head}: cannot read {what}: {_reason(reason)}"
         else:
             what = "; ".join(w + (f" (at {p})" if p else "") for w, p in looked) or "no printed form"
