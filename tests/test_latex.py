@@ -96,7 +96,7 @@ def test_every_display_line_fits_the_page(frags) -> None:
 
 def test_a_long_matrix_is_listed_entry_by_entry_with_its_sums_broken() -> None:
     a, b = sp.symbols("a b")
-    m = sp.Matrix(4, 4, lambda i, j: sp.expand((a + b + i + j + 1) ** 9) if i == j else 0)
+    m = sp.Matrix(4, 4, lambda i, j: sp.expand((a + b + i + j + 1) ** 5) if i == j else 0)
     tex = display(m)
     assert r"(1,1)\colon" in tex and r"(4,4)\colon" in tex and "the other 12 entries" in tex
     short = display(sp.Matrix([[a, 0], [0, b]]))

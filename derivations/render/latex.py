@@ -575,7 +575,7 @@ def _matrix_fits(m: sp.MatrixBase, width: int) -> bool:
     return sum(cols) <= width
 
 
-def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[tuple[str, list[str]]]:
+def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[tuple[str | None, list[str]]]:
     """An object as rows (left label, lines) of an ``align*``: a matrix whole when it fits the line,
     else entry by entry (zeros left out) with long entries broken between terms; tuples and dicts by member.
 
@@ -590,17 +590,17 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         ]
         return [("", [r"\quad ".join(c)]) for c in _chunks(cells, width)]
     if isinstance(obj, dict):
-        out: list[tuple[str, list[str]]] = []
+        out: list[tuple[str | None, list[str]]] = []
         for k, v in obj.items():
             name = ascii_math(k) if isinstance(k, str) else derived_latex(k)
             sub = display_rows(v, marks.get(k) if isinstance(marks, dict) else None, width - 10)
-            out.extend((rf"{name},\ {lab}" if lab else name, ls) for lab, ls in sub)
+            out.extend((lab if lab is None else rf"{name},\ {lab}" if lab else name, ls) for lab, ls in sub)
         return out
     if isinstance(obj, (list, tuple)) and any(isinstance(x, (sp.MatrixBase, list, tuple, dict)) for x in obj):
         out = []
         for k, v in enumerate(obj):
             sub = display_rows(v, marks[k] if isinstance(marks, list) and k < len(marks) else None, width - 10)
-            out.extend(((f"[{k + 1}]" + (rf"\ {lab}" if lab else "")), ls) for lab, ls in sub)
+            out.extend((lab if lab is None else f"[{k + 1}]" + (rf"\ {lab}" if lab else ""), ls) for lab, ls in sub)
         return out
     if isinstance(obj, (list, tuple)):
         items = [
@@ -642,6 +642,8 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         zeros = skipped
         if zeros:
             out.append(("", [rf"\text{{the other {zeros} entries of the ${obj.rows}\times{obj.cols}$ matrix are }} 0"]))
+        if sum(len(x) for _, ls in out for x in ls) > MATRIX_BUDGET:
+            return _abridged(obj, mk, width)
         return out
     if isinstance(obj, sp.Basic):
         ls = _lines(_pieces(obj, width), width)
@@ -649,6 +651,100 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
             ls = [_mark(x, True) for x in ls]
         return [("", ls)]
     return [("", [derived_latex(obj)])]
+
+
+#: the most LaTeX (characters) one matrix may take when listed entry by entry; a longer one is abridged
+MATRIX_BUDGET = 2400
+
+
+def _entry_rows(
+    m: sp.MatrixBase, mk: set[tuple[int, int]], width: int, cells: Sequence[tuple[int, int]]
+) -> list[tuple[str | None, list[str]]]:
+    return [
+        (_mark(f"({i + 1},{j + 1})", (i, j) in mk), _lines(_pieces(m[i, j], width - 12), width - 12)) for i, j in cells
+    ]
+
+
+def _size(rows: Sequence[tuple[Any, list[str]]]) -> int:
+    return sum(len(x) for _, ls in rows for x in ls)
+
+
+def _abridged(m: sp.MatrixBase, mk: set[tuple[int, int]], width: int) -> list[tuple[str | None, list[str]]]:
+    """A matrix too long to list in full, in the structure it has: a dual matrix as its real and dual parts
+    (each entry by entry) when those fit the budget; else, for an erratum, the entries that differ, and for a
+    claim that holds, its first entries, with the rest said in words (a row labelled None is prose)."""
+    cells = [(i, j) for i in range(m.rows) for j in range(m.cols) if m[i, j] != 0 or (i, j) in mk]
+    rows: list[tuple[str | None, list[str]]] = []
+    if m.shape == (4, 4) and not mk:  # a left- or right-isoclinic matrix: its quaternion, as (7), (8) write it
+        for letter, basis, side in (("A", _A, "left"), ("B", _B, "right")):
+            q = coefficients_in_basis(m, (_I4, *basis))
+            if q is None:
+                continue
+            units_tex = [_tex(unit("I" if k == 0 else f"{letter}{k}")) for k in range(4)]
+            rows = [(u, _lines(_pieces(c, width - 12), width - 12)) for u, c in zip(units_tex, q)]
+            if _size(rows) <= MATRIX_BUDGET:
+                what = f"The {side}-isoclinic matrix with these coefficients of ${', '.join(units_tex)}$:"
+                return [(None, [what]), *rows]
+    eps = next((s for s in sorted(m.free_symbols, key=str) if s.name == "varepsilon"), None)
+    if eps is not None and not mk:
+        parts = [m.applyfunc(lambda e, k=k: sp.expand(e).coeff(eps, k)) for k in (0, 1)]
+        if sp.expand(parts[0] + eps * parts[1] - m) == sp.zeros(*m.shape):
+            rows = []
+            for name, part in zip((r"\text{real part}", r"\text{dual part}"), parts):
+                if _matrix_fits(part, width - 16):
+                    rows.append((name, [matrix_latex(part, factor_out=True)]))
+                    continue
+                nz = [(i, j) for i in range(m.rows) for j in range(m.cols) if part[i, j] != 0]
+                rows.extend((rf"{name},\ {lab}", ls) for lab, ls in _entry_rows(part, set(), width - 10, nz))
+            if _size(rows) <= MATRIX_BUDGET:
+                return [(None, [r"The matrix as real part $+\ \varepsilon\,\cdot$ dual part:"]), *rows]
+    shown: list[tuple[int, int]] = []
+    rows = []
+    for ij in sorted(cells, key=lambda ij: (ij not in mk, ij)):
+        if mk and ij not in mk:
+            break
+        row = _entry_rows(m, mk, width, [ij])
+        if _size(rows) + _size(row) > MATRIX_BUDGET and (shown or not mk):
+            break
+        rows.extend(row)
+        shown.append(ij)
+    rest = [ij for ij in cells if ij not in shown]
+    zeros = m.rows * m.cols - len(cells)
+    if not rest:
+        return rows
+    words = f"Of this ${m.rows}\\times{m.cols}$ matrix, " + (f"{zeros} entries are $0$ and " if zeros else "")
+    words += f"the {len(rest)} entries not shown " if shown else f"the {len(rest)} nonzero entries "
+    if mk:
+        words += "are the same in the printed and the derived form"
+    else:
+        words += _describe([m[ij] for ij in rest])
+    return [*rows, (None, [words + " (report.json holds every entry)."])]
+
+
+def _describe(exprs: Sequence[Any]) -> str:
+    """A few words on a list of long expressions: what they are, in which symbols, how many terms."""
+    symbols = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
+    groups: dict[str, list[Any]] = {}
+    for s in symbols:
+        groups.setdefault(s.name.split("_")[0] if "_" in s.name else s.name, []).append(s)
+    names = ", ".join(
+        f"${_tex(g[0])}, \\dots, {_tex(g[-1])}$" if len(g) > 2 else ", ".join(f"${_tex(x)}$" for x in g)
+        for g in groups.values()
+    )
+    terms = [len(sp.Add.make_args(sp.expand(e))) for e in exprs]
+    count = f"{min(terms)}" if min(terms) == max(terms) else f"{min(terms)} to {max(terms)}"
+    try:
+        degrees = {sp.Poly(e, *symbols).total_degree() for e in exprs}
+    except (sp.PolynomialError, sp.GeneratorsNeeded):
+        degrees = set()
+    what = (
+        f"are polynomials of degree {max(degrees)}"
+        if degrees and len(degrees) == 1
+        else f"are polynomials of degree up to {max(degrees)}"
+        if degrees
+        else "are expressions"
+    )
+    return f"{what} in {names}, of {count} terms each when expanded"
 
 
 def _members(obj: Any, marks: Any) -> list[tuple[str, Any, Any]] | None:
@@ -676,11 +772,17 @@ def _chunks(cells: list[str], width: int) -> list[list[str]]:
 def display(obj: Any, marks: Any = None) -> str:
     """A displayed object (see :func:`display_rows`) as an ``align*`` environment that fits the line."""
     rows = display_rows(obj, marks)
-    body = []
-    for label, ls in rows:
-        lab = rf"{label}\colon\ " if label else ""
-        body.append(f"{lab}&{ls[0]}" + "".join(rf" \\ &\quad {x}" for x in ls[1:]))
-    return "\\begin{align*}\n" + " \\\\\n".join(body) + "\n\\end{align*}\n"
+    out, body = "", []
+    for label, ls in [*rows, (None, [])]:
+        if label is not None:
+            lab = rf"{label}\colon\ " if label else ""
+            body.append(f"{lab}&{ls[0]}" + "".join(rf" \\ &\quad {x}" for x in ls[1:]))
+            continue
+        if body:
+            out += "\\begin{align*}\n" + " \\\\\n".join(body) + "\n\\end{align*}\n"
+            body = []
+        out += "".join(f"{x}\n" for x in ls)
+    return out
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -954,7 +1056,7 @@ def _printed_block(rec: Any, marks: Any) -> str:
 def _one_line(obj: Any, marks: Any, width: int) -> str | None:
     """The object on one line no wider than width, else None."""
     rows = display_rows(obj, marks, width)
-    if len(rows) != 1 or rows[0][0] or len(rows[0][1]) != 1:
+    if len(rows) != 1 or rows[0][0] is None or rows[0][0] or len(rows[0][1]) != 1:
         return None
     return rows[0][1][0]
 
