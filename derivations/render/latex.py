@@ -40,6 +40,7 @@ __all__ = [
     "matrix_latex",
     "escape",
     "text_tex",
+    "label_tex",
     "text_segments",
     "ascii_math",
     "display",
@@ -351,7 +352,8 @@ def _math_tokens(toks: Sequence[tuple[str | None, str]]) -> str:
 
 def _prose(text: str) -> str:
     """Plain text for LaTeX: special characters escaped, typewriter quotes made typographic."""
-    return re.sub(r'"([^"]*)"', r"``\1''", escape(text))
+    text = re.sub(r'"([^"]*)"', r"``\1''", escape(text))
+    return re.sub(r"(?<![\w`])'([^'\n]+)'(?![\w'])", r"`\1'", text)  # 'up to sign' with an opening quote
 
 
 def _balanced(toks: Sequence[tuple[str | None, str]]) -> bool:
@@ -386,6 +388,12 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
     out: list[tuple[bool, str]] = []
     i = 0
     while i < len(toks):
+        k = next((k for k in range(i, len(toks)) if kinds[k] != "space"), i)
+        if toks[k][1] in ("+-", "-+") and next((kd for kd in kinds[k + 1 :] if kd != "space"), "prose") == "prose":
+            out.append((False, "".join(t for _, t in toks[i:k])))
+            out.append((True, _OP_TEX[toks[k][1]]))  # "the printed +- read as ..."
+            i = k + 1
+            continue
         if kinds[i] == "prose" or kinds[i] == "other":
             out.append((False, toks[i][1]))
             i += 1
@@ -401,6 +409,7 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
             i += 1
             continue
         lo, hi = i, j  # trim spaces, punctuation and unmatched brackets at both ends
+        cut: int | None = None
         while True:
             before = (lo, hi)
             while lo < hi and (
@@ -423,7 +432,7 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
                     elif toks[k][1] in ")]" and opened:
                         opened.pop()
                 if opened:
-                    hi = opened[0]
+                    hi = cut = opened[0]
             if (lo, hi) == before:
                 break
         run = toks[lo:hi]
@@ -432,14 +441,32 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
             "_" in t or "^" in t or "~" in t or re.search(r"\d", t) or t.isupper() or t in _MATHWORDS for t in idents
         ) or (bool(idents) and any(t in ("=", "->", "<->", "!=", "+-") for _, t in run))
         strong = strong or (any(t == "x" for t in idents) and len(idents) >= 3)
+        strong = strong or (  # a signed tuple of symbols: (-l, -r)
+            bool(run)
+            and run[0][1] == "("
+            and any(t == "-" and k + 1 < len(run) and run[k + 1][0] == "ident" for k, (_, t) in enumerate(run))
+        )
+        tail = i
         if run and strong and _balanced(run) and not (len(idents) == 1 and idents[0] in _ARTICLES):
             out.append((False, "".join(t for _, t in toks[i:lo])))
             out.append((True, _math_tokens(run)))
-            out.append((False, "".join(t for _, t in toks[hi:j])))
-        else:
-            out.append((False, "".join(t for _, t in toks[i:j])))
+            tail = hi
+        if cut is not None and hi <= cut:  # what follows an unmatched "(" is read again: "= -w (w(i,j) = ..."
+            out.append((False, "".join(t for _, t in toks[tail : cut + 1])))
+            i = cut + 1
+            continue
+        out.append((False, "".join(t for _, t in toks[tail:j])))
         i = j
     return [(m, x) for m, x in out if x]
+
+
+def label_tex(label: str) -> str:
+    """A claim's label as LaTeX: a range (``(57)-(59)``, ``D1-D3``) with an en dash, its parts as :func:`text_tex`.
+
+    >>> label_tex("D1-D3 (Sec. III)")
+    '$\\\\mathbf{D}_{1}$--$\\\\mathbf{D}_{3}$ (Sec. III)'
+    """
+    return "--".join(text_tex(part) for part in re.split(r"(?<=[)\d])-(?=\(|[A-Z]\d)", label))
 
 
 def text_tex(text: str) -> str:
@@ -453,7 +480,14 @@ def text_tex(text: str) -> str:
     >>> text_tex("with alpha_1 = u + v, a unit")
     'with $\\\\alpha_{1} = u + v$, a unit'
     """
-    return "".join(f"${x}$" if math else _prose(x) for math, x in text_segments(text))
+    out, prose = [], ""
+    for math, x in [*text_segments(text), (True, "")]:
+        if not math:
+            prose += x
+            continue
+        out.append(_prose(prose) + (f"${x}$" if x else ""))
+        prose = ""
+    return "".join(out)
 
 
 # ----------------------------------------------------------------------------- displays that fit the page
@@ -953,7 +987,7 @@ def _product_table(rec: Any, names: Sequence[str], caption: str) -> str:
         _header(caption)
         + _place_mark(rec)
         + "\\begin{table}[ht]\n\\centering\n"
-        + f"\\caption{{{caption}: {escape(rec.label)}, "
+        + f"\\caption{{{caption}: {label_tex(rec.label)}, "
         + ("every cell verified" if rec.status == "verified" else f"status {rec.status}")
         + "}\n"
         + "\\begin{tabular}{c|"
@@ -1031,10 +1065,73 @@ def paper_display(printed_latex: str | None) -> str | None:
 
 
 def _marks(rec: Any) -> Any:
-    """For an erratum, where the printed form differs from the derived one (None when not comparable)."""
+    """For an erratum, where the printed form differs from the derived one (None when not comparable); two
+    matrices of different shapes but as many entries (a layout the extraction lost, as in (61)) are compared as
+    multisets: the derived entries that no printed entry equals."""
     if rec.status != "erratum" or rec.printed is None or rec.derived is None:
         return None
-    return differing(rec.printed, rec.derived)
+    multi = _multiset_marks(rec.printed, rec.derived)
+    return multi[1] if multi else differing(rec.printed, rec.derived)
+
+
+def _printed_marks(rec: Any, marks: Any) -> Any:
+    """The marks of the printed side: the derived side's, except for matrices compared as multisets."""
+    if rec.status != "erratum" or rec.printed is None or rec.derived is None:
+        return marks
+    multi = _multiset_marks(rec.printed, rec.derived)
+    return multi[0] if multi else marks
+
+
+def _multiset_marks(printed: Any, derived: Any) -> tuple[set[tuple[int, int]], set[tuple[int, int]]] | None:
+    """(printed entries matched by no derived entry, derived entries matched by no printed one), matched one
+    to one in reading order; None unless both are matrices of different shapes with as many entries."""
+    if not (isinstance(printed, sp.MatrixBase) and isinstance(derived, sp.MatrixBase)):
+        return None
+    if printed.shape == derived.shape or len(printed) != len(derived):
+        return None
+    free = [(i, j) for i in range(printed.rows) for j in range(printed.cols)]
+    lonely: set[tuple[int, int]] = set()
+    for i in range(derived.rows):
+        for j in range(derived.cols):
+            hit = next((ij for ij in free if _same(printed[ij], derived[i, j])), None)
+            if hit is None:
+                lonely.add((i, j))
+            else:
+                free.remove(hit)
+    return set(free), lonely
+
+
+def _decimal_places(printed: Any, derived: Any) -> int | None:
+    """The decimals a printed tuple of decimal numbers gives, when the derived one is floats of its length."""
+    if not (isinstance(printed, (list, tuple)) and isinstance(derived, (list, tuple))) or len(printed) != len(derived):
+        return None
+    if not derived or not all(isinstance(x, (float, sp.Float)) for x in derived):
+        return None
+    places = 0
+    for p in printed:
+        if not isinstance(p, sp.Rational):
+            return None
+        k = next((k for k in range(9) if (p * 10**k).is_integer), None)
+        if k is None:
+            return None
+        places = max(places, k)
+    return places or None
+
+
+def _decimals_block(rec: Any) -> str | None:
+    """Floats derived against printed decimals: both at the printed precision, the unrounded floats beside."""
+    k = _decimal_places(rec.printed, rec.derived)
+    if k is None:
+        return None
+
+    def row(xs: Sequence[Any], digits: str) -> str:
+        return r"\left(" + ", ".join(format(float(x), digits) for x in xs) + r"\right)"
+
+    return (
+        f"\\[\\text{{Printed: }} {row(rec.printed, f'.{k}f')} \\qquad "
+        f"\\text{{Derived, to {k} decimals: }} {row(rec.derived, f'.{k}f')}\\]\n"
+        f"{{\\small The derived floats unrounded (12 significant digits): ${row(rec.derived, '.12g')}$.}}\n"
+    )
 
 
 def _printed_block(rec: Any, marks: Any) -> str:
@@ -1047,7 +1144,7 @@ def _printed_block(rec: Any, marks: Any) -> str:
     if rec.printed is not None and rec.status != "erratum" and paper:
         return "\\emph{Printed:} the paper's display, too wide to repeat here, equals the derived form (proved).\n"
     if rec.printed is not None and not _is_table_of_symbols(rec.printed):
-        return "\\emph{Printed} (as read):\n" + display(rec.printed, marks)
+        return "\\emph{Printed} (as read):\n" + display(rec.printed, _printed_marks(rec, marks))
     if paper:
         return "\\emph{Printed:}\n\\[" + paper + "\\]\n"
     return ""
@@ -1071,7 +1168,7 @@ def _side_by_side(rec: Any, marks: Any) -> str | None:
     if paper and marks is None and "aligned" not in paper and _width(paper) <= half:
         printed = paper
     elif rec.printed is not None and not _is_table_of_symbols(rec.printed):
-        printed = _one_line(rec.printed, marks, half)
+        printed = _one_line(rec.printed, _printed_marks(rec, marks), half)
     derived = _one_line(rec.derived, marks, half)
     if printed is None and (paper or rec.printed is not None):
         return None
@@ -1093,6 +1190,40 @@ def _value_tex(value: Any) -> str:
     return escape(value)  # text is typeset as text, never read back as an expression
 
 
+def _where_words(where: Sequence[int]) -> str:
+    """A place in a derived object (0-based, as the records hold it) in the paper's 1-based words."""
+    w = [k + 1 for k in where]
+    if len(w) == 3:
+        return f"member {w[0]}, entry $({w[1]},{w[2]})$"
+    if len(w) == 2:
+        return f"entry $({w[0]},{w[1]})$"
+    return f"component {w[0]}" if w else ""
+
+
+_WHERE = re.compile(r" at (None|\((?:\d+, )*\d+,?\)|\d+)(?=[:,]|$)")
+
+
+def finding_tex(residual: str) -> str:
+    """A record's finding (``differs at (0, 3): -d*x``) as LaTeX: places in 1-based words (``at entry (1,4)``, none
+    for a scalar), the expression after ``differs at ...:`` as mathematics, the rest as :func:`text_tex`.
+
+    >>> finding_tex("differs at (0, 3): -d*x")
+    'differs at entry $(1,4)$: $-d\\\\, x$'
+    >>> finding_tex("differs at None: -79/delta**2")
+    'differs: $-79/\\\\delta^{2}$'
+    """
+
+    def words(m: re.Match[str]) -> str:
+        if m.group(1) == "None":
+            return ""
+        return " at " + _where_words([int(k) for k in re.findall(r"\d+", m.group(1))])
+
+    head, sep, expr = residual.partition(": ")
+    if head.startswith("differs at ") and sep and "\n" not in expr and "$" not in expr:
+        return _WHERE.sub(words, head) + ": $" + ascii_math(expr) + "$"
+    return text_tex(_WHERE.sub(lambda m: words(m).replace("$", ""), residual))
+
+
 def _counterexample(rec: Any) -> str:
     """The record's counterexample (a dict with "point" and the printed and derived values there), if any."""
     ce = getattr(rec, "counterexample", None)
@@ -1101,14 +1232,7 @@ def _counterexample(rec: Any) -> str:
     where = ce.get("where")
     at = []
     if where:
-        w = [int(k) + 1 for k in where]
-        at.append(
-            f"member {w[0]}, entry $({w[1]},{w[2]})$"
-            if len(w) == 3
-            else f"entry $({w[0]},{w[1]})$"
-            if len(w) == 2
-            else f"component {w[0]}"
-        )
+        at.append(_where_words([int(k) for k in where]))
     values = ce.get("values") or {}
     point = values.get("point") or {}
     if point:
@@ -1134,21 +1258,40 @@ def _counterexample(rec: Any) -> str:
 _KEEP_TOGETHER = "\\par\\vspace{0pt plus 6\\baselineskip}\\penalty-100\\vspace{0pt plus -6\\baselineskip}\n"
 
 
-def _claim_block(rec: Any) -> str:
+#: a heading is kept with what follows it: a new page when fewer than n lines are left (defined in document())
+_NEEDLINES = (
+    "\\makeatletter\n\\newcommand{\\needlines}[1]{\\par\\penalty-100\\begingroup\\dimen@=#1\\baselineskip"
+    "\\dimen@ii=\\pagegoal\\advance\\dimen@ii-\\pagetotal\\ifdim\\dimen@>\\dimen@ii\\break\\fi\\endgroup}\n"
+    "\\makeatother\n"
+)
+
+
+def _heading(command: str, title: str, lines: int = 10) -> str:
+    """A sectioning command that is not left at the foot of a page."""
+    return f"\\needlines{{{lines}}}\\{command}*{{{title}}}\n"
+
+
+def _claim_block(rec: Any, keep: bool = True) -> str:
+    """A claim's entry; ``keep``: the conditional page break before it (not after a heading)."""
     marks = _marks(rec)
     derived = display(rec.derived, marks) if rec.derived is not None else "\\ (nothing derived)\n"
     return (
-        _KEEP_TOGETHER + f"\\item[{escape(rec.label)}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
+        (_KEEP_TOGETHER if keep else "")
+        + f"\\item[{{{label_tex(rec.label)}}}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
         f"\\emph{{({escape(rec.method)})}}\n"
         + (f"\\\\ {{\\small {text_tex(rec.note)}}}\n" if rec.note else "")
         + (f"\\\\ {{\\small \\emph{{Correction:}} {text_tex(rec.correction)}}}\n" if rec.correction else "")
         + (
-            f"\\\\ {{\\small \\emph{{Finding:}} {escape(rec.residual)}}}\n"
+            f"\\\\ {{\\small \\emph{{Finding:}} {finding_tex(rec.residual)}}}\n"
             if rec.residual and rec.status in ("unread", "failed")
             else ""
         )
         + "\\par\\nopagebreak"
-        + (_side_by_side(rec, marks) or _printed_block(rec, marks) + "\\emph{Derived:}\n" + derived)
+        + (
+            _decimals_block(rec)
+            or _side_by_side(rec, marks)
+            or _printed_block(rec, marks) + "\\emph{Derived:}\n" + derived
+        )
         + _counterexample(rec)
     )
 
@@ -1212,10 +1355,11 @@ def _group(records: Sequence[Any], lo: int, hi: int) -> str:
     where = placements(records)
     name = next(n for n, (a, _) in _GROUPS.items() if a == lo)
     chosen = [r for r in records if where[r.id] == name]
-    body = "\n".join(_place_mark(r) + _claim_block(r) for r in chosen)
+    body = "\n".join(_place_mark(r) + _claim_block(r, keep=k > 0) for k, r in enumerate(chosen))
     return (
         _header(f"Equations ({lo})-({hi}), as derived")
-        + f"\\subsection*{{Equations ({lo})--({hi})}}\n\\begin{{description}}\n{body}\n\\end{{description}}\n"
+        + _heading("subsection", f"Equations ({lo})--({hi})")
+        + f"\\begin{{description}}\n{body}\n\\end{{description}}\n"
     )
 
 
@@ -1227,17 +1371,19 @@ def _errata(records: Sequence[Any]) -> str:
         marks = _marks(r)
         printed = _printed_block(r, marks) or "\\emph{Printed:} see the paper.\n"
         items.append(
-            _KEEP_TOGETHER + f"\\item[{escape(r.label)}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
+            _KEEP_TOGETHER + f"\\item[{{{label_tex(r.label)}}}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
             f"\\emph{{Correction:}} {text_tex(r.correction)}\n\\par\\nopagebreak"
             + (
-                _side_by_side(r, marks)
+                _decimals_block(r)
+                or _side_by_side(r, marks)
                 or printed + "\\emph{Derived:}\n" + (display(r.derived, marks) if r.derived is not None else "")
             )
             + _counterexample(r)
         )
     return (
         _header("Errata: printed beside derived")
-        + "\\section*{Errata}\nEach entry: the correction, the printed form (as transcribed from the paper and read) "
+        + _heading("section", "Errata")
+        + "Each entry: the correction, the printed form (as transcribed from the paper and read) "
         "and the derived form; $\\differs{\\text{highlighted}}$ entries are those where the two differ. "
         "The derivation decides.\n\\begin{description}\n" + "\n".join(items) + "\n\\end{description}\n"
     )
@@ -1331,8 +1477,7 @@ def document(paper: str) -> str:
         "\\usepackage{amsmath,amssymb,booktabs,graphicx,pdflscape,xcolor}\n"
         "\\newcommand{\\differs}[1]{\\mathpalette\\differsbox{#1}}\n"
         "\\newcommand{\\differsbox}[2]{\\colorbox{yellow!60}{$#1#2$}}\n"
-        "\\setcounter{MaxMatrixCols}{20}\n"
-        "\\clubpenalty=10000\n\\widowpenalty=10000\n"
+        "\\setcounter{MaxMatrixCols}{20}\n" + _NEEDLINES + "\\clubpenalty=10000\n\\widowpenalty=10000\n"
         "\\allowdisplaybreaks\n"
         f"\\title{{Tables and identities of {_prose(paper)}, re-derived}}\n"
         "\\author{generated by the \\texttt{derivations} toolkit}\n\\date{}\n"
@@ -1340,9 +1485,9 @@ def document(paper: str) -> str:
         "Every table and identity below is typeset from its exact derivation (sympy); the status of each claim "
         "(verified, definition, erratum) comes from an exact proof. Each claim shows its note (what was checked, and "
         "what its symbols mean), the printed form and the derived one; long matrices are listed entry by entry, long "
-        "sums set over several lines. Errata are listed at the end with the entries that differ highlighted.\n\n"
-        + "\n".join(inputs)
-        + "\n\\end{document}\n"
+        "sums set over several lines; a matrix too long for that is shown by its structure (an isoclinic matrix by "
+        "its coefficients) or by its first entries, the others described in words. Errata are listed at the end "
+        "with the entries that differ highlighted.\n\n" + "\n".join(inputs) + "\n\\end{document}\n"
     )
 
 
