@@ -143,6 +143,85 @@ def test_each_erratum_shows_its_counterexample(frags, records) -> None:
     assert _counterexample(copy) == ""
 
 
+def _prose_of(tex: str) -> str:
+    """The text of a fragment outside mathematics and comments."""
+    tex = "\n".join(line for line in tex.splitlines() if not line.startswith("%"))
+    tex = re.sub(r"\\begin\{(align\*|equation\*)\}.*?\\end\{\1\}", " ", tex, flags=re.S)
+    tex = re.sub(r"\\\[.*?\\\]", " ", tex, flags=re.S)
+    return re.sub(r"(?<!\\)\$.*?(?<!\\)\$", " ", tex, flags=re.S)
+
+
+def test_no_internal_repr_in_any_fragment(frags) -> None:
+    """No Python or sympy text reaches the reader: no None, no **, no sqrt(, no * or +- in prose, no escaped
+    identifiers (l\\_\\{i-1\\}), no "differs at", and every place is numbered from 1."""
+    for name, tex in frags.items():
+        body = "\n".join(line for line in tex.splitlines() if not line.startswith("%"))
+        for bad in ("None", "**", "sqrt(", "differs at", "\\textasciicircum"):
+            assert bad not in body, (name, bad)
+        prose = _prose_of(tex).replace("\\begin{align*}", "").replace("\\end{align*}", "")
+        prose = re.sub(r"\\(sub)*section\*", "", prose)
+        for bad in (r"\*", r"\+-", r"-\+", r"\\_", r"\\\{"):
+            m = re.search(bad, prose)
+            assert m is None, (name, prose[max(0, m.start() - 60) : m.end() + 40])
+        for m in re.finditer(r"\b(?:entry|member|component|row|column|at) \$?\(([\d, ]+)\)", body):
+            assert "0" not in re.split(r"[, ]+", m.group(1)), (name, m.group(0))
+        assert not re.search(r"\((?:0,\d+|\d+,0)\)\\colon|\[0\]\\colon|\\text\{row 0\}", body), name
+
+
+def test_every_heading_is_kept_with_what_follows(frags) -> None:
+    for name, tex in frags.items():
+        for m in re.finditer(r"\\(?:sub)?section\*", tex):
+            assert tex[: m.start()].endswith("\\needlines{10}"), name
+        if name.startswith("eq_"):  # no break allowed between a group's heading and its first claim
+            assert "\\penalty-100" not in tex.split("\\begin{description}")[1][:200], name
+
+
+def test_no_display_is_longer_than_a_page_would_hold(frags) -> None:
+    """The rule for long derived forms: no display of a claim exceeds the bound; what is not shown is said."""
+    for name, tex in frags.items():
+        for block in re.findall(r"\\begin\{align\*\}(.*?)\\end\{align\*\}", tex, re.S):
+            assert len(block) <= 4000, (name, block[:200])
+    assert "polynomials of degree 4" in frags["eq_14-16.tex"]  # (15): its first entry, the others in words
+    assert "left-isoclinic matrix with these coefficients" in frags["eq_35-40.tex"]  # (38)
+
+
+def test_an_abridged_matrix_shows_what_differs_or_its_structure() -> None:
+    a, b = sp.symbols("a b")
+    big = sp.Matrix(4, 4, lambda i, j: sp.expand((a + b + i + j + 1) ** 7))
+    tex = display(big)
+    assert r"(1,1)\colon" in tex and "are polynomials of degree 7 in $a$, $b$" in tex and len(tex) < 4000
+    wrong = big.copy()
+    wrong[2, 3] += 1
+    marked = display(wrong, {(2, 3)})
+    assert r"\differs{(3,4)}" in marked and r"(1,1)\colon" not in marked
+    assert "the 15 entries not shown are the same in the printed and the derived form" in marked
+    from derivations.core.algebra import left_isoclinic
+
+    iso = display(left_isoclinic([sp.expand((a + b + k) ** 8) for k in range(4)]))
+    assert "left-isoclinic matrix with these coefficients" in iso and r"\mathbf{A}_3\colon" in iso
+
+
+def test_floats_are_shown_at_the_printed_precision(frags) -> None:
+    eq = frags["eq_46-52.tex"]
+    assert r"\text{Derived, to 4 decimals: } \left(0.5204, 0.5152, 0.4996, 0.4632\right)" in eq
+    assert r"\text{Printed: } \left(0.4804, 0.4852, 0.4996, 0.5332\right)" in eq
+    assert "0.52044452153904" not in eq and "0.520444521539" in eq
+
+
+def test_the_61_erratum_marks_its_unmatched_entries(frags) -> None:
+    item = frags["errata.tex"].split(r"\item[{(61)}]")[1].split(r"\item[")[0]
+    printed, derived = item.split(r"\emph{Derived:}")
+    assert printed.count(r"\differs{") == 5 and derived.count(r"\differs{") == 5
+
+
+def test_findings_are_in_one_based_words() -> None:
+    from derivations.render.latex import finding_tex
+
+    assert finding_tex("differs at (1, 0, 0): 2") == "differs at member 2, entry $(1,1)$: $2$"
+    assert finding_tex("differs at None: 10") == "differs: $10$"
+    assert "None" not in finding_tex("printed and derived were not proved equal at None, and no point")
+
+
 # ----------------------------------------------------------------------------- the PDF
 
 
