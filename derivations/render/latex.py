@@ -654,6 +654,9 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         mk = marks if isinstance(marks, set) else set()
         if _matrix_fits(obj, width):
             return [("", [_matrix_rows(obj, mk) if mk else matrix_latex(obj, factor_out=True)])]
+        iso = _isoclinic(obj, mk, width)
+        if iso is not None:
+            return iso
         out = []
         skipped = 0
         for i in range(obj.rows):
@@ -703,22 +706,29 @@ def _size(rows: Sequence[tuple[Any, list[str]]]) -> int:
     return sum(len(x) for _, ls in rows for x in ls)
 
 
+def _isoclinic(m: sp.MatrixBase, mk: set[tuple[int, int]], width: int) -> list[tuple[str | None, list[str]]] | None:
+    """A left- or right-isoclinic 4x4 matrix by its four coefficients, as (7), (8) write it; None for another."""
+    if m.shape != (4, 4) or mk or all(e.is_number for e in m):
+        return None
+    for letter, basis, side in (("A", _A, "left"), ("B", _B, "right")):
+        q = coefficients_in_basis(m, (_I4, *basis))
+        if q is None:
+            continue
+        units_tex = [_tex(unit("I" if k == 0 else f"{letter}{k}")) for k in range(4)]
+        rows: list[tuple[str | None, list[str]]] = [
+            (u, _lines(_pieces(c, width - 12), width - 12)) for u, c in zip(units_tex, q)
+        ]
+        what = f"The {side}-isoclinic matrix with these coefficients of ${', '.join(units_tex)}$:"
+        return [(None, [what]), *rows]
+    return None
+
+
 def _abridged(m: sp.MatrixBase, mk: set[tuple[int, int]], width: int) -> list[tuple[str | None, list[str]]]:
     """A matrix too long to list in full, in the structure it has: a dual matrix as its real and dual parts
     (each entry by entry) when those fit the budget; else, for an erratum, the entries that differ, and for a
     claim that holds, its first entries, with the rest said in words (a row labelled None is prose)."""
     cells = [(i, j) for i in range(m.rows) for j in range(m.cols) if m[i, j] != 0 or (i, j) in mk]
     rows: list[tuple[str | None, list[str]]] = []
-    if m.shape == (4, 4) and not mk:  # a left- or right-isoclinic matrix: its quaternion, as (7), (8) write it
-        for letter, basis, side in (("A", _A, "left"), ("B", _B, "right")):
-            q = coefficients_in_basis(m, (_I4, *basis))
-            if q is None:
-                continue
-            units_tex = [_tex(unit("I" if k == 0 else f"{letter}{k}")) for k in range(4)]
-            rows = [(u, _lines(_pieces(c, width - 12), width - 12)) for u, c in zip(units_tex, q)]
-            if _size(rows) <= MATRIX_BUDGET:
-                what = f"The {side}-isoclinic matrix with these coefficients of ${', '.join(units_tex)}$:"
-                return [(None, [what]), *rows]
     eps = next((s for s in sorted(m.free_symbols, key=str) if s.name == "varepsilon"), None)
     if eps is not None and not mk:
         parts = [m.applyfunc(lambda e, k=k: sp.expand(e).coeff(eps, k)) for k in (0, 1)]
