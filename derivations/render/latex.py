@@ -353,6 +353,7 @@ def _math_tokens(toks: Sequence[tuple[str | None, str]]) -> str:
 def _prose(text: str) -> str:
     """Plain text for LaTeX: special characters escaped, typewriter quotes made typographic."""
     text = re.sub(r'"([^"]*)"', r"``\1''", escape(text))
+    text = re.sub(r"(?<=\(\d\d\))-(?=\(\d)|(?<=\(\d\))-(?=\(\d)", "--", text)  # (63)--(65)
     return re.sub(r"(?<![\w`])'([^'\n]+)'(?![\w'])", r"`\1'", text)  # 'up to sign' with an opening quote
 
 

@@ -343,8 +343,10 @@ def _delta_claim(p: PrintedForms, left: bool) -> Outcome:
             [named_, printed_matrix, list(printed_coeffs)], [mat, mat, list(coeffs)], "decimal", decimals=4
         ),
         printed=printed_coeffs,
-        note="floats, as in the paper (delta = 100, (50) is not exactly orthogonal); pivots (i, j) of (63)-(65) that "
-        f"reproduce the printed 4 decimals of both (51) and (52): {hits} (the appendix's procedure is (1, 1))",
+        note="floats, as in the paper (at delta = 100 the matrix (50) is not exactly orthogonal); pivots (i, j) of "
+        "(63)-(65) that reproduce the printed 4 decimals of both (51) and (52): "
+        + (", ".join(f"({i}, {j})" for i, j in hits) or "none")
+        + " (the appendix's procedure is (1, 1))",
     )
 
 
