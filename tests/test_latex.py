@@ -212,6 +212,8 @@ def test_the_61_erratum_marks_its_unmatched_entries(frags) -> None:
     item = frags["errata.tex"].split(r"\item[{(61)}]")[1].split(r"\item[")[0]
     printed, derived = item.split(r"\emph{Derived:}")
     assert printed.count(r"\differs{") == 5 and derived.count(r"\differs{") == 5
+    for other in frags["errata.tex"].split(r"\item[")[1:]:  # every erratum marks what differs
+        assert r"\differs{" in other, other[:80]
 
 
 def test_findings_are_in_one_based_words() -> None:
