@@ -3,7 +3,9 @@
 Everything typeset here comes from the ``derived`` objects of the claim records
 (:mod:`derivations.claims`); the only computation is presentation: naming a
 matrix by its unit (``-A_3``), reading a left/right-isoclinic matrix as its
-quaternion, and factoring out a common scalar.
+quaternion, factoring out a common scalar, splitting a dual matrix into its
+real and dual part, rounding floats to the printed decimals, and saying in
+words what a matrix too long to print holds.
 
 >>> from derivations.core.units import unit
 >>> derived_latex(2 * unit("A1"))
@@ -354,6 +356,7 @@ def _prose(text: str) -> str:
     """Plain text for LaTeX: special characters escaped, typewriter quotes made typographic."""
     text = re.sub(r'"([^"]*)"', r"``\1''", escape(text))
     text = re.sub(r"(?<=\(\d\d\))-(?=\(\d)|(?<=\(\d\))-(?=\(\d)", "--", text)  # (63)--(65)
+    text = re.sub(r"\b(\d+)x(\d+)\b", r"$\1\\times \2$", text)  # the 4x4 matrix
     return re.sub(r"(?<![\w`])'([^'\n]+)'(?![\w'])", r"`\1'", text)  # 'up to sign' with an opening quote
 
 
@@ -611,8 +614,10 @@ def _matrix_fits(m: sp.MatrixBase, width: int) -> bool:
 
 
 def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[tuple[str | None, list[str]]]:
-    """An object as rows (left label, lines) of an ``align*``: a matrix whole when it fits the line,
-    else entry by entry (zeros left out) with long entries broken between terms; tuples and dicts by member.
+    """An object as rows (left label, lines) of an ``align*``: a matrix whole when it fits the line, else an
+    isoclinic one by its four coefficients, else entry by entry (zeros left out) with long entries broken between
+    terms, and beyond :data:`MATRIX_BUDGET` abridged (:func:`_abridged`); tuples and dicts by member.  A row whose
+    label is None is a sentence set between displays.
 
     ``marks``: what differs from the printed form, of the object's shape (a set of (i, j) for a matrix,
     a list for a list, True for a scalar); those entries are highlighted.
