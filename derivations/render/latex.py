@@ -3,7 +3,9 @@
 Everything typeset here comes from the ``derived`` objects of the claim records
 (:mod:`derivations.claims`); the only computation is presentation: naming a
 matrix by its unit (``-A_3``), reading a left/right-isoclinic matrix as its
-quaternion, and factoring out a common scalar.
+quaternion, factoring out a common scalar, splitting a dual matrix into its
+real and dual part, rounding floats to the printed decimals, and saying in
+words what a matrix too long to print holds.
 
 >>> from derivations.core.units import unit
 >>> derived_latex(2 * unit("A1"))
@@ -40,6 +42,7 @@ __all__ = [
     "matrix_latex",
     "escape",
     "text_tex",
+    "label_tex",
     "text_segments",
     "ascii_math",
     "display",
@@ -351,7 +354,10 @@ def _math_tokens(toks: Sequence[tuple[str | None, str]]) -> str:
 
 def _prose(text: str) -> str:
     """Plain text for LaTeX: special characters escaped, typewriter quotes made typographic."""
-    return re.sub(r'"([^"]*)"', r"``\1''", escape(text))
+    text = re.sub(r'"([^"]*)"', r"``\1''", escape(text))
+    text = re.sub(r"(?<=\(\d\d\))-(?=\(\d)|(?<=\(\d\))-(?=\(\d)", "--", text)  # (63)--(65)
+    text = re.sub(r"\b(\d+)x(\d+)\b", r"$\1\\times \2$", text)  # the 4x4 matrix
+    return re.sub(r"(?<![\w`])'([^'\n]+)'(?![\w'])", r"`\1'", text)  # 'up to sign' with an opening quote
 
 
 def _balanced(toks: Sequence[tuple[str | None, str]]) -> bool:
@@ -386,6 +392,12 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
     out: list[tuple[bool, str]] = []
     i = 0
     while i < len(toks):
+        k = next((k for k in range(i, len(toks)) if kinds[k] != "space"), i)
+        if toks[k][1] in ("+-", "-+") and next((kd for kd in kinds[k + 1 :] if kd != "space"), "prose") == "prose":
+            out.append((False, "".join(t for _, t in toks[i:k])))
+            out.append((True, _OP_TEX[toks[k][1]]))  # "the printed +- read as ..."
+            i = k + 1
+            continue
         if kinds[i] == "prose" or kinds[i] == "other":
             out.append((False, toks[i][1]))
             i += 1
@@ -401,6 +413,7 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
             i += 1
             continue
         lo, hi = i, j  # trim spaces, punctuation and unmatched brackets at both ends
+        cut: int | None = None
         while True:
             before = (lo, hi)
             while lo < hi and (
@@ -423,7 +436,7 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
                     elif toks[k][1] in ")]" and opened:
                         opened.pop()
                 if opened:
-                    hi = opened[0]
+                    hi = cut = opened[0]
             if (lo, hi) == before:
                 break
         run = toks[lo:hi]
@@ -432,14 +445,32 @@ def text_segments(text: str) -> list[tuple[bool, str]]:
             "_" in t or "^" in t or "~" in t or re.search(r"\d", t) or t.isupper() or t in _MATHWORDS for t in idents
         ) or (bool(idents) and any(t in ("=", "->", "<->", "!=", "+-") for _, t in run))
         strong = strong or (any(t == "x" for t in idents) and len(idents) >= 3)
+        strong = strong or (  # a signed tuple of symbols: (-l, -r)
+            bool(run)
+            and run[0][1] == "("
+            and any(t == "-" and k + 1 < len(run) and run[k + 1][0] == "ident" for k, (_, t) in enumerate(run))
+        )
+        tail = i
         if run and strong and _balanced(run) and not (len(idents) == 1 and idents[0] in _ARTICLES):
             out.append((False, "".join(t for _, t in toks[i:lo])))
             out.append((True, _math_tokens(run)))
-            out.append((False, "".join(t for _, t in toks[hi:j])))
-        else:
-            out.append((False, "".join(t for _, t in toks[i:j])))
+            tail = hi
+        if cut is not None and hi <= cut:  # what follows an unmatched "(" is read again: "= -w (w(i,j) = ..."
+            out.append((False, "".join(t for _, t in toks[tail : cut + 1])))
+            i = cut + 1
+            continue
+        out.append((False, "".join(t for _, t in toks[tail:j])))
         i = j
     return [(m, x) for m, x in out if x]
+
+
+def label_tex(label: str) -> str:
+    """A claim's label as LaTeX: a range (``(57)-(59)``, ``D1-D3``) with an en dash, its parts as :func:`text_tex`.
+
+    >>> label_tex("D1-D3 (Sec. III)")
+    '$\\\\mathbf{D}_{1}$--$\\\\mathbf{D}_{3}$ (Sec. III)'
+    """
+    return "--".join(text_tex(part) for part in re.split(r"(?<=[)\d])-(?=\(|[A-Z]\d)", label))
 
 
 def text_tex(text: str) -> str:
@@ -453,7 +484,14 @@ def text_tex(text: str) -> str:
     >>> text_tex("with alpha_1 = u + v, a unit")
     'with $\\\\alpha_{1} = u + v$, a unit'
     """
-    return "".join(f"${x}$" if math else _prose(x) for math, x in text_segments(text))
+    out, prose = [], ""
+    for math, x in [*text_segments(text), (True, "")]:
+        if not math:
+            prose += x
+            continue
+        out.append(_prose(prose) + (f"${x}$" if x else ""))
+        prose = ""
+    return "".join(out)
 
 
 # ----------------------------------------------------------------------------- displays that fit the page
@@ -575,9 +613,11 @@ def _matrix_fits(m: sp.MatrixBase, width: int) -> bool:
     return sum(cols) <= width
 
 
-def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[tuple[str, list[str]]]:
-    """An object as rows (left label, lines) of an ``align*``: a matrix whole when it fits the line,
-    else entry by entry (zeros left out) with long entries broken between terms; tuples and dicts by member.
+def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[tuple[str | None, list[str]]]:
+    """An object as rows (left label, lines) of an ``align*``: a matrix whole when it fits the line, else an
+    isoclinic one by its four coefficients, else entry by entry (zeros left out) with long entries broken between
+    terms, and beyond :data:`MATRIX_BUDGET` abridged (:func:`_abridged`); tuples and dicts by member.  A row whose
+    label is None is a sentence set between displays.
 
     ``marks``: what differs from the printed form, of the object's shape (a set of (i, j) for a matrix,
     a list for a list, True for a scalar); those entries are highlighted.
@@ -590,17 +630,17 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         ]
         return [("", [r"\quad ".join(c)]) for c in _chunks(cells, width)]
     if isinstance(obj, dict):
-        out: list[tuple[str, list[str]]] = []
+        out: list[tuple[str | None, list[str]]] = []
         for k, v in obj.items():
             name = ascii_math(k) if isinstance(k, str) else derived_latex(k)
             sub = display_rows(v, marks.get(k) if isinstance(marks, dict) else None, width - 10)
-            out.extend((rf"{name},\ {lab}" if lab else name, ls) for lab, ls in sub)
+            out.extend((lab if lab is None else rf"{name},\ {lab}" if lab else name, ls) for lab, ls in sub)
         return out
     if isinstance(obj, (list, tuple)) and any(isinstance(x, (sp.MatrixBase, list, tuple, dict)) for x in obj):
         out = []
         for k, v in enumerate(obj):
             sub = display_rows(v, marks[k] if isinstance(marks, list) and k < len(marks) else None, width - 10)
-            out.extend(((f"[{k + 1}]" + (rf"\ {lab}" if lab else "")), ls) for lab, ls in sub)
+            out.extend((lab if lab is None else f"[{k + 1}]" + (rf"\ {lab}" if lab else ""), ls) for lab, ls in sub)
         return out
     if isinstance(obj, (list, tuple)):
         items = [
@@ -620,6 +660,9 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         mk = marks if isinstance(marks, set) else set()
         if _matrix_fits(obj, width):
             return [("", [_matrix_rows(obj, mk) if mk else matrix_latex(obj, factor_out=True)])]
+        iso = _isoclinic(obj, mk, width)
+        if iso is not None:
+            return iso
         out = []
         skipped = 0
         for i in range(obj.rows):
@@ -642,6 +685,8 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
         zeros = skipped
         if zeros:
             out.append(("", [rf"\text{{the other {zeros} entries of the ${obj.rows}\times{obj.cols}$ matrix are }} 0"]))
+        if sum(len(x) for _, ls in out for x in ls) > MATRIX_BUDGET:
+            return _abridged(obj, mk, width)
         return out
     if isinstance(obj, sp.Basic):
         ls = _lines(_pieces(obj, width), width)
@@ -649,6 +694,107 @@ def display_rows(obj: Any, marks: Any = None, width: int = LINE_WIDTH) -> list[t
             ls = [_mark(x, True) for x in ls]
         return [("", ls)]
     return [("", [derived_latex(obj)])]
+
+
+#: the most LaTeX (characters) one matrix may take when listed entry by entry; a longer one is abridged
+MATRIX_BUDGET = 2400
+
+
+def _entry_rows(
+    m: sp.MatrixBase, mk: set[tuple[int, int]], width: int, cells: Sequence[tuple[int, int]]
+) -> list[tuple[str | None, list[str]]]:
+    return [
+        (_mark(f"({i + 1},{j + 1})", (i, j) in mk), _lines(_pieces(m[i, j], width - 12), width - 12)) for i, j in cells
+    ]
+
+
+def _size(rows: Sequence[tuple[Any, list[str]]]) -> int:
+    return sum(len(x) for _, ls in rows for x in ls)
+
+
+def _isoclinic(m: sp.MatrixBase, mk: set[tuple[int, int]], width: int) -> list[tuple[str | None, list[str]]] | None:
+    """A left- or right-isoclinic 4x4 matrix by its four coefficients, as (7), (8) write it; None for another."""
+    if m.shape != (4, 4) or mk or all(e.is_number for e in m):
+        return None
+    for letter, basis, side in (("A", _A, "left"), ("B", _B, "right")):
+        q = coefficients_in_basis(m, (_I4, *basis))
+        if q is None:
+            continue
+        units_tex = [_tex(unit("I" if k == 0 else f"{letter}{k}")) for k in range(4)]
+        rows: list[tuple[str | None, list[str]]] = [
+            (u, _lines(_pieces(c, width - 12), width - 12)) for u, c in zip(units_tex, q)
+        ]
+        what = f"The {side}-isoclinic matrix with these coefficients of ${', '.join(units_tex)}$:"
+        return [(None, [what]), *rows]
+    return None
+
+
+def _abridged(m: sp.MatrixBase, mk: set[tuple[int, int]], width: int) -> list[tuple[str | None, list[str]]]:
+    """A matrix too long to list in full, in the structure it has: a dual matrix as its real and dual parts
+    (each entry by entry) when those fit the budget; else, for an erratum, the entries that differ, and for a
+    claim that holds, its first entries, with the rest said in words (a row labelled None is prose)."""
+    cells = [(i, j) for i in range(m.rows) for j in range(m.cols) if m[i, j] != 0 or (i, j) in mk]
+    rows: list[tuple[str | None, list[str]]] = []
+    eps = next((s for s in sorted(m.free_symbols, key=str) if s.name == "varepsilon"), None)
+    if eps is not None and not mk:
+        parts = [m.applyfunc(lambda e, k=k: sp.expand(e).coeff(eps, k)) for k in (0, 1)]
+        if sp.expand(parts[0] + eps * parts[1] - m) == sp.zeros(*m.shape):
+            rows = []
+            for name, part in zip((r"\text{real part}", r"\text{dual part}"), parts):
+                if _matrix_fits(part, width - 16):
+                    rows.append((name, [matrix_latex(part, factor_out=True)]))
+                    continue
+                nz = [(i, j) for i in range(m.rows) for j in range(m.cols) if part[i, j] != 0]
+                rows.extend((rf"{name},\ {lab}", ls) for lab, ls in _entry_rows(part, set(), width - 10, nz))
+            if _size(rows) <= MATRIX_BUDGET:
+                return [(None, [r"The matrix as real part $+\ \varepsilon\,\cdot$ dual part:"]), *rows]
+    shown: list[tuple[int, int]] = []
+    rows = []
+    for ij in sorted(cells, key=lambda ij: (ij not in mk, ij)):
+        if mk and ij not in mk:
+            break
+        row = _entry_rows(m, mk, width, [ij])
+        if _size(rows) + _size(row) > MATRIX_BUDGET and (shown or not mk):
+            break
+        rows.extend(row)
+        shown.append(ij)
+    rest = [ij for ij in cells if ij not in shown]
+    zeros = m.rows * m.cols - len(cells)
+    if not rest:
+        return rows
+    words = f"Of this ${m.rows}\\times{m.cols}$ matrix, " + (f"{zeros} entries are $0$ and " if zeros else "")
+    words += f"the {len(rest)} entries not shown " if shown else f"the {len(rest)} nonzero entries "
+    if mk:
+        words += "are the same in the printed and the derived form"
+    else:
+        words += _describe([m[ij] for ij in rest])
+    return [*rows, (None, [words + " (report.json holds every entry)."])]
+
+
+def _describe(exprs: Sequence[Any]) -> str:
+    """A few words on a list of long expressions: what they are, in which symbols, how many terms."""
+    symbols = sorted(set().union(*(e.free_symbols for e in exprs)), key=str)
+    groups: dict[str, list[Any]] = {}
+    for s in symbols:
+        groups.setdefault(s.name.split("_")[0] if "_" in s.name else s.name, []).append(s)
+    names = ", ".join(
+        f"${_tex(g[0])}, \\dots, {_tex(g[-1])}$" if len(g) > 2 else ", ".join(f"${_tex(x)}$" for x in g)
+        for g in groups.values()
+    )
+    terms = [len(sp.Add.make_args(sp.expand(e))) for e in exprs]
+    count = f"{min(terms)}" if min(terms) == max(terms) else f"{min(terms)} to {max(terms)}"
+    try:
+        degrees = {sp.Poly(e, *symbols).total_degree() for e in exprs}
+    except (sp.PolynomialError, sp.GeneratorsNeeded):
+        degrees = set()
+    what = (
+        f"are polynomials of degree {max(degrees)}"
+        if degrees and len(degrees) == 1
+        else f"are polynomials of degree up to {max(degrees)}"
+        if degrees
+        else "are expressions"
+    )
+    return f"{what} in {names}, of {count} terms each when expanded"
 
 
 def _members(obj: Any, marks: Any) -> list[tuple[str, Any, Any]] | None:
@@ -676,11 +822,17 @@ def _chunks(cells: list[str], width: int) -> list[list[str]]:
 def display(obj: Any, marks: Any = None) -> str:
     """A displayed object (see :func:`display_rows`) as an ``align*`` environment that fits the line."""
     rows = display_rows(obj, marks)
-    body = []
-    for label, ls in rows:
-        lab = rf"{label}\colon\ " if label else ""
-        body.append(f"{lab}&{ls[0]}" + "".join(rf" \\ &\quad {x}" for x in ls[1:]))
-    return "\\begin{align*}\n" + " \\\\\n".join(body) + "\n\\end{align*}\n"
+    out, body = "", []
+    for label, ls in [*rows, (None, [])]:
+        if label is not None:
+            lab = rf"{label}\colon\ " if label else ""
+            body.append(f"{lab}&{ls[0]}" + "".join(rf" \\ &\quad {x}" for x in ls[1:]))
+            continue
+        if body:
+            out += "\\begin{align*}\n" + " \\\\\n".join(body) + "\n\\end{align*}\n"
+            body = []
+        out += "".join(f"{x}\n" for x in ls)
+    return out
 
 
 def _same(a: Any, b: Any) -> bool:
@@ -851,7 +1003,7 @@ def _product_table(rec: Any, names: Sequence[str], caption: str) -> str:
         _header(caption)
         + _place_mark(rec)
         + "\\begin{table}[ht]\n\\centering\n"
-        + f"\\caption{{{caption}: {escape(rec.label)}, "
+        + f"\\caption{{{caption}: {label_tex(rec.label)}, "
         + ("every cell verified" if rec.status == "verified" else f"status {rec.status}")
         + "}\n"
         + "\\begin{tabular}{c|"
@@ -929,10 +1081,73 @@ def paper_display(printed_latex: str | None) -> str | None:
 
 
 def _marks(rec: Any) -> Any:
-    """For an erratum, where the printed form differs from the derived one (None when not comparable)."""
+    """For an erratum, where the printed form differs from the derived one (None when not comparable); two
+    matrices of different shapes but as many entries (a layout the extraction lost, as in (61)) are compared as
+    multisets: the derived entries that no printed entry equals."""
     if rec.status != "erratum" or rec.printed is None or rec.derived is None:
         return None
-    return differing(rec.printed, rec.derived)
+    multi = _multiset_marks(rec.printed, rec.derived)
+    return multi[1] if multi else differing(rec.printed, rec.derived)
+
+
+def _printed_marks(rec: Any, marks: Any) -> Any:
+    """The marks of the printed side: the derived side's, except for matrices compared as multisets."""
+    if rec.status != "erratum" or rec.printed is None or rec.derived is None:
+        return marks
+    multi = _multiset_marks(rec.printed, rec.derived)
+    return multi[0] if multi else marks
+
+
+def _multiset_marks(printed: Any, derived: Any) -> tuple[set[tuple[int, int]], set[tuple[int, int]]] | None:
+    """(printed entries matched by no derived entry, derived entries matched by no printed one), matched one
+    to one in reading order; None unless both are matrices of different shapes with as many entries."""
+    if not (isinstance(printed, sp.MatrixBase) and isinstance(derived, sp.MatrixBase)):
+        return None
+    if printed.shape == derived.shape or len(printed) != len(derived):
+        return None
+    free = [(i, j) for i in range(printed.rows) for j in range(printed.cols)]
+    lonely: set[tuple[int, int]] = set()
+    for i in range(derived.rows):
+        for j in range(derived.cols):
+            hit = next((ij for ij in free if _same(printed[ij], derived[i, j])), None)
+            if hit is None:
+                lonely.add((i, j))
+            else:
+                free.remove(hit)
+    return set(free), lonely
+
+
+def _decimal_places(printed: Any, derived: Any) -> int | None:
+    """The decimals a printed tuple of decimal numbers gives, when the derived one is floats of its length."""
+    if not (isinstance(printed, (list, tuple)) and isinstance(derived, (list, tuple))) or len(printed) != len(derived):
+        return None
+    if not derived or not all(isinstance(x, (float, sp.Float)) for x in derived):
+        return None
+    places = 0
+    for p in printed:
+        if not isinstance(p, sp.Rational):
+            return None
+        k = next((k for k in range(9) if (p * 10**k).is_integer), None)
+        if k is None:
+            return None
+        places = max(places, k)
+    return places or None
+
+
+def _decimals_block(rec: Any) -> str | None:
+    """Floats derived against printed decimals: both at the printed precision, the unrounded floats beside."""
+    k = _decimal_places(rec.printed, rec.derived)
+    if k is None:
+        return None
+
+    def row(xs: Sequence[Any], digits: str) -> str:
+        return r"\left(" + ", ".join(format(float(x), digits) for x in xs) + r"\right)"
+
+    return (
+        f"\\[\\text{{Printed: }} {row(rec.printed, f'.{k}f')} \\qquad "
+        f"\\text{{Derived, to {k} decimals: }} {row(rec.derived, f'.{k}f')}\\]\n"
+        f"{{\\small The derived floats unrounded (12 significant digits): ${row(rec.derived, '.12g')}$.}}\n"
+    )
 
 
 def _printed_block(rec: Any, marks: Any) -> str:
@@ -945,7 +1160,7 @@ def _printed_block(rec: Any, marks: Any) -> str:
     if rec.printed is not None and rec.status != "erratum" and paper:
         return "\\emph{Printed:} the paper's display, too wide to repeat here, equals the derived form (proved).\n"
     if rec.printed is not None and not _is_table_of_symbols(rec.printed):
-        return "\\emph{Printed} (as read):\n" + display(rec.printed, marks)
+        return "\\emph{Printed} (as read):\n" + display(rec.printed, _printed_marks(rec, marks))
     if paper:
         return "\\emph{Printed:}\n\\[" + paper + "\\]\n"
     return ""
@@ -954,7 +1169,7 @@ def _printed_block(rec: Any, marks: Any) -> str:
 def _one_line(obj: Any, marks: Any, width: int) -> str | None:
     """The object on one line no wider than width, else None."""
     rows = display_rows(obj, marks, width)
-    if len(rows) != 1 or rows[0][0] or len(rows[0][1]) != 1:
+    if len(rows) != 1 or rows[0][0] is None or rows[0][0] or len(rows[0][1]) != 1:
         return None
     return rows[0][1][0]
 
@@ -969,7 +1184,7 @@ def _side_by_side(rec: Any, marks: Any) -> str | None:
     if paper and marks is None and "aligned" not in paper and _width(paper) <= half:
         printed = paper
     elif rec.printed is not None and not _is_table_of_symbols(rec.printed):
-        printed = _one_line(rec.printed, marks, half)
+        printed = _one_line(rec.printed, _printed_marks(rec, marks), half)
     derived = _one_line(rec.derived, marks, half)
     if printed is None and (paper or rec.printed is not None):
         return None
@@ -991,6 +1206,40 @@ def _value_tex(value: Any) -> str:
     return escape(value)  # text is typeset as text, never read back as an expression
 
 
+def _where_words(where: Sequence[int]) -> str:
+    """A place in a derived object (0-based, as the records hold it) in the paper's 1-based words."""
+    w = [k + 1 for k in where]
+    if len(w) == 3:
+        return f"member {w[0]}, entry $({w[1]},{w[2]})$"
+    if len(w) == 2:
+        return f"entry $({w[0]},{w[1]})$"
+    return f"component {w[0]}" if w else ""
+
+
+_WHERE = re.compile(r" at (None|\((?:\d+, )*\d+,?\)|\d+)(?=[:,]|$)")
+
+
+def finding_tex(residual: str) -> str:
+    """A record's finding (``differs at (0, 3): -d*x``) as LaTeX: places in 1-based words (``at entry (1,4)``, none
+    for a scalar), the expression after ``differs at ...:`` as mathematics, the rest as :func:`text_tex`.
+
+    >>> finding_tex("differs at (0, 3): -d*x")
+    'differs at entry $(1,4)$: $-d\\\\, x$'
+    >>> finding_tex("differs at None: -79/delta**2")
+    'differs: $-79/\\\\delta^{2}$'
+    """
+
+    def words(m: re.Match[str]) -> str:
+        if m.group(1) == "None":
+            return ""
+        return " at " + _where_words([int(k) for k in re.findall(r"\d+", m.group(1))])
+
+    head, sep, expr = residual.partition(": ")
+    if head.startswith("differs at ") and sep and "\n" not in expr and "$" not in expr:
+        return _WHERE.sub(words, head) + ": $" + ascii_math(expr) + "$"
+    return text_tex(_WHERE.sub(lambda m: words(m).replace("$", ""), residual))
+
+
 def _counterexample(rec: Any) -> str:
     """The record's counterexample (a dict with "point" and the printed and derived values there), if any."""
     ce = getattr(rec, "counterexample", None)
@@ -999,14 +1248,7 @@ def _counterexample(rec: Any) -> str:
     where = ce.get("where")
     at = []
     if where:
-        w = [int(k) + 1 for k in where]
-        at.append(
-            f"member {w[0]}, entry $({w[1]},{w[2]})$"
-            if len(w) == 3
-            else f"entry $({w[0]},{w[1]})$"
-            if len(w) == 2
-            else f"component {w[0]}"
-        )
+        at.append(_where_words([int(k) for k in where]))
     values = ce.get("values") or {}
     point = values.get("point") or {}
     if point:
@@ -1032,21 +1274,40 @@ def _counterexample(rec: Any) -> str:
 _KEEP_TOGETHER = "\\par\\vspace{0pt plus 6\\baselineskip}\\penalty-100\\vspace{0pt plus -6\\baselineskip}\n"
 
 
-def _claim_block(rec: Any) -> str:
+#: a heading is kept with what follows it: a new page when fewer than n lines are left (defined in document())
+_NEEDLINES = (
+    "\\makeatletter\n\\newcommand{\\needlines}[1]{\\par\\penalty-100\\begingroup\\dimen@=#1\\baselineskip"
+    "\\dimen@ii=\\pagegoal\\advance\\dimen@ii-\\pagetotal\\ifdim\\dimen@>\\dimen@ii\\break\\fi\\endgroup}\n"
+    "\\makeatother\n"
+)
+
+
+def _heading(command: str, title: str, lines: int = 10) -> str:
+    """A sectioning command that is not left at the foot of a page."""
+    return f"\\needlines{{{lines}}}\\{command}*{{{title}}}\n"
+
+
+def _claim_block(rec: Any, keep: bool = True) -> str:
+    """A claim's entry; ``keep``: the conditional page break before it (not after a heading)."""
     marks = _marks(rec)
     derived = display(rec.derived, marks) if rec.derived is not None else "\\ (nothing derived)\n"
     return (
-        _KEEP_TOGETHER + f"\\item[{escape(rec.label)}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
+        (_KEEP_TOGETHER if keep else "")
+        + f"\\item[{{{label_tex(rec.label)}}}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
         f"\\emph{{({escape(rec.method)})}}\n"
         + (f"\\\\ {{\\small {text_tex(rec.note)}}}\n" if rec.note else "")
         + (f"\\\\ {{\\small \\emph{{Correction:}} {text_tex(rec.correction)}}}\n" if rec.correction else "")
         + (
-            f"\\\\ {{\\small \\emph{{Finding:}} {escape(rec.residual)}}}\n"
+            f"\\\\ {{\\small \\emph{{Finding:}} {finding_tex(rec.residual)}}}\n"
             if rec.residual and rec.status in ("unread", "failed")
             else ""
         )
         + "\\par\\nopagebreak"
-        + (_side_by_side(rec, marks) or _printed_block(rec, marks) + "\\emph{Derived:}\n" + derived)
+        + (
+            _decimals_block(rec)
+            or _side_by_side(rec, marks)
+            or _printed_block(rec, marks) + "\\emph{Derived:}\n" + derived
+        )
         + _counterexample(rec)
     )
 
@@ -1110,10 +1371,11 @@ def _group(records: Sequence[Any], lo: int, hi: int) -> str:
     where = placements(records)
     name = next(n for n, (a, _) in _GROUPS.items() if a == lo)
     chosen = [r for r in records if where[r.id] == name]
-    body = "\n".join(_place_mark(r) + _claim_block(r) for r in chosen)
+    body = "\n".join(_place_mark(r) + _claim_block(r, keep=k > 0) for k, r in enumerate(chosen))
     return (
         _header(f"Equations ({lo})-({hi}), as derived")
-        + f"\\subsection*{{Equations ({lo})--({hi})}}\n\\begin{{description}}\n{body}\n\\end{{description}}\n"
+        + _heading("subsection", f"Equations ({lo})--({hi})")
+        + f"\\begin{{description}}\n{body}\n\\end{{description}}\n"
     )
 
 
@@ -1125,10 +1387,11 @@ def _errata(records: Sequence[Any]) -> str:
         marks = _marks(r)
         printed = _printed_block(r, marks) or "\\emph{Printed:} see the paper.\n"
         items.append(
-            _KEEP_TOGETHER + f"\\item[{escape(r.label)}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
+            _KEEP_TOGETHER + f"\\item[{{{label_tex(r.label)}}}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
             f"\\emph{{Correction:}} {text_tex(r.correction)}\n\\par\\nopagebreak"
             + (
-                _side_by_side(r, marks)
+                _decimals_block(r)
+                or _side_by_side(r, marks)
                 or printed + "\\emph{Derived:}\n" + (display(r.derived, marks) if r.derived is not None else "")
             )
             + _counterexample(r)
@@ -1148,7 +1411,8 @@ def _errata(records: Sequence[Any]) -> str:
         )
     return (
         _header("Errata: printed beside derived")
-        + "\\section*{Errata}\nEach entry: the correction, the printed form (as transcribed from the paper and read) "
+        + _heading("section", "Errata")
+        + "Each entry: the correction, the printed form (as transcribed from the paper and read) "
         "and the derived form; $\\differs{\\text{highlighted}}$ entries are those where the two differ. "
         "The derivation decides.\n\\begin{description}\n" + "\n".join(items) + "\n\\end{description}\n"
     )
@@ -1242,8 +1506,7 @@ def document(paper: str) -> str:
         "\\usepackage{amsmath,amssymb,booktabs,graphicx,pdflscape,xcolor}\n"
         "\\newcommand{\\differs}[1]{\\mathpalette\\differsbox{#1}}\n"
         "\\newcommand{\\differsbox}[2]{\\colorbox{yellow!60}{$#1#2$}}\n"
-        "\\setcounter{MaxMatrixCols}{20}\n"
-        "\\clubpenalty=10000\n\\widowpenalty=10000\n"
+        "\\setcounter{MaxMatrixCols}{20}\n" + _NEEDLINES + "\\clubpenalty=10000\n\\widowpenalty=10000\n"
         "\\allowdisplaybreaks\n"
         f"\\title{{Tables and identities of {_prose(paper)}, re-derived}}\n"
         "\\author{generated by the \\texttt{derivations} toolkit}\n\\date{}\n"
@@ -1251,9 +1514,9 @@ def document(paper: str) -> str:
         "Every table and identity below is typeset from its exact derivation (sympy); the status of each claim "
         "(verified, definition, erratum) comes from an exact proof. Each claim shows its note (what was checked, and "
         "what its symbols mean), the printed form and the derived one; long matrices are listed entry by entry, long "
-        "sums set over several lines. Errata are listed at the end with the entries that differ highlighted.\n\n"
-        + "\n".join(inputs)
-        + "\n\\end{document}\n"
+        "sums set over several lines; a matrix too long for that is shown by its structure (an isoclinic matrix by "
+        "its coefficients) or by its first entries, the others described in words. Errata are listed at the end "
+        "with the entries that differ highlighted.\n\n" + "\n".join(inputs) + "\n\\end{document}\n"
     )
 
 
