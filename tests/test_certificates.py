@@ -107,7 +107,7 @@ def test_every_exported_certificate_checks_again_after_the_worker(records):
 
 
 #: Verified claims whose certificate states the claim over the paper's definitions, at least (a regression floor:
-#: the count when the certificates began to re-derive; the README lists the claims without one, and why).
+#: the count when the certificates began to re-derive; docs/certificates.md lists the claims without one, and why).
 CERTIFIED_FLOOR = 70
 
 

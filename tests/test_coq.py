@@ -142,7 +142,7 @@ def test_every_exported_file_compiles(compiled, proofs):
     assert result.returncode == 0, result.stdout[-3000:] + result.stderr[-3000:]
     files = sorted(Path(n).name for n in proofs if n.endswith(".v"))
     assert all((folder / (f[:-2] + ".vo")).is_file() for f in files)
-    print(f"coqc, make -j2: {seconds:.1f} s for {len(files)} files")  # the figure the README reports
+    print(f"coqc, make -j2: {seconds:.1f} s for {len(files)} files")  # the figure docs/certificates.md reports
     # every lemma rests on the Reals' standard axioms only
     sections = [f for f in files if f.startswith("section_")]
     names = [n for f in sections for n in re.findall(r"^Lemma (\w+) :", proofs[f"{PROOFS_DIR}/{f}"].decode(), re.M)]

@@ -383,7 +383,7 @@ def test_proofs_compare_and_print_by_verdict_not_by_certificate_or_parts():
 def test_the_ski_rental_rule_as_documented():
     """Kills numeric/<module>/const#4 and const#5, numeric/backend/not#1 and binop#1, numeric/_numba_available/
     cmp#1: in a fresh process (kernel not loaded), a batch takes the numba kernel once it, added to what the
-    numpy path has already done there, reaches 2**20 elements (the README's figure); smaller ones take numpy."""
+    numpy path has already done there, reaches 2**20 elements (docs/batches.md's figure); smaller ones take numpy."""
     import os
     import subprocess
     import sys
