@@ -139,6 +139,7 @@ _WHAT = {
     **{f"T_{a}": f"Table II: the translation along the {a} axis" for a in "xyz"},
     "T": "the translation T(t) of a point by t",
     "calF": "(33): the map F of a homogeneous matrix to a dual 4D rotation, eps its dual part",
+    "approx": "(50): F of (33) with eps replaced by 1/delta",
 }
 
 

@@ -74,6 +74,7 @@ Ltac nz1 := match goal with H : ?Y <> 0 |- ?X <> 0 => replace X with Y by ring; 
 (* Coq computes a statement over the definitions: unfold them, reduce the entries, keep powers, roots and
    sines as written (the certificate's facts name them so); cos (PI / 2) and sin (PI / 2) by the Reals' lemmas *)
 Ltac compute_entries := unfold det4, det3; cbn -[pow sqrt sin cos]; rewrite ?cos_PI2, ?sin_PI2.
+Ltac compute_entries_in H := unfold det4, det3 in H; cbn -[pow sqrt sin cos] in H; rewrite ?cos_PI2, ?sin_PI2 in H.
 
 Ltac nz := repeat split; first [assumption | nz1 | discrR].
 """
@@ -257,10 +258,8 @@ def refutation_lemma(name: str, ref: Refutation, comment: str = "") -> str:
     out.append("Proof.")
     for _ in ref.constraints:
         out.append("  split; [field |].")
-    if ref.projection:
-        out.append(f"  intro H; apply (f_equal {ref.projection}) in H; cbn in H; lra.")
-    else:
-        out.append("  intro H; cbn in H; lra.")
+    project = f"apply (f_equal {ref.projection}) in H; " if ref.projection else ""
+    out.append(f"  intro H; {project}compute_entries_in H; lra.")
     out.append("Qed.")
     return "\n".join(out) + "\n"
 

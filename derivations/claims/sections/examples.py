@@ -296,6 +296,16 @@ def _redundancy(p: PrintedForms) -> Outcome:
     return Outcome(lq, checks=prove_equal(list(lq), [sp.sympify(x, strict=True).subs(eps, -eps) for x in rq], "dual"))
 
 
+def _approximation(m: Any, d: Any) -> ImmutableMatrix:
+    """(50) as a formula in the entries of any 4 x 4 matrix and delta: F of (33) with eps replaced by 1/delta."""
+    return ImmutableMatrix(F(ImmutableMatrix(m), check=False).subs(eps, 1 / sp.sympify(d, strict=True)))
+
+
+#: M~~ of (50) as a term: the approximation of (46) with 1/delta
+APPROXIMATION = call("approx", EXAMPLE_M, delta)
+APPROXIMATION_ENV = PAPER.with_(names={"approx": _approximation, "M~~": APPROXIMATION})
+
+
 @claim(
     "(50)",
     label="(50)",
@@ -304,7 +314,7 @@ def _redundancy(p: PrintedForms) -> Outcome:
     printed="(50)",
 )
 def _eq50(p: PrintedForms) -> Outcome:
-    members(p[0], 2, "M~~ = matrix")
+    named_, matrix = members(p[0], 2, "M~~ = matrix")
     printed = ImmutableMatrix(p.read(1))
     derived = rotation4d_approximation(example_m(), delta)
     x = sp.Symbol("x", positive=True)
@@ -312,7 +322,7 @@ def _eq50(p: PrintedForms) -> Outcome:
     return Outcome(
         derived,
         checks=[prove(gram, I4, "series", small=x)],
-        against_print=compare([p.read(0, example_env()), printed], [derived, derived], "expand"),
+        against_print=compare_terms(p[0], [named_, matrix], [APPROXIMATION] * 2, "expand", APPROXIMATION_ENV),
         fixes=[Fix(matrix=0, derived=derived)],
         printed=printed,
         note="(33) with eps replaced by 1/delta; orthogonal to first order in 1/delta",
@@ -322,11 +332,12 @@ def _eq50(p: PrintedForms) -> Outcome:
 @claim("det (50)", label="(50)", section=SEC, title="det of (50)", printed="det (50)", expect="erratum")
 def _det50(p: PrintedForms) -> Outcome:
     derived = sp.expand(rotation4d_approximation(example_m(), delta).det())
-    members(p[0], 2, "det(M~~) = value")
+    named_, value = members(p[0], 2, "det(M~~) = value")
     printed = p.read(1)
+    det = Term.fn("det", APPROXIMATION)
     return Outcome(
         derived,
-        against_print=compare([p.read(0, example_env()), printed], [derived, derived], "cancel"),
+        against_print=compare_terms(p[0], [named_, value], [det, det], "cancel", APPROXIMATION_ENV),
         fixes=[Fix(span=p[0].span_of(p.member(1)), new=sp.latex(derived))],
         printed=printed,
         correction="det = 1 + 74/delta^2 (the printed 1 - 5/delta^2 is not what (50) gives; "
