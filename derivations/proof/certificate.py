@@ -524,7 +524,8 @@ def claim_certificate(
     :class:`~derivations.proof.coq_terms.Refutation`, no certificate).  Other proofs state their entries as
     sympy evaluated them (``statement`` None), except those whose every entry is the same on both sides, which
     would certify nothing.  The field is ``{"kind": "coq", "lemmas": [...]}`` when every proof and every
-    refuted comparison has a lemma, else ``{"kind": "none", "reason": ...}`` (listing the lemmas it has).
+    refuted comparison has a lemma; ``{"kind": "partial", "lemmas": [...], "reason": ...}`` when some have and
+    the reason names the others; else ``{"kind": "none", "reason": ...}``.
     """
     from derivations.proof.coq_terms import NoCoqFormError, refutation, term_statement
 
@@ -575,14 +576,17 @@ def claim_certificate(
                 continue
             lemmas.append((part_name, cert, part_role, stmt))
     names = [n for n, _, _, _ in lemmas]
-    out: dict[str, Any]
-    if lemmas and not missing:
+    if lemmas and not missing and not skipped:
         return {"kind": "coq", "lemmas": names}, tuple(lemmas)
-    reasons = missing or [
-        "no statement over the definitions, and as sympy evaluated them both sides are the same expression: "
-        + "; ".join(skipped)
-    ]
-    out = {"kind": "none", "reason": "; ".join(reasons)}
+    reasons = missing + (
+        [
+            "no statement over the definitions, and as sympy evaluated them both sides are the same expression: "
+            + "; ".join(skipped)
+        ]
+        if skipped
+        else []
+    )
+    out: dict[str, Any] = {"kind": "partial" if names else "none", "reason": "; ".join(reasons)}
     if names:
         out["lemmas"] = names
     return out, tuple(lemmas)

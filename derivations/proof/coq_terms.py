@@ -399,7 +399,7 @@ class _Writer:
     def dual_number(self, t: Term) -> str:
         """A printed dual number a + eps b with rational a, b (the (0.5 + 2 eps) of (48)): ``(mkD a b)``."""
         a, b = split_dual(sp.expand(self.value(t)))
-        if not (sp.sympify(a).is_Rational and sp.sympify(b).is_Rational):
+        if not (sp.sympify(a, strict=True).is_Rational and sp.sympify(b, strict=True).is_Rational):
             raise NoCoqFormError("a dual number of symbols")
         return f"(mkD {coq_term(a, {})} {coq_term(b, {})})"
 
@@ -517,6 +517,10 @@ class _Writer:
             k = self.kind(t.args[0])
             return f"({'det4' if k == 'M4' else 'det3'} {inner})"
         raise NoCoqFormError(f"the function {name}")
+
+    def op_at(self, t: Term) -> str:
+        """x evaluated at a limit (the |_{delta -> oo} of Table II): the expression compared, as evaluated."""
+        return self.write(t.args[0])
 
     def op_entry(self, t: Term) -> str:
         k = self.kind(t.args[0])
