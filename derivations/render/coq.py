@@ -166,7 +166,8 @@ def lemma(name: str, cert: Certificate, comment: str = "", statement: TermStatem
         used = [(c, g) for c, g in zip(e.cofactors, fact_names) if c != 0]
         divides = "/" in goal or any("/" in t(c) for c, _ in used)
         if statement is not None:
-            divides = divides or any("/" in a + b for a, b in (*statement.goals, *statement.definitions))
+            goals_text = " ".join(g for g, _ in statement.goals).replace("(PI / 2)", "")  # cos, sin of it: 0, 1
+            divides = divides or "/" in goals_text or any(map(_divides, statement.definitions))
         rf = "field; nz" if divides else "ring"
         if not used:
             tac = rf
@@ -239,6 +240,14 @@ def _term_goals(statement: TermStatement, entry_tactics: list[str]) -> tuple[lis
         else:
             tactics.append(f"{rewrite}apply {ext}; compute_entries; [" + " | ".join(entry) + "]")
     return goals, tactics
+
+
+def _divides(definition: tuple[str, str]) -> bool:
+    """Whether a definition brings a division into the goals: a unit by its entries (which the lemmas rewrite
+    with: E_k's are 0 and 1 although its definition has 1/4), anything else by its text."""
+    ident, text = definition
+    entries = [row for row in text.splitlines() if row.startswith(f"Lemma {ident}_entries :")]
+    return "/" in (entries[0] if entries and ident in UNIT_ORDER else text)
 
 
 def _group(tac: str) -> str:

@@ -6,7 +6,7 @@ import sympy as sp
 from sympy import ImmutableMatrix
 
 from derivations.claims import Fix, claim
-from derivations.core.algebra import D_, E_, E_SIGNS, I4, K_, L_SYMS, R_SYMS, Z4, d_in_e_basis, q_terms
+from derivations.core.algebra import D_, E_, E_SIGNS, K_, L_SYMS, R_SYMS, Z4, d_in_e_basis, q_terms
 from derivations.core.terms import Term, evaluate
 
 from ._common import (
@@ -36,6 +36,9 @@ Q_TERMS = (symbol(R_SYMS[0]) * RL_L,) + tuple(
 )
 #: K_k = sum_m c[m][k] Q_m with D_m = sum_k c[m][k] E_k (the inversion of (19)-(22)), the derivation of (23)
 K_TERMS = tuple(Term("add", tuple(Term.num(d_in_e_basis()[m][k]) * named("Q", m) for m in range(4))) for k in range(4))
+#: I, D_1, D_2, D_3 and E_1..E_4 as terms (the units of (18) and of (19)-(22))
+IDS = (named("I"), *(named("D", i) for i in (1, 2, 3)))
+ES = tuple(named("E", k) for k in (1, 2, 3, 4))
 Q_ENV = PAPER.with_(names={f"Q_{m}": q for m, q in enumerate(Q_TERMS)})
 
 
@@ -136,7 +139,17 @@ def _eq18(p: PrintedForms) -> Outcome:
     members(p[0], 2, "R = I Q_0 + D_1 Q_1 + D_2 Q_2 + D_3 Q_3")
     return Outcome(
         dict(zip(("Q0", "Q1", "Q2", "Q3"), q_terms())),
-        checks=[prove(sum((dd * q for dd, q in zip((I4, *D_), q_terms())), Z4), R_FULL, "expand")],
+        checks=[
+            prove_terms(
+                Term(
+                    "add",
+                    tuple(u * named("Q", m) for m, u in enumerate((named("I"), *(named("D", i) for i in (1, 2, 3))))),
+                ),
+                R_GENERIC,
+                "expand",
+                Q_ENV,
+            )
+        ],
         against_print=[
             read_chain(p[0], R_GENERIC, "expand", env),
             compare_terms(p[1], [st[0] for st in sts] + [st[1] for st in sts], names + list(Q_TERMS), "expand", Q_ENV),
@@ -205,7 +218,16 @@ def _inversion(p: PrintedForms) -> Outcome:
     derived = [sum((c * e for c, e in zip(row, E_)), Z4) for row in d_in_e_basis()]
     return Outcome(
         derived,
-        checks=[prove(derived, [I4, *D_], "expand")],
+        checks=[
+            prove_terms(
+                [
+                    Term("add", tuple(Term.num(c) * named("E", k) for k, c in enumerate(row, 1)))
+                    for row in d_in_e_basis()
+                ],
+                units,
+                "expand",
+            )
+        ],
         against_print=compare_terms(p[0], [st[0] for st in sts] + [st[1] for st in sts], units + units, "expand"),
         printed=[p.value(st[1]) for st in sts],
     )
@@ -248,7 +270,14 @@ def _eq23(p: PrintedForms) -> Outcome:
     members(p[0], 2, "R = E_1 K_1 + ... + E_4 K_4")
     return Outcome(
         p.read(1, env),
-        checks=[prove(sum((e * k for e, k in zip(E_, K_)), Z4), R_FULL, "expand")],
+        checks=[
+            prove_terms(
+                Term("add", tuple(named("E", k) * named("K", k) for k in (1, 2, 3, 4))),
+                R_GENERIC,
+                "expand",
+                Q_ENV.with_(names={f"K_{k + 1}": t for k, t in enumerate(K_TERMS)}),
+            )
+        ],
         against_print=read_chain(p[0], R_GENERIC, "expand", env),
         note="with the printed K_i expansions and the derived E_i",
     )

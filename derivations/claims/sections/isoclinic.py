@@ -150,12 +150,12 @@ def _eq3(p: PrintedForms) -> Outcome:
 
 def _unit_rows(p: PrintedForms, core: Term, coeffs: tuple) -> Outcome:
     lhs, rhs = members(p[0], 2, "a sum of squares = 1")
-    m = _value(core)
-    gram = m * m.T
     norm = sum(x**2 for x in coeffs)
     # every row (and column) has squared norm equal to the sum of squares of the coefficients
-    checks = [prove(gram[i, i], norm, "expand") for i in range(4)]
-    checks += [prove((m.T * m)[i, i], norm, "expand") for i in range(4)]
+    norm_t = Term("add", tuple(symbol(x) ** Term.num(2) for x in coeffs))
+    rows, cols = Term("mul", (core, core.T)), Term("mul", (core.T, core))
+    checks = [prove_terms(rows.entry(i, i), norm_t, "expand", ISOCLINIC) for i in range(4)]
+    checks += [prove_terms(cols.entry(i, i), norm_t, "expand", ISOCLINIC) for i in range(4)]
     gram_11 = Term("mul", (core.T, core)).entry(0, 0)  # the squared norm of the first column of (2) or (3)
     return Outcome(
         sp.Eq(norm, 1),
@@ -308,10 +308,15 @@ def _eq14(p: PrintedForms) -> Outcome:
             comparisons.append(compare_terms(p[0], [lhs, rhs], [product, product], "expand", at))
             printed.append(p.value(rhs, at))
             derived.append(_value(product))
-    products = [A_[i] * B_[j] for i in (1, 2, 3) for j in (1, 2, 3)]
     return Outcome(
         derived,
-        checks=[prove(products, [B_[j] * A_[i] for i in (1, 2, 3) for j in (1, 2, 3)], "expand")],
+        checks=[
+            prove_terms(
+                [named("A", i) * named("B", j) for i in (1, 2, 3) for j in (1, 2, 3)],
+                [named("B", j) * named("A", i) for i in (1, 2, 3) for j in (1, 2, 3)],
+                "expand",
+            )
+        ],
         against_print=comparisons,
         printed=printed,
         note="both members read for all nine pairs (i, j) and computed with the matrices",
