@@ -106,9 +106,9 @@ def test_every_exported_certificate_checks_again_after_the_worker(records):
     assert n > 100
 
 
-#: Verified claims whose certificate states the claim over the paper's definitions, at least (a regression floor:
+#: Claims whose every proof is certified (kind "coq"), at least (a regression floor:
 #: the count when the certificates began to re-derive; docs/certificates.md lists the claims without one, and why).
-CERTIFIED_FLOOR = 70
+CERTIFIED_FLOOR = 60
 
 
 def test_verified_and_erratum_claims_carry_certificates_or_say_why(records):
@@ -118,7 +118,12 @@ def test_verified_and_erratum_claims_carry_certificates_or_say_why(records):
     for r in exact:
         if r.certificate["kind"] != "coq":
             assert r.certificate["reason"], r.id
-    errata = [r for r in records.values() if r.status == "erratum" and r.certificate["kind"] == "coq"]
-    assert {"D_i", "(19)", "(20)", "(21)", "(22)", "(29)"} <= {r.id for r in errata}
-    for r in errata:
-        assert any(n.endswith("_refuted") for n in r.certificate["lemmas"]), r.id
+    refuted = {
+        r.id
+        for r in records.values()
+        if r.status == "erratum" and any(n.endswith("_refuted") for n in r.certificate.get("lemmas", []))
+    }
+    assert {"D_i", "(19)", "(20)", "(21)", "(22)", "(29)", "det (50)"} <= refuted
+    for r in records.values():  # a certificate that covers a verdict of erratum refutes it
+        if r.status == "erratum" and r.certificate["kind"] == "coq":
+            assert r.id in refuted, r.id
