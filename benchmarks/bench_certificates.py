@@ -56,15 +56,16 @@ def main() -> None:
     assert records is not None
     exact = [r for r in records if r.status == "verified" and "decimal" not in r.method]
     covered = [r for r in exact if r.certificate["kind"] == "coq"]
+    kinds = {k: sum(r.certificate["kind"] == k for r in records) for k in ("coq", "partial", "none")}
     print(
-        f"claims with a Coq certificate: {sum(r.certificate['kind'] == 'coq' for r in records)} of {len(records)}; "
-        f"verified exact claims: {len(covered)} of {len(exact)} ({100 * len(covered) / len(exact):.1f} %)"
+        f"claims certified whole: {kinds['coq']}, in part: {kinds['partial']}, not: {kinds['none']} "
+        f"(of {len(records)}); verified exact claims certified whole: {len(covered)} of {len(exact)}"
     )
     for r in records:
         if r.certificate["kind"] != "coq":
-            print(f"  no certificate: {r.id} ({r.status}): {r.certificate['reason']}")
+            print(f"  {r.certificate['kind']}: {r.id} ({r.status}): {r.certificate['reason'][:160]}")
     files = export(records)
-    lemmas = sum(data.count(b"\nLemma ") - 1 for name, data in files.items() if name.endswith(".v"))
+    lemmas = sum(data.count(b"\nLemma ") - 1 for name, data in files.items() if Path(name).name.startswith("section_"))
     size = sum(len(d) for d in files.values())
     print(f"proofs/: {sum(n.endswith('.v') for n in files)} files, {lemmas} lemmas, {size / 1e6:.2f} MB")
     coqc = shutil.which("coqc")
@@ -75,13 +76,19 @@ def main() -> None:
         for name, data in files.items():
             (Path(tmp) / Path(name).name).write_bytes(data)
         total = 0.0
-        for v in sorted(n for n in os.listdir(tmp) if n.endswith(".v")):
+        sections = sorted(n for n in os.listdir(tmp) if n.startswith("section_") and n.endswith(".v"))
+        for v in ["Matrices.v", "Defs.v", *sections]:  # the library, the definitions, then what uses them
             t = time.perf_counter()
-            proc = subprocess.run([coqc, "-q", v], cwd=tmp, capture_output=True, text=True)
+            proc = subprocess.run([coqc, "-q", "-R", ".", "Paper", v], cwd=tmp, capture_output=True, text=True)
             dt = time.perf_counter() - t
             total += dt
             print(f"coqc {v:<22} {dt:6.2f} s  {'ok' if proc.returncode == 0 else 'FAILED'}")
         print(f"coqc total (one after the other): {total:.2f} s")
+        if shutil.which("make"):
+            subprocess.run(["make", "clean"], cwd=tmp, capture_output=True)
+            t = time.perf_counter()
+            proc = subprocess.run(["make", "-j2"], cwd=tmp, capture_output=True, text=True)
+            print(f"make -j2: {time.perf_counter() - t:.2f} s  {'ok' if proc.returncode == 0 else 'FAILED'}")
 
 
 if __name__ == "__main__":
