@@ -309,3 +309,12 @@ def test_offline_site_renders_its_formulas_and_every_link_resolves(
     if shutil.which("pdflatex"):
         assert "paper/paper_tables.pdf" in index.links
     assert "paper/report.json" in index.links
+
+
+@pytest.mark.slow
+def test_a_notebook_runs_without_kernel_noise(capfd: pytest.CaptureFixture[str]) -> None:
+    """The kernel talks over IPC and is shut down by the runner: ipykernel warns neither that its traffic is
+    unencrypted (TCP) nor that its parent has exited (a kernel left behind)."""
+    execute_notebook(NOTEBOOK_DIR / "00_index.ipynb", timeout=CELL_TIMEOUT)
+    err = capfd.readouterr().err
+    assert "WARNING" not in err, err

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import asyncio
 import os
+import tempfile
 from collections.abc import Iterable, Mapping
 from pathlib import Path
 from typing import Any
@@ -56,14 +57,29 @@ def execute_notebook(
                 cell.source = source
     for source in append:
         nb.cells.append(nbformat.v4.new_code_cell(source))
-    client = NotebookClient(
-        nb,
-        timeout=timeout,
-        kernel_name="python3",
-        allow_errors=False,
-        resources={"metadata": {"path": str(path.resolve().parent)}},
-    )
-    # in an event loop of its own, closed afterwards: nbclient's synchronous execute() leaves a new loop open in
-    # each thread that calls it (a ResourceWarning, with its socket pair, whenever the thread's loop is collected)
-    asyncio.run(client.async_execute(env=kernel_env()))
+    from jupyter_client.manager import AsyncKernelManager
+
+    # over IPC (a socket file in a private folder), not TCP: nothing else on the machine can talk to the kernel,
+    # and ipykernel has no reason to warn that its traffic is unencrypted
+    with tempfile.TemporaryDirectory() as sockets:
+        km = AsyncKernelManager(kernel_name="python3", transport="ipc", ip=str(Path(sockets) / "kernel"))
+        client = NotebookClient(
+            nb,
+            km=km,
+            timeout=timeout,
+            kernel_name="python3",
+            allow_errors=False,
+            resources={"metadata": {"path": str(path.resolve().parent)}},
+        )
+
+        async def run() -> None:
+            try:
+                await client.async_execute(env=kernel_env())
+            finally:  # the kernel manager is ours, so is its shutdown (nbclient stops only kernels it started)
+                if km.has_kernel:
+                    await km.shutdown_kernel(now=True)
+
+        # in an event loop of its own, closed afterwards: nbclient's synchronous execute() leaves a new loop open in
+        # each thread that calls it (a ResourceWarning, with its socket pair, whenever the thread's loop is collected)
+        asyncio.run(run())
     return nb
