@@ -318,3 +318,19 @@ def test_a_notebook_runs_without_kernel_noise(capfd: pytest.CaptureFixture[str])
     execute_notebook(NOTEBOOK_DIR / "00_index.ipynb", timeout=CELL_TIMEOUT)
     err = capfd.readouterr().err
     assert "WARNING" not in err, err
+
+
+def test_the_site_copies_a_finished_paper_build(tmp_path: Path) -> None:
+    """``--paper-build DIR``: the site takes the PDF and report of a finished build instead of proving again, and a
+    folder that is not a build is refused with a message naming it."""
+    tool = _render_tool()
+    build = tmp_path / "build"
+    build.mkdir()
+    (build / "report.json").write_text("{}", encoding="utf-8")
+    (build / "paper_tables.pdf").write_bytes(b"%PDF-1.5 a stand-in")
+    tool.copy_paper_build(build, tmp_path / "site" / "paper")
+    assert (tmp_path / "site" / "paper" / "paper_tables.pdf").read_bytes() == b"%PDF-1.5 a stand-in"
+    assert (tmp_path / "site" / "paper" / "report.json").is_file()
+    with pytest.raises(ValueError, match="no report.json"):
+        tool.copy_paper_build(tmp_path / "empty", tmp_path / "site2")
+    assert tool.main(["--site", str(tmp_path / "s3"), "--paper-build", str(tmp_path / "nowhere")]) == 2

@@ -5,6 +5,7 @@ Usage: python tools/render_notebooks.py [--out build/notebooks] [--site DIR]
 Options (all optional)::
 
     --out DIR           where the pages go (default build/notebooks, relative to the repository root)
+    --paper-build DIR   with --site: copy the paper's outputs from a finished build instead of building again
     --site DIR          an offline site in DIR instead: the pages, an index.html linking each of them, the PDF and
                         report.json of build_paper_tables.py (in DIR/paper/), and MathJax copied into DIR/mathjax/
                         from --mathjax-dir; it reads with no network (open DIR/index.html)
@@ -106,7 +107,15 @@ def to_html(nb, mathjax_url: str | None = None, offline: bool = False) -> str:  
     body = _IMG.sub(lambda m: f'<img alt="{html.escape(next(alts, "a figure"), quote=True)}" ', body)
     if offline:
         body = _REQUIRE_JS.sub("", body)
-    return body
+    return body.replace("</head>", NO_MATH_SCROLLBARS + "</head>", 1)
+
+
+#: Display math as wide as the page scrolls sideways only, and never gets a vertical scrollbar of its own (MathJax's
+#: CommonHTML boxes are a pixel taller than the line box nbconvert's CSS gives them)
+NO_MATH_SCROLLBARS = (
+    "<style>.MJXc-display, .MathJax_Display, mjx-container { overflow-y: hidden !important; }"
+    " .jp-RenderedHTMLCommon .MJXc-display { overflow-x: auto; }</style>\n"
+)
 
 
 # ----------------------------------------------------------------------------- the offline site
@@ -217,9 +226,25 @@ by part; every matrix in them comes from the <code>derivations</code> toolkit.</
 """
 
 
-def write_site(site: Path, executed: list[tuple[Path, object]], mathjax: Path) -> int:
-    """The offline site from executed notebooks: their pages, the paper's outputs (build_paper_tables.py, in
-    site/paper), MathJax and index.html; the exit status of the paper's build."""
+#: what the site copies of a finished build folder (``--paper-build``): the PDF, the report and the LaTeX
+PAPER_OUTPUTS = ("paper_tables.pdf", "report.json", "paper_tables.tex", "errata.tex")
+
+
+def copy_paper_build(build: Path, target: Path) -> None:
+    """The outputs of a finished ``build_paper_tables.py`` run in ``build`` copied to ``target`` (ValueError, naming
+    what is missing, for a folder that is not one)."""
+    if not (build / "report.json").is_file():
+        raise ValueError(f"--paper-build {build}: no report.json there (run build_paper_tables.py --out {build})")
+    target.mkdir(parents=True, exist_ok=True)
+    for name in PAPER_OUTPUTS:
+        if (build / name).is_file():
+            shutil.copy2(build / name, target / name)
+
+
+def write_site(site: Path, executed: list[tuple[Path, object]], mathjax: Path, paper_build: Path | None = None) -> int:
+    """The offline site from executed notebooks: their pages, the paper's outputs in site/paper (copied from
+    ``paper_build``, or built by build_paper_tables.py), MathJax and index.html; the exit status of the paper's
+    build (0 when copied)."""
     from derivations.cli import main as build_main
 
     site.mkdir(parents=True, exist_ok=True)
@@ -228,13 +253,17 @@ def write_site(site: Path, executed: list[tuple[Path, object]], mathjax: Path) -
     for path, nb in executed:
         (site / f"{path.stem}.html").write_text(to_html(nb, SITE_MATHJAX_URL, offline=True), encoding="utf-8")
         pages.append((f"{path.stem}.html", notebook_title(nb)))
-    status = build_main(["--out", str(site / "paper"), "--quiet"])
+    if paper_build is not None:
+        copy_paper_build(paper_build, site / "paper")
+        status = 0
+    else:
+        status = build_main(["--out", str(site / "paper"), "--quiet"])
     note = "" if status == 0 else "build_paper_tables.py failed: the paper's outputs may be missing or stale."
     (site / "index.html").write_text(index_html(pages, site / "paper", note), encoding="utf-8")
     return status
 
 
-def build_site(site: Path, paths: list[Path], timeout: int, mathjax: Path) -> int:
+def build_site(site: Path, paths: list[Path], timeout: int, mathjax: Path, paper_build: Path | None = None) -> int:
     """Execute the notebooks and write the offline site (:func:`write_site`); return the exit status."""
     failed, executed = [], []
     for path in paths:
@@ -246,7 +275,7 @@ def build_site(site: Path, paths: list[Path], timeout: int, mathjax: Path) -> in
             print(f"FAILED  {path.name}: {type(exc).__name__}: {_ANSI.sub('', str(exc))}", file=sys.stderr)
             continue
         print(f"{time.perf_counter() - start:5.1f} s  {path.name}", flush=True)
-    status = write_site(site, executed, mathjax)
+    status = write_site(site, executed, mathjax, paper_build)
     print(f"site: {site / 'index.html'} ({len(executed)} notebooks)")
     if failed:
         print(f"error: {len(failed)} notebook(s) failed: {', '.join(failed)}", file=sys.stderr)
@@ -260,17 +289,26 @@ def main(argv: list[str] | None = None) -> int:
     parser.add_argument("--mathjax-url", default=None, help="MathJax 2 script URL for the pages")
     parser.add_argument("--site", default=None, metavar="DIR", help="write an offline site (index, PDF, MathJax)")
     parser.add_argument("--mathjax-dir", default=None, metavar="DIR", help="MathJax 2 folder copied by --site")
+    parser.add_argument(
+        "--paper-build",
+        default=None,
+        metavar="DIR",
+        help="with --site: copy the paper's outputs from this finished build",
+    )
     parser.add_argument("names", nargs="*", help="only these notebooks")
     args = parser.parse_args(argv)
     if args.site:
+        paper_build = Path(args.paper_build) if args.paper_build else None
         try:
             paths = notebook_paths(args.names)
             mathjax = find_mathjax(args.mathjax_dir)
+            if paper_build is not None and not (paper_build / "report.json").is_file():
+                raise ValueError(f"--paper-build {paper_build}: no report.json there (run build_paper_tables.py first)")
         except (ValueError, FileNotFoundError) as exc:
             print(f"error: {exc}", file=sys.stderr)
             return 2
         site = Path(args.site)
-        return build_site(site if site.is_absolute() else Path.cwd() / site, paths, args.timeout, mathjax)
+        return build_site(site if site.is_absolute() else Path.cwd() / site, paths, args.timeout, mathjax, paper_build)
 
     out = Path(args.out)
     if not out.is_absolute():
