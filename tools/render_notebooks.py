@@ -110,11 +110,11 @@ def to_html(nb, mathjax_url: str | None = None, offline: bool = False) -> str:  
     return body.replace("</head>", NO_MATH_SCROLLBARS + "</head>", 1)
 
 
-#: Display math as wide as the page scrolls sideways only, and never gets a vertical scrollbar of its own (MathJax's
-#: CommonHTML boxes are a pixel taller than the line box nbconvert's CSS gives them)
+#: Display math as wide as the page scrolls sideways only, and never gets a vertical scrollbar of its own (nbconvert's
+#: CSS gives every output area ``overflow: auto``, and MathJax's CommonHTML boxes are a pixel taller than their line)
 NO_MATH_SCROLLBARS = (
-    "<style>.MJXc-display, .MathJax_Display, mjx-container { overflow-y: hidden !important; }"
-    " .jp-RenderedHTMLCommon .MJXc-display { overflow-x: auto; }</style>\n"
+    "<style>.jp-OutputArea-output.jp-RenderedLatex, .jp-OutputArea-output.jp-RenderedMarkdown,"
+    " .MJXc-display, .MathJax_Display { overflow-x: auto; overflow-y: hidden; padding-bottom: 2px; }</style>\n"
 )
 
 
