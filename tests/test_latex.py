@@ -201,11 +201,12 @@ def test_an_abridged_matrix_shows_what_differs_or_its_structure() -> None:
     assert "left-isoclinic matrix with these coefficients" in iso and r"\mathbf{A}_3\colon" in iso
 
 
-def test_floats_are_shown_at_the_printed_precision(frags) -> None:
+def test_floats_are_shown_at_the_printed_precision_with_the_exact_value_beside(frags) -> None:
     eq = frags["eq_46-52.tex"]
     assert r"\text{Derived, to 4 decimals: } \left(0.5204, 0.5152, 0.4996, 0.4632\right)" in eq
     assert r"\text{Printed: } \left(0.4804, 0.4852, 0.4996, 0.5332\right)" in eq
-    assert "0.52044452153904" not in eq and "0.520444521539" in eq
+    assert "0.52044452153904" not in eq  # not the float's 17 digits: the exact value of the same steps
+    assert r"\text{Derived exactly: } \left(\frac{\sqrt{43338}}{400}, \frac{99 \sqrt{43338}}{40000}" in eq
 
 
 def test_the_61_erratum_marks_its_unmatched_entries(frags) -> None:

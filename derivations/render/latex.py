@@ -1121,7 +1121,10 @@ def _decimal_places(printed: Any, derived: Any) -> int | None:
     """The decimals a printed tuple of decimal numbers gives, when the derived one is floats of its length."""
     if not (isinstance(printed, (list, tuple)) and isinstance(derived, (list, tuple))) or len(printed) != len(derived):
         return None
-    if not derived or not all(isinstance(x, (float, sp.Float)) for x in derived):
+    if not derived or not all(
+        isinstance(x, (float, sp.Float)) or (isinstance(x, sp.Expr) and x.is_number and not x.is_Rational)
+        for x in derived
+    ):
         return None
     places = 0
     for p in printed:
@@ -1135,7 +1138,8 @@ def _decimal_places(printed: Any, derived: Any) -> int | None:
 
 
 def _decimals_block(rec: Any) -> str | None:
-    """Floats derived against printed decimals: both at the printed precision, the unrounded floats beside."""
+    """Derived numbers against printed decimals: both at the printed precision, the exact values (or the unrounded
+    floats) beside."""
     k = _decimal_places(rec.printed, rec.derived)
     if k is None:
         return None
@@ -1143,10 +1147,15 @@ def _decimals_block(rec: Any) -> str | None:
     def row(xs: Sequence[Any], digits: str) -> str:
         return r"\left(" + ", ".join(format(float(x), digits) for x in xs) + r"\right)"
 
+    exact = all(isinstance(x, sp.Expr) and not isinstance(x, sp.Float) for x in rec.derived)
+    beside = (
+        f"\\[\\text{{Derived exactly: }} \\left({', '.join(sp.latex(x) for x in rec.derived)}\\right)\\]\n"
+        if exact
+        else f"{{\\small The derived floats unrounded (12 significant digits): ${row(rec.derived, '.12g')}$.}}\n"
+    )
     return (
         f"\\[\\text{{Printed: }} {row(rec.printed, f'.{k}f')} \\qquad "
-        f"\\text{{Derived, to {k} decimals: }} {row(rec.derived, f'.{k}f')}\\]\n"
-        f"{{\\small The derived floats unrounded (12 significant digits): ${row(rec.derived, '.12g')}$.}}\n"
+        f"\\text{{Derived, to {k} decimals: }} {row(rec.derived, f'.{k}f')}\\]\n" + beside
     )
 
 

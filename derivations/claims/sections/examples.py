@@ -374,13 +374,16 @@ def _delta_claim(p: PrintedForms, left: bool) -> Outcome:
     mine, other = p[0].read(2), p[1].read(2)
     hits = _reproducing_pivots(*((mine, other) if left else (other, mine)))
     named_ = ImmutableMatrix(p.read(0, Env(names={"M~~^L": mat, "M~~^R": mat})))
+    # the same procedure (62)-(65) in exact arithmetic on the rational (50) at delta = 100: what the floats round
+    exact_l, exact_r = cayley_factor(rotation4d_approximation(example_m(), 100), pivot=(1, 1), check=False)
     return Outcome(
-        tuple(float(x) for x in coeffs),
+        tuple(sp.radsimp(x) for x in (exact_l if left else exact_r)),
         against_print=compare(
             [named_, printed_matrix, list(printed_coeffs)], [mat, mat, list(coeffs)], "decimal", decimals=4
         ),
         printed=printed_coeffs,
-        note="floats, as in the paper (at delta = 100 the matrix (50) is not exactly orthogonal); pivots (i, j) of "
+        note="floats, as in the paper (at delta = 100 the matrix (50) is not exactly orthogonal), beside the same "
+        "steps in exact arithmetic; pivots (i, j) of "
         "(63)-(65) that reproduce the printed 4 decimals of both (51) and (52): "
         + (", ".join(f"({i}, {j})" for i, j in hits) or "none")
         + " (the appendix's procedure is (1, 1))",
