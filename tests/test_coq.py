@@ -214,12 +214,17 @@ def test_a_flipped_sign_in_one_lemma_is_rejected(compiled, proofs, records, clai
 
 def _tampered_defs(defs: str, with_entries: bool = False) -> str:
     """Defs.v with one entry of (2) changed: entry (1, 2) of R^L, hence of A_3, from - x4 to x4; with
-    ``with_entries``, A_3's entries lemma is changed to match, so that Defs.v compiles."""
+    ``with_entries``, A_3's entries lemma is changed to match (and those of D_i, E_k, which follow from A_3, are
+    left out), so that Defs.v compiles."""
     new, count = re.subn(r"(Definition RL \(x1 x2 x3 x4 : R\) : M4 := mkM4\n  x1 )\(- x4\)", r"\g<1>x4", defs)
     assert count == 1, "R^L's first row not found as expected"
     if with_entries:
         new, count = re.subn(r"(Lemma A_3_entries : A_3 = mkM4 0 )\(- 1\)", r"\g<1>1", new)
         assert count == 1, "A_3's entries not found as expected"
+        # D_3 = A_3 B_3^T and the E_k change with A_3: their entries lemmas are left out (Section II uses neither)
+        rows = new.splitlines()
+        dropped = {k for k, row in enumerate(rows) if re.match(r"Lemma [DE]_\d_entries :", row)}
+        new = "\n".join(row for k, row in enumerate(rows) if k not in dropped and k - 1 not in dropped) + "\n"
     return new
 
 
