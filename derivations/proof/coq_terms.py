@@ -115,15 +115,10 @@ _UNIT_DEFINITIONS: dict[str, str] = {
 }
 #: The order in which the units are defined (each after what its definition names)
 UNIT_ORDER: tuple[str, ...] = tuple(_UNIT_DEFINITIONS)
-#: What each unit's definition names (so that the definitions are written in order)
+#: What each unit's definition names (so that the definitions are written in order), read off the definitions
 _UNIT_USES = {
-    **{f"A_{i}": ("RL",) for i in (1, 2, 3)},
-    **{f"B_{i}": ("RR",) for i in (1, 2, 3)},
-    **{f"Binv_{i}": (f"B_{i}",) for i in (1, 2, 3)},
-    "D_1": ("A_1", "Binv_1"),
-    "D_2": ("A_2", "Binv_2"),
-    "D_3": ("A_3", "Binv_3"),
-    **{f"E_{k}": ("D_1", "D_2", "D_3") for k in (1, 2, 3, 4)},
+    k: tuple(n for n in ("RL", "RR", *UNIT_ORDER[2:]) if re.search(rf"\b{n}\b", text))
+    for k, text in _UNIT_DEFINITIONS.items()
 }
 #: The functions of the paper's environment whose definitions come from the core: (2), (3).
 _CORE_FUNCTIONS: dict[str, Callable[..., Any]] = {
@@ -240,10 +235,6 @@ class Definitions:
             out.append((k, "\n".join(text)))
         return tuple(out)
 
-    def unfold_list(self) -> list[str]:
-        """Every definition a statement may have used, for ``unfold``."""
-        return sorted(self.used)
-
 
 def _parameters(kinds: tuple[str, ...]) -> tuple[list[Any], dict[sp.Symbol, str], str]:
     """Fresh parameters of a function of ``kinds``: the sympy arguments, the Coq text of their symbols, the
@@ -290,12 +281,19 @@ class _Writer:
         self.defs = defs
         self.names = names
         self.taken = set(_RESERVED) | {"x_"} | set(names.values())
+        self.values: dict[int, tuple[Term, Any]] = {}
 
     def value(self, t: Term) -> Any:
+        """The value of ``t`` (what its Coq type is read from), evaluated once per term of this writer."""
+        hit = self.values.get(id(t))
+        if hit is not None and hit[0] is t:
+            return hit[1]
         try:
-            return evaluate(t, self.env)
+            v = evaluate(t, self.env)
         except (EvaluationError, ZeroDivisionError, ValueError, TypeError) as exc:
             raise NoCoqFormError(f"a term without a value: {exc}") from None
+        self.values[id(t)] = (t, v)  # the term is kept, so its id is not reused while the writer lives
+        return v
 
     def kind(self, t: Term) -> str:
         return kind_of(self.value(t))
@@ -548,7 +546,7 @@ def statement(printed: Term, derived: Term, env: Env, defs: Definitions, names: 
     if kp != kd:
         raise NoCoqFormError(f"the printed form is a {kp}, the derived one a {kd}")
     if kp == "tuple":
-        ps, ds = _components(printed, w), _components(derived, w)
+        ps, ds = _components(printed), _components(derived)
         if len(ps) != len(ds):
             raise NoCoqFormError("tuples of different lengths")
         eqs = []
@@ -563,7 +561,7 @@ def statement(printed: Term, derived: Term, env: Env, defs: Definitions, names: 
     return f"{w.write(printed)} = {w.write(derived)}", kp
 
 
-def _components(t: Term, w: _Writer) -> list[Term]:
+def _components(t: Term) -> list[Term]:
     while t.op == "paren":
         t = t.args[0]
     if t.op != "tuple":
