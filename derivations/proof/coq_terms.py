@@ -135,6 +135,7 @@ _WHAT = {
     "T": "the translation T(t) of a point by t",
     "calF": "(33): the map F of a homogeneous matrix to a dual 4D rotation, eps its dual part",
     "approx": "(50): F of (33) with eps replaced by 1/delta",
+    "W": "(61): the matrix w = 4 l r^T of a 4D rotation S = R^L R^R, linear in the entries of S",
 }
 
 
@@ -281,18 +282,20 @@ class _Writer:
         self.defs = defs
         self.names = names
         self.taken = set(_RESERVED) | {"x_"} | set(names.values())
-        self.values: dict[int, tuple[Term, Any]] = {}
+        self.values: dict[tuple[int, tuple[tuple[str, int], ...]], tuple[Term, Any]] = {}
 
     def value(self, t: Term) -> Any:
-        """The value of ``t`` (what its Coq type is read from), evaluated once per term of this writer."""
-        hit = self.values.get(id(t))
+        """The value of ``t`` (what its Coq type is read from), evaluated once per term of this writer and
+        values of the indices (a sum's body is written once per value of its index)."""
+        at = (id(t), tuple(sorted(self.env.indices.items())))
+        hit = self.values.get(at)
         if hit is not None and hit[0] is t:
             return hit[1]
         try:
             v = evaluate(t, self.env)
         except (EvaluationError, ZeroDivisionError, ValueError, TypeError) as exc:
             raise NoCoqFormError(f"a term without a value: {exc}") from None
-        self.values[id(t)] = (t, v)  # the term is kept, so its id is not reused while the writer lives
+        self.values[at] = (t, v)  # the term is kept, so its id is not reused while the writer lives
         return v
 
     def kind(self, t: Term) -> str:
@@ -515,6 +518,21 @@ class _Writer:
             k = self.kind(t.args[0])
             return f"({'det4' if k == 'M4' else 'det3'} {inner})"
         raise NoCoqFormError(f"the function {name}")
+
+    def op_sum(self, t: Term) -> str:
+        """A sum over an index (the sum_j of (62)), written out term by term as it is evaluated."""
+        if self.kind(t) != "R":
+            raise NoCoqFormError("a sum of matrices")
+        var, lo, hi, body = t.args
+        outer = self.env
+        parts = []
+        try:
+            for v in range(int(self.value(lo)), int(self.value(hi)) + 1):
+                self.env = outer.with_(indices={var.value: v})
+                parts.append(self.write(body))
+        finally:
+            self.env = outer
+        return "(" + " + ".join(parts) + ")"
 
     def op_at(self, t: Term) -> str:
         """x evaluated at a limit (the |_{delta -> oo} of Table II): the expression compared, as evaluated."""
@@ -788,9 +806,17 @@ def refutation(cmp: Any, constraints: tuple[sp.Expr, ...] = ()) -> Refutation:
         if len(where) != 2:
             raise NoCoqFormError(f"the counterexample's entry {cex.get('where')} is not an entry of a matrix")
         projection = f"m{where[0] + 1}{where[1] + 1}" if kind == "M4" else f"n{where[0] + 1}{where[1] + 1}"
-    loose = sorted(str(v) for s, v in names.items() if s.name not in dict(shown))
+    loose = sorted((s for s in names if s.name not in dict(shown)), key=str)
     if loose:
-        raise NoCoqFormError(f"the point does not fix {', '.join(loose)}")
+        # the values compared do not depend on them (sympy's values do not mention them), but Coq's terms do
+        # (w_{i,j} of (64) as an entry of W(S), S over all of l and r): they are set to 1, and Coq computes
+        if any(c.free_symbols & set(loose) for c in map(sp.sympify, constraints)):
+            raise NoCoqFormError(f"the point does not fix {', '.join(map(str, loose))}, which the constraints use")
+        for sym in loose:
+            names[sym] = "1"
+            shown.append((sym.name, "1"))
+        defs = Definitions(env)
+        text, kind = statement(ps[member], ds[member], env, defs, names)
     cons = []
     for c in constraints:
         c = sp.sympify(c, strict=True)

@@ -8,7 +8,7 @@ from sympy import ImmutableMatrix
 from derivations.claims import Comparison, Fix, claim
 from derivations.core.algebra import left_isoclinic, right_isoclinic
 from derivations.core.cayley import S_SYMS, _bilinear_inverse, cayley_factor, cayley_w, cayley_w_matrix
-from derivations.core.terms import Env, Term
+from derivations.core.terms import Env, Term, substitute
 from derivations.paper import UnreadError
 from derivations.paper.tex import latex
 
@@ -24,6 +24,8 @@ from ._common import (
     members,
     named,
     prove_equal,
+    prove_terms,
+    symbol,
     unit_norm_r,
     up_to_sign,
 )
@@ -163,6 +165,15 @@ def _corrected_61(printed: list[sp.Expr], derived: list[sp.Expr]) -> list[sp.Exp
 
 W_NAMES = {f"w_{i + 1},{j + 1}": W_OF_LR[i, j] for i in range(4) for j in range(4)}
 
+#: w_{i,j} of (62)-(65) as terms: the entries of (61)'s matrix in parentheses, w = W(S), applied to
+#: S = R^L R^R of (60) (W is the linear map of (61), S a rotation given by its factors l, r)
+W_TERMS = {f"w_{i + 1},{j + 1}": call("W", named("S")).entry(i, j) for i in range(4) for j in range(4)}
+#: the names (62)-(65) are read under: W of (61), S of (60)
+APPENDIX = PAPER.with_(
+    names={"W": cayley_w, "S": call("RL", *L_SYMS) * call("RR", *R_SYMS)},
+    scalars=W_TERMS,
+)
+
 
 def _read_instance(p: PrintedForms, index: int, values: dict[str, int], **options: object) -> sp.Expr:
     """Member ``index`` of the printed formula at the indices ``values`` (i, j, k), w_{i,j} read as the
@@ -182,10 +193,14 @@ def _eq62(p: PrintedForms) -> Outcome:
     lhs = [L_SYMS[i] ** 2 * norm_r for i in range(4)]
     rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
     printed = [[_read_instance(p, k, {"i": i + 1}) for k in range(2)] for i in range(4)]
+    # both members at each row i against l_{i-1}^2 |r|^2, w_{i,j} the entries of W(S): Coq computes them
+    norm_r_term = sum((symbol(x) ** 2 for x in R_SYMS[1:]), symbol(R_SYMS[0]) ** 2)
+    rows = [substitute(p.member(k), indices={"i": i + 1}) for i in range(4) for k in range(2)]
+    targets = [symbol(L_SYMS[i]) ** 2 * norm_r_term for i in range(4) for _ in range(2)]
     return Outcome(
         lhs,
         checks=[prove_equal(lhs, rhs, "expand")],
-        against_print=compare(printed, [[a, b] for a, b in zip(lhs, rhs)], "expand"),
+        against_print=compare_terms(p[0], rows, targets, "expand", APPENDIX),
         printed=printed,
         note="read at each row i = 1..4 (the sum written out), with w from the derived (61), w = 4 l r^T; shown: "
         "l_{i-1}^2 |r|^2 for i = 1..4, which the sums equal",
@@ -217,19 +232,25 @@ def _eq63(p: PrintedForms) -> Outcome:
 def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
     # the printed right-hand side, w_{i,j}/l_{i-1} (64) or w_{k,j}/r_{j-1} (65), read at every pivot,
     # with w the entries of the matrix in parentheses of (61) (as (62) requires), w = 4 l r^T
-    printed, targets = [], []
+    printed, members, targets = [], [], []
     for a in range(1, 5):
         for b in range(1, 5):
             values = {"i": a, "j": b} if solve_r else {"k": a, "j": b}
             lhs, rhs = _read_instance(p, 0, values), _read_instance(p, 1, values)
             printed.append([lhs, rhs])
-            target = R_SYMS[b - 1] if solve_r else L_SYMS[a - 1]
-            targets.append([target, target])
+            members.extend(substitute(p.member(k), indices=values) for k in range(2))
+            target = symbol(R_SYMS[b - 1] if solve_r else L_SYMS[a - 1])
+            targets.extend([target, target])
     derived = (
         [W_OF_LR[0, j] / (4 * L_SYMS[0]) for j in range(4)]
         if solve_r
         else [W_OF_LR[k, 0] / (4 * R_SYMS[0]) for k in range(4)]
     )
+    # what the corrected formula rests on, as terms: w_{1,j} = 4 l_0 r_{j-1} (w_{k,1} = 4 l_{k-1} r_0), w the
+    # entries of W(S) (so r_{j-1} = w_{1,j} / (4 l_0) wherever l_0 is nonzero)
+    w_row = [W_TERMS[f"w_1,{j + 1}" if solve_r else f"w_{j + 1},1"] for j in range(4)]
+    pivot, other = (L_SYMS[0], R_SYMS) if solve_r else (R_SYMS[0], L_SYMS)
+    products = [4 * symbol(pivot) * symbol(x) if solve_r else 4 * symbol(x) * symbol(pivot) for x in other]
     rhs = p.member(1)
     fixes = []
     if rhs.op == "div":  # the corrected formula: the printed w / l (or w / r) with the factor 4 of (62)
@@ -237,8 +258,8 @@ def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
         fixes = [Fix(span=p[0].span_of(rhs), new=latex(corrected))]
     return Outcome(
         derived,
-        checks=[prove_equal(derived, list(R_SYMS) if solve_r else list(L_SYMS), "cancel")],
-        against_print=compare(printed, targets, "cancel"),
+        checks=[prove_terms(w_row, products, "expand", APPENDIX)],
+        against_print=compare_terms(p[0], members, targets, "cancel", APPENDIX),
         fixes=fixes,
         printed=[rhs for _, rhs in (printed[:4] if solve_r else printed[0::4])],
         note="w_ij as in (62) (the entries of the matrix in parentheses of (61), without its factor 1/4); "
