@@ -104,6 +104,9 @@ class Comparison:
     #: the comparison as terms (printed term, derived term, the environment that defines their names), when it
     #: was made from terms: what the certificate states (:mod:`derivations.render.coq`)
     terms: tuple[Any, Any, Any] | None = None
+    #: how the printed and derived lists were matched: in order, or as multisets (the layout of (61) is lost
+    #: in extraction); a multiset erratum is refuted by one printed entry that differs from every derived one
+    matching: str = "ordered"
 
     @property
     def holds(self) -> bool:

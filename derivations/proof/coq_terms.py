@@ -722,10 +722,16 @@ class Refutation:
     point: tuple[tuple[str, str], ...]
 
 
+def _flat(x: Any) -> list[Term]:
+    """A term, a list of terms or a list of lists of them (the rows i of (62)), as one list."""
+    if not isinstance(x, list):
+        return [x]
+    return [t for item in x for t in (item if isinstance(item, list) else [item])]
+
+
 def _pairs(cmp: Any) -> tuple[list[Term], list[Term], Env]:
     printed, derived, env = cmp.terms
-    ps = printed if isinstance(printed, list) else [printed]
-    ds = derived if isinstance(derived, list) else [derived]
+    ps, ds = _flat(printed), _flat(derived)
     if len(ps) != len(ds):
         raise NoCoqFormError("the printed and derived lists differ in length")
     return ps, ds, env
@@ -775,6 +781,8 @@ def _mentioned(goals: list[tuple[str, str]]) -> set[str]:
 def refutation(cmp: Any, constraints: tuple[sp.Expr, ...] = ()) -> Refutation:
     """The Coq statement of an erratum's counterexample: the member of the printed display where it was found,
     both sides written at the point.  NoCoqFormError when the point is not rational or a term has no Coq form."""
+    if getattr(cmp, "matching", "ordered") == "multiset":
+        return _multiset_refutation(cmp)
     ps, ds, env = _pairs(cmp)
     cex = cmp.proof.counterexample
     if not cex:
@@ -785,8 +793,11 @@ def refutation(cmp: Any, constraints: tuple[sp.Expr, ...] = ()) -> Refutation:
         raise NoCoqFormError("a counterexample of a first-order expansion")
     where = list(cex.get("where") or [])
     member = 0
-    if isinstance(cmp.terms[0], list):
-        member, where = (where[0], where[1:]) if where else (0, [])
+    printed = cmp.terms[0]
+    if isinstance(printed, list) and where:
+        member, where = where[0], where[1:]
+        if isinstance(printed[member], list):  # a list of lists: the member's place in the flat list
+            member, where = sum(len(x) for x in printed[:member]) + where[0], where[1:]
     names: dict[sp.Symbol, str] = {}
     shown = []
     for s, v in sorted(point.items(), key=lambda kv: str(kv[0])):
@@ -825,3 +836,35 @@ def refutation(cmp: Any, constraints: tuple[sp.Expr, ...] = ()) -> Refutation:
         cons.append(coq_term(c, names) + " = 0")
     lhs, _, rhs = text.partition(" = ")
     return Refutation(f"{lhs} <> {rhs}", projection, tuple(cons), defs.items(), tuple(shown))
+
+
+def _multiset_refutation(cmp: Any) -> Refutation:
+    """The counterexample of a multiset comparison: at the rational point, the printed entry that matches no
+    derived one differs from each of them (a conjunction of inequalities, each computed by Coq)."""
+    printed, derived, env = cmp.terms
+    cex = cmp.counterexample or {}
+    values = cex.get("values", {})
+    member = values.get("member")
+    coordinates = values.get("coordinates") or {}
+    if member is None or not coordinates:
+        raise NoCoqFormError("a multiset counterexample without its entry and point")
+    names: dict[sp.Symbol, str] = {}
+    shown = []
+    for s, v in sorted(coordinates.items(), key=lambda kv: str(kv[0])):
+        v = sp.sympify(v, strict=True)
+        if not v.is_Rational:
+            raise NoCoqFormError(f"the point has the irrational coordinate {s} = {v}")
+        names[s] = coq_term(v, {})
+        shown.append((s.name, names[s]))
+    defs = Definitions(env)
+    parts = []
+    for d in derived:
+        text, kind = statement(printed[member], d, env, defs, names)
+        if kind != "R":
+            raise NoCoqFormError("a multiset of other than scalars")
+        lhs, _, rhs = text.partition(" = ")
+        parts.append(f"{lhs} <> {rhs}")
+    loose = sorted(str(s) for s in names if s.name not in dict(shown))
+    if loose:
+        raise NoCoqFormError(f"the point does not fix {', '.join(loose)}")
+    return Refutation(" /\\\n  ".join(parts), "", (), defs.items(), tuple(shown))

@@ -270,7 +270,8 @@ def refutation_lemma(name: str, ref: Refutation, comment: str = "") -> str:
     for _ in ref.constraints:
         out.append("  split; [field |].")
     project = f"apply (f_equal {ref.projection}) in H; " if ref.projection else ""
-    out.append(f"  intro H; {project}compute_entries_in H; lra.")
+    every = "repeat split; " if " /\\" in ref.statement else ""  # a multiset: each inequality the same way
+    out.append(f"  {every}intro H; {project}compute_entries_in H; lra.")
     out.append("Qed.")
     return "\n".join(out) + "\n"
 

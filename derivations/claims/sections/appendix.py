@@ -58,6 +58,28 @@ def _eq60(p: PrintedForms) -> Outcome:
     )
 
 
+#: the s_ij of (60)-(61) as terms: the entries of S = R^L R^R
+S_ENTRIES = PAPER.with_(
+    names={"S": call("RL", *L_SYMS) * call("RR", *R_SYMS)},
+    scalars={f"s_{i + 1}{j + 1}": named("S").entry(i, j) for i in range(4) for j in range(4)},
+)
+
+#: w_{i,j} of (62)-(65) as terms: the entries of (61)'s matrix in parentheses, w = W(S) (W the linear map of
+#: (61)), and the names (61)-(65) are read under
+W_TERMS = {f"w_{i + 1},{j + 1}": call("W", named("S")).entry(i, j) for i in range(4) for j in range(4)}
+APPENDIX = S_ENTRIES.with_(names={"W": cayley_w}, scalars=W_TERMS)
+
+
+def _matrix_of(t: Term) -> Term:
+    """The matrix of the right-hand side of (61), (1/4)(matrix), as read."""
+    while t.op == "paren":
+        t = t.args[0]
+    mats = [a for a in t.args if a.op == "matrix"] if t.op == "mul" else []
+    if len(mats) != 1:
+        raise UnreadError("(61): expected (1/4) times a matrix on the right-hand side")
+    return mats[0]
+
+
 # a rotation with rational factors, where the printed and derived (61) are compared by value
 _L_POINT = tuple(sp.Rational(x, 11) for x in (1, 2, 4, 10))
 _R_POINT = tuple(sp.Rational(x, 13) for x in (2, 4, 7, 10))
@@ -75,7 +97,6 @@ def _eq61(p: PrintedForms) -> Outcome:
     ms = p.members()
     if len(ms) != 2 or ms[0].op != "matrix":
         raise UnreadError("(61): expected (l_i r_j) = (1/4)(matrix of the s_ij)")
-    lhs = ImmutableMatrix(p.value(ms[0]))
     w = cayley_w_matrix()
     printed = [sp.expand(4 * e) for e in p.read(1)]  # 4 x the 16 printed entries, comparable with w = 4 l r^T
     if len(printed) != 16:
@@ -99,7 +120,14 @@ def _eq61(p: PrintedForms) -> Outcome:
         prove_equal(len(unmatched_printed) + len(unmatched_derived), 0, "expand"),
         printed,
         derived,
+        matching="multiset",
     )
+    # the same as terms, for the certificate: each printed (1/4)(cell), s_ij the entries of S = R^L R^R, against
+    # each l_i r_j
+    cells = [c for row in _matrix_of(ms[1]).args for c in row.args]
+    quarter = Term.num(sp.Rational(1, 4))
+    outer = [symbol(L_SYMS[i]) * symbol(R_SYMS[j]) for i in range(4) for j in range(4)]
+    cmp.terms = ([quarter * c for c in cells], outer, S_ENTRIES)
     if not holds:
         s_value = ImmutableMatrix(left_isoclinic(_L_POINT) * right_isoclinic(_R_POINT))
         at = dict(zip(S_SYMS, s_value))
@@ -116,17 +144,18 @@ def _eq61(p: PrintedForms) -> Outcome:
             "decided": "exactly",
             "values": {
                 "point": {sp.Symbol("l"): sp.Tuple(*_L_POINT), sp.Symbol("r"): sp.Tuple(*_R_POINT)},
+                "member": printed.index(e) if e in printed else None,
+                "coordinates": dict(zip((*L_SYMS, *R_SYMS), (*_L_POINT, *_R_POINT))),
                 "printed": sp.Eq(printed_value, printed_value.xreplace(at), evaluate=False),
                 "derived": sp.Eq(L_SYMS[i] * R_SYMS[j], _L_POINT[i] * _R_POINT[j], evaluate=False),
                 "constraints": [sum(x**2 for x in L_SYMS) - 1, sum(x**2 for x in R_SYMS) - 1],
             },
         }
+    outer_matrix = Term("matrix", tuple(Term("row", tuple(outer[4 * i : 4 * i + 4])) for i in range(4)), "pmatrix")
     return Outcome(
         w,
-        checks=[
-            prove_equal(cayley_w(S_GENERIC), 4 * ImmutableMatrix(4, 4, lambda i, j: L_SYMS[i] * R_SYMS[j]), "expand"),
-        ],
-        against_print=[compare(lhs, ImmutableMatrix(4, 4, lambda i, j: L_SYMS[i] * R_SYMS[j]), "expand"), cmp],
+        checks=[prove_terms(call("W", named("S")), 4 * outer_matrix, "expand", APPENDIX)],
+        against_print=[compare_terms(p[0], ms[0], outer_matrix, "expand", S_ENTRIES), cmp],
         printed=ImmutableMatrix(8, 2, printed),
         note="w = 4 l r^T derived by inverting the bilinear map (l, r) -> R^L R^R of (60); the extraction shows the "
         "4x4 matrix as 8 rows of 2, so printed and derived entries are compared as multisets (the layout is not "
@@ -165,15 +194,6 @@ def _corrected_61(printed: list[sp.Expr], derived: list[sp.Expr]) -> list[sp.Exp
 
 W_NAMES = {f"w_{i + 1},{j + 1}": W_OF_LR[i, j] for i in range(4) for j in range(4)}
 
-#: w_{i,j} of (62)-(65) as terms: the entries of (61)'s matrix in parentheses, w = W(S), applied to
-#: S = R^L R^R of (60) (W is the linear map of (61), S a rotation given by its factors l, r)
-W_TERMS = {f"w_{i + 1},{j + 1}": call("W", named("S")).entry(i, j) for i in range(4) for j in range(4)}
-#: the names (62)-(65) are read under: W of (61), S of (60)
-APPENDIX = PAPER.with_(
-    names={"W": cayley_w, "S": call("RL", *L_SYMS) * call("RR", *R_SYMS)},
-    scalars=W_TERMS,
-)
-
 
 def _read_instance(p: PrintedForms, index: int, values: dict[str, int], **options: object) -> sp.Expr:
     """Member ``index`` of the printed formula at the indices ``values`` (i, j, k), w_{i,j} read as the
@@ -195,8 +215,8 @@ def _eq62(p: PrintedForms) -> Outcome:
     printed = [[_read_instance(p, k, {"i": i + 1}) for k in range(2)] for i in range(4)]
     # both members at each row i against l_{i-1}^2 |r|^2, w_{i,j} the entries of W(S): Coq computes them
     norm_r_term = sum((symbol(x) ** 2 for x in R_SYMS[1:]), symbol(R_SYMS[0]) ** 2)
-    rows = [substitute(p.member(k), indices={"i": i + 1}) for i in range(4) for k in range(2)]
-    targets = [symbol(L_SYMS[i]) ** 2 * norm_r_term for i in range(4) for _ in range(2)]
+    rows = [[substitute(p.member(k), indices={"i": i + 1}) for k in range(2)] for i in range(4)]
+    targets = [[symbol(L_SYMS[i]) ** 2 * norm_r_term] * 2 for i in range(4)]
     return Outcome(
         lhs,
         checks=[prove_equal(lhs, rhs, "expand")],
@@ -238,9 +258,9 @@ def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
             values = {"i": a, "j": b} if solve_r else {"k": a, "j": b}
             lhs, rhs = _read_instance(p, 0, values), _read_instance(p, 1, values)
             printed.append([lhs, rhs])
-            members.extend(substitute(p.member(k), indices=values) for k in range(2))
+            members.append([substitute(p.member(k), indices=values) for k in range(2)])
             target = symbol(R_SYMS[b - 1] if solve_r else L_SYMS[a - 1])
-            targets.extend([target, target])
+            targets.append([target, target])
     derived = (
         [W_OF_LR[0, j] / (4 * L_SYMS[0]) for j in range(4)]
         if solve_r
