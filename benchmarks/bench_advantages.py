@@ -35,11 +35,14 @@ sys.path.insert(0, str(Path(__file__).resolve().parents[1]))
 
 from _timing import best_of_interleaved  # noqa: E402
 
-from derivations import numeric as nm  # noqa: E402
 from derivations.core.algebra import quaternion_product  # noqa: E402
 from derivations.core.dual import eps, split_dual, truncate  # noqa: E402
 from derivations.core.motions import rotation_about_axis  # noqa: E402
-from derivations.numeric import dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion  # noqa: E402
+from derivations.numeric import (  # noqa: E402
+    _backend,  # noqa: E402
+    dual_quaternion_from_homogeneous,
+    homogeneous_from_dual_quaternion,
+)
 from derivations.numeric.codegen import compile_block  # noqa: E402
 
 FIGURES = Path(__file__).resolve().parent / "figures"
@@ -217,7 +220,7 @@ def batch_composition_times(n: int = 10**6, repeat: int = 3) -> dict[str, float]
     qmul = float_kernels()["quat_mul_np"]
     syms = sp.symbols("p0:4 q0:4")
     prog = compile_block(quaternion_product(syms[:4], syms[4:]), syms, "quat_mul")
-    block = nm._BLOCK
+    block = _backend._BLOCK
 
     def blocked() -> np.ndarray:
         out = np.empty((4, n))

@@ -49,6 +49,7 @@ from derivations import numeric as nm  # noqa: E402
 from derivations.core.algebra import left_isoclinic, right_isoclinic  # noqa: E402
 from derivations.core.cayley import cayley_factor  # noqa: E402
 from derivations.core.cayley_steps import sign_distance  # noqa: E402
+from derivations.numeric import _backend  # noqa: E402
 
 HAVE_QUATERNION = importlib.util.find_spec("quaternion") is not None
 if HAVE_QUATERNION:
@@ -137,7 +138,7 @@ def startup_report() -> None:
             f"first call {best['first'] * 1e3:7.1f} ms  (backend {best['backend']}, sympy imported: {best['sympy']}, "
             f"numba imported: {best['numba']})"
         )
-    if nm._numba_available():
+    if _backend._numba_available():
         with tempfile.TemporaryDirectory() as cache:
             r = fresh_process(
                 "nm.random_transforms(10**4)", {"NUMBA_CACHE_DIR": cache, "DERIVATIONS_NUMERIC_BACKEND": "numba"}
@@ -181,7 +182,7 @@ def main() -> None:
     args = ap.parse_args()
 
     numba_version = "not installed"
-    if nm._numba_available():
+    if _backend._numba_available():
         import numba
 
         numba_version = numba.__version__

@@ -25,7 +25,21 @@ ALLOWED = {
     "top": {"core", "proof", "paper", "claims", "render", "numeric", "cli", "top"},
 }
 #: the numeric modules a process runs: numpy (and numba) only, never sympy or another layer ...
-NUMERIC_RUNTIME = {"derivations.numeric", "derivations.numeric._generated", "derivations.numeric.dual_quaternion"}
+NUMERIC_RUNTIME = {
+    "derivations.numeric",
+    "derivations.numeric._backend",
+    "derivations.numeric._checks",
+    "derivations.numeric._dq_elements",
+    "derivations.numeric._dq_kernels",
+    "derivations.numeric._dq_numpy",
+    "derivations.numeric._generated",
+    "derivations.numeric._normalize",
+    "derivations.numeric._rotation4d",
+    "derivations.numeric._screw",
+    "derivations.numeric._transforms",
+    "derivations.numeric.dual_quaternion",
+    "derivations.numeric.gufuncs",
+}
 #: ... but for the core's sympy-free modules: the steps (62)-(65) of Cayley's factorization, which the batch runs.
 SYMPY_FREE_CORE = {"derivations.core.cayley_steps"}
 

@@ -195,7 +195,7 @@ def test_units_are_multiplied_exactly_unless_dual_is_asked_for():
 
 
 def test_a_nan_is_named_at_its_batch_index():
-    """Kills numeric/_check_finite/binop#1 (offset - k): the refusal names the first element with a NaN."""
+    """Kills checks/_check_finite/binop#1 (offset - k): the refusal names the first element with a NaN."""
     import numpy as np
 
     import derivations.numeric as nm
@@ -208,16 +208,17 @@ def test_a_nan_is_named_at_its_batch_index():
 
 
 def test_drift_is_projected_beyond_the_first_block():
-    """Kills numeric/_drifted/const#2: with more elements than one block, a drifted element after the first
+    """Kills transforms/_drifted/const#2: with more elements than one block, a drifted element after the first
     block is projected like the same element alone (R replaced by the nearest rotation U V^T)."""
     import numpy as np
 
     import derivations.numeric as nm
+    from derivations.numeric import _backend
 
     bent = np.eye(4)
     bent[:3, 3] = (1.0, 2.0, 3.0)
     bent[0, 1] = 1e-3
-    n = nm._BLOCK + 10
+    n = _backend._BLOCK + 10
     batch = np.tile(np.eye(4), (n, 1, 1))
     batch[n - 3] = bent
     alone = nm.dual_quaternion_from_homogeneous(bent, on_drift="project")
@@ -227,7 +228,7 @@ def test_drift_is_projected_beyond_the_first_block():
 
 
 def test_a_zero_tolerance_is_accepted():
-    """Kills numeric/_check_policy/cmp#2 (tol > 0): tol must be >= 0, and 0 admits exact input only."""
+    """Kills checks/_check_policy/cmp#2 (tol > 0): tol must be >= 0, and 0 admits exact input only."""
     import numpy as np
 
     import derivations.numeric as nm
@@ -263,21 +264,21 @@ def test_a_method_has_a_zero_test_or_a_proof_not_both():
 
 
 def test_numba_availability_is_a_bool():
-    """Kills numeric/_numba_available/return#1 (None for False): the backend choice reads a bool."""
-    from derivations import numeric
+    """Kills backend/_numba_available/return#1 (None for False): the backend choice reads a bool."""
+    from derivations.numeric import _backend
 
-    assert isinstance(numeric._numba_available(), bool)
+    assert isinstance(_backend._numba_available(), bool)
 
 
 def test_the_numba_kernel_is_cached_on_disk_and_releases_the_gil():
-    """Kills numeric/_numba_dq_kernel/truth#1 and truth#2 (cache=True, nogil=True made False)."""
+    """Kills backend/_numba_dq_kernel/truth#1 and truth#2 (cache=True, nogil=True made False)."""
     import importlib.util
 
-    from derivations import numeric
+    from derivations.numeric import _backend
 
     if importlib.util.find_spec("numba") is None:
         pytest.skip("numba is not installed: the numpy block path runs")
-    kernel = numeric._numba_dq_kernel()
+    kernel = _backend._numba_dq_kernel()
     assert kernel.stats.cache_path is not None  # compiled code is written to and read from disk
     assert kernel.targetoptions["nogil"] is True
 
@@ -381,7 +382,7 @@ def test_proofs_compare_and_print_by_verdict_not_by_certificate_or_parts():
 
 
 def test_the_ski_rental_rule_as_documented():
-    """Kills numeric/<module>/const#4 and const#5, numeric/backend/not#1 and binop#1, numeric/_numba_available/
+    """Kills backend/<module>/const#2 and const#3, backend/backend/not#1 and binop#1, backend/_numba_available/
     cmp#1: in a fresh process (kernel not loaded), a batch takes the numba kernel once it, added to what the
     numpy path has already done there, reaches 2**20 elements (docs/batches.md's figure); smaller ones take numpy."""
     import os
@@ -405,7 +406,7 @@ def test_the_ski_rental_rule_as_documented():
 
 
 def test_a_nan_in_a_4d_rotation_batch_is_named_at_its_index():
-    """Kills numeric/_refuse_nonfinite/const#1 (the default offset): the first element is index 0."""
+    """Kills checks/_refuse_nonfinite/const#1 (the default offset): the first element is index 0."""
     from derivations import numeric
 
     S = np.stack([np.eye(4), np.eye(4)])
@@ -415,7 +416,7 @@ def test_a_nan_in_a_4d_rotation_batch_is_named_at_its_index():
 
 
 def test_drift_counts_only_the_elements_beyond_tol():
-    """Kills numeric/_raise_drift/cmp#1: with tol = 0 an exact rotation (error exactly 0) is not beyond tol."""
+    """Kills checks/_raise_drift/cmp#1: with tol = 0 an exact rotation (error exactly 0) is not beyond tol."""
     from derivations import numeric
 
     S = np.stack([np.eye(4), np.eye(4)])
@@ -425,7 +426,7 @@ def test_drift_counts_only_the_elements_beyond_tol():
 
 
 def test_drift_exactly_at_the_projection_limit_is_still_drift():
-    """Kills numeric/_raise_drift_at/cmp#1: max |R^T R - I| = 0.1 = PROJECTION_LIMIT exactly (R = I but for
+    """Kills checks/_raise_drift_at/cmp#1: max |R^T R - I| = 0.1 = PROJECTION_LIMIT exactly (R = I but for
     R[0, 1] = 0.1: R^T R - I has entries 0.1 and 0.01) is drift, projected on request, not refused."""
     from derivations import numeric
 
@@ -437,7 +438,7 @@ def test_drift_exactly_at_the_projection_limit_is_still_drift():
 
 
 def test_an_overflow_is_reported_as_overflow_even_when_a_later_element_is_nan():
-    """Kills numeric/_refuse_fault/const#2: the faulty element is checked alone."""
+    """Kills transforms/_refuse_fault/const#2: the faulty element is checked alone."""
     from derivations import numeric
 
     T = np.stack([np.eye(4) * 1e200, np.full((4, 4), np.nan)])

@@ -17,10 +17,11 @@ import sympy as sp
 from derivations import numeric as nm
 from derivations.core.algebra import left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor, cayley_w
-from derivations.core.cayley_steps import DEFAULT_FLOAT_TOL, sign_distance
-from derivations.core.dual import DualMatrix, split_dual, truncate
+from derivations.core.cayley_steps import DEFAULT_TOL, sign_distance
+from derivations.core.dual import DualMatrix, eps, split_dual, truncate
 from derivations.core.motions import homogeneous, homogeneous_from_unit_quaternion, rotation4d_from_homogeneous
 from derivations.numeric import (
+    _backend,
     cayley_factors_from_rotation4d,
     dual_quaternion_from_homogeneous,
     dual_quaternion_normalize,
@@ -28,12 +29,13 @@ from derivations.numeric import (
     random_transforms,  # noqa: F401
     screw_parameters_from_dual_quaternion,
 )
+from derivations.numeric.codegen import M_SYMS
 
 pt = pytest.importorskip("pytransform3d.transformations")
 ptr = pytest.importorskip("pytransform3d.trajectories")
 Rotation = pytest.importorskip("scipy.spatial.transform").Rotation
 
-BACKENDS = ["numpy"] + (["numba"] if nm._numba_available() else [])
+BACKENDS = ["numpy"] + (["numba"] if _backend._numba_available() else [])
 
 
 @pytest.fixture(autouse=True, params=BACKENDS)
@@ -149,8 +151,8 @@ def test_homogeneous_from_dual_quaternion_equals_exact_product(qq: tuple[int, ..
     from derivations.core.algebra import quaternion_product
 
     qd = [x / 2 for x in quaternion_product((0, *t), q)]  # q_eps = t q / 2: rational
-    lq = [a - nm.eps * b for a, b in zip(q, qd)]
-    rq = [a + nm.eps * b for a, b in zip(q, qd)]
+    lq = [a - eps * b for a, b in zip(q, qd)]
+    rq = [a + eps * b for a, b in zip(q, qd)]
     x = DualMatrix.from_matrix(truncate(left_isoclinic(lq) * right_isoclinic(rq)))
     exact = np.array(homogeneous(x.real[:3, :3], list(x.dual[:3, 3])), dtype=float)
     num = homogeneous_from_dual_quaternion(np.array([float(v) for v in (*q, *qd)]))
@@ -162,14 +164,14 @@ def test_generated_program_equals_symbolic_expressions_on_rationals() -> None:
     """The generated code for W(F(M)) against sympy's exact evaluation of the same expressions."""
     rng = np.random.default_rng(11)
     vals = [[sp.Rational(int(rng.integers(-50, 50)), int(rng.integers(1, 20))) for _ in range(16)] for _ in range(5)]
-    m = sp.Matrix(4, 4, nm.M_SYMS)
+    m = sp.Matrix(4, 4, M_SYMS)
     w = cayley_w(DualMatrix.from_matrix(rotation4d_from_homogeneous(m, check=False)))
     exprs = [*w.real, *w.dual]
-    prog = nm._dq_program()
+    prog = _backend._dq_program()
     a = np.array(vals, dtype=float).T.copy()
     got = prog.fn(a, prog.buffer(a.shape[1]))
     for col, v in enumerate(vals):
-        sub = dict(zip(nm.M_SYMS, v))
+        sub = dict(zip(M_SYMS, v))
         want = np.array([float(e.xreplace(sub)) for e in exprs])
         np.testing.assert_allclose(got[:, col], want, rtol=1e-15, atol=1e-12)
 
@@ -177,7 +179,7 @@ def test_generated_program_equals_symbolic_expressions_on_rationals() -> None:
 def test_pivot_from_diagonal_is_row_of_largest_norm() -> None:
     """For F(M) the real part of (61) is 4 q q^T, so the diagonal picks the row of largest norm."""
     t = random_transforms(2000, seed=3)
-    prog = nm._dq_program()
+    prog = _backend._dq_program()
     a = np.ascontiguousarray(t.reshape(-1, 16).T)
     p0 = prog.fn(a, prog.buffer(a.shape[1]))[:16].reshape(4, 4, -1)
     norms = np.sqrt((p0**2).sum(axis=1))
@@ -195,8 +197,8 @@ def test_paper_example_46_to_49() -> None:
     dq = dual_quaternion_from_homogeneous(PAPER_M)
     np.testing.assert_allclose(dq, PAPER_R, rtol=0, atol=1e-15)
     # (48): the left factor is (q, -q_eps): 1/2 + 2 eps, 1/2 + 3/2 eps, 1/2, 1/2 - 7/2 eps
-    lq = [sp.Float(a) - nm.eps * sp.Float(b) for a, b in zip(dq[:4], dq[4:])]
-    rq = [sp.Float(a) + nm.eps * sp.Float(b) for a, b in zip(dq[:4], dq[4:])]
+    lq = [sp.Float(a) - eps * sp.Float(b) for a, b in zip(dq[:4], dq[4:])]
+    rq = [sp.Float(a) + eps * sp.Float(b) for a, b in zip(dq[:4], dq[4:])]
     x = truncate(left_isoclinic(lq) * right_isoclinic(rq))
     want = rotation4d_from_homogeneous(sp.Matrix(PAPER_M.astype(int)))  # (47)
     assert all(abs(complex(e)) < 1e-15 for e in sp.expand(x - want))
@@ -285,7 +287,7 @@ def test_round_trips_and_shapes() -> None:
     # integer input and lists
     np.testing.assert_allclose(dual_quaternion_from_homogeneous(PAPER_M.astype(int).tolist()), PAPER_R)
     # blocks: more elements than one block, and a partial last block
-    many = random_transforms(2 * nm._BLOCK + 3, seed=9)
+    many = random_transforms(2 * _backend._BLOCK + 3, seed=9)
     np.testing.assert_allclose(
         homogeneous_from_dual_quaternion(dual_quaternion_from_homogeneous(many)), many, atol=1e-13
     )
@@ -337,14 +339,6 @@ def test_drift_project_uses_nearest_rotation() -> None:
     np.testing.assert_allclose(np.linalg.norm(dq[:, :4], axis=1), 1, atol=1e-15)
 
 
-def test_the_old_name_of_the_batch_factorization_warns_and_is_the_same_function() -> None:
-    with pytest.warns(DeprecationWarning, match=r"^derivations\.numeric\.cayley_factor_batch is deprecated; use "):
-        old = nm.cayley_factor_batch
-    assert old is cayley_factors_from_rotation4d
-    with pytest.raises(AttributeError):
-        nm.cayley_factor_batches  # noqa: B018
-
-
 def test_one_default_tolerance_for_float_input() -> None:
     """cayley_factor, check_rotation4d and every numeric function take the same default tol."""
     import inspect
@@ -352,14 +346,14 @@ def test_one_default_tolerance_for_float_input() -> None:
     from derivations.core.cayley import check_rotation4d
 
     fns = [cayley_factor, check_rotation4d, cayley_factors_from_rotation4d, screw_parameters_from_dual_quaternion]
-    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {DEFAULT_FLOAT_TOL}
+    assert {inspect.signature(f).parameters["tol"].default for f in fns} == {DEFAULT_TOL}
     fns = [dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion]  # None: the dtype's default
-    assert nm.DEFAULT_TOL is DEFAULT_FLOAT_TOL
+    assert nm.DEFAULT_TOL is DEFAULT_TOL
     fns += [nm.dual_quaternion_apply, nm.dual_quaternion_log, nm.pq_from_dual_quaternion]
     assert {inspect.signature(f).parameters["tol"].default for f in fns} == {None}
     from derivations.numeric.gufuncs import default_tol
 
-    assert default_tol(np.float64) == DEFAULT_FLOAT_TOL
+    assert default_tol(np.float64) == DEFAULT_TOL
 
 
 def test_cayley_factors_from_rotation4d_drift_and_reflection() -> None:
@@ -397,7 +391,7 @@ def test_dual_quaternion_input_drift() -> None:
         ("eye", TypeError, "expected a numeric array"),
         (np.eye(4, dtype=complex), TypeError, "real numeric array"),
         (np.eye(4, dtype=bool), TypeError, "real numeric array"),
-        (sp.Matrix(4, 4, nm.M_SYMS), TypeError, "entries must be real numbers"),
+        (sp.Matrix(4, 4, M_SYMS), TypeError, "entries must be real numbers"),
         ([[1, 0], [0, 1, 2]], ValueError, "cannot read as an array"),
     ],
 )
@@ -409,11 +403,11 @@ def test_bad_input_types_and_shapes(bad: object, error: type[Exception], match: 
 
 
 def test_bad_values_name_their_index() -> None:
-    t = random_transforms(nm._BLOCK + 10, seed=6)
+    t = random_transforms(_backend._BLOCK + 10, seed=6)
     for entry, value in (((0, 1), np.nan), ((1, 3), np.inf), ((3, 3), -np.inf)):
         bad = t.copy()
-        bad[(nm._BLOCK + 4, *entry)] = value
-        with pytest.raises(ValueError, match=rf"NaN or infinite entries at batch index \({nm._BLOCK + 4},\)"):
+        bad[(_backend._BLOCK + 4, *entry)] = value
+        with pytest.raises(ValueError, match=rf"NaN or infinite entries at batch index \({_backend._BLOCK + 4},\)"):
             dual_quaternion_from_homogeneous(bad)
     bad = t.copy()
     bad[7, 3, 2] = 0.5

@@ -87,12 +87,19 @@ def test_numeric_dq_imports_no_sympy(modules_loaded_by) -> None:
         "derivations.core",
         "derivations.core.cayley_steps",
         "derivations.numeric",
+        "derivations.numeric._backend",
+        "derivations.numeric._checks",
         "derivations.numeric._dq_elements",
         "derivations.numeric._dq_kernels",
+        "derivations.numeric._dq_numpy",
         "derivations.numeric._generated",
+        "derivations.numeric._normalize",
+        "derivations.numeric._rotation4d",
+        "derivations.numeric._screw",
+        "derivations.numeric._transforms",
         "derivations.numeric.dual_quaternion",
         "derivations.numeric.gufuncs",
-    ]  # numeric (its input check) and the sympy-free core module it imports, no sympy
+    ]  # the package (its __init__ imports its modules) and the sympy-free core module they import, no sympy
 
 
 # ---------------------------------------------------------------- (b) tied to the exact algebra

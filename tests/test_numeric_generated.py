@@ -17,6 +17,7 @@ import numpy as np
 import pytest
 
 from derivations import numeric as nm
+from derivations.numeric import _backend, _transforms
 from derivations.numeric import _generated as gen
 from derivations.numeric.codegen import module_source
 
@@ -48,8 +49,17 @@ def test_numeric_imports_no_sympy(modules_loaded_by) -> None:
         "derivations.core",
         "derivations.core.cayley_steps",
         "derivations.numeric",
+        "derivations.numeric._backend",
+        "derivations.numeric._checks",
         "derivations.numeric._dq_elements",
+        "derivations.numeric._dq_kernels",
+        "derivations.numeric._dq_numpy",
         "derivations.numeric._generated",
+        "derivations.numeric._normalize",
+        "derivations.numeric._rotation4d",
+        "derivations.numeric._screw",
+        "derivations.numeric._transforms",
+        "derivations.numeric.dual_quaternion",
         "derivations.numeric.gufuncs",
     ]
 
@@ -57,18 +67,18 @@ def test_numeric_imports_no_sympy(modules_loaded_by) -> None:
 def test_the_dual_quaternion_algebra_is_reachable_from_numeric() -> None:
     from derivations.numeric import dual_quaternion as numeric_dq
 
-    for name in [n for n in numeric_dq.__all__ if n != "DQ_TOL"]:
+    for name in numeric_dq.__all__:
         assert getattr(nm, name) is getattr(numeric_dq, name)
     q = np.array([1.0, 0, 0, 0, 0, 0.5, 0, 0])
     assert np.allclose(nm.dual_quaternion_product(q, q), numeric_dq.dual_quaternion_product(q, q))
 
 
 def _faulty_batches() -> list[tuple[str, np.ndarray]]:
-    t = nm.random_transforms(3 * nm._BLOCK + 5, seed=12)
+    t = nm.random_transforms(3 * _backend._BLOCK + 5, seed=12)
     cases = [("valid", t.copy())]
     for name, index, value in [
-        ("nan", (nm._BLOCK + 7, 1, 2), np.nan),
-        ("inf-t", (2 * nm._BLOCK, 0, 3), np.inf),
+        ("nan", (_backend._BLOCK + 7, 1, 2), np.nan),
+        ("inf-t", (2 * _backend._BLOCK, 0, 3), np.inf),
         ("last-row", (5, 3, 1), 0.25),
         ("overflow", (9, 0, 0), 1e300),
     ]:
@@ -77,10 +87,10 @@ def _faulty_batches() -> list[tuple[str, np.ndarray]]:
         cases.append((name, bad))
     refl = t.copy()
     refl[17, :3, :3] *= -1
-    refl[nm._BLOCK + 1, 3, 0] = 1.0  # a later fault: the first one (17) is reported
+    refl[_backend._BLOCK + 1, 3, 0] = 1.0  # a later fault: the first one (17) is reported
     cases.append(("reflection", refl))
     drift = t.copy()
-    drift[[3, 4000, nm._BLOCK + 2], 0, 1] += [1e-6, 3e-4, 2e-4]
+    drift[[3, 4000, _backend._BLOCK + 2], 0, 1] += [1e-6, 3e-4, 2e-4]
     cases.append(("drift", drift))
     return cases
 
@@ -89,9 +99,9 @@ def _faulty_batches() -> list[tuple[str, np.ndarray]]:
 def test_kernel_and_numpy_path_agree(name: str, batch: np.ndarray) -> None:
     flat = np.ascontiguousarray(batch.reshape(-1, 16))
     results = {}
-    runners = {"numpy": nm._dq_blocks}
-    if nm._numba_available():
-        runners["numba"] = nm._numba_dq_kernel()
+    runners = {"numpy": _transforms._dq_blocks}
+    if _backend._numba_available():
+        runners["numba"] = _backend._numba_dq_kernel()
     for label, run in runners.items():
         out, status = np.zeros((flat.shape[0], 8)), np.zeros(6)
         with np.errstate(all="ignore"):

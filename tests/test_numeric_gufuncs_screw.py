@@ -18,6 +18,7 @@ from derivations.core.algebra import left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor
 from derivations.core.dual_quaternion import DualQuaternion
 from derivations.core.motions import homogeneous, homogeneous_from_unit_quaternion
+from derivations.numeric import _backend
 from derivations.numeric import dual_quaternion as D
 from derivations.numeric import gufuncs as G
 
@@ -246,7 +247,7 @@ def test_numba_numpy_and_python_paths_agree(name: str, monkeypatch: pytest.Monke
 def test_the_rule_for_loading_numba(monkeypatch: pytest.MonkeyPatch) -> None:
     """A small batch in a fresh process runs the numpy path; once the numpy path has done NUMBA_BREAK_EVEN
     elements (the ski-rental rule of derivations.numeric.backend) the kernel's gufunc is loaded."""
-    if not nm._numba_available():  # pragma: no cover - numba is a test dependency
+    if not _backend._numba_available():  # pragma: no cover - numba is a test dependency
         pytest.fail("numba is not installed")
     r, S = _random_unit(100), _random_rotations4d(100)
     monkeypatch.delenv("DERIVATIONS_NUMERIC_BACKEND", raising=False)

@@ -131,7 +131,12 @@ TARGETS: dict[str, str] = {
     "derivations/paper/__init__.py": "paper",
     "derivations/paper/formulas.py": "paper",
     "derivations/numeric/_generated.py": "numeric",
-    "derivations/numeric/__init__.py": "numeric",
+    "derivations/numeric/_checks.py": "numeric",
+    "derivations/numeric/_backend.py": "numeric",
+    "derivations/numeric/_normalize.py": "numeric",
+    "derivations/numeric/_rotation4d.py": "numeric",
+    "derivations/numeric/_transforms.py": "numeric",
+    "derivations/numeric/_screw.py": "numeric",
 }
 MANUSCRIPT = "derivations/paper/transcription.md"
 DEFAULT_CAP = 2
@@ -184,13 +189,13 @@ EQUIVALENT: dict[str, str] = {
         "if p in I).  Every caller's constraints are the unit norms (4), (5) or sums of squares minus one, "
         "which generate prime ideals, so no column choice changes."
     ),
-    "numeric/_dq_blocks/ufunc#3": (
+    "transforms/_dq_blocks/ufunc#3": (
         "The finiteness test of the numpy path sums every output and multiplies by 0.  np.add(o2, o3) made "
         "np.subtract: o2, o3 are entries of the real part of a unit dual quaternion, so |o2|, |o3| <= 1 and "
         "neither their sum nor their difference can overflow; a sum and a difference of two floats are both "
         "finite exactly when both operands are, so the test flags the same elements."
     ),
-    "numeric/_dq_blocks/const#31": (
+    "transforms/_dq_blocks/const#31": (
         "o[:, 3] made o[:, 4] in the finiteness sum (o[:, 4] counted twice, o[:, 3] left out).  o[:, 3] is an "
         "entry of the real part r = P0_i / |P0_i|, computed from R alone; it can only be NaN or infinite when "
         "an entry of R is, or so large (about 1e154) that R^T R overflows; in both cases max |R^T R - I|, "
@@ -206,7 +211,7 @@ EQUIVALENT: dict[str, str] = {
         "except that err + lr can overflow when both are near 1e308.  Such an element is refused either way "
         "(lr > tol: a wrong last row); only the fault it is refused for changes, overflow or last row."
     ),
-    "numeric/_dq_pass/const#5": (
+    "transforms/_dq_pass/const#5": (
         "status[3] = -1 made status[4] = -1 for an empty batch: worst (status[3]) and its index (status[4]) "
         "are read only when some element is beyond tol (status[5] > 0), which an empty batch never has."
     ),

@@ -45,7 +45,7 @@ from sympy import ImmutableMatrix
 from ._inputs import warn_if_costly
 from .algebra import L_SYMS, R_SYMS, left_isoclinic, right_isoclinic
 from .cayley_steps import (
-    DEFAULT_FLOAT_TOL,
+    DEFAULT_TOL,
     FLOAT_PIVOT_FLOOR,
     FloatArithmetic,
     HowToPivot,
@@ -65,7 +65,7 @@ __all__ = [
     "cayley_factor",
     "CayleyFactors",
     "check_rotation4d",
-    "DEFAULT_FLOAT_TOL",
+    "DEFAULT_TOL",
     "FLOAT_PIVOT_FLOOR",
 ]
 
@@ -177,7 +177,7 @@ def _homogeneous_hint(s: Any) -> str:
     )
 
 
-def check_rotation4d(s: Any, *, tol: float = DEFAULT_FLOAT_TOL, constraints: Sequence[sp.Expr] = ()) -> None:
+def check_rotation4d(s: Any, *, tol: float = DEFAULT_TOL, constraints: Sequence[sp.Expr] = ()) -> None:
     """Refuse what is not a 4D rotation (orthogonal, det +1), naming the reason.
 
     Exact input must be provably orthogonal (undecidable entries are refused:
@@ -258,7 +258,7 @@ def cayley_factor(
     pivot: Pivot = None,
     *,
     check: bool = True,
-    tol: float = DEFAULT_FLOAT_TOL,
+    tol: float = DEFAULT_TOL,
     constraints: Sequence[sp.Expr] = (),
 ) -> CayleyFactors: ...  # l, r float arrays of shape (4,)
 
@@ -269,7 +269,7 @@ def cayley_factor(
     pivot: Pivot = None,
     *,
     check: bool = True,
-    tol: float = DEFAULT_FLOAT_TOL,
+    tol: float = DEFAULT_TOL,
     constraints: Sequence[sp.Expr] = (),
 ) -> CayleyFactors: ...  # a sympy Matrix: tuples of sympy expressions; nested lists: float arrays
 
@@ -279,7 +279,7 @@ def cayley_factor(
     pivot: Pivot = None,
     *,
     check: bool = True,
-    tol: float = DEFAULT_FLOAT_TOL,
+    tol: float = DEFAULT_TOL,
     constraints: Sequence[sp.Expr] = (),
 ) -> CayleyFactors:
     """Cayley's factorization S = R^L(l) R^R(r), appendix (60)-(65).

@@ -34,7 +34,7 @@ from numpy.typing import NDArray
 
 __all__ = [
     "ALL_ROWS",
-    "DEFAULT_FLOAT_TOL",
+    "DEFAULT_TOL",
     "FLOAT_PIVOT_FLOOR",
     "Arithmetic",
     "FloatArithmetic",
@@ -49,7 +49,7 @@ __all__ = [
 #: The default tolerance for float input, everywhere (cayley_factor, check_rotation4d and derivations.numeric):
 #: the largest accepted max |S^T S - I| (or |R^T R - I|), and for dual quaternions | |q|^2 - 1 | and the relative
 #: |q . q_eps|.  Rounding in float64 leaves ~1e-15 per product; 1e-9 accepts long chains of them.
-DEFAULT_FLOAT_TOL = 1e-9
+DEFAULT_TOL = 1e-9
 
 #: Float input: the least pivot coefficient |l_{i-1}| (row, (63)) or |r_{j-1}| (column, (64)) divided by.
 #: The divisions of (64), (65) amplify rounding (and drift up to ``tol``) by 1 / pivot; below 1e-6 that

@@ -30,7 +30,8 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from . import dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion, real_array
+from ._checks import real_array
+from ._transforms import dual_quaternion_from_homogeneous, homogeneous_from_dual_quaternion
 from .dual_quaternion import (
     dual_quaternion_adjoint,
     dual_quaternion_conjugate,

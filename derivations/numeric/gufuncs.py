@@ -40,6 +40,8 @@ from typing import Any
 import numpy as np
 
 from . import _dq_elements as E
+from ._backend import NUMBA_BREAK_EVEN, _numba_available
+from ._checks import DEFAULT_TOL, FloatArray, real_array
 
 __all__ = ["default_tol", "gufunc", "loaded", "run", "choose"]
 
@@ -55,8 +57,6 @@ _numpy_elements = 0  # elements this process has sent down the numpy path of the
 
 @cache
 def _default_tol(dtype: np.dtype) -> float:
-    from . import DEFAULT_TOL
-
     return max(float(DEFAULT_TOL), 1000.0 * float(np.finfo(dtype).eps))
 
 
@@ -117,8 +117,6 @@ def choose(name: str, n: int) -> str:
     >>> choose("product", 1) in ("python", "numba", "numpy")
     True
     """
-    from . import NUMBA_BREAK_EVEN, _numba_available
-
     env = os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "")
     if env not in ("", "numba", "numpy"):
         raise ValueError(f"DERIVATIONS_NUMERIC_BACKEND must be 'numba' or 'numpy'; got {env!r}")
@@ -341,6 +339,18 @@ def float_dtype(x: np.ndarray, func: str) -> type:
     return _dtype_of([x], func)
 
 
+def _into(out: np.ndarray | None, res: FloatArray, x: Any, func: str) -> FloatArray:
+    """A numpy path's result in the input's dtype (float32 stays float32), written to ``out`` if given."""
+    res = res.astype(float_dtype(real_array(x, "input", "(...)"), func), copy=False)
+    if out is None:
+        return res
+    if not isinstance(out, np.ndarray) or out.shape != res.shape or out.dtype != res.dtype:
+        got = (getattr(out, "shape", None), getattr(out, "dtype", type(out).__name__))
+        raise ValueError(f"{func}: out must be a numpy array of shape {res.shape}, dtype {res.dtype}; got {got}")
+    out[...] = res
+    return out
+
+
 # --------------------------------------------------------------------------- the dispatcher
 
 
@@ -363,8 +373,6 @@ def _single_jit(name: str) -> Callable[..., Any] | None:
     env = os.environ.get("DERIVATIONS_NUMERIC_BACKEND", "") if calls % 1000 == 1 or calls >= SINGLE_BREAK_EVEN else ""
     if env == "numpy" or not (calls >= SINGLE_BREAK_EVEN or env == "numba" or name in _LOADED):
         return None
-    from . import _numba_available
-
     if not _numba_available():
         return None
     import numba
@@ -451,8 +459,6 @@ def run(
             raise ValueError(f"{spec.func}: out= is supported for numpy arrays only")
         res = run(spec, [_to_numpy(a) for a in args], tol=tol, numpy_impl=numpy_impl)
         return _from_numpy(xp, res, args)
-    from . import real_array
-
     arrays = []
     for a, core, nm in zip(args, spec.cores, spec.names):
         if type(a) is np.ndarray and a.dtype in _FLOATS:
@@ -538,6 +544,4 @@ def run(
 
 
 def _numba_ok() -> bool:
-    from . import _numba_available
-
     return _numba_available()
