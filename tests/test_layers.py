@@ -140,3 +140,32 @@ def test_the_layer_test_sees_an_upward_import() -> None:
         "line 5: derivations.render (render)",
         "line 5: derivations.render.latex (render)",
     ]
+
+
+def test_the_numeric_package_only_imports_and_lists() -> None:
+    """derivations/numeric/__init__.py holds no code: its docstring, imports of the private modules and __all__,
+    every name of which it imports (no module ``__getattr__`` serving names on demand)."""
+    tree = ast.parse((PKG / "numeric" / "__init__.py").read_text(encoding="utf-8"))
+    docstring, *body = tree.body
+    assert isinstance(docstring, ast.Expr) and isinstance(docstring.value, ast.Constant)
+    imported: set[str] = set()
+    listed: list[str] = []
+    for node in body:
+        if isinstance(node, ast.ImportFrom):
+            imported |= {a.asname or a.name for a in node.names}
+        else:
+            assert isinstance(node, ast.Assign) and [t.id for t in node.targets if isinstance(t, ast.Name)] == [
+                "__all__"
+            ], f"line {node.lineno}: not an import or __all__"
+            listed = ast.literal_eval(node.value)
+    assert set(listed) == imported - {"annotations"}
+
+
+def test_no_hand_written_numeric_module_exceeds_600_lines() -> None:
+    generated = {"_generated.py", "_dq_elements.py"}  # written by tools/gen_numeric.py, tools/gen_numeric_gufuncs.py
+    long = {
+        p.name: n
+        for p in (PKG / "numeric").glob("*.py")
+        if p.name not in generated and (n := len(p.read_text(encoding="utf-8").splitlines())) > 600
+    }
+    assert not long, long
