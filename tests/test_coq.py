@@ -120,15 +120,17 @@ def test_the_claims_of_sections_II_and_III_are_stated_over_the_definitions(proof
     assert "Lemma Binv_1_inverse : B_1 *m Binv_1 = I4." in defs
 
 
-def test_search_tactics_only_in_closed_refutations(proofs):
-    """``lra`` closes the rational arithmetic of an erratum's counterexample (a closed statement), nothing else."""
+def test_search_tactics_only_in_closed_statements(proofs):
+    """``lra`` closes rational arithmetic only: an erratum's counterexample, or a statement without variables or
+    hypotheses (the examples of Section VII)."""
     for name, data in proofs.items():
         if not name.endswith(".v") or name.endswith("Matrices.v"):
             continue
         for lemma_name, lemma in _lemmas(data.decode()).items():
             assert not re.search(r"\b(nsatz|psatz|nra|lia|nia)\b", lemma), lemma_name
             if re.search(r"\blra\b", lemma):
-                assert lemma_name.endswith("_refuted") and "forall" not in lemma.split("Proof.")[0], lemma_name
+                stated = lemma.split("Proof.")[0]
+                assert "forall" not in stated and "->" not in stated, lemma_name
 
 
 def test_the_exported_library_is_the_checked_in_one(proofs):

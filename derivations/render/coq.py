@@ -158,6 +158,7 @@ def lemma(name: str, cert: Certificate, comment: str = "", statement: TermStatem
     repeated = {g for g in goals if goals.count(g) > 1} if statement is None else set()
     tactics: list[str] = []
     proved: dict[str, str] = {}  # an entry stated more than once is proved once (an assert), then reused
+    closed = not variables and not hyps and not cert.facts and (statement is None or not statement.variables)
     for e, goal in zip(cert.entries, goals):
         if e.trivial and statement is None:
             tactics.append("reflexivity")
@@ -170,7 +171,9 @@ def lemma(name: str, cert: Certificate, comment: str = "", statement: TermStatem
         if statement is not None:
             goals_text = " ".join(g for g, _ in statement.goals).replace("(PI / 2)", "")  # cos, sin of it: 0, 1
             divides = divides or "/" in goals_text or any(map(_divides, statement.definitions))
-        rf = "field; nz" if divides else "ring"
+        # a closed statement (the examples of Section VII) is rational arithmetic: lra decides it faster than
+        # field, which would normalize each product of fractions
+        rf = ("lra" if closed else "field; nz") if divides else "ring"
         if not used:
             tac = rf
         else:
@@ -238,10 +241,22 @@ def _term_goals(statement: TermStatement, entry_tactics: list[str]) -> tuple[lis
             continue
         ext = "M4_ext" if kind == "M4" else "M3_ext"
         if len(set(entry)) == 1:
-            tactics.append(f"{rewrite}apply {ext}; compute_entries; {_group(entry[0])}")
+            tac = f"{rewrite}apply {ext}; compute_entries; {_group(entry[0])}"
         else:
-            tactics.append(f"{rewrite}apply {ext}; compute_entries; [" + " | ".join(entry) + "]")
+            tac = f"{rewrite}apply {ext}; compute_entries; [" + " | ".join(entry) + "]"
+        if kind == "M4" and _regrouped(text):  # (15): the same product, grouped otherwise
+            tac = "rewrite ?mmul_assoc; reflexivity"
+        tactics.append(tac)
     return goals, tactics
+
+
+def _regrouped(text: str) -> bool:
+    """Whether an equation of products of matrices has the same factors in the same order on both sides, only
+    grouped otherwise: associativity proves it (``rewrite ?mmul_assoc``), without computing an entry."""
+    lhs, eq, rhs = text.partition(" = ")
+    if not eq or not re.fullmatch(r"[A-Za-z_0-9 ()*]*", lhs + rhs) or "*m" not in lhs + rhs:
+        return False
+    return lhs.replace("(", "").replace(")", "").split() == rhs.replace("(", "").replace(")", "").split()
 
 
 def _divides(definition: tuple[str, str]) -> bool:

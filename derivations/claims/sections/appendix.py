@@ -64,6 +64,13 @@ S_ENTRIES = PAPER.with_(
     scalars={f"s_{i + 1}{j + 1}": named("S").entry(i, j) for i in range(4) for j in range(4)},
 )
 
+#: the matrix (l_i r_j) of (61) as a term
+OUTER = Term(
+    "matrix",
+    tuple(Term("row", tuple(symbol(L_SYMS[i]) * symbol(R_SYMS[j]) for j in range(4))) for i in range(4)),
+    "pmatrix",
+)
+
 #: w_{i,j} of (62)-(65) as terms: the entries of (61)'s matrix in parentheses, w = W(S) (W the linear map of
 #: (61)), and the names (61)-(65) are read under
 W_TERMS = {f"w_{i + 1},{j + 1}": call("W", named("S")).entry(i, j) for i in range(4) for j in range(4)}
@@ -126,8 +133,7 @@ def _eq61(p: PrintedForms) -> Outcome:
     # each l_i r_j
     cells = [c for row in _matrix_of(ms[1]).args for c in row.args]
     quarter = Term.num(sp.Rational(1, 4))
-    outer = [symbol(L_SYMS[i]) * symbol(R_SYMS[j]) for i in range(4) for j in range(4)]
-    cmp.terms = ([quarter * c for c in cells], outer, S_ENTRIES)
+    cmp.terms = ([quarter * c for c in cells], [c for row in OUTER.args for c in row.args], S_ENTRIES)
     if not holds:
         s_value = ImmutableMatrix(left_isoclinic(_L_POINT) * right_isoclinic(_R_POINT))
         at = dict(zip(S_SYMS, s_value))
@@ -151,11 +157,10 @@ def _eq61(p: PrintedForms) -> Outcome:
                 "constraints": [sum(x**2 for x in L_SYMS) - 1, sum(x**2 for x in R_SYMS) - 1],
             },
         }
-    outer_matrix = Term("matrix", tuple(Term("row", tuple(outer[4 * i : 4 * i + 4])) for i in range(4)), "pmatrix")
     return Outcome(
         w,
-        checks=[prove_terms(call("W", named("S")), 4 * outer_matrix, "expand", APPENDIX)],
-        against_print=[compare_terms(p[0], ms[0], outer_matrix, "expand", S_ENTRIES), cmp],
+        checks=[prove_terms(call("W", named("S")), 4 * OUTER, "expand", APPENDIX)],
+        against_print=[compare_terms(p[0], ms[0], OUTER, "expand", S_ENTRIES), cmp],
         printed=ImmutableMatrix(8, 2, printed),
         note="w = 4 l r^T derived by inverting the bilinear map (l, r) -> R^L R^R of (60); the extraction shows the "
         "4x4 matrix as 8 rows of 2, so printed and derived entries are compared as multisets (the layout is not "
@@ -312,15 +317,19 @@ def _eq65(p: PrintedForms) -> Outcome:
     printed="sentence: uniqueness",
 )
 def _uniqueness(p: PrintedForms) -> Outcome:
-    neg = cayley_w(
-        ImmutableMatrix((left_isoclinic([-x for x in L_SYMS]) * right_isoclinic([-x for x in R_SYMS])).expand())
-    )
     det = _bilinear_inverse().det()
-    # S determines l r^T (the 16 x 16 system is invertible); l r^T = l' r'^T with |l| = |l'| = 1 forces l' = +-l.
+    # S determines l r^T: W of (61) recovers 4 l r^T from S = R^L R^R (so the bilinear map (l, r) -> S is
+    # injective on the products l r^T, and its 16 x 16 system invertible); l r^T = l' r'^T with |l| = |l'| = 1
+    # forces l' = +-l.  And (-l, -r) gives the same S.
+    negated = call("RL", *(-symbol(x) for x in L_SYMS)) * call("RR", *(-symbol(x) for x in R_SYMS))
     return Outcome(
         det,
-        checks=[prove_equal(sp.Integer(det != 0), 1, "expand"), prove_equal(neg, W_OF_LR, "expand")],
-        note=f"the linear map S -> l r^T is invertible (det {det}); (-l, -r) gives the same S",
+        checks=[
+            prove_terms(call("W", named("S")), 4 * OUTER, "expand", APPENDIX),
+            prove_terms(negated, named("S"), "expand", APPENDIX),
+        ],
+        note=f"W of (61) recovers 4 l r^T from S = R^L R^R (the linear map S -> l r^T, det {det}); (-l, -r) "
+        "gives the same S",
     )
 
 
