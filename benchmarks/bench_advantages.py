@@ -41,6 +41,7 @@ from derivations.core.motions import rotation_about_axis  # noqa: E402
 from derivations.numeric import (  # noqa: E402
     _backend,  # noqa: E402
     dual_quaternion_from_homogeneous,
+    dual_quaternion_normalize,
     homogeneous_from_dual_quaternion,
 )
 from derivations.numeric.codegen import compile_block  # noqa: E402
@@ -262,7 +263,10 @@ def interpolate(angle: float, samples: int = 101) -> dict[str, np.ndarray]:
     dq0, dq1 = dual_quaternion_from_homogeneous(np.stack([t0, t1]))
     if np.dot(dq0[:4], dq1[:4]) < 0:  # the shorter way (dq and -dq are the same motion)
         dq1 = -dq1
-    nlerp = homogeneous_from_dual_quaternion((1 - s)[:, None] * dq0 + s[:, None] * dq1, on_drift="project")
+    # nlerp: the blend is no unit dual quaternion (half way it is far from one), so it is normalized as (63)-(64)
+    # normalize a pivot row, then converted
+    blend = (1 - s)[:, None] * dq0 + s[:, None] * dq1
+    nlerp = homogeneous_from_dual_quaternion(dual_quaternion_normalize(blend))
     sclerp_dq = ptr.dual_quaternions_sclerp(np.repeat(dq0[None], samples, 0), np.repeat(dq1[None], samples, 0), s)
     sclerp = homogeneous_from_dual_quaternion(sclerp_dq, tol=1e-12)
     out = {"s": s}
