@@ -519,6 +519,15 @@ class _Writer:
             return f"({'det4' if k == 'M4' else 'det3'} {inner})"
         raise NoCoqFormError(f"the function {name}")
 
+    def op_inv(self, t: Term) -> str:
+        """B_i^{-1} as the witness of Defs.v (``Binv_i := mtr B_i``, with its lemma ``B_i *m Binv_i = I4``)."""
+        inner = _unparen(t.args[0])
+        if inner.op == "name" and not self.env.names.get(key(inner, self.env.indices)):
+            k = key(inner, self.env.indices)
+            if re.fullmatch(r"B_[123]", k):
+                return self.defs.unit(f"Binv_{k[-1]}")
+        raise NoCoqFormError("an inverse (no Coq form here but B_i's witness)")
+
     def op_sum(self, t: Term) -> str:
         """A sum over an index (the sum_j of (62)), written out term by term as it is evaluated."""
         if self.kind(t) != "R":
@@ -576,7 +585,16 @@ def statement(printed: Term, derived: Term, env: Env, defs: Definitions, names: 
         return " /\\ ".join(eqs), f"tuple:{len(eqs)}"
     if kp in ("fn", "D"):
         raise NoCoqFormError(f"a {'function' if kp == 'fn' else 'dual number'} compared")
+    inverted = _unparen(printed)
+    if inverted.op == "inv" and kp == "M4":  # X^{-1} = Y, stated by its witness: X Y = I
+        return f"({w.write(inverted.args[0])} *m {w.write(derived)}) = I4", kp
     return f"{w.write(printed)} = {w.write(derived)}", kp
+
+
+def _unparen(t: Term) -> Term:
+    while t.op == "paren" and len(t.args) == 1:
+        t = t.args[0]
+    return t
 
 
 def _components(t: Term) -> list[Term]:
@@ -748,6 +766,8 @@ def term_statement(cmp: Any, cert: Any) -> TermStatement | None:
     names = coq_names(cert)
     goals = []
     counts = []
+    if cert.facts and any(_unparen(a).op == "inv" for a in ps):
+        raise NoCoqFormError("an inverse under hypotheses (its witness equation is not the comparison's)")
     for a, b in zip(ps, ds):
         text, kind = statement(a, b, env, defs, names)
         goals.append((text, kind))

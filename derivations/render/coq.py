@@ -220,7 +220,7 @@ def _term_goals(statement: TermStatement, entry_tactics: list[str]) -> tuple[lis
     tactics: list[str] = []
     # the units by their entries, each proved from its definition in Defs.v (products of E's computed from
     # D_i = A_i B_i^T through R^L, R^R would take field minutes)
-    units = [k for k, _ in statement.definitions if k in UNIT_ORDER and k[0] in "ABDE"]
+    units = [k for k, _ in statement.definitions if k in UNIT_ORDER and k[0] in "ABDE" and not k.startswith("Binv")]
     for (text, kind), (first, count) in zip(statement.goals, statement.slices):
         entry = entry_tactics[first : first + count]
         used = [k for k in units if re.search(rf"\b{k}\b", text)]

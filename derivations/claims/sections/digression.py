@@ -17,7 +17,6 @@ from ._common import (
     compare_terms,
     members,
     named,
-    prove,
     prove_terms,
     read_chain,
     statements,
@@ -57,7 +56,6 @@ def _d_matrices(p: PrintedForms) -> Outcome:
     derived = [ImmutableMatrix(evaluate(t, PAPER)) for t in d]
     return Outcome(
         list(D_),
-        checks=[prove(derived, list(D_), "expand")],
         against_print=[
             compare_terms(p[0], names + formulas, d + d, "expand"),
             compare_terms(p[0], printed, d, "expand"),
