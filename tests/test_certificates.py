@@ -107,8 +107,8 @@ def test_every_exported_certificate_checks_again_after_the_worker(records):
 
 
 #: Claims whose every proof is certified (kind "coq"), at least (a regression floor:
-#: the count when the certificates began to re-derive; docs/certificates.md lists the claims without one, and why).
-CERTIFIED_FLOOR = 60
+#: the count measured last; docs/certificates.md lists the claims without one, and why).
+CERTIFIED_FLOOR = 70
 
 
 def test_verified_and_erratum_claims_carry_certificates_or_say_why(records):
@@ -123,7 +123,7 @@ def test_verified_and_erratum_claims_carry_certificates_or_say_why(records):
         for r in records.values()
         if r.status == "erratum" and any(n.endswith("_refuted") for n in r.certificate.get("lemmas", []))
     }
-    assert {"D_i", "(19)", "(20)", "(21)", "(22)", "(29)", "det (50)"} <= refuted
+    assert {"D_i", "(19)", "(20)", "(21)", "(22)", "(29)", "det (50)", "(61)", "(64)", "(65)"} <= refuted
     for r in records.values():  # a certificate that covers a verdict of erratum refutes it
         if r.status == "erratum" and r.certificate["kind"] == "coq":
             assert r.id in refuted, r.id

@@ -118,6 +118,19 @@ def test_the_claims_of_sections_II_and_III_are_stated_over_the_definitions(proof
     assert "Definition A_1 : M4 := RL 0 1 0 0." in defs
     assert "Definition D_1 : M4 := A_1 *m Binv_1." in defs
     assert "Lemma Binv_1_inverse : B_1 *m Binv_1 = I4." in defs
+    assert "(D_1 *m D_1) = I4" in _conclusion(three["Di_inverse_print1"])  # D_1^{-1} = D_1 by its witness
+
+
+def test_the_appendix_is_stated_over_w_of_61(proofs):
+    """(61) is W(R^L R^R) = 4 l r^T over the definition of W, its erratum a multiset refutation (the printed entry
+    differs from every l_i r_j at a rational point); (64) is refuted with w_{i,j} an entry of W(S)."""
+    defs = proofs[f"{PROOFS_DIR}/Defs.v"].decode()
+    assert "Definition W (M1 : M4) : M4 := mkM4" in defs
+    app = _lemmas(proofs[section_file("Appendix")].decode())
+    assert "(W ((RL l_0 l_1 l_2 l_3) *m (RR r_0 r_1 r_2 r_3)))" in " ".join(_conclusion(app["eq61_check1"]))
+    refuted = _conclusion(app["eq61_print2_refuted"])
+    assert len(refuted) == 16 and all(" <> " in part for part in refuted)
+    assert re.search(r"\(m1\d \(W \(\(RL 1 1 1 1\) \*m \(RR", _conclusion(app["eq64_refuted"])[0])
 
 
 def test_search_tactics_only_in_closed_statements(proofs):
