@@ -16,14 +16,14 @@ from derivations.claims import Record
 from derivations.cli import main, render
 from derivations.render.latex import (
     LINE_WIDTH,
-    _counterexample,
-    _width,
     compile_pdf,
     differing,
     display,
     fragments,
     text_tex,
 )
+from derivations.render.latex.blocks import _counterexample
+from derivations.render.latex.layout import _width
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
