@@ -15,10 +15,6 @@ from __future__ import annotations
 import importlib
 from typing import Any
 
-from . import _compat
-
-_compat.install()
-
 #: Public name -> the module that defines it.  Imported on first use (PEP 562), so that ``import
 #: derivations.numeric`` pays no sympy: the numeric kernels are generated code over numpy.
 _EXPORTS = {
@@ -27,10 +23,6 @@ _EXPORTS = {
     "D_": "core.algebra",
     "E_": "core.algebra",
     "K_": "core.algebra",
-    "A": "core.algebra",  # deprecated (numbered from 0): A_ is numbered as in the paper
-    "B": "core.algebra",
-    "D": "core.algebra",
-    "E": "core.algebra",
     "I4": "core.algebra",
     "left_isoclinic": "core.algebra",
     "right_isoclinic": "core.algebra",
@@ -49,8 +41,6 @@ _EXPORTS = {
 
 
 def __getattr__(name: str) -> Any:
-    if f"{__name__}.{name}" in _compat.MOVED:  # ``derivations.core.algebra`` as an attribute, as before the layers
-        return importlib.import_module(f"{__name__}.{name}")
     if name in _EXPORTS:
         value = getattr(importlib.import_module(f".{_EXPORTS[name]}", __name__), name)
         globals()[name] = value

@@ -215,11 +215,11 @@ def test_paper_tables_compiles(tmp_path):
     assert (tmp_path / "paper_tables.pdf").stat().st_size > 10_000
 
 
-@pytest.mark.parametrize("module", ["derivations", "derivations.cli", "derivations.build"])
+@pytest.mark.parametrize("module", ["derivations", "derivations.cli"])
 def test_the_build_runs_as_a_module(module: str) -> None:
-    """python -m derivations (and the module path of earlier releases, with a note naming the new one)."""
+    """python -m derivations, and python -m derivations.cli."""
     done = subprocess.run([sys.executable, "-m", module, "--help"], capture_output=True, text=True, cwd=ROOT)
     assert done.returncode == 0, done.stderr
     prog = "python -m derivations" if module == "derivations" else "python -m derivations.cli"
     assert done.stdout.startswith(f"usage: {prog} [build] [options]")  # the program that runs, by its name
-    assert ("is now python -m derivations.cli" in done.stderr) == (module == "derivations.build")
+    assert not done.stderr

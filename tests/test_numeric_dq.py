@@ -83,7 +83,6 @@ def test_numeric_dq_imports_no_sympy(modules_loaded_by) -> None:
         "r = np.eye(8)[0]; d.dual_quaternion_sclerp(r, r, 0.5); d.dual_quaternion_conjugate(r, 'combined')\n"
     )
     assert modules_loaded_by(code) == [
-        "derivations._compat",
         "derivations.core",
         "derivations.core.cayley_steps",
         "derivations.numeric",

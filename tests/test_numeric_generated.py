@@ -45,7 +45,6 @@ def test_numeric_imports_no_sympy(modules_loaded_by) -> None:
         "nm.cayley_factors_from_rotation4d(np.eye(4)); nm.screw_parameters_from_dual_quaternion(np.eye(8)[0])\n"
     )
     assert modules_loaded_by(code) == [
-        "derivations._compat",
         "derivations.core",
         "derivations.core.cayley_steps",
         "derivations.numeric",

@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import importlib
 import re
 
 import pytest
@@ -22,7 +21,6 @@ from derivations.core.algebra import (
     left_isoclinic,
     right_isoclinic,
 )
-from derivations.core.motions import homogeneous_from_unit_quaternion
 from derivations.core.units import Unit, signed_unit, unit, units
 from derivations.paper.formulas import PLACEHOLDERS, UNITS, evaluate_units, read
 from derivations.render.latex import derived_latex, quaternion_latex, unit_name
@@ -139,43 +137,3 @@ def test_index_0_and_past_the_end_say_how_the_paper_numbers(family) -> None:
     for bad in (slice(1, 2), "1", 1.0, None, True):
         with pytest.raises(TypeError, match="paper's number"):
             family[bad]
-
-
-# ----------------------------------------------------------------------------- earlier names
-
-
-@pytest.mark.parametrize(
-    "module, old, new",
-    [
-        ("derivations.core.algebra", "A", lambda: tuple(A_)),
-        ("derivations.core.algebra", "B", lambda: tuple(B_)),
-        ("derivations.core.algebra", "D", lambda: tuple(D_)),
-        ("derivations.core.algebra", "E", lambda: tuple(E_)),
-        ("derivations.core.algebra", "l", lambda: L_SYMS),
-        ("derivations.core.algebra", "r", lambda: R_SYMS),
-        ("derivations.core.motions", "rotation3_from_unit_quaternion", lambda: homogeneous_from_unit_quaternion),
-        ("derivations.render.teaching", "quaternion_tex", lambda: quaternion_latex),
-    ],
-)
-def test_earlier_names_still_work_with_a_deprecation_warning(module: str, old: str, new) -> None:
-    mod = importlib.import_module(module)
-    with pytest.warns(DeprecationWarning, match=rf"^{re.escape(module)}\.{old} is deprecated; use "):
-        value = getattr(mod, old)
-    assert value == new()
-
-
-def test_earlier_zero_based_tuples_keep_their_meaning() -> None:
-    with pytest.warns(DeprecationWarning):
-        from derivations.core.algebra import A, D  # noqa: F401
-    assert A[0] == A_[1] and A[2] == A_[3] and D[1] == D_[2]
-
-
-def test_earlier_unit_helpers_print_the_bold_units() -> None:
-    import derivations.render.latex as latex
-    import derivations.render.teaching as teaching
-
-    with pytest.warns(DeprecationWarning, match=r"^derivations\.render\.teaching\.unit_tex is deprecated"):
-        assert teaching.unit_tex("B3") == r"\mathbf{B}_3"
-    with pytest.warns(DeprecationWarning, match=r"^derivations\.render\.latex\.unit_symbols_for_latex is deprecated"):
-        mapping = latex.unit_symbols_for_latex()
-    assert (2 * unit("A1")).xreplace(mapping) == 2 * unit("A1")

@@ -22,13 +22,12 @@ True
 from __future__ import annotations
 
 from collections.abc import Callable, Iterator, Sequence
-from functools import cache, partial
+from functools import cache
 from typing import Any
 
 import sympy as sp
 from sympy import ImmutableMatrix, Rational
 
-from ._deprecated import deprecated_names
 from ._inputs import as_expression
 
 __all__ = [
@@ -189,17 +188,6 @@ E_SIGNS: tuple[tuple[int, int, int, int], ...] = (
 E_ = PaperIndexed(
     "E",
     tuple(ImmutableMatrix(Rational(1, 4) * (s[0] * I4 + s[1] * D_[1] + s[2] * D_[2] + s[3] * D_[3])) for s in E_SIGNS),
-)
-
-#: Earlier names, numbered from 0 (``A[0]`` is A_1): kept, with a DeprecationWarning naming the new one.
-_ZERO_BASED: dict[str, tuple[ImmutableMatrix, ...]] = {f.letter: tuple(f) for f in (A_, B_, D_, E_)}
-__getattr__ = deprecated_names(
-    __name__,
-    {
-        **{x: (f"{x}_ (numbered as in the paper: {x}_[1] is {x}_1)", partial(_ZERO_BASED.get, x)) for x in _ZERO_BASED},
-        "l": ("L_SYMS", lambda: L_SYMS),
-        "r": ("R_SYMS", lambda: R_SYMS),
-    },
 )
 
 

@@ -20,7 +20,6 @@ from collections.abc import Callable, Sequence
 import sympy as sp
 from sympy import ImmutableMatrix
 
-from ._deprecated import deprecated_names
 from ._inputs import refuse_strings, warn_if_costly
 from .decide import is_provably_zero
 from .dual import DualMatrix, eps, has_eps
@@ -310,10 +309,3 @@ def rotation4d_approximation(m: sp.MatrixBase, delta: object) -> ImmutableMatrix
     """
     check_homogeneous(m)
     return ImmutableMatrix(rotation4d_from_homogeneous(m, check=False).subs(eps, 1 / sp.sympify(delta, strict=True)))
-
-
-#: the earlier name of homogeneous_from_unit_quaternion (it returns the 4x4 homogeneous matrix, not a 3x3 one)
-__getattr__ = deprecated_names(
-    __name__,
-    {"rotation3_from_unit_quaternion": ("homogeneous_from_unit_quaternion", lambda: homogeneous_from_unit_quaternion)},
-)

@@ -19,7 +19,6 @@ from typing import Any
 import sympy as sp
 
 from derivations.claims import registry, run_claim, verify
-from derivations.core._deprecated import deprecated_names
 from derivations.core.algebra import basis_by_name
 from derivations.core.units import unit
 
@@ -240,13 +239,3 @@ def exercise(check: Callable[..., Any]) -> Callable[..., Any]:
             return False
 
     return run
-
-
-#: earlier names of the notebooks' helpers
-__getattr__ = deprecated_names(
-    __name__,
-    {
-        "unit_tex": ("sp.latex(derivations.core.units.unit(name))", lambda: lambda name: sp.latex(unit(name))),
-        "quaternion_tex": ("derivations.render.latex.quaternion_latex (the PDF's)", lambda: quaternion_latex),
-    },
-)

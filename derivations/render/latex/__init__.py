@@ -17,7 +17,6 @@ from .fragments import FRAGMENT_ORDER, document, fragment, fragments, placements
 from .layout import LINE_WIDTH, display, display_rows
 from .marks import differing
 from .objects import derived_latex, escape, matrix_latex, quaternion_latex, record_latex, unit_latex, unit_name
-from .objects import package_getattr as __getattr__  # noqa: F401 (the deprecated names of the package)
 from .pdf import compile_pdf, failed_log_path, latex_errors
 from .prose import ascii_math, finding_tex, label_tex, text_segments, text_tex
 

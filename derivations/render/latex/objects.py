@@ -17,24 +17,11 @@ from typing import TYPE_CHECKING, Any
 
 import sympy as sp
 
-from derivations.core._deprecated import deprecated_names
 from derivations.core.algebra import left_coefficients, right_coefficients
-from derivations.core.units import signed_unit, unit, units
+from derivations.core.units import signed_unit, unit
 
 if TYPE_CHECKING:
     from derivations.claims import Record
-
-#: the earlier renaming of the units before printing (units print as the paper's bold units by themselves now);
-#: the ``__getattr__`` of the package, which names it ``derivations.render.latex``
-package_getattr = deprecated_names(
-    __name__.rpartition(".")[0],
-    {
-        "unit_symbols_for_latex": (
-            "the units themselves (derivations.core.units.Unit prints as the paper's bold unit)",
-            lambda: lambda: {u: u for u in units()},
-        )
-    },
-)
 
 _LATEX_SETTINGS = {"mat_delim": "", "mat_str": "pmatrix"}
 
