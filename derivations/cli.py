@@ -46,7 +46,7 @@ The ``.tex`` files are byte-identical from run to run; times appear only in
 ``report.json``.
 
 The claims and the renderers run in forked workers
-(:func:`derivations.core._parallel.fork_map`): a worker that dies (``kill -9``,
+(:func:`derivations.core.parallel.fork_map`): a worker that dies (``kill -9``,
 the out-of-memory killer) ends the build with exit 1 and a message naming the
 claim; the first Ctrl-C or SIGTERM stops every worker.  pdflatex runs in a
 fresh temporary folder holding only the document's ``.tex`` files, with shell
@@ -77,7 +77,7 @@ from pathlib import Path
 from typing import NoReturn
 
 from .claims import CLAIM_SECONDS, STATUSES, Record, labels, registry, select, summary, verify_all
-from .core._parallel import WorkerDiedError, default_jobs, fork_map
+from .core.parallel import WorkerDiedError, default_jobs, fork_map
 from .paper import Manuscript, UnreadError, read_manuscript, shipped
 from .render import diagnostics
 from .render.coq import PROOFS_DIR, section_file

@@ -965,7 +965,7 @@ def test_constraints_for_a_symbolic_unit_axis() -> None:
 def test_a_large_symbolic_input_is_announced_before_the_work_starts() -> None:
     import warnings
 
-    from derivations.core._inputs import SymbolicCostWarning
+    from derivations.core.inputs import SymbolicCostWarning
 
     big = sp.Matrix(4, 4, lambda i, j: sum(sp.symbols(f"a_{i}{j}_0:200")))
     with warnings.catch_warnings():

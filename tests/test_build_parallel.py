@@ -19,7 +19,7 @@ from pathlib import Path
 import pytest
 import sympy as sp
 
-from derivations.core._parallel import TimedOut, WorkerDiedError, fork_map
+from derivations.core.parallel import TimedOut, WorkerDiedError, fork_map
 
 ROOT = Path(__file__).resolve().parents[1]
 HANG_GUARD = 120  # seconds: only a hang comes near it
@@ -171,7 +171,7 @@ def test_os_exit_in_a_worker_ends_the_map_naming_the_item(tmp_path) -> None:
     proc = _python(
         """
         import os
-        from derivations.core._parallel import fork_map, WorkerDiedError
+        from derivations.core.parallel import fork_map, WorkerDiedError
         try:
             list(fork_map(lambda k: os._exit(7) if k == 4 else k, list(range(9)), jobs=2))
         except WorkerDiedError as exc:
@@ -190,7 +190,7 @@ def test_kill_9_of_a_worker_ends_the_map_and_stops_the_others(tmp_path) -> None:
     proc = _python(
         f"""
         import os, time
-        from derivations.core._parallel import fork_map, WorkerDiedError
+        from derivations.core.parallel import fork_map, WorkerDiedError
         def fn(k):
             with open({str(pids)!r}, "a") as f:
                 f.write(f"{{os.getpid()}}\\n")
@@ -371,7 +371,7 @@ def test_a_timed_out_worker_is_replaced_and_the_rest_computed(tmp_path) -> None:
 
 def test_the_result_types_of_the_api() -> None:
     """TimedOut and WorkerDiedError are what the module exports for the caller to recognize."""
-    import derivations.core._parallel as par
+    import derivations.core.parallel as par
 
     assert {"TimedOut", "WorkerDiedError", "fork_map", "default_jobs"} <= set(par.__all__)
     assert issubclass(WorkerDiedError, RuntimeError)
@@ -381,7 +381,7 @@ def test_what_the_workers_print_is_not_lost(tmp_path) -> None:
     """Workers killed at the end of the map have flushed what their items printed (stdout a pipe: buffered)."""
     proc = _python(
         """
-        from derivations.core._parallel import fork_map
+        from derivations.core.parallel import fork_map
         def fn(k):
             print(f"item {k} printed")
             return k

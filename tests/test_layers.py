@@ -1,4 +1,5 @@
-"""The layers of ARCHITECTURE.md, enforced: no module of derivations imports a layer above its own.
+"""The layers of ARCHITECTURE.md, enforced: no module of derivations imports a layer above its own, nor a private
+name of another layer, and no two files import each other (directly or around a circle).
 
 core -> proof -> claims -> render -> cli, with paper (the manuscript reader) beside proof on core, and
 numeric beside them all (its runtime imports numpy only; its generator, codegen, reads the core).
@@ -169,3 +170,118 @@ def test_no_hand_written_numeric_module_exceeds_600_lines() -> None:
         if p.name not in generated and (n := len(p.read_text(encoding="utf-8").splitlines())) > 600
     }
     assert not long, long
+
+
+def private_imports(path: Path, source: str | None = None) -> list[str]:
+    """Private names (``_x``) and private modules imported from another layer: a layer uses another's public
+    names only."""
+    name = module_name(path)
+    here = layer(name)
+    package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+    out = []
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8") if source is None else source)):
+        if not isinstance(node, ast.ImportFrom):
+            continue
+        if node.level:
+            base = package.split(".")[: len(package.split(".")) - node.level + 1]
+            mod = ".".join(base + ([node.module] if node.module else []))
+        else:
+            mod = node.module or ""
+        if mod.split(".")[0] != "derivations" or layer(mod) == here:
+            continue
+        private = [p for p in mod.split(".") if p.startswith("_") and not p.startswith("__")]
+        private += [a.name for a in node.names if a.name.startswith("_") and not a.name.startswith("__")]
+        if private:
+            out.append(f"line {node.lineno}: {mod} ({', '.join(private)})")
+    return out
+
+
+@pytest.mark.parametrize("path", FILES, ids=lambda p: str(p.relative_to(PKG.parent)))
+def test_no_private_name_is_imported_across_layers(path: Path) -> None:
+    bad = private_imports(path)
+    assert not bad, f"{module_name(path)} imports private names of another layer: {'; '.join(bad)}"
+
+
+def test_the_private_import_rule_can_fail() -> None:
+    source = "from derivations.core.decide import _kind\nfrom derivations.core._inputs import x\nfrom . import _y\n"
+    assert private_imports(PKG / "proof" / "example.py", source) == [
+        "line 1: derivations.core.decide (_kind)",
+        "line 2: derivations.core._inputs (_inputs)",
+    ]
+
+
+def import_graph(sources: dict[Path, str] | None = None) -> dict[str, set[str]]:
+    """Module -> the modules of the package it imports (anywhere in it); ``from package import submodule`` is an
+    edge to the submodule only (the package's ``__init__`` runs first in any case)."""
+    graph: dict[str, set[str]] = {}
+    for path, source in (sources or {p: p.read_text(encoding="utf-8") for p in FILES}).items():
+        name = module_name(path)
+        package = name if path.name == "__init__.py" else name.rsplit(".", 1)[0]
+        edges = set()
+        for node in ast.walk(ast.parse(source)):
+            if isinstance(node, ast.Import):
+                edges |= {a.name for a in node.names if a.name in MODULES}
+            elif isinstance(node, ast.ImportFrom):
+                if node.level:
+                    base = package.split(".")[: len(package.split(".")) - node.level + 1]
+                    mod = ".".join(base + ([node.module] if node.module else []))
+                else:
+                    mod = node.module or ""
+                subs = {f"{mod}.{a.name}" for a in node.names if f"{mod}.{a.name}" in MODULES}
+                if len(subs) < len(node.names) and mod in MODULES:
+                    edges.add(mod)
+                edges |= subs
+        graph[name] = edges - {name}
+    return graph
+
+
+def cycles(graph: dict[str, set[str]]) -> list[list[str]]:
+    """The import cycles of ``graph``: its strongly connected components of more than one module."""
+    index: dict[str, int] = {}
+    low: dict[str, int] = {}
+    stack: list[str] = []
+    out: list[list[str]] = []
+    for root in sorted(graph):
+        if root in index:
+            continue
+        work = [(root, iter(sorted(graph.get(root, ()))))]
+        index[root] = low[root] = len(index)
+        stack.append(root)
+        while work:
+            v, it = work[-1]
+            w = next(it, None)
+            if w is not None:
+                if w not in index:
+                    index[w] = low[w] = len(index)
+                    stack.append(w)
+                    work.append((w, iter(sorted(graph.get(w, ())))))
+                elif w in stack:
+                    low[v] = min(low[v], index[w])
+                continue
+            work.pop()
+            if work:
+                low[work[-1][0]] = min(low[work[-1][0]], low[v])
+            if low[v] == index[v]:
+                comp = []
+                while True:
+                    x = stack.pop()
+                    comp.append(x)
+                    if x == v:
+                        break
+                if len(comp) > 1:
+                    out.append(sorted(comp))
+    return out
+
+
+def test_no_import_cycle_between_files() -> None:
+    assert not cycles(import_graph())
+
+
+def test_the_cycle_rule_can_fail() -> None:
+    a, b = PKG / "core" / "a_.py", PKG / "core" / "b_.py"
+    MODULES.update({"derivations.core.a_", "derivations.core.b_"})
+    try:
+        graph = import_graph({a: "from .b_ import x\n", b: "def f():\n    from .a_ import y\n"})
+    finally:
+        MODULES.difference_update({"derivations.core.a_", "derivations.core.b_"})
+    assert cycles(graph) == [["derivations.core.a_", "derivations.core.b_"]]

@@ -151,7 +151,7 @@ def test_every_expected_erratum_but_61_is_pinned_entry_by_entry():
 
 
 def test_zero_test_modulo_constraints_that_share_a_variable():
-    """Kills decide/_zero_reduce/cond#4 (the Groebner route and the successive division exchanged).
+    """Kills decide/zero_reduce/cond#4 (the Groebner route and the successive division exchanged).
 
     x^2 + y^2 = 1 and x^2 = y^2 both lead with x^2, so dividing by one after the other cannot see that
     2y^2 - 1 = (x^2 + y^2 - 1) - (x^2 - y^2) lies in their ideal; the Groebner basis does.  A rational
@@ -164,7 +164,7 @@ def test_zero_test_modulo_constraints_that_share_a_variable():
 
 
 def test_dual_proof_of_parts_that_are_not_polynomials():
-    """Kills decide/_dual_parts/cmp#1: eps parts with sin(a) are split without the polynomial form."""
+    """Kills decide/dual_parts/cmp#1: eps parts with sin(a) are split without the polynomial form."""
     a, b = sp.symbols("a b", real=True)
     assert prove_equal(sp.sin(a) * (1 + eps * b), sp.sin(a) + eps * b * sp.sin(a), "dual").holds
     wrong = prove_equal(sp.sin(a) + eps * b * sp.cos(a), sp.sin(a) - eps * b * sp.cos(a), "dual")
@@ -307,7 +307,7 @@ def test_fast_zero_tests_read_only_square_roots_as_roots():
 
 
 def test_a_residual_that_needs_cancel_is_decided_by_cancel():
-    """Kills decide/_zero_cancel/return#3: what no fast test reads (a sine) is decided by cancel."""
+    """Kills decide/zero_cancel/return#3: what no fast test reads (a sine) is decided by cancel."""
     x = sp.Symbol("x")
     assert prove_equal(sp.sin(x) * (1 + x), sp.sin(x) + x * sp.sin(x), "cancel").holds
 
@@ -330,23 +330,27 @@ def test_reduce_modulo_monic_squares_whose_variables_sort_late():
 
 def test_the_polynomial_fast_test_decides_a_zero_polynomial_whatever_the_constraints():
     """Kills decide/_reduction_ring/return#1 (a zero polynomial with non-monic constraints handed over)."""
-    from derivations.core.decide import _zero_poly_or_none
+    from derivations.core.decide import zero_poly_or_none
 
     x, y = sp.symbols("x y")
-    assert _zero_poly_or_none(x * (y + 1) - x * y - x, [2 * x**2 - 1]) is True
-    assert _zero_poly_or_none(x * (y + 1) - x * y, [2 * x**2 - 1]) is None  # nonzero: for the Groebner route
+    assert zero_poly_or_none(x * (y + 1) - x * y - x, [2 * x**2 - 1]) is True
+    assert zero_poly_or_none(x * (y + 1) - x * y, [2 * x**2 - 1]) is None  # nonzero: for the Groebner route
 
 
 def test_the_rational_fast_test_decides_what_it_reads():
-    """Kills decide/_kind/cond#3, decide/_fraction.go/cond#8 and decide/_zero_rational/return#6: rational
+    """Kills decide/expression_kind/cond#3, decide/_fraction.go/cond#8 and decide/zero_rational/return#6: rational
     functions and square roots of polynomials are decided in the ring, without handing over to cancel."""
-    from derivations.core.decide import _kind, _zero_rational
+    from derivations.core.decide import expression_kind, zero_rational
 
     x, y = sp.symbols("x y")
-    assert (_kind(x + y), _kind(1 / x + y), _kind(sp.sqrt(x))) == ("polynomial", "rational", None)
-    assert _zero_rational(x / (x * y + x) - 1 / (y + 1)) is True
-    assert _zero_rational((sp.sqrt(2) + 1) * (sp.sqrt(2) - 1) - 1) is True
-    assert _zero_rational(1 / (x + 1)) is False
+    assert (expression_kind(x + y), expression_kind(1 / x + y), expression_kind(sp.sqrt(x))) == (
+        "polynomial",
+        "rational",
+        None,
+    )
+    assert zero_rational(x / (x * y + x) - 1 / (y + 1)) is True
+    assert zero_rational((sp.sqrt(2) + 1) * (sp.sqrt(2) - 1) - 1) is True
+    assert zero_rational(1 / (x + 1)) is False
 
 
 def test_trig_expand_with_constraints_still_needs_the_reduction():

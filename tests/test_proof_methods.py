@@ -145,36 +145,36 @@ def test_subs_applies_to_both_parts() -> None:
 
 
 def test_polynomial_zero_test_modulo_disjoint_monic_squares() -> None:
-    from derivations.core.decide import _zero_poly_or_none
+    from derivations.core.decide import zero_poly_or_none
 
     c, s = sp.symbols("c s")
     cons = [UNIT, c**2 + s**2 - 1]
-    assert _zero_poly_or_none(x**3 + x * y**2 - x, cons) is True
-    assert _zero_poly_or_none((c**2 + s**2) * (x**2 + y**2) - 1, cons) is True
-    assert _zero_poly_or_none(x**3, cons) is False
-    assert _zero_poly_or_none(x * y - y * x, ()) is True
-    assert _zero_poly_or_none(x - y, ()) is False
+    assert zero_poly_or_none(x**3 + x * y**2 - x, cons) is True
+    assert zero_poly_or_none((c**2 + s**2) * (x**2 + y**2) - 1, cons) is True
+    assert zero_poly_or_none(x**3, cons) is False
+    assert zero_poly_or_none(x * y - y * x, ()) is True
+    assert zero_poly_or_none(x - y, ()) is False
     # not that kind: constraints sharing their variable, a float, a root
-    assert _zero_poly_or_none(x**2 - 1, [x**2 - y, y**2 + x - 1]) is None
-    assert _zero_poly_or_none(sp.Float(0.5) * x + y) is None
-    assert _zero_poly_or_none(sp.sqrt(2) * x) is None
+    assert zero_poly_or_none(x**2 - 1, [x**2 - y, y**2 + x - 1]) is None
+    assert zero_poly_or_none(sp.Float(0.5) * x + y) is None
+    assert zero_poly_or_none(sp.sqrt(2) * x) is None
 
 
 def test_rational_zero_test_with_square_roots() -> None:
-    from derivations.core.decide import _zero_rational
+    from derivations.core.decide import zero_rational
 
     b = x**2 + 1
     r = 1 / sp.sqrt(b)
     # written unexpanded, so that only s**2 = x**2 + 1 makes it vanish
-    assert _zero_rational((x * r + y * r) * (x * r) - (x + y) * x / b)
-    assert _zero_rational(sp.sqrt(b) ** 3 - b * sp.sqrt(b))
-    assert _zero_rational(x / (x + 1) + 1 / (x + 1) - 1)
-    assert not _zero_rational(sp.sqrt(b) - x - 1)
-    assert not _zero_rational(sp.sqrt(b) - y)  # the root of a polynomial in a symbol found nowhere else
-    assert _zero_rational(sp.sqrt(b) ** 2 * y - (x**2 + 1) * y)
-    assert not _zero_rational(sp.sqrt(x**2) - x)  # false for x < 0: not proved
-    assert not _zero_rational(x / (x + 1) - 1)
-    assert not _zero_rational(sp.sin(x) ** 2 + sp.cos(x) ** 2 - 1)  # not a rational function: cancel decides
+    assert zero_rational((x * r + y * r) * (x * r) - (x + y) * x / b)
+    assert zero_rational(sp.sqrt(b) ** 3 - b * sp.sqrt(b))
+    assert zero_rational(x / (x + 1) + 1 / (x + 1) - 1)
+    assert not zero_rational(sp.sqrt(b) - x - 1)
+    assert not zero_rational(sp.sqrt(b) - y)  # the root of a polynomial in a symbol found nowhere else
+    assert zero_rational(sp.sqrt(b) ** 2 * y - (x**2 + 1) * y)
+    assert not zero_rational(sp.sqrt(x**2) - x)  # false for x < 0: not proved
+    assert not zero_rational(x / (x + 1) - 1)
+    assert not zero_rational(sp.sin(x) ** 2 + sp.cos(x) ** 2 - 1)  # not a rational function: cancel decides
 
 
 def test_sparse_dual_product_is_the_expanded_sympy_product() -> None:

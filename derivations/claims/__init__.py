@@ -40,8 +40,8 @@ from dataclasses import dataclass, field, replace
 from pathlib import Path
 from typing import Any
 
-from derivations.core._parallel import TimedOut, default_jobs, fork_map
 from derivations.core.cayley_steps import equal_up_to_sign
+from derivations.core.parallel import TimedOut, default_jobs, fork_map
 from derivations.paper import Manuscript, UnreadError, read_manuscript, shipped
 from derivations.paper.forms import PrintedForms
 from derivations.proof import Proof, ShapeError, prove_equal

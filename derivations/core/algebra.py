@@ -28,7 +28,7 @@ from typing import Any
 import sympy as sp
 from sympy import ImmutableMatrix, Rational
 
-from ._inputs import as_expression
+from .inputs import as_expression
 
 __all__ = [
     "L_SYMS",

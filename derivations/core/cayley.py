@@ -42,7 +42,6 @@ import numpy as np
 import sympy as sp
 from sympy import ImmutableMatrix
 
-from ._inputs import warn_if_costly
 from .algebra import L_SYMS, R_SYMS, left_isoclinic, right_isoclinic
 from .cayley_steps import (
     DEFAULT_TOL,
@@ -55,6 +54,7 @@ from .cayley_steps import (
 )
 from .decide import is_provably_zero
 from .dual import Dual, DualMatrix, dsqrt, eps, has_eps
+from .inputs import warn_if_costly
 from .motions import refuse_complex
 
 __all__ = [
@@ -87,7 +87,7 @@ class CayleyFactors(NamedTuple):
 
 
 @cache
-def _bilinear_inverse() -> ImmutableMatrix:
+def bilinear_inverse() -> ImmutableMatrix:
     """The 16x16 matrix N with (l_i r_j)_{ij, row-major} = N * vec(S), derived from (60)."""
     s_matrix = left_isoclinic(L_SYMS) * right_isoclinic(R_SYMS)
     monomials = [a * b for a in L_SYMS for b in R_SYMS]
@@ -106,7 +106,7 @@ def cayley_w_coefficients() -> np.ndarray:
     >>> cayley_w_coefficients()[0, 0].tolist()
     [[1, 0, 0, 0], [0, 1, 0, 0], [0, 0, 1, 0], [0, 0, 0, 1]]
     """
-    n = _bilinear_inverse() * 4
+    n = bilinear_inverse() * 4
     c = np.zeros((4, 4, 4, 4), dtype=np.int64)
     for i in range(4):
         for j in range(4):

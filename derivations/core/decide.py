@@ -18,37 +18,31 @@ from collections.abc import Sequence
 from functools import lru_cache
 
 import sympy as sp
-from sympy.polys.orderings import lex
 from sympy.polys.rings import PolyElement, PolyRing
 
-from ._inputs import refuse_strings
 from .dual import eps, split_dual
+from .inputs import refuse_strings
+from .polys import expression_kind, poly_ring
 
 __all__ = ["is_provably_zero"]
 
 
-@lru_cache(maxsize=256)
-def _ring(gens: tuple[sp.Symbol, ...]) -> PolyRing:
-    """QQ[gens], lex order, gens in the order given: sparse polynomials, arithmetic without expression trees."""
-    return PolyRing(gens or (sp.Dummy("x"),), sp.QQ, lex)
-
-
-def _ring_element(e: sp.Expr, gens: Sequence[sp.Symbol]) -> PolyElement | None:
+def ring_element(e: sp.Expr, gens: Sequence[sp.Symbol]) -> PolyElement | None:
     """e as an element of QQ[gens] (gens including e's symbols; sums and products multiplied out in the ring,
     not by ``expand``), or None if it is not a polynomial over QQ (a float is not read as a rational)."""
     p = _parsed(e)
-    return None if p is None else p.set_ring(_ring(tuple(gens)))
+    return None if p is None else p.set_ring(poly_ring(tuple(gens)))
 
 
 @lru_cache(maxsize=4096)
 def _parsed(e: sp.Expr) -> PolyElement | None:
     # cached: a proof's decision and its certificate's check read the same entries
-    if not e.is_commutative or _kind(e) != "polynomial":
+    if not e.is_commutative or expression_kind(e) != "polynomial":
         return None
-    return _ring(tuple(_symbols(e))).from_expr(e)
+    return poly_ring(tuple(symbols_in_order(e))).from_expr(e)
 
 
-def _symbols(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> list[sp.Symbol]:
+def symbols_in_order(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> list[sp.Symbol]:
     return list(first) + sorted(e.free_symbols - set(first), key=str)
 
 
@@ -92,22 +86,22 @@ def _reduction_ring(
     head = list(first) + [v for v in (leads or ()) if v not in first]
     rest = (e.free_symbols | set().union(*(c.free_symbols for c in cons))) - set(head)
     gens = head + sorted(rest, key=str)
-    p = _ring_element(e, gens)
+    p = ring_element(e, gens)
     if p is None:
         return None
     if leads is None:
         return p, None
-    divisors = [_ring_element(c, gens) for c in cons]
+    divisors = [ring_element(c, gens) for c in cons]
     if any(d is None for d in divisors):
         return p, None
     return p, [d for d in divisors if d is not None]
 
 
-def _zero_poly_or_none(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | None:
+def zero_poly_or_none(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | None:
     """Fast exact zero test for polynomial residuals (modulo constraints that are monic squares in disjoint
     variables); None when e is not a polynomial over QQ, or the constraints are not of that kind."""
     if not constraints:
-        p = _ring_element(e, _symbols(e))
+        p = ring_element(e, symbols_in_order(e))
         return None if p is None else not p
     both = _reduction_ring(e, constraints)
     if both is None:
@@ -121,30 +115,8 @@ def _zero_poly_or_none(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool 
 
 
 @lru_cache(maxsize=4096)
-def _kind(e: sp.Expr) -> str | None:
-    """``"polynomial"`` if e is built from symbols and rationals by +, * and powers with exponents >= 0,
-    ``"rational"`` if negative integer exponents occur too, None otherwise (floats, roots, functions)."""
-    seen: set[sp.Basic] = set()
-    todo = [e]
-    kind = "polynomial"
-    while todo:
-        x = todo.pop()
-        if x.is_Symbol or x.is_Rational or x in seen:
-            continue
-        seen.add(x)
-        if x.is_Add or x.is_Mul:
-            todo.extend(x.args)
-        elif x.is_Pow and x.exp.is_Integer:
-            if x.exp < 0:
-                kind = "rational"
-            todo.append(x.base)
-        else:
-            return None
-    return kind
-
-
 def _fraction(e: sp.Expr, ring: PolyRing) -> tuple[PolyElement, PolyElement]:
-    """(N, D) in ``ring`` with e = N / D, D != 0, for a rational function e (:func:`_kind`) in the ring's
+    """(N, D) in ``ring`` with e = N / D, D != 0, for a rational function e (:func:`expression_kind`) in the ring's
     symbols: numerators and denominators multiplied out without gcds (a zero test needs N alone).
     ZeroDivisionError when e divides by 0."""
     gen = dict(zip(ring.symbols, ring.gens))
@@ -168,7 +140,7 @@ def _fraction(e: sp.Expr, ring: PolyRing) -> tuple[PolyElement, PolyElement]:
             for a in x.args:
                 na, da = go(a)
                 n, d = n * na, d * da
-        else:  # an integer power (checked by _kind)
+        else:  # an integer power (checked by expression_kind)
             n, d = go(x.base)
             k = int(x.exp)
             if k < 0:
@@ -190,30 +162,30 @@ def _square_roots_abstracted(e: sp.Expr) -> tuple[sp.Expr, list[tuple[sp.Symbol,
     unless each B is a polynomial over QQ and the rest of e a rational function."""
     roots = [x for x in e.atoms(sp.Pow) if x.exp.is_Rational and x.exp.q == 2]
     bases = sorted({x.base for x in roots}, key=sp.default_sort_key)
-    if any(_kind(b) != "polynomial" for b in bases):
+    if any(expression_kind(b) != "polynomial" for b in bases):
         return None
     pairs = [(sp.Dummy(f"s{k}"), b) for k, b in enumerate(bases)]
     sym = {b: s_ for s_, b in pairs}
     out = e.xreplace({x: sym[x.base] ** int(2 * x.exp) for x in roots})
-    return (out, pairs) if _kind(out) is not None else None
+    return (out, pairs) if expression_kind(out) is not None else None
 
 
 @lru_cache(maxsize=4096)
-def _zero_rational(e: sp.Expr) -> bool:
+def zero_rational(e: sp.Expr) -> bool:
     """True if e is 0 as a rational function over QQ in its symbols and square roots of polynomials (each
     sqrt(B) a symbol s, the numerator reduced by s**2 = B: sound, s**2 - B vanishes at s = sqrt(B)); False
     when it is not 0, or not such a function (the caller then decides by ``cancel``)."""
     if not e.is_commutative:
         return False
     pairs: list[tuple[sp.Symbol, sp.Expr]] = []
-    if _kind(e) is None:
+    if expression_kind(e) is None:
         abstracted = _square_roots_abstracted(e)
         if abstracted is None:
             return False
         e, pairs = abstracted
     roots = [s_ for s_, _ in pairs]
     others = e.free_symbols.union(*(b.free_symbols for _, b in pairs)) - set(roots)
-    ring = _ring((*roots, *sorted(others, key=str)))
+    ring = poly_ring((*roots, *sorted(others, key=str)))
     try:
         num, _den = _fraction(e, ring)
     except ZeroDivisionError:
@@ -227,18 +199,18 @@ def _zero_rational(e: sp.Expr) -> bool:
     return not num.rem(facts)
 
 
-def _zero_cancel(e: sp.Expr) -> bool:
-    fast = _zero_poly_or_none(e)
+def zero_cancel(e: sp.Expr) -> bool:
+    fast = zero_poly_or_none(e)
     if fast is not None:
         return fast
-    if _zero_rational(e):
+    if zero_rational(e):
         return True
     return sp.cancel(sp.expand(e)) == 0
 
 
-def _dual_parts(e: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
+def dual_parts(e: sp.Expr) -> tuple[sp.Expr, sp.Expr]:
     """(a, b) with e = a + eps b; ValueError on eps**2 terms (via the polynomial form when possible)."""
-    p = _ring_element(e, _symbols(e, (eps,)))
+    p = ring_element(e, symbols_in_order(e, (eps,)))
     if p is None:
         return split_dual(sp.expand(e))
     a, b = _split_eps(p)
@@ -255,7 +227,7 @@ def _split_eps(p: PolyElement) -> tuple[PolyElement, PolyElement]:
     return a, b
 
 
-def _zero_dual(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool | None:
+def zero_dual(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool | None:
     """Both parts of e = a + eps b are 0 (modulo constraints that are monic squares in disjoint variables), by
     sparse polynomials; None when e is not a polynomial over QQ or the constraints are not of that kind."""
     both = _reduction_ring(e, constraints, first=(eps,))
@@ -272,10 +244,10 @@ def _zero_dual(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool | None:
     return not a.rem(divisors) and not b.rem(divisors)
 
 
-def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool:
+def zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool:
     """e = 0 modulo the ideal of ``constraints`` (each = 0): the fast ring test, else successive division or a
     Groebner basis over the symbols of e's numerator and of the constraints."""
-    fast = _zero_poly_or_none(e, constraints)
+    fast = zero_poly_or_none(e, constraints)
     if fast is not None:
         return fast
     num, _den = sp.fraction(sp.together(sp.expand(e)))
@@ -300,7 +272,7 @@ def _zero_reduce(e: sp.Expr, constraints: Sequence[sp.Expr]) -> bool:
     return sp.expand(rem) == 0
 
 
-def _sin_cos_reduce(e: sp.Expr) -> sp.Expr:
+def sin_cos_reduce(e: sp.Expr) -> sp.Expr:
     e = sp.expand(sp.expand_trig(e))
     args = {a.args[0] for a in e.atoms(sp.sin)} | {a.args[0] for a in e.atoms(sp.cos)}
     for a in sorted(args, key=str):
@@ -308,7 +280,7 @@ def _sin_cos_reduce(e: sp.Expr) -> sp.Expr:
     return e
 
 
-def _half_angle(e: sp.Expr, angles: dict[sp.Symbol, sp.Symbol]) -> sp.Expr:
+def half_angle_substitute(e: sp.Expr, angles: dict[sp.Symbol, sp.Symbol]) -> sp.Expr:
     for phi, t in angles.items():
         e = e.subs({sp.cos(phi): (1 - t**2) / (1 + t**2), sp.sin(phi): 2 * t / (1 + t**2)})
     return e
@@ -328,11 +300,11 @@ def is_provably_zero(e: sp.Expr, constraints: Sequence[sp.Expr] = ()) -> bool | 
     refuse_strings("is_provably_zero", e)
     e = sp.sympify(e, strict=True)
     if e.has(sp.sin, sp.cos):
-        e = _sin_cos_reduce(e)
+        e = sin_cos_reduce(e)
     c = sp.cancel(sp.expand(e))
     if c == 0:
         return True
-    if constraints and _zero_reduce(c, constraints):
+    if constraints and zero_reduce(c, constraints):
         return True
     if c.is_number:
         if c.has(sp.nan, sp.zoo, sp.oo, -sp.oo):

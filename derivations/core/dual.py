@@ -25,7 +25,8 @@ import sympy as sp
 from sympy import ImmutableMatrix
 from sympy.printing.precedence import PRECEDENCE
 
-from ._inputs import as_expression, refuse_nested_strings, refuse_strings
+from .inputs import as_expression, refuse_nested_strings, refuse_strings
+from .polys import expression_kind, poly_ring
 
 __all__ = [
     "eps",
@@ -469,12 +470,11 @@ def _dual_product_sparse(factors: tuple[ImmutableMatrix, ...]) -> ImmutableMatri
     """The dual product by sparse polynomials over QQ (each entry the pair (a, b) of a + eps b, multiplied as
     (a + eps b)(c + eps d) = ac + eps (ad + bc)); the same entries as expanding the sympy product, and None
     when an entry is not a polynomial over QQ of degree <= 1 in eps (then the sympy product decides)."""
-    from .decide import _kind, _ring  # function level: decide imports this module
 
     entries = [e for f in factors for e in f]
-    if any(not e.is_commutative or _kind(e) != "polynomial" for e in entries):
+    if any(not e.is_commutative or expression_kind(e) != "polynomial" for e in entries):
         return None
-    ring = _ring((eps, *sorted(set().union(*(e.free_symbols for e in entries)) - {eps}, key=str)))
+    ring = poly_ring((eps, *sorted(set().union(*(e.free_symbols for e in entries)) - {eps}, key=str)))
     mats = []
     for f in factors:
         pairs = []

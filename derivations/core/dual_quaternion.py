@@ -39,12 +39,12 @@ import sympy as sp
 from sympy import ImmutableMatrix
 from sympy.algebras.quaternion import Quaternion
 
-from ._inputs import as_expression
 from .algebra import left_isoclinic, quaternion_product, right_isoclinic
 from .cayley import cayley_factor
 from .cayley_steps import equal_up_to_sign
 from .decide import is_provably_zero
 from .dual import Dual, DualMatrix, datan2, dsqrt, eps, split_dual
+from .inputs import as_expression
 from .motions import check_homogeneous, homogeneous, homogeneous_from_rotation4d, rotation4d_from_homogeneous
 
 __all__ = ["DualQuaternion", "sclerp", "exp_series_functions", "log_series_functions"]

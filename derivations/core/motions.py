@@ -20,9 +20,9 @@ from collections.abc import Callable, Sequence
 import sympy as sp
 from sympy import ImmutableMatrix
 
-from ._inputs import refuse_strings, warn_if_costly
 from .decide import is_provably_zero
 from .dual import DualMatrix, eps, has_eps
+from .inputs import refuse_strings, warn_if_costly
 
 __all__ = [
     "rotation_x",

@@ -125,13 +125,13 @@ class Term:
         return Term("entry", (self,), (i, j))
 
     def __mul__(self, other: object) -> Term:
-        return Term("mul", (*_flat("mul", self), *_flat("mul", _term(other))))
+        return Term("mul", (*flatten("mul", self), *flatten("mul", _term(other))))
 
     def __rmul__(self, other: object) -> Term:
         return _term(other) * self
 
     def __add__(self, other: object) -> Term:
-        return Term("add", (*_flat("add", self), *_flat("add", _term(other))))
+        return Term("add", (*flatten("add", self), *flatten("add", _term(other))))
 
     def __radd__(self, other: object) -> Term:
         return _term(other) + self
@@ -171,7 +171,7 @@ def _sub(s: object) -> Term:
     raise TypeError(f"a subscript is a term, an integer or a letter, got {s!r}")
 
 
-def _flat(op: str, t: Term) -> tuple[Term, ...]:
+def flatten(op: str, t: Term) -> tuple[Term, ...]:
     return t.args if t.op == op else (t,)
 
 

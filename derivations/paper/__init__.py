@@ -51,6 +51,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from .items import Item
+
 __all__ = [
     "Item",
     "Locator",
@@ -85,33 +87,6 @@ class UnreadError(ValueError):
 
 class ManuscriptError(ValueError):
     """A manuscript that cannot be read at all (too large, not UTF-8 text, too many formulas)."""
-
-
-@dataclass(frozen=True)
-class Item:
-    """One display, table or inline formula of a manuscript.
-
-    ``text`` is the source text of the item (a display without its ``$$`` delimiters, an inline formula with
-    its ``$``; a table's rows joined by newlines, cells by tabs); ``span`` its offsets in the source;
-    ``line`` and ``column`` (1-based) where it starts; ``formula`` the text the parser reads (the equation
-    tag, labels and what is not typeset blanked, so offsets stay those of ``text``); ``cells`` a table's cells
-    with ``cell_spans`` their offsets; ``source`` the name of the manuscript.
-    """
-
-    kind: str  # "display", "table" or "inline"
-    text: str
-    number: str | None
-    span: tuple[int, int]
-    line: int
-    cells: tuple[tuple[str, ...], ...] = ()
-    cell_spans: tuple[tuple[tuple[int, int], ...], ...] = ()
-    column: int = 1
-    formula: str = ""
-    source: str = "<text>"
-
-    def where(self) -> str:
-        """``paper.tex:240:5``: the manuscript, line and column of the item."""
-        return f"{self.source}:{self.line}:{self.column}"
 
 
 @dataclass(frozen=True)

@@ -31,7 +31,7 @@ import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
-from . import Item
+from .items import Item
 
 __all__ = ["Alignment", "alignment", "normalized", "similarity", "MIN_SIMILARITY", "rows"]
 

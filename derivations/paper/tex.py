@@ -36,7 +36,7 @@ from dataclasses import dataclass
 
 import sympy as sp
 
-from derivations.core.terms import Term, _flat
+from derivations.core.terms import Term, flatten
 
 __all__ = ["TexError", "parse", "parse_expression", "latex", "LIMITS", "tokens", "Token"]
 
@@ -405,7 +405,7 @@ class _Parser:
         if not signed:
             head = last_terms.pop()
             first = rest_terms.pop(0)
-            last_terms.append(Term("mul", (*_flat("mul", head), *_flat("mul", first))))
+            last_terms.append(Term("mul", (*flatten("mul", head), *flatten("mul", first))))
         terms = last_terms + rest_terms
         return terms[0] if len(terms) == 1 else Term("add", tuple(terms))
 

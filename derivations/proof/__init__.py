@@ -41,21 +41,21 @@ from typing import Any
 
 import sympy as sp
 
-from derivations.core._inputs import refuse_strings
 from derivations.core.decide import (
-    _dual_parts,
-    _half_angle,
-    _sin_cos_reduce,
-    _zero_cancel,
-    _zero_dual,
-    _zero_poly_or_none,
-    _zero_reduce,
+    dual_parts,
+    half_angle_substitute,
     is_provably_zero,
+    sin_cos_reduce,
+    zero_cancel,
+    zero_dual,
+    zero_poly_or_none,
+    zero_reduce,
 )
 from derivations.core.dual import eps, split_dual  # noqa: F401 - eps is used by the doctests
+from derivations.core.inputs import refuse_strings
 
 from .certificate import Certificate, UncertifiableError, certify
-from .counterexample import Hypotheses, exactly_nonzero, refute
+from .counterexample import Hypotheses, entries_of, exactly_nonzero, refute
 
 __all__ = [
     "ShapeError",
@@ -108,27 +108,13 @@ class Proof:
         return "refuted" if self.counterexample is not None else "undecided"
 
 
-def _entries(x: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
-    if isinstance(x, sp.MatrixBase):
-        return [((i, j), x[i, j]) for i in range(x.shape[0]) for j in range(x.shape[1])]
-    if isinstance(x, (tuple, list)):
-        out: list[tuple[tuple[int, int] | None, sp.Expr]] = []
-        for k, v in enumerate(x):
-            if isinstance(v, (sp.MatrixBase, tuple, list)):
-                out.extend(((k, *(w or ())), e) for w, e in _entries(v))  # type: ignore[misc]
-            else:
-                out.append(((k,), sp.sympify(v, strict=True)))  # type: ignore[arg-type]
-        return out
-    return [(None, sp.sympify(x, strict=True))]
-
-
 class ShapeError(ValueError):
     """The two sides of a comparison have different shapes (a 3 x 3 matrix against a 4 x 4 one, ...)."""
 
 
 def residual_entries(lhs: object, rhs: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
     """Entry-wise lhs - rhs; :class:`ShapeError` when the shapes differ."""
-    a, b = _entries(lhs), _entries(rhs)
+    a, b = entries_of(lhs), entries_of(rhs)
     if len(a) != len(b) or [w for w, _ in a] != [w for w, _ in b]:
         raise ShapeError(f"cannot compare objects of different shapes: {_shape(lhs)} vs {_shape(rhs)}")
     return [(pa, ea - eb) for (pa, ea), (_, eb) in zip(a, b)]
@@ -202,32 +188,32 @@ class Method:
 
 def _decide_expand(e: sp.Expr, p: Parameters) -> bool:
     if p.constraints:
-        return _zero_reduce(e, p.constraints)
-    fast = _zero_poly_or_none(e)
+        return zero_reduce(e, p.constraints)
+    fast = zero_poly_or_none(e)
     return fast if fast is not None else sp.expand(e) == 0
 
 
 def _decide_cancel(e: sp.Expr, p: Parameters) -> bool:
-    return _zero_cancel(e) or (bool(p.constraints) and _zero_reduce(e, p.constraints))
+    return zero_cancel(e) or (bool(p.constraints) and zero_reduce(e, p.constraints))
 
 
 def _decide_half_angle(e: sp.Expr, p: Parameters) -> bool:
-    return _decide_cancel(_half_angle(e, p.angles or {}), p)
+    return _decide_cancel(half_angle_substitute(e, p.angles or {}), p)
 
 
 def _decide_trig_expand(e: sp.Expr, p: Parameters) -> bool:
-    red = _sin_cos_reduce(e)
-    return _zero_cancel(red) or (bool(p.constraints) and _zero_reduce(red, p.constraints))
+    red = sin_cos_reduce(e)
+    return zero_cancel(red) or (bool(p.constraints) and zero_reduce(red, p.constraints))
 
 
 def _decide_dual(e: sp.Expr, p: Parameters) -> bool:
-    fast = _zero_dual(e, p.constraints)
+    fast = zero_dual(e, p.constraints)
     if fast is not None:
         return fast
-    a, b = _dual_parts(e)
+    a, b = dual_parts(e)
     if p.constraints:
-        return _zero_reduce(a, p.constraints) and _zero_reduce(b, p.constraints)
-    return _zero_cancel(a) and _zero_cancel(b)
+        return zero_reduce(a, p.constraints) and zero_reduce(b, p.constraints)
+    return zero_cancel(a) and zero_cancel(b)
 
 
 def _decide_series(e: sp.Expr, p: Parameters) -> bool:
@@ -240,7 +226,7 @@ def _prove_decimal(lhs: object, rhs: object, p: Parameters) -> Proof:
     decimals = p.decimals
     assert decimals is not None  # "decimal" needs decimals=
     residual_entries(lhs, rhs)  # the shape check
-    la, ra = _entries(lhs), _entries(rhs)
+    la, ra = entries_of(lhs), entries_of(rhs)
     for (where, a), (_, b) in zip(la, ra):
         a_r = round(float(a), decimals)
         b_r = round(float(b), decimals)
@@ -270,7 +256,7 @@ METHOD_TABLE: dict[str, Method] = {
     for m in (
         Method("expand", _decide_expand, accepts=HYPOTHESES),
         Method("cancel", _decide_cancel, accepts=HYPOTHESES),
-        Method("reduce", lambda e, p: _zero_reduce(e, p.constraints), needs=("constraints",), accepts=HYPOTHESES),
+        Method("reduce", lambda e, p: zero_reduce(e, p.constraints), needs=("constraints",), accepts=HYPOTHESES),
         Method("half-angle", _decide_half_angle, needs=("angles",), accepts=HYPOTHESES),
         Method("trig-expand", _decide_trig_expand, accepts=HYPOTHESES),
         Method("dual", _decide_dual, accepts=HYPOTHESES),
@@ -332,7 +318,7 @@ def prove_equal(
             algebraic += 1
             continue
         shown = sp.cancel(sp.expand(e)) if method != "dual" else sp.expand(e)
-        la, ra = _entries(lhs), _entries(rhs)
+        la, ra = entries_of(lhs), entries_of(rhs)
         cex = refute([(a, b) for (_, a), (_, b) in zip(la, ra)], [w for w, _ in la], params.hypotheses(), first=where)
         return Proof(False, method, residual=shown, where=where, counterexample=cex)
     proof = _certified(lhs, rhs, method, params.constraints, angles, small)
@@ -350,7 +336,7 @@ def _certified(
     small: sp.Symbol | None,
 ) -> Proof:
     """The proof that holds, with its certificate (or the reason it has none)."""
-    la, ra = _entries(lhs), _entries(rhs)
+    la, ra = entries_of(lhs), entries_of(rhs)
     pairs = [(a, b) for (_, a), (_, b) in zip(la, ra)]
     if method == "dual":
         small = eps

@@ -33,7 +33,7 @@ from typing import Any
 import sympy as sp
 from sympy.polys.rings import PolyElement
 
-from derivations.core.decide import _ring, _ring_element, _symbols, _zero_rational
+from derivations.core.decide import poly_ring, ring_element, symbols_in_order, zero_rational
 
 __all__ = [
     "Fact",
@@ -354,7 +354,7 @@ def certify(
 
 def _poly(e: sp.Expr, first: Sequence[sp.Symbol] = ()) -> PolyElement | None:
     """e as a sparse polynomial over QQ (lex, ``first`` leading the generators, then the others by name), or None."""
-    return _ring_element(e, _symbols(e, first))
+    return ring_element(e, symbols_in_order(e, first))
 
 
 def _is_zero(z: sp.Expr) -> bool:
@@ -362,7 +362,7 @@ def _is_zero(z: sp.Expr) -> bool:
     p = _poly(z)
     if p is not None:
         return not p
-    if _zero_rational(z):
+    if zero_rational(z):
         return True
     return _numerator(z)[0] == 0
 
@@ -451,8 +451,8 @@ def _entry(
         order = tuple([v] + [g for g in gens if g != v])
         # lex order with v first: the leading monomial of the fact is v**2, so the quotient and the remainder
         # (of v-degree < 2) are those of the division in v
-        rest = rest.set_ring(_ring(order))
-        fact = _ring_element(polys[j], order)
+        rest = rest.set_ring(poly_ring(order))
+        fact = ring_element(polys[j], order)
         if fact is None:
             raise UncertifiableError(f"entry {where}: the fact {polys[j]} is not a polynomial over QQ")
         q, rest = rest.div(fact)

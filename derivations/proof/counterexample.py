@@ -345,12 +345,26 @@ def _report(where: Any, pt: _Point, pv: list, dv: list, h: Hypotheses) -> dict[s
     }
 
 
+def entries_of(x: object) -> list[tuple[tuple[int, int] | None, sp.Expr]]:
+    """The entries of a matrix, a scalar, or a (nested) list of them, each with its place (row, column) or
+    its indices in the lists."""
+    if isinstance(x, sp.MatrixBase):
+        return [((i, j), x[i, j]) for i in range(x.shape[0]) for j in range(x.shape[1])]
+    if isinstance(x, (tuple, list)):
+        out: list[tuple[tuple[int, int] | None, sp.Expr]] = []
+        for k, v in enumerate(x):
+            if isinstance(v, (sp.MatrixBase, tuple, list)):
+                out.extend(((k, *(w or ())), e) for w, e in entries_of(v))  # type: ignore[misc]
+            else:
+                out.append(((k,), sp.sympify(v, strict=True)))  # type: ignore[arg-type]
+        return out
+    return [(None, sp.sympify(x, strict=True))]
+
+
 def find_counterexample(cmp: Any) -> dict[str, Any] | None:
     """The counterexample of a failed comparison (:class:`~derivations.claims.Comparison`), or None."""
     if cmp.proof.counterexample is not None:
         return cmp.proof.counterexample
-    from . import _entries
-
     options = dict(cmp.options)
     h = Hypotheses(
         tuple(sp.sympify(c, strict=True) for c in options.get("constraints", ())),
@@ -358,5 +372,5 @@ def find_counterexample(cmp: Any) -> dict[str, Any] | None:
         tuple((options.get("trig") or {}).items()),
         options.get("small"),
     )
-    pe, de = _entries(cmp.printed), _entries(cmp.derived)
+    pe, de = entries_of(cmp.printed), entries_of(cmp.derived)
     return refute([(a, b) for (_, a), (_, b) in zip(pe, de)], [w for w, _ in pe], h, first=cmp.where)

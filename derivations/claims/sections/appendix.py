@@ -7,7 +7,7 @@ from sympy import ImmutableMatrix
 
 from derivations.claims import Comparison, Fix, claim
 from derivations.core.algebra import left_isoclinic, right_isoclinic
-from derivations.core.cayley import S_SYMS, _bilinear_inverse, cayley_factor, cayley_w, cayley_w_matrix
+from derivations.core.cayley import S_SYMS, bilinear_inverse, cayley_factor, cayley_w, cayley_w_matrix
 from derivations.core.terms import Env, Term, substitute
 from derivations.paper import UnreadError
 from derivations.paper.tex import latex
@@ -317,7 +317,7 @@ def _eq65(p: PrintedForms) -> Outcome:
     printed="sentence: uniqueness",
 )
 def _uniqueness(p: PrintedForms) -> Outcome:
-    det = _bilinear_inverse().det()
+    det = bilinear_inverse().det()
     # S determines l r^T: W of (61) recovers 4 l r^T from S = R^L R^R (so the bilinear map (l, r) -> S is
     # injective on the products l r^T, and its 16 x 16 system invertible); l r^T = l' r'^T with |l| = |l'| = 1
     # forces l' = +-l.  And (-l, -r) gives the same S.
