@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 from derivations.core.dual import eps
-from derivations.proof import prove_equal
+from derivations.proof import METHOD_TABLE, prove_equal
 from derivations.proof.certificate import UncertifiableError, certify, check
 
 x, y, t, phi, h = sp.symbols("x y t phi h", real=True)
@@ -44,7 +44,8 @@ def test_half_angle_certificate_states_the_substitution_as_hypotheses():
 
 def test_square_root_atoms_carry_their_square_and_positivity():
     s = sp.sqrt(t**2 + 1)
-    cert = certify("cancel", [((1 + s) * (1 - s), -(t**2)), (t / (1 + s), t * (s - 1) / t**2)])
+    cancel = METHOD_TABLE["cancel"].certificate  # the rule the method carries
+    cert = certify("cancel", [((1 + s) * (1 - s), -(t**2)), (t / (1 + s), t * (s - 1) / t**2)], rule=cancel)
     assert check(cert)
     assert [f.kind for f in cert.facts] == ["sqrt"]  # sqrt(t**2 + 1)**2 = t**2 + 1, with t**2 + 1 > 0 proved
     assert {(c.expr, c.relation, c.proved) for c in cert.conditions} == {
@@ -52,7 +53,7 @@ def test_square_root_atoms_carry_their_square_and_positivity():
         (t, "nonzero", False),  # a hypothesis: t / t**2 is undefined at t = 0
         (cert.atoms[0][0] + 1, "nonzero", False),
     }
-    cert2 = certify("cancel", [((1 + sp.sqrt(x)) * (1 - sp.sqrt(x)), 1 - x)])
+    cert2 = certify("cancel", [((1 + sp.sqrt(x)) * (1 - sp.sqrt(x)), 1 - x)], rule=cancel)
     assert {(c.expr, c.proved) for c in cert2.conditions} == {(x, False)}  # x > 0 is a hypothesis
 
 
@@ -83,7 +84,7 @@ def test_dual_entries_are_linear_in_eps_and_series_have_a_witness_of_order_two()
 def test_what_has_no_certificate_says_why(args, message):
     method, pairs = args
     with pytest.raises(UncertifiableError, match=message):
-        certify(method, pairs, small=h if method == "series" else None)
+        certify(method, pairs, rule=METHOD_TABLE[method].certificate, small=h if method == "series" else None)
 
 
 def test_decimal_proofs_have_no_certificate(records):

@@ -54,7 +54,17 @@ from derivations.core.decide import (
 from derivations.core.dual import eps, split_dual  # noqa: F401 - eps is used by the doctests
 from derivations.core.inputs import refuse_strings
 
-from .certificate import Certificate, UncertifiableError, certify
+from .certificate import (
+    DUAL,
+    HALF_ANGLE,
+    IDENTITY,
+    PLAIN,
+    TRIG_EXPANSION,
+    Certificate,
+    CertificateRule,
+    UncertifiableError,
+    certify,
+)
 from .counterexample import Hypotheses, entries_of, exactly_nonzero, refute
 
 __all__ = [
@@ -170,6 +180,8 @@ class Method:
     needs: tuple[str, ...] = ()
     accepts: tuple[str, ...] = ()
     prove: Callable[[object, object, Parameters], Proof] | None = None
+    #: how its proofs are certified (the facts its decision used; see :mod:`derivations.proof.certificate`)
+    certificate: CertificateRule = PLAIN
 
     def __post_init__(self) -> None:
         if (self.decide is None) == (self.prove is None):
@@ -254,12 +266,12 @@ HYPOTHESES = ("constraints", "angles", "trig")
 METHOD_TABLE: dict[str, Method] = {
     m.name: m
     for m in (
-        Method("expand", _decide_expand, accepts=HYPOTHESES),
-        Method("cancel", _decide_cancel, accepts=HYPOTHESES),
+        Method("expand", _decide_expand, accepts=HYPOTHESES, certificate=IDENTITY),
+        Method("cancel", _decide_cancel, accepts=HYPOTHESES, certificate=IDENTITY),
         Method("reduce", lambda e, p: zero_reduce(e, p.constraints), needs=("constraints",), accepts=HYPOTHESES),
-        Method("half-angle", _decide_half_angle, needs=("angles",), accepts=HYPOTHESES),
-        Method("trig-expand", _decide_trig_expand, accepts=HYPOTHESES),
-        Method("dual", _decide_dual, accepts=HYPOTHESES),
+        Method("half-angle", _decide_half_angle, needs=("angles",), accepts=HYPOTHESES, certificate=HALF_ANGLE),
+        Method("trig-expand", _decide_trig_expand, accepts=HYPOTHESES, certificate=TRIG_EXPANSION),
+        Method("dual", _decide_dual, accepts=HYPOTHESES, certificate=DUAL),
         Method("series", _decide_series, needs=("small",), accepts=HYPOTHESES),
         Method("decimal", None, needs=("decimals",), prove=_prove_decimal),
     )
@@ -338,10 +350,13 @@ def _certified(
     """The proof that holds, with its certificate (or the reason it has none)."""
     la, ra = entries_of(lhs), entries_of(rhs)
     pairs = [(a, b) for (_, a), (_, b) in zip(la, ra)]
-    if method == "dual":
+    rule = METHOD_TABLE[method].certificate
+    if rule.dual:  # modulo eps^2: eps is the small symbol of the remainder
         small = eps
     try:
-        cert = certify(method, pairs, constraints=cons, angles=angles, small=small, wheres=[w for w, _ in la])
+        cert = certify(
+            method, pairs, rule=rule, constraints=cons, angles=angles, small=small, wheres=[w for w, _ in la]
+        )
     except UncertifiableError as exc:
         return Proof(True, method, uncertified=str(exc))
     return Proof(True, method, certificate=cert)

@@ -26,7 +26,7 @@ True
 from __future__ import annotations
 
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -238,10 +238,63 @@ def _lead(c: sp.Expr) -> sp.Symbol | None:
     return None
 
 
+def _no_substitutions(atoms: _Atoms, angles: dict[sp.Symbol, sp.Symbol]) -> list[Fact]:
+    return []
+
+
+def _half_angle_facts(atoms: _Atoms, angles: dict[sp.Symbol, sp.Symbol]) -> list[Fact]:
+    """cos(phi) = (1 - t^2)/(1 + t^2), sin(phi) = 2 t/(1 + t^2) for each angle the entries use (Table I)."""
+    out = []
+    for phi, t in angles.items():
+        for f, v in ((sp.cos(phi), (1 - t**2) / (1 + t**2)), (sp.sin(phi), 2 * t / (1 + t**2))):
+            if f in atoms.table:
+                out.append(Fact(atoms.symbol(f), v, "hypothesis", f"{t} = tan({phi}/2) (Table I)"))
+    return out
+
+
+def _trig_expansion_facts(atoms: _Atoms, angles: dict[sp.Symbol, sp.Symbol]) -> list[Fact]:
+    """The addition theorems of each sine and cosine the entries use, and of those they bring in."""
+    out = []
+    todo = list(atoms.table)
+    while todo:
+        a = todo.pop(0)
+        if isinstance(a, (sp.sin, sp.cos)):
+            before = set(atoms.table)
+            f = _expansion_fact(a, atoms)
+            if f is not None:
+                out.append(f)
+                todo.extend(k for k in atoms.table if k not in before)
+    return out
+
+
+@dataclass(frozen=True)
+class CertificateRule:
+    """How the proofs of one method are certified: the ``substitutions`` its decision made (facts beside the
+    hypotheses), whether an entry with a zero residual is its own certificate (``identity``: the method found
+    lhs - rhs = 0 by algebra alone), and whether eps may not divide (``dual``)."""
+
+    substitutions: Callable[[_Atoms, dict[sp.Symbol, sp.Symbol]], list[Fact]] = _no_substitutions
+    identity: bool = False
+    dual: bool = False
+
+
+#: From the hypotheses and the polynomial facts (square roots, sin^2 + cos^2 = 1) alone: reduce, series
+PLAIN = CertificateRule()
+#: The residual expands (or cancels) to zero: expand, cancel
+IDENTITY = CertificateRule(identity=True)
+#: Modulo eps^2, eps never in a denominator: dual
+DUAL = CertificateRule(identity=True, dual=True)
+#: With t = tan(phi/2): half-angle
+HALF_ANGLE = CertificateRule(_half_angle_facts)
+#: With the addition theorems: trig-expand
+TRIG_EXPANSION = CertificateRule(_trig_expansion_facts)
+
+
 def certify(
     method: str,
     pairs: Sequence[tuple[object, object]],
     *,
+    rule: CertificateRule | None = None,
     constraints: Sequence[sp.Expr] = (),
     angles: dict[sp.Symbol, sp.Symbol] | None = None,
     small: sp.Symbol | None = None,
@@ -249,9 +302,11 @@ def certify(
 ) -> Certificate:
     """The certificate of ``lhs = rhs`` for each pair (the entries of a proof that holds).
 
-    Raises :class:`UncertifiableError` naming why there is none.  The certificate is checked by
-    :func:`check` before it is returned.
+    ``rule`` is how the method's proofs are certified (its :class:`~derivations.proof.Method` carries it; by
+    default, from the hypotheses and the polynomial facts alone).  Raises :class:`UncertifiableError` naming why
+    there is none.  The certificate is checked by :func:`check` before it is returned.
     """
+    rule = rule if rule is not None else PLAIN
     atoms = _Atoms()
     lhs_s = [atoms.abstract(a) for a, _ in pairs]
     rhs_s = [atoms.abstract(b) for _, b in pairs]
@@ -261,22 +316,7 @@ def certify(
         g = sp.expand(sp.sympify(g, strict=True))
         const = g.as_coeff_Add()[0]
         facts.append(Fact(atoms.abstract(g - const), -const, "hypothesis", "a hypothesis of the claim"))
-    substitutions: list[Fact] = []
-    if method == "half-angle":
-        for phi, t in (angles or {}).items():
-            for f, v in ((sp.cos(phi), (1 - t**2) / (1 + t**2)), (sp.sin(phi), 2 * t / (1 + t**2))):
-                if f in atoms.table:
-                    substitutions.append(Fact(atoms.symbol(f), v, "hypothesis", f"{t} = tan({phi}/2) (Table I)"))
-    if method == "trig-expand":
-        todo = list(atoms.table)
-        while todo:
-            a = todo.pop(0)
-            if isinstance(a, (sp.sin, sp.cos)):
-                before = set(atoms.table)
-                f = _expansion_fact(a, atoms)
-                if f is not None:
-                    substitutions.append(f)
-                    todo.extend(k for k in atoms.table if k not in before)
+    substitutions = rule.substitutions(atoms, angles or {})
     if small is not None:
         for a in atoms.table:
             if small in a.free_symbols:
@@ -310,7 +350,7 @@ def certify(
         if el == er:
             entries.append(Entry(where, el, er, sp.Integer(0), (sp.Integer(0),) * len(all_facts)))
             continue
-        witness, cof = _entry(el, er, where, small, method, substitutions, polys, leads)
+        witness, cof = _entry(el, er, where, small, rule, substitutions, polys, leads)
         entries.append(Entry(where, el, er, witness, tuple(cof)))
 
     # keep only the facts some entry uses
@@ -394,7 +434,7 @@ def _entry(
     er: sp.Expr,
     where: object,
     small: sp.Symbol | None,
-    method: str,
+    rule: CertificateRule,
     substitutions: Sequence[Fact],
     polys: Sequence[sp.Expr],
     leads: Sequence[sp.Symbol],
@@ -403,7 +443,7 @@ def _entry(
     cof = [sp.Integer(0)] * (len(substitutions) + len(polys))
     witness = sp.Integer(0)
     e = el - er
-    if method in ("expand", "cancel", "dual") and not substitutions and not (set(leads) & e.free_symbols):
+    if rule.identity and not substitutions and not (set(leads) & e.free_symbols):
         # no fact can apply, and the proof found lhs - rhs = 0 (dual: linear in eps, both parts 0):
         # the certificate is the identity itself, which check() verifies by expansion
         return witness, cof
@@ -412,7 +452,7 @@ def _entry(
         if small in den.free_symbols:
             if sp.expand(den.subs(small, 0)) == 0:
                 raise UncertifiableError(f"denominator {den} vanishes at {small} = 0")
-            if method == "dual":
+            if rule.dual:
                 raise UncertifiableError(f"eps in a denominator: {den}")
         p = _poly(num, [small])
         if p is None:
