@@ -3,6 +3,7 @@ decisions, counterexamples."""
 
 from __future__ import annotations
 
+import pytest
 import sympy as sp
 from pytest import raises
 
@@ -104,3 +105,24 @@ def test_comparison_keeps_both_sides():
     c = compare(x, x + 1, "expand")
     assert isinstance(c, Comparison) and isinstance(c.proof, Proof)
     assert (c.printed, c.derived) == (x, x + 1)
+
+
+def test_a_claim_is_labelled_by_its_id_and_reads_the_form_of_its_label_unless_told():
+    from derivations.claims import _REGISTRY, claim
+
+    def check(p):  # never run
+        raise AssertionError
+
+    try:
+        claim("(99) test", section="II", title="t")(check)
+        claim("(98) test", label="(98)", section="II", title="t")(check)
+        claim("(97) test", section="II", title="t", printed=None, no_print="a test")(check)
+        plain, labelled, none = (_REGISTRY[k] for k in ("(99) test", "(98) test", "(97) test"))
+        assert (plain.label, plain.printed_keys) == ("(99) test", ("(99) test",))
+        assert (labelled.label, labelled.printed_keys) == ("(98)", ("(98)",))
+        assert none.printed_keys == () and none.printed_key is None
+        with pytest.raises(ValueError, match="has no printed form"):
+            claim("(96) test", section="II", title="t", printed=None)(check)
+    finally:
+        for k in ("(99) test", "(98) test", "(97) test", "(96) test"):
+            _REGISTRY.pop(k, None)

@@ -408,13 +408,17 @@ class Record:
 _REGISTRY: dict[str, Claim] = {}
 
 
+#: ``printed`` of :func:`claim` when it is not given: the claim's label
+_THE_LABEL = "the label"
+
+
 def claim(
     id: str,
     *,
-    label: str,
+    label: str | None = None,
     section: str,
     title: str,
-    printed: str | tuple[str, ...] | None = None,
+    printed: str | tuple[str, ...] | None = _THE_LABEL,
     kind: str = "identity",
     expect: str | None = None,
     no_print: str = "",
@@ -423,9 +427,10 @@ def claim(
 ) -> Callable[[Callable[[PrintedForms], Outcome]], Callable[[PrintedForms], Outcome]]:
     """Register a check function as a claim of the paper.
 
-    ``printed`` names the printed form(s) the check receives: ``"(23)"`` (a numbered display or table) or
-    the name of an unnumbered form in :data:`derivations.paper.LOCATORS` (``"K1"``, ``"Table I R_x"``,
-    ``"det (50)"``), or a tuple of them.  A claim with no printed form says why in ``no_print``.  ``given``
+    ``label`` is how the paper refers to it (default: the id).  ``printed`` names the printed form(s) the
+    check receives: ``"(23)"`` (a numbered display or table) or the name of an unnumbered form in
+    :data:`derivations.paper.LOCATORS` (``"K1"``, ``"Table I R_x"``, ``"det (50)"``), or a tuple of them
+    (default: the label).  A claim with no printed form has ``printed=None`` and says why in ``no_print``.  ``given``
     are the claim's hypotheses (unit norms, c^2 + s^2 = 1, t = tan(phi/2)): every comparison of the claim
     decides under them, and a counterexample is a point where they hold.  ``auxiliary`` names printed keys the
     claim reads in part (the expansions of K_1..K_4 in (23)): their displays are read whole by their own claims.
@@ -438,6 +443,9 @@ def claim(
         expect = "definition" if kind == "definition" else "verified"
     if expect not in STATUSES:
         raise ValueError(f"expect must be one of {STATUSES}, got {expect!r}")
+    label = id if label is None else label
+    if printed is _THE_LABEL:
+        printed = label
     keys = (printed,) if isinstance(printed, str) else tuple(printed or ())
     if not keys and not no_print:
         raise ValueError(f"claim {id!r} has no printed form: say why with no_print=")

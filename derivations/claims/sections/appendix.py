@@ -37,10 +37,8 @@ W_OF_LR = cayley_w(S_GENERIC)  # (61) evaluated on S = R^L R^R
 
 @claim(
     "(60)",
-    label="(60)",
     section=SEC,
     title="S = R^L R^R with the matrices of (2), (3)",
-    printed="(60)",
     kind="definition",
 )
 def _eq60(p: PrintedForms) -> Outcome:
@@ -94,10 +92,8 @@ _R_POINT = tuple(sp.Rational(x, 13) for x in (2, 4, 7, 10))
 
 @claim(
     "(61)",
-    label="(61)",
     section=SEC,
     title="The products l_i r_j as linear combinations of the s_ij",
-    printed="(61)",
     expect="erratum",
 )
 def _eq61(p: PrintedForms) -> Outcome:
@@ -208,10 +204,8 @@ def _read_instance(p: PrintedForms, index: int, values: dict[str, int], **option
 
 @claim(
     "(62)",
-    label="(62)",
     section=SEC,
     title="Squaring and adding row i: l_{i-1}^2 |r|^2 = sum_j w_ij^2 / 16",
-    printed="(62)",
 )
 def _eq62(p: PrintedForms) -> Outcome:
     norm_r = sum(x**2 for x in R_SYMS)
@@ -232,7 +226,11 @@ def _eq62(p: PrintedForms) -> Outcome:
     )
 
 
-@claim("(63)", label="(63)", section=SEC, title="l_{i-1} = +-sqrt(sum_j w_ij^2 / 16), using (5)", printed="(63)")
+@claim(
+    "(63)",
+    section=SEC,
+    title="l_{i-1} = +-sqrt(sum_j w_ij^2 / 16), using (5)",
+)
 def _eq63(p: PrintedForms) -> Outcome:
     lhs = [L_SYMS[i] ** 2 for i in range(4)]
     rhs = [sum(W_OF_LR[i, j] ** 2 for j in range(4)) / 16 for i in range(4)]
@@ -299,12 +297,12 @@ def _ratio_claim(p: PrintedForms, solve_r: bool) -> Outcome:
     )
 
 
-@claim("(64)", label="(64)", section=SEC, title="r_{j-1} = w_ij / l_{i-1}", printed="(64)", expect="erratum")
+@claim("(64)", section=SEC, title="r_{j-1} = w_ij / l_{i-1}", expect="erratum")
 def _eq64(p: PrintedForms) -> Outcome:
     return _ratio_claim(p, True)
 
 
-@claim("(65)", label="(65)", section=SEC, title="l_{k-1} = w_kj / r_{j-1}", printed="(65)", expect="erratum")
+@claim("(65)", section=SEC, title="l_{k-1} = w_kj / r_{j-1}", expect="erratum")
 def _eq65(p: PrintedForms) -> Outcome:
     return _ratio_claim(p, False)
 

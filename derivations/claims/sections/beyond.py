@@ -42,6 +42,7 @@ def generic_motions() -> tuple[ImmutableMatrix, ImmutableMatrix]:
     title="F(M1 M2) = R^L(l) R^R(r) with r = r(M1) r(M2), the dual-quaternion product (not in the paper)",
     expect="verified",
     no_print="beyond the paper: the paper states (36) for F, not the dual-quaternion product",
+    printed=None,
 )
 def _f_product(p: PrintedForms) -> Outcome:
     """Three proofs chain to the claim, with q = q1 q2 and t = t1 + R1 t2:

@@ -69,7 +69,11 @@ def _d_matrices(p: PrintedForms) -> Outcome:
     )
 
 
-@claim("(16)", label="(16)", section=SEC, title="D1^2 = D2^2 = D3^2 = D1 D2 D3 = I", printed="(16)")
+@claim(
+    "(16)",
+    section=SEC,
+    title="D1^2 = D2^2 = D3^2 = D1 D2 D3 = I",
+)
 def _eq16(p: PrintedForms) -> Outcome:
     product = named("D", 1) * named("D", 2) * named("D", 3)
     members(p[0], 5, "D_1^2 = D_2^2 = D_3^2 = D_1 D_2 D_3 = I")
@@ -81,7 +85,11 @@ def _eq16(p: PrintedForms) -> Outcome:
     )
 
 
-@claim("(17)", label="(17)", section=SEC, title="Product table of I, D1, D2, D3", printed="(17)")
+@claim(
+    "(17)",
+    section=SEC,
+    title="Product table of I, D1, D2, D3",
+)
 def _eq17(p: PrintedForms) -> Outcome:
     out = _product_table(p, D_, "D")
     out.note = "D_i commute and square to I"
@@ -125,7 +133,6 @@ def _printed_q(p: PrintedForms, k: int) -> dict[str, Term]:
 
 @claim(
     "(18)",
-    label="(18)",
     section=SEC,
     title="R = I Q0 + D1 Q1 + D2 Q2 + D3 Q3",
     printed=("(18)", "Q of (18)"),
@@ -256,7 +263,6 @@ for _k in range(1, 5):
 
 @claim(
     "(23)",
-    label="(23)",
     section=SEC,
     title="R = E1 K1 + E2 K2 + E3 K3 + E4 K4",
     printed=("(23)", "K1", "K2", "K3", "K4"),

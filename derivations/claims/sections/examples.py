@@ -72,10 +72,8 @@ def _rodrigues_at(axis: tuple, angle: sp.Expr) -> ImmutableMatrix:
 
 @claim(
     "(43)",
-    label="(43)",
     section=SEC,
     title="R_q(theta) = C R_p(theta) C^T for q = C p",
-    printed="(43)",
     given=Hypotheses(constraints=(UNIT_C, UNIT_P, C_**2 + S_**2 - 1)),
 )
 def _eq43(p: PrintedForms) -> Outcome:
@@ -125,10 +123,8 @@ def _sandwich(p: PrintedForms, left: bool) -> Outcome:
 
 @claim(
     "(44)",
-    label="(44)",
     section=SEC,
     title="q.A = C^L (p.A) (C^L)^T: the sandwich formula",
-    printed="(44)",
     given=Hypotheses(constraints=(UNIT_C,)),
 )
 def _eq44(p: PrintedForms) -> Outcome:
@@ -137,10 +133,8 @@ def _eq44(p: PrintedForms) -> Outcome:
 
 @claim(
     "(45)",
-    label="(45)",
     section=SEC,
     title="q.B = C^R (p.B) (C^R)^T",
-    printed="(45)",
     given=Hypotheses(constraints=(UNIT_C,)),
 )
 def _eq45(p: PrintedForms) -> Outcome:
@@ -177,7 +171,11 @@ def printed_motion_product(p: PrintedForms, index: int) -> ImmutableMatrix:
     return ImmutableMatrix(p.read(index, MOTIONS))
 
 
-@claim("(46)", label="(46)", section=SEC, title="M = T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)", printed="(46)")
+@claim(
+    "(46)",
+    section=SEC,
+    title="M = T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)",
+)
 def _eq46(p: PrintedForms) -> Outcome:
     printed = ImmutableMatrix(p.read(2))
     named_m, product, matrix = members(p[0], 3, "M = product of motions = matrix")
@@ -193,7 +191,11 @@ def _eq46(p: PrintedForms) -> Outcome:
     )
 
 
-@claim("(47)", label="(47)", section=SEC, title="F(M), the 4D rotation of (46)", printed="(47)")
+@claim(
+    "(47)",
+    section=SEC,
+    title="F(M), the 4D rotation of (46)",
+)
 def _eq47(p: PrintedForms) -> Outcome:
     named_m, matrix = members(p[0], 2, "M~ = matrix")
     printed = ImmutableMatrix(p.read(1))
@@ -248,17 +250,19 @@ def _dual_factor_claim(p: PrintedForms, left: bool) -> Outcome:
     )
 
 
-@claim("(48)", label="(48)", section=SEC, title="Left-isoclinic factor of (47), a dual quaternion", printed="(48)")
+@claim(
+    "(48)",
+    section=SEC,
+    title="Left-isoclinic factor of (47), a dual quaternion",
+)
 def _eq48(p: PrintedForms) -> Outcome:
     return _dual_factor_claim(p, True)
 
 
 @claim(
     "(49)",
-    label="(49)",
     section=SEC,
     title="Right-isoclinic factor of (47), a dual quaternion",
-    printed="(49)",
 )
 def _eq49(p: PrintedForms) -> Outcome:
     return _dual_factor_claim(p, False)
@@ -308,10 +312,8 @@ APPROXIMATION_ENV = PAPER.with_(names={"approx": _approximation, "M~~": APPROXIM
 
 @claim(
     "(50)",
-    label="(50)",
     section=SEC,
     title="The approximation of M by a near-rotation with 1/delta",
-    printed="(50)",
 )
 def _eq50(p: PrintedForms) -> Outcome:
     named_, matrix = members(p[0], 2, "M~~ = matrix")
@@ -392,7 +394,6 @@ def _delta_claim(p: PrintedForms, left: bool) -> Outcome:
 
 @claim(
     "(51)",
-    label="(51)",
     section=SEC,
     title="Left factor of (50) at delta = 100",
     printed=("(51)", "(52)"),
@@ -404,7 +405,6 @@ def _eq51(p: PrintedForms) -> Outcome:
 
 @claim(
     "(52)",
-    label="(52)",
     section=SEC,
     title="Right factor of (50) at delta = 100",
     printed=("(52)", "(51)"),
@@ -416,10 +416,8 @@ def _eq52(p: PrintedForms) -> Outcome:
 
 @claim(
     "(53)",
-    label="(53)",
     section=SEC,
     title="The general screw S = T_p(q) R_n(theta) T_n(d) T_p(-q)",
-    printed="(53)",
     kind="definition",
     given=Hypotheses(constraints=(UNIT_N, C_**2 + S_**2 - 1)),
 )
@@ -476,7 +474,6 @@ def dual_angle(p: PrintedForms, k: int) -> dict[sp.Expr, sp.Expr]:
 
 @claim(
     "(54)",
-    label="(54)",
     section=SEC,
     title="S^R as the product of three right factors",
     printed=("(54)", "theta hat (54)"),
@@ -505,7 +502,6 @@ def _eq54(p: PrintedForms) -> Outcome:
 
 @claim(
     "(55)",
-    label="(55)",
     section=SEC,
     title="S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat.B), n_hat = n + eps q p x n",
     printed=("(55)", "n hat (55)", "theta hat (54)"),

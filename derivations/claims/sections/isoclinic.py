@@ -54,10 +54,8 @@ ISOCLINIC = PAPER.with_(names={"R^L": RL_L, "R^R": RR_R})
 
 @claim(
     "(1)",
-    label="(1)",
     section=SEC,
     title="A 4D rotation in its two invariant planes",
-    printed="(1)",
     kind="definition",
 )
 def _eq1(p: PrintedForms) -> Outcome:
@@ -79,7 +77,6 @@ def _eq1(p: PrintedForms) -> Outcome:
     label="(1)",
     section=SEC,
     title="alpha_1 = alpha_2 is left-isoclinic (A_3), alpha_1 = -alpha_2 right-isoclinic (B_3); (1) = R^L R^R",
-    printed="(1)",
 )
 def _eq1_isoclinic(p: PrintedForms) -> Outcome:
     (m,) = members(p[0], 1, "a matrix")
@@ -124,10 +121,8 @@ def _value(t: Term) -> ImmutableMatrix:
 
 @claim(
     "(2)",
-    label="(2)",
     section=SEC,
     title="Left-isoclinic rotation matrix R^L",
-    printed="(2)",
     kind="definition",
     given=Hypotheses(constraints=(unit_norm_l,)),
 )
@@ -137,10 +132,8 @@ def _eq2(p: PrintedForms) -> Outcome:
 
 @claim(
     "(3)",
-    label="(3)",
     section=SEC,
     title="Right-isoclinic rotation matrix R^R",
-    printed="(3)",
     kind="definition",
     given=Hypotheses(constraints=(unit_norm_r,)),
 )
@@ -166,17 +159,29 @@ def _unit_rows(p: PrintedForms, core: Term, coeffs: tuple) -> Outcome:
     )
 
 
-@claim("(4)", label="(4)", section=SEC, title="Unit norm of the left coefficients", printed="(4)")
+@claim(
+    "(4)",
+    section=SEC,
+    title="Unit norm of the left coefficients",
+)
 def _eq4(p: PrintedForms) -> Outcome:
     return _unit_rows(p, RL_L, L_SYMS)
 
 
-@claim("(5)", label="(5)", section=SEC, title="Unit norm of the right coefficients", printed="(5)")
+@claim(
+    "(5)",
+    section=SEC,
+    title="Unit norm of the right coefficients",
+)
 def _eq5(p: PrintedForms) -> Outcome:
     return _unit_rows(p, RR_R, R_SYMS)
 
 
-@claim("(6)", label="(6)", section=SEC, title="R = R^L R^R = R^R R^L", printed="(6)")
+@claim(
+    "(6)",
+    section=SEC,
+    title="R = R^L R^R = R^R R^L",
+)
 def _eq6(p: PrintedForms) -> Outcome:
     product = named("R", sup="L") * named("R", sup="R")
     members(p[0], 3, "R = R^L R^R = R^R R^L")
@@ -200,12 +205,20 @@ def _basis_combination(p: PrintedForms, core: Term, name: str) -> Outcome:
     )
 
 
-@claim("(7)", label="(7)", section=SEC, title="R^L = l0 I + l1 A1 + l2 A2 + l3 A3", printed="(7)")
+@claim(
+    "(7)",
+    section=SEC,
+    title="R^L = l0 I + l1 A1 + l2 A2 + l3 A3",
+)
 def _eq7(p: PrintedForms) -> Outcome:
     return _basis_combination(p, RL_L, "R^L")
 
 
-@claim("(8)", label="(8)", section=SEC, title="R^R = r0 I + r1 B1 + r2 B2 + r3 B3", printed="(8)")
+@claim(
+    "(8)",
+    section=SEC,
+    title="R^R = r0 I + r1 B1 + r2 B2 + r3 B3",
+)
 def _eq8(p: PrintedForms) -> Outcome:
     return _basis_combination(p, RR_R, "R^R")
 
@@ -241,17 +254,29 @@ def _chain(p: PrintedForms, letter: str) -> Outcome:
     )
 
 
-@claim("(9)", label="(9)", section=SEC, title="A1^2 = A2^2 = A3^2 = A1 A2 A3 = -I", printed="(9)")
+@claim(
+    "(9)",
+    section=SEC,
+    title="A1^2 = A2^2 = A3^2 = A1 A2 A3 = -I",
+)
 def _eq9(p: PrintedForms) -> Outcome:
     return _chain(p, "A")
 
 
-@claim("(10)", label="(10)", section=SEC, title="B1^2 = B2^2 = B3^2 = B1 B2 B3 = -I", printed="(10)")
+@claim(
+    "(10)",
+    section=SEC,
+    title="B1^2 = B2^2 = B3^2 = B1 B2 B3 = -I",
+)
 def _eq10(p: PrintedForms) -> Outcome:
     return _chain(p, "B")
 
 
-@claim("(11)", label="(11)", section=SEC, title="The products A_i A_j", printed="(11)")
+@claim(
+    "(11)",
+    section=SEC,
+    title="The products A_i A_j",
+)
 def _eq11(p: PrintedForms) -> Outcome:
     pairs = statements(p[0], 6, 2, "A_i A_j = A_k")
     lhs = [a for a, _ in pairs]
@@ -286,17 +311,29 @@ def _unit_term(k: str) -> Term:
     return named(base, int(index)) if index else named(base)
 
 
-@claim("(12)", label="(12)", section=SEC, title="Product table of I, A1, A2, A3", printed="(12)")
+@claim(
+    "(12)",
+    section=SEC,
+    title="Product table of I, A1, A2, A3",
+)
 def _eq12(p: PrintedForms) -> Outcome:
     return _product_table(p, A_, "A")
 
 
-@claim("(13)", label="(13)", section=SEC, title="Product table of I, B1, B2, B3", printed="(13)")
+@claim(
+    "(13)",
+    section=SEC,
+    title="Product table of I, B1, B2, B3",
+)
 def _eq13(p: PrintedForms) -> Outcome:
     return _product_table(p, B_, "B")
 
 
-@claim("(14)", label="(14)", section=SEC, title="A_i B_j = B_j A_i", printed="(14)")
+@claim(
+    "(14)",
+    section=SEC,
+    title="A_i B_j = B_j A_i",
+)
 def _eq14(p: PrintedForms) -> Outcome:
     lhs, rhs = members(p[0], 2, "A_i B_j = B_j A_i")
     printed, derived = [], []
@@ -327,7 +364,11 @@ L1, L2 = sp.symbols("a_0:4", real=True), sp.symbols("b_0:4", real=True)
 R1, R2 = sp.symbols("c_0:4", real=True), sp.symbols("e_0:4", real=True)
 
 
-@claim("(15)", label="(15)", section=SEC, title="R1 R2 = (R1^L R2^L)(R1^R R2^R)", printed="(15)")
+@claim(
+    "(15)",
+    section=SEC,
+    title="R1 R2 = (R1^L R2^L)(R1^R R2^R)",
+)
 def _eq15(p: PrintedForms) -> Outcome:
     f1l, f1r, f2l, f2r = call("RL", *L1), call("RR", *R1), call("RL", *L2), call("RR", *R2)
     env = PAPER.with_(

@@ -70,10 +70,8 @@ def dual_factors(m: ImmutableMatrix) -> tuple[ImmutableMatrix, ImmutableMatrix]:
 
 @claim(
     "(35)",
-    label="(35)",
     section=SEC,
     title="The kinematic equation M0 = M1 M2 ... Mn",
-    printed="(35)",
     kind="definition",
 )
 def _eq35(p: PrintedForms) -> Outcome:
@@ -121,7 +119,11 @@ def _chain_factors() -> tuple[tuple[ImmutableMatrix, ImmutableMatrix], ...]:
     return (dual_factors(ImmutableMatrix(ms[0] * ms[1] * ms[2])), *(dual_factors(m) for m in ms))
 
 
-@claim("(36)", label="(36)", section=SEC, title="F(M0) = F(M1) F(M2) ... F(Mn)", printed="(36)")
+@claim(
+    "(36)",
+    section=SEC,
+    title="F(M0) = F(M1) F(M2) ... F(Mn)",
+)
 def _eq36(p: PrintedForms) -> Outcome:
     images = list(_chain_images())
     rhs = dual_product(*images[1:])
@@ -136,7 +138,11 @@ def _eq36(p: PrintedForms) -> Outcome:
     )
 
 
-@claim("(37)", label="(37)", section=SEC, title="M0^L M0^R = M1^L M1^R M2^L M2^R ...", printed="(37)")
+@claim(
+    "(37)",
+    section=SEC,
+    title="M0^L M0^R = M1^L M1^R M2^L M2^R ...",
+)
 def _eq37(p: PrintedForms) -> Outcome:
     facs = _chain_factors()
     rhs = dual_product(*(f for pair in facs[1:] for f in pair))
@@ -178,12 +184,20 @@ def _products_equal(p: PrintedForms, which: int) -> Outcome:
     )
 
 
-@claim("(38)", label="(38)", section=SEC, title="M0^L = M1^L M2^L ... Mn^L", printed="(38)")
+@claim(
+    "(38)",
+    section=SEC,
+    title="M0^L = M1^L M2^L ... Mn^L",
+)
 def _eq38(p: PrintedForms) -> Outcome:
     return _products_equal(p, 0)
 
 
-@claim("(39)", label="(39)", section=SEC, title="M0^R = M1^R M2^R ... Mn^R", printed="(39)")
+@claim(
+    "(39)",
+    section=SEC,
+    title="M0^R = M1^R M2^R ... Mn^R",
+)
 def _eq39(p: PrintedForms) -> Outcome:
     return _products_equal(p, 1)
 
@@ -226,10 +240,8 @@ def screw_cs() -> ImmutableMatrix:
 
 @claim(
     "(40)",
-    label="(40)",
     section=SEC,
     title="Screw motion S = R_n(theta) T_n(d)",
-    printed="(40)",
     kind="definition",
     given=Hypotheses(constraints=(UNIT_N, HALF), trig=((c, sp.cos(theta / 2)), (s, sp.sin(theta / 2)))),
 )
@@ -265,10 +277,8 @@ def _cs(e: object) -> object:
 
 @claim(
     "(41)",
-    label="(41)",
     section=SEC,
     title="S^R = [cos - eps d/2 sin] I + [sin + eps d/2 cos] (n.B)",
-    printed="(41)",
     given=SCREW,
 )
 def _eq41(p: PrintedForms) -> Outcome:
@@ -298,7 +308,6 @@ def _eq41(p: PrintedForms) -> Outcome:
 
 @claim(
     "(42)",
-    label="(42)",
     section=SEC,
     title="S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n.B), theta_hat = theta + eps d",
     printed=("(42)", "theta hat (42)"),

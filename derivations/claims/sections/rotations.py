@@ -90,10 +90,8 @@ def _rotation(axis: str, angle: sp.Expr = phi) -> Term:
 
 @claim(
     "(24)",
-    label="(24)",
     section=SEC,
     title="R_x(phi) in homogeneous coordinates",
-    printed="(24)",
     kind="definition",
 )
 def _eq24(p: PrintedForms) -> Outcome:
@@ -122,22 +120,20 @@ def _factor_claim(p: PrintedForms, which: int) -> Outcome:
     )
 
 
-@claim("(25)", label="(25)", section=SEC, title="Left-isoclinic factor of R_x(phi)", printed="(25)", given=TABLE_I)
+@claim("(25)", section=SEC, title="Left-isoclinic factor of R_x(phi)", given=TABLE_I)
 def _eq25(p: PrintedForms) -> Outcome:
     return _factor_claim(p, 0)
 
 
-@claim("(26)", label="(26)", section=SEC, title="Right-isoclinic factor of R_x(phi)", printed="(26)", given=TABLE_I)
+@claim("(26)", section=SEC, title="Right-isoclinic factor of R_x(phi)", given=TABLE_I)
 def _eq26(p: PrintedForms) -> Outcome:
     return _factor_claim(p, 1)
 
 
 @claim(
     "(27)",
-    label="(27)",
     section=SEC,
     title="R_x(phi) = (I + t A1)(I + t B1)/(t^2 + 1)",
-    printed="(27)",
     given=TABLE_I,
 )
 def _eq27(p: PrintedForms) -> Outcome:
@@ -251,7 +247,6 @@ Q2_DERIVED = NORM * Term("mul", tuple(named("I") + symbol(tk) * named("B", k) fo
 
 @claim(
     "(28)",
-    label="(28)",
     section=SEC,
     title="R_x R_y R_z = Q1 Q2 = Q2 Q1 with the printed Q1, Q2",
     printed=("(28)", "Q1 of (28)", "Q2 of (28)"),
@@ -278,10 +273,8 @@ def _eq28(p: PrintedForms) -> Outcome:
 
 @claim(
     "(29)",
-    label="(29)",
     section=SEC,
     title="(p0 I + p.A)(p0 I + p.B) is the quaternion-to-matrix formula",
-    printed="(29)",
     expect="erratum",
     given=Hypotheses(constraints=(unit_norm(pq),)),
 )
@@ -315,7 +308,6 @@ AXIS = PAPER.with_(names={"R_n": lambda a: ImmutableMatrix(in_halves(rotation_ab
 
 @claim(
     "(30)",
-    label="(30)",
     section=SEC,
     title="R_n(theta) = [cos(theta/2) I + sin(theta/2) n.A][... n.B]",
     printed=("(30)", "p of (30)"),

@@ -299,10 +299,8 @@ TTT_EPS = (
 
 @claim(
     "(31)",
-    label="(31)",
     section=SEC,
     title="T_x(eps t_x) T_y(eps t_y) T_z(eps t_z) with the dual unit",
-    printed="(31)",
 )
 def _eq31(p: PrintedForms) -> Outcome:
     members(p[0], 3, "T T T = bracket = matrix")
@@ -339,10 +337,8 @@ def _blocks(rot: ImmutableMatrix, t: tuple) -> dict[str, object]:
 
 @claim(
     "(32)",
-    label="(32)",
     section=SEC,
     title="Translations (I t; 0 1) <-> (I eps t; -eps t^T 1)",
-    printed="(32)",
     kind="definition",
 )
 def _eq32(p: PrintedForms) -> Outcome:
@@ -411,10 +407,8 @@ def arrow_maps(p: PrintedForms) -> tuple[tuple[str, Any], tuple[str, Any]]:
 
 @claim(
     "(33)",
-    label="(33)",
     section=SEC,
     title="The map F: (R t; 0 1) -> (R eps t; -eps t^T R 1)",
-    printed="(33)",
     kind="definition",
     given=Hypotheses(constraints=(UNIT[0],)),
 )
@@ -520,10 +514,8 @@ def _inverse(p: PrintedForms) -> Outcome:
 
 @claim(
     "(34)",
-    label="(34)",
     section=SEC,
     title="Cayley factors of F(T_n(d)): I -+ eps d/2 (n.A), (n.B)",
-    printed="(34)",
 )
 def _eq34(p: PrintedForms) -> Outcome:
     members(p[0], 2, "T~_n(d) = bracket")
