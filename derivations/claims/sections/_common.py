@@ -17,7 +17,15 @@ from sympy import ImmutableMatrix
 from derivations.claims import Comparison, Outcome, all_of, compare, prove, up_to_sign
 from derivations.claims import compare_terms as _compare_terms
 from derivations.claims import prove_terms as _prove_terms
-from derivations.core.algebra import L_SYMS, R_SYMS, left_isoclinic, quaternion_product, right_isoclinic
+from derivations.core.algebra import (
+    I4,
+    L_SYMS,
+    R_SYMS,
+    PaperIndexed,
+    left_isoclinic,
+    quaternion_product,
+    right_isoclinic,
+)
 from derivations.core.motions import ELEMENTARY_MOTIONS, translation
 from derivations.core.terms import Env, Term, real_symbol
 from derivations.paper import UnreadError
@@ -232,3 +240,35 @@ def screw_factors(right: ImmutableMatrix) -> dict[str, ImmutableMatrix]:
 
 
 __all__ += ["screw_factors"]
+
+
+#: R^L of (2) and R^R of (3) at the symbols l, r, as terms
+RL_L = call("RL", *L_SYMS)
+RR_R = call("RR", *R_SYMS)
+
+
+def product_table(p: PrintedForms, units: PaperIndexed, prefix: str) -> Outcome:
+    """A product table of units, (12), (13), (17): each printed cell against the product of its row and column
+    units, computed from the matrices."""
+    table = p.table()
+    names = ["I"] + [f"{prefix}_{i}" for i in (1, 2, 3)]
+    mats = dict(zip(names, (I4, *units)))
+    keys = [(a, b) for a in names for b in names]
+    if set(table) != set(keys):
+        raise UnreadError(f"{p[0].key}: the table has entries {sorted(table)}, expected {sorted(keys)}")
+    products = [unit_term(a) * unit_term(b) for a, b in keys]
+    return Outcome(
+        {f"{a}{b}".replace("_", ""): mats[a] * mats[b] for a, b in keys},
+        against_print=compare_terms(p[0], [table[k] for k in keys], products, "expand"),
+        printed=unit_table(p, table),
+        note="row unit times column unit, each product computed from the matrices",
+    )
+
+
+def unit_term(k: str) -> Term:
+    """The unit of a table's header key: ``A_1`` -> A_1, ``I`` -> I."""
+    base, _, index = k.partition("_")
+    return named(base, int(index)) if index else named(base)
+
+
+__all__ += ["RL_L", "RR_R", "product_table", "unit_term"]

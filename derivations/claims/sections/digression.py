@@ -11,19 +11,21 @@ from derivations.core.terms import Term, evaluate
 
 from ._common import (
     PAPER,
+    RL_L,
+    RR_R,
     Outcome,
     PrintedForms,
     call,
     compare_terms,
     members,
     named,
+    product_table,
     prove_terms,
     read_chain,
     statements,
     symbol,
     unit_table,
 )
-from .isoclinic import RL_L, RR_R, _product_table
 
 SEC = "III"
 #: R = R^L R^R of (6), generic l and r
@@ -91,7 +93,7 @@ def _eq16(p: PrintedForms) -> Outcome:
     title="Product table of I, D1, D2, D3",
 )
 def _eq17(p: PrintedForms) -> Outcome:
-    out = _product_table(p, D_, "D")
+    out = product_table(p, D_, "D")
     out.note = "D_i commute and square to I"
     return out
 

@@ -10,19 +10,19 @@ from derivations.core.algebra import (
     A_,
     B_,
     I4,
-    PaperIndexed,
     left_isoclinic,
     quaternion_product,
     right_coefficients,
     right_isoclinic,
 )
 from derivations.core.terms import Env, Term, key, substitute
-from derivations.paper import UnreadError
 
 from ._common import (
     L_SYMS,
     PAPER,
     R_SYMS,
+    RL_L,
+    RR_R,
     Hypotheses,
     Outcome,
     PrintedForms,
@@ -30,6 +30,7 @@ from ._common import (
     compare_terms,
     members,
     named,
+    product_table,
     prove,
     prove_terms,
     read_chain,
@@ -39,7 +40,6 @@ from ._common import (
     term_of,
     unit_norm_l,
     unit_norm_r,
-    unit_table,
 )
 
 SEC = "II"
@@ -47,8 +47,6 @@ a1, a2 = sym("alpha_1"), sym("alpha_2")
 u, v = sp.symbols("u v", real=True)
 I_ = named("I")
 #: R^L of (2) and R^R of (3), as the terms RL(l_0, ..., l_3), RR(r_0, ..., r_3)
-RL_L = call("RL", *L_SYMS)
-RR_R = call("RR", *R_SYMS)
 ISOCLINIC = PAPER.with_(names={"R^L": RL_L, "R^R": RR_R})
 
 
@@ -289,35 +287,13 @@ def _eq11(p: PrintedForms) -> Outcome:
     )
 
 
-def _product_table(p: PrintedForms, units: PaperIndexed, prefix: str) -> Outcome:
-    table = p.table()
-    names = ["I"] + [f"{prefix}_{i}" for i in (1, 2, 3)]
-    mats = dict(zip(names, (I4, *units)))
-    keys = [(a, b) for a in names for b in names]
-    if set(table) != set(keys):
-        raise UnreadError(f"{p[0].key}: the table has entries {sorted(table)}, expected {sorted(keys)}")
-    products = [_unit_term(a) * _unit_term(b) for a, b in keys]
-    return Outcome(
-        {f"{a}{b}".replace("_", ""): mats[a] * mats[b] for a, b in keys},
-        against_print=compare_terms(p[0], [table[k] for k in keys], products, "expand"),
-        printed=unit_table(p, table),
-        note="row unit times column unit, each product computed from the matrices",
-    )
-
-
-def _unit_term(k: str) -> Term:
-    """The unit of a table's header key: ``A_1`` -> A_1, ``I`` -> I."""
-    base, _, index = k.partition("_")
-    return named(base, int(index)) if index else named(base)
-
-
 @claim(
     "(12)",
     section=SEC,
     title="Product table of I, A1, A2, A3",
 )
 def _eq12(p: PrintedForms) -> Outcome:
-    return _product_table(p, A_, "A")
+    return product_table(p, A_, "A")
 
 
 @claim(
@@ -326,7 +302,7 @@ def _eq12(p: PrintedForms) -> Outcome:
     title="Product table of I, B1, B2, B3",
 )
 def _eq13(p: PrintedForms) -> Outcome:
-    return _product_table(p, B_, "B")
+    return product_table(p, B_, "B")
 
 
 @claim(
