@@ -77,6 +77,8 @@ from pathlib import Path
 from typing import NoReturn
 
 from .claims import CLAIM_SECONDS, STATUSES, Record, labels, registry, select, summary, verify_all
+from .claims.cache import ProofCache
+from .claims.cache import default_dir as default_cache_dir
 from .core._parallel import WorkerDiedError, default_jobs, fork_map
 from .paper import Manuscript, UnreadError, read_manuscript, shipped
 from .render import diagnostics
@@ -194,7 +196,23 @@ def _parser(prog: str | None = None) -> argparse.ArgumentParser:
         action="store_true",
         help="print every claim (label, id, place of its printed forms in the manuscript, title); prove nothing",
     )
+    _cache_option(p)
     return p
+
+
+def _cache_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="prove every claim: neither read nor write the proof cache (default: reuse the records of claims "
+        f"proved before against the same printed forms by the same code, kept in {_cache_dir_shown()})",
+    )
+
+
+def _cache_dir_shown() -> str:
+    home = os.path.expanduser("~")
+    where = str(default_cache_dir())
+    return "~" + where[len(home) :] if home not in ("", "/") and where.startswith(home + os.sep) else where
 
 
 def _check_parser(prog: str) -> argparse.ArgumentParser:
@@ -233,6 +251,7 @@ def _check_parser(prog: str) -> argparse.ArgumentParser:
         action="store_true",
         help="print every claim (label, id, place of its printed forms in PAPER, title); prove nothing",
     )
+    _cache_option(p)
     return p
 
 
@@ -462,7 +481,8 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
     """Build every output in ``.build-NAME.new`` beside out, compile the PDF there, then swap it in.
 
     Files of out that the build does not write are kept (hard links), in the folders it writes into too
-    (``proofs/``); the old ``paper_tables.pdf`` is not.
+    (``proofs/``); the old ``paper_tables.pdf`` is not.  A file whose bytes are those out holds already is the
+    old file, linked (its modification time kept: ``make`` in ``proofs/`` re-checks only the files that changed).
     Returns whether a PDF was written.  On any exception (KeyboardInterrupt included) out is as it was.
     Call it holding :func:`output_lock`.
     """
@@ -475,7 +495,8 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
             shutil.copymode(real, new)
         for name, data in files.items():
             (new / name).parent.mkdir(parents=True, exist_ok=True)
-            (new / name).write_bytes(data)
+            if not _same_file(real / name, data, new / name):
+                (new / name).write_bytes(data)
         wrote_pdf = False
         if pdf:
             msg = compile_pdf(new, keep_log=failed_log_path(out))
@@ -493,6 +514,18 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
         return wrote_pdf
     finally:
         shutil.rmtree(new, ignore_errors=True)
+
+
+def _same_file(old: Path, data: bytes, target: Path) -> bool:
+    """Put ``old`` at ``target`` (a hard link, else a copy with its times) when it is a regular file holding
+    exactly ``data``; whether it did."""
+    try:
+        if old.is_symlink() or not old.is_file() or old.stat().st_size != len(data) or old.read_bytes() != data:
+            return False
+        _link_or_copy(old, target)
+    except OSError:
+        return False
+    return True
 
 
 def _check(files: dict[str, bytes], out: Path) -> list[str]:
@@ -659,10 +692,18 @@ def _main_check(argv: Sequence[str]) -> int:
     if args.list:
         sys.stdout.write(list_claims(manuscript))
         return EXIT_OK
-    records = verify_all(args.only, paper=manuscript, timeout=args.claim_seconds)
+    records = verify_all(args.only, paper=manuscript, timeout=args.claim_seconds, cache=_cache(args))
     sys.stdout.write(diagnostics.render(records, args.format, manuscript))
     sys.stdout.flush()
     return EXIT_FAILED if diagnostics.findings(records, manuscript) else EXIT_OK
+
+
+def _cache(args: argparse.Namespace) -> ProofCache | bool:
+    """The proof cache of a run (False with --no-cache or when $DERIVATIONS_NO_CACHE is set); what it refuses
+    is said on stderr, after the program's name."""
+    if args.no_cache or os.environ.get("DERIVATIONS_NO_CACHE"):
+        return False
+    return ProofCache(warn=lambda msg: print(f"{_prog}: {msg}", file=sys.stderr, flush=True))
 
 
 def _main(argv: Sequence[str] | None, prog: str | None = None) -> int:
@@ -730,14 +771,19 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
     def notice(msg: str) -> None:  # what the user must know even with --quiet
         print(f"{_prog}: {msg}", file=sys.stderr, flush=True)
 
+    cache = _cache(args)
+    hits = cache.hits if isinstance(cache, ProofCache) else set()
+
     def progress(rec: Record) -> None:
-        say(f"{rec.label:>22}  {rec.status:<10} {rec.seconds * 1000:8.1f} ms  {rec.id}")
+        how = "  (proof cache)" if rec.id in hits else ""
+        say(f"{rec.label:>22}  {rec.status:<10} {rec.seconds * 1000:8.1f} ms  {rec.id}{how}")
 
     start = time.perf_counter()
-    records = verify_all(args.only, progress=progress, paper=manuscript, timeout=args.claim_seconds)
+    records = verify_all(args.only, progress=progress, paper=manuscript, timeout=args.claim_seconds, cache=cache)
     total = time.perf_counter() - start
     counts = summary(records)["counts"]
-    tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES))
+    reused = f" ({len(hits)} from the proof cache)" if hits else ""
+    tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES) + reused)
     detail = not args.quiet or bool(args.only) or args.fail_on_errata  # errata in detail; unread always
     for f in diagnostics.findings(records, manuscript):  # as file:line:col: message
         if f.status == "unread" or (f.status == "erratum" and detail):

@@ -7,6 +7,7 @@ notebook and browser tests, whose files other work owns, are marked here by name
 
 from __future__ import annotations
 
+import os
 import subprocess
 import sys
 from collections.abc import Callable
@@ -15,6 +16,12 @@ from pathlib import Path
 import pytest
 
 from derivations.claims import verify_all
+
+# The command line reuses proved records from the user's proof cache; tests that change the code under test in
+# the process (monkeypatch) would reuse records of the unchanged code, and could leave records of the changed
+# code behind.  The suite runs without it (subprocesses inherit this); tests/test_cache.py turns it on in a
+# folder of its own.
+os.environ["DERIVATIONS_NO_CACHE"] = "1"
 
 #: Substrings of test node ids that are slow although their files carry no marker.
 SLOW_BY_NAME = (

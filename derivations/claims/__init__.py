@@ -48,6 +48,8 @@ from derivations.proof import Proof, ShapeError, prove_equal
 from derivations.proof.certificate import claim_certificate
 from derivations.proof.counterexample import Hypotheses, find_counterexample
 
+from .cache import ProofCache
+
 __all__ = [
     "CLAIM_SECONDS",
     "timed_out",
@@ -660,6 +662,7 @@ def verify_all(
     jobs: int | None = None,
     paper: str | os.PathLike[str] | Manuscript | None = None,
     timeout: float | None = CLAIM_SECONDS,
+    cache: ProofCache | bool = False,
 ) -> list[Record]:
     """Prove every claim (or those labelled), in the paper's order, calling ``progress(record)`` after each.
 
@@ -670,20 +673,48 @@ def verify_all(
     workers at once.  A claim still running after ``timeout`` seconds (None: no limit) is stopped and
     ``unread`` (a printed form too large to read).
 
+    ``cache`` reuses the records of claims proved before against the same printed forms by the same code
+    (:mod:`derivations.claims.cache`): a :class:`~derivations.claims.cache.ProofCache`, True for the one in the
+    user's cache folder, False (the default) to prove every claim.  The records are the same either way (a
+    record from the cache keeps the time its proof took).
+
     >>> sorted({r.status for r in verify_all("(23)")})  # (23) and its K_1..K_4, E_i R
     ['verified']
     """
     claims = select(labels)
     m = manuscript_of(paper)
-    jobs = default_jobs(len(claims), jobs)
+    store = ProofCache() if cache is True else cache or None
+    found: dict[str, Record] = {}
+    keys: dict[str, str] = {}
+    if store is not None:
+        from .cache import lookup
+
+        found, keys = lookup(store, claims, m)
+    ids = [c.id for c in claims if c.id not in found]
+    jobs = default_jobs(len(ids), jobs)
+    proved = fork_map(lambda cid: run_claim(_REGISTRY[cid], m), ids, jobs=jobs, timeout=timeout)
     out: list[Record] = []
-    ids = [c.id for c in claims]
-    for rec in fork_map(lambda cid: run_claim(_REGISTRY[cid], m), ids, jobs=jobs, timeout=timeout):
-        if isinstance(rec, TimedOut):
-            rec = timed_out(_REGISTRY[rec.item], rec.seconds)
-        if progress is not None:
-            progress(rec)
-        out.append(rec)
+    try:
+        for c in claims:
+            rec = found.get(c.id)
+            if rec is None:
+                result = next(proved)
+                if isinstance(result, TimedOut):
+                    result = timed_out(_REGISTRY[result.item], result.seconds)
+                elif store is not None and c.id in keys:
+                    store.put(keys[c.id], result)
+                rec = result
+            if progress is not None:
+                progress(rec)
+            out.append(rec)
+    finally:
+        close = getattr(proved, "close", None)
+        if close is not None:
+            close()
+        if store is not None:
+            store.report()
+            if store.stored:
+                store.prune()
     return out
 
 
