@@ -64,6 +64,7 @@ import argparse
 import contextlib
 import errno
 import fcntl
+import hashlib
 import os
 import shutil
 import signal
@@ -74,7 +75,7 @@ import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .claims import CLAIM_SECONDS, STATUSES, Record, labels, registry, select, summary, verify_all
 from .claims.cache import ProofCache
@@ -262,6 +263,7 @@ def render(
     manuscript: Manuscript | None = None,
     jobs: int | None = None,
     original: str | None = None,
+    cache: ProofCache | None = None,
 ) -> dict[str, bytes]:
     """Every output file (name -> bytes) except the PDF: LaTeX, report.json, the Coq files and the corrected
     manuscript.  The files are independent, so ``jobs`` forked workers share them (default as for the
@@ -270,6 +272,9 @@ def render(
     ``original`` is the manuscript's text as its file holds it (default: read again from the file when it
     still matches, see :func:`~derivations.render.correct.read_as_written`): the corrected manuscript keeps
     its line endings, and ``paper_corrected.diff`` (naming the input file) applies to it with ``patch -p1``.
+
+    With ``cache`` (the proof cache the records came from or went to), a section's Coq file made from the same
+    records by the same code is taken from it, and what the renderers typeset is kept in the records' memos.
     """
     m = manuscript if manuscript is not None else shipped()
     if original is None:
@@ -279,14 +284,32 @@ def render(
     sections = {section_file(s): s for s in coq_sections(records)}  # proofs/section_II.v -> "II"
     names = ["report.json", *sections, *FRAGMENT_ORDER]
 
-    def one(name: str) -> bytes:
+    stored = {name: _section_key(cache, records, name, section) for name, section in sections.items()}
+    kept = {name: cache.get_bytes(key) for name, key in stored.items() if cache is not None and key is not None}
+
+    def output(name: str) -> bytes:
         if name == "report.json":
             return report_json(records, manuscript=m, total_seconds=total_seconds, paper=PAPER)
         if name.startswith(PROOFS_DIR + "/"):
-            return coq_section(records, sections[name])
+            return kept.get(name) or coq_section(records, sections[name])
         return fragment(records, name).encode("utf-8")
 
-    built = dict(zip(names, fork_map(one, names, jobs=default_jobs(len(records), jobs))))
+    def one(name: str) -> tuple[bytes, dict[int, dict[str, Any]]]:
+        """The file, and what its renderer typeset into the records' memos (sent back from a worker)."""
+        memos = [getattr(r, "memo", None) for r in records]
+        before = [set(memo or ()) for memo in memos]
+        data = output(name)
+        added = {k: {e: memo[e] for e in set(memo) - before[k]} for k, memo in enumerate(memos) if memo}
+        return data, {k: v for k, v in added.items() if v}
+
+    built = {}
+    for name, (data, added) in zip(names, fork_map(one, names, jobs=default_jobs(len(records), jobs))):
+        built[name] = data
+        for k, entries in added.items():
+            records[k].memo.update(entries)  # type: ignore[attr-defined]
+    for name, key in stored.items():
+        if cache is not None and key is not None and kept.get(name) is None:
+            cache.put_bytes(key, built[name])
     files = {name: built[name] for name in FRAGMENT_ORDER}
     files["paper_tables.tex"] = document(PAPER).encode("utf-8")
     corrected, uncorrected = corrected_manuscript(m, records, original=original)
@@ -300,6 +323,24 @@ def render(
     files.update(coq_library(records))
     files.update(coq_project(list(sections.values())))
     return files
+
+
+def _section_key(cache: ProofCache | None, records: Sequence[Record], name: str, section: str) -> str | None:
+    """The key of a section's Coq file in the proof cache: its name, the exporter's code and the keys and
+    fingerprints of the section's records (None unless the cache holds every one of them)."""
+    if cache is None:
+        return None
+    from .claims.cache import code_hash
+    from .render._memo import fingerprint
+
+    parts = [name, code_hash("derivations.render.coq")]
+    for r in records:
+        if r.section == section:
+            key = cache.key_of(r.id)
+            if key is None:
+                return None
+            parts += [key, fingerprint(r)]
+    return hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()
 
 
 def _sibling(out: Path, what: str) -> Path:
@@ -804,7 +845,10 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
     if args.only:
         tell("(--only: proofs run; tables need every claim, so nothing is written)")
         return EXIT_FAILED if failed else errata_exit
-    files = render(records, total_seconds=total, manuscript=manuscript, original=original)
+    stored = cache if isinstance(cache, ProofCache) else None
+    files = render(records, total_seconds=total, manuscript=manuscript, original=original, cache=stored)
+    if isinstance(cache, ProofCache):
+        cache.refresh(records)  # what was typeset is reused with the records
     if args.check:
         differ = _check(files, out)
         for name in differ:

@@ -20,7 +20,7 @@ import derivations
 import derivations.claims.cache as cache_mod
 from derivations import cli
 from derivations.claims import registry, select, verify_all
-from derivations.claims.cache import MAGIC, ProofCache, claim_key, code_hash, lookup
+from derivations.claims.cache import MAGIC, ProofCache, claim_key, lookup
 from derivations.paper import SHIPPED, read_manuscript, shipped
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -115,8 +115,7 @@ def test_each_part_of_the_key_reproves(
 ) -> None:
     verify_all("(9)", jobs=1, cache=ProofCache(folder))
     paper = None
-    cache_mod._environment.cache_clear()
-    code_hash.cache_clear()
+    cache_mod.forget_code()
     try:
         if part == "derivations":
             monkeypatch.setattr(derivations, "__version__", derivations.__version__ + ".post1")
@@ -140,8 +139,7 @@ def test_each_part_of_the_key_reproves(
         (rec,) = verify_all("(9)", jobs=1, cache=c, paper=paper)
         assert c.hits == set() and c.stored == {"(9)"} and rec.status == "verified"
     finally:
-        cache_mod._environment.cache_clear()
-        code_hash.cache_clear()
+        cache_mod.forget_code()
 
 
 def test_the_key_follows_the_claims_own_imports(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
@@ -157,7 +155,7 @@ def test_the_key_follows_the_claims_own_imports(monkeypatch: pytest.MonkeyPatch,
     def keys_after(rel: str) -> dict[str, str]:
         with open(copy / rel, "a", encoding="utf-8") as f:
             f.write("\n# changed\n")
-        code_hash.cache_clear()
+        cache_mod.forget_code()
         return {c.id: _key(c) for c in (rot, tra)}
 
     try:
@@ -167,7 +165,7 @@ def test_the_key_follows_the_claims_own_imports(monkeypatch: pytest.MonkeyPatch,
         after = keys_after("proof/__init__.py")
         assert after[rot.id] != before[rot.id] and after[tra.id] != before[tra.id]
     finally:
-        code_hash.cache_clear()
+        cache_mod.forget_code()
 
 
 def _entry(folder: Path, claim: str = "(9)") -> Path:

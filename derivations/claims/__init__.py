@@ -402,6 +402,8 @@ class Record:
     located: tuple[str, ...] = ()
     #: the printed forms found under another number than the transcription's: "(8) is now (9)"
     relocated: tuple[str, ...] = ()
+    #: what the renderers typeset from this record, kept to be reused (derivations.render._memo)
+    memo: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)
 
 
 _REGISTRY: dict[str, Claim] = {}

@@ -60,7 +60,7 @@ from derivations.paper import Manuscript, UnreadError
 if TYPE_CHECKING:
     from derivations.claims import Claim, Record
 
-__all__ = ["ProofCache", "claim_key", "code_hash", "default_dir", "FORMAT", "MAGIC"]
+__all__ = ["ProofCache", "claim_key", "code_hash", "forget_code", "default_dir", "FORMAT", "MAGIC"]
 
 #: The first line of every entry, then the format version: a file without them is not an entry.
 MAGIC = b"derivations proof cache\n"
@@ -82,6 +82,7 @@ def default_dir() -> Path:
     return Path(base) / "derivations" / "proofs"
 
 
+@cache
 def _module_file(name: str) -> Path | None:
     """The source file of a module of the package (None outside it, or for a name that is not a module)."""
     if name != "derivations" and not name.startswith("derivations."):
@@ -123,6 +124,12 @@ def _imports(name: str, source: str) -> set[str]:
 
 
 @cache
+def _source(name: str, path: Path) -> tuple[bytes, frozenset[str]]:
+    data = path.read_bytes()
+    return data, frozenset(_imports(name, data.decode("utf-8", errors="replace")))
+
+
+@cache
 def code_hash(module: str) -> str:
     """SHA-256 of the source of ``module`` and of every module of the package it imports, transitively.
 
@@ -137,14 +144,20 @@ def code_hash(module: str) -> str:
         path = _module_file(name)
         if path is None:
             continue
-        data = path.read_bytes()
+        data, imported = _source(name, path)
         seen[name] = data
-        todo.extend(_imports(name, data.decode("utf-8", errors="replace")) - set(seen))
+        todo.extend(imported - set(seen))
     h = hashlib.sha256()
     for name in sorted(seen):
         h.update(f"{name}\0{len(seen[name])}\0".encode())
         h.update(seen[name])
     return h.hexdigest()
+
+
+def forget_code() -> None:
+    """Read the package's sources again (after they changed in this process: the tests' copies)."""
+    for f in (code_hash, _source, _module_file, _environment):
+        f.cache_clear()
 
 
 @cache
@@ -210,6 +223,12 @@ def claim_key(c: Claim, manuscript: Manuscript, resolved: list[tuple[str, Any]] 
     return hashlib.sha256(json.dumps(what, sort_keys=True, default=repr).encode("utf-8")).hexdigest()
 
 
+def _current(memo_key: str) -> bool:
+    """Whether a memo entry (``module.function:code:fingerprint``) was made by the code of its module as it is now."""
+    parts = memo_key.split(":")
+    return len(parts) == 3 and parts[1] == code_hash(parts[0].rpartition(".")[0])
+
+
 def cacheable(rec: Record) -> bool:
     """Whether a record may be stored: not one stopped by its time limit or by the machine's limits."""
     return not rec.residual.startswith("too large to read")
@@ -242,6 +261,7 @@ class ProofCache:
         self._refused: list[str] = []
         self.hits: set[str] = set()
         self.stored: set[str] = set()
+        self._entries: dict[str, tuple[str, int]] = {}  # claim id -> (key, entries of its memo when read or stored)
 
     def _open(self) -> bytes | None:
         """The secret (made on first use), or None when the folder cannot be used (said once)."""
@@ -276,18 +296,15 @@ class ProofCache:
             self._warn(f"the proof cache in {self.folder} is not used: {why}; every claim is proved")
         return self._secret
 
-    def _path(self, key: str) -> Path:
-        return self.folder / f"{key}.proof"
+    def _path(self, key: str, suffix: str = ".proof") -> Path:
+        return self.folder / f"{key}{suffix}"
 
     def _mac(self, secret: bytes, key: str, payload: bytes) -> bytes:
-        return hmac.new(
-            secret, MAGIC + str(FORMAT).encode() + b"\n" + key.encode() + b"\n" + payload, "sha256"
-        ).digest()
+        return hmac.new(secret, MAGIC + f"{FORMAT}\n{key}\n".encode() + payload, "sha256").digest()
 
-    def get(self, key: str, located: Sequence[str] = ()) -> Record | None:
-        """The record stored under ``key`` (None when there is none or it is refused), with ``located`` as the
-        claim's printed forms are placed now; None too when the record names its old place elsewhere."""
-        path = self._path(key)
+    def _read(self, key: str, suffix: str) -> bytes | None:
+        """The payload of the entry ``key`` once its header and signature are checked (None: absent or refused)."""
+        path = self._path(key, suffix)
         try:
             data = path.read_bytes()
         except FileNotFoundError:
@@ -298,7 +315,7 @@ class ProofCache:
         secret = self._open()
         if secret is None:
             return None
-        head = MAGIC + f"{FORMAT}\n".encode() + key.encode() + b"\n"
+        head = MAGIC + f"{FORMAT}\n{key}\n".encode()
         if not data.startswith(MAGIC):
             self._refused.append(f"{path.name}: not a proof cache entry")
             return None
@@ -310,58 +327,99 @@ class ProofCache:
             self._refused.append(f"{path.name}: its signature does not match (corrupted, or not written by this user)")
             return None
         try:
-            rec = pickle.loads(payload)
-        except Exception as exc:  # signed by us but unreadable here (a class changed shape)
-            self._refused.append(f"{path.name}: cannot be read ({type(exc).__name__})")
-            return None
-        from derivations.claims import Record
-
-        if not isinstance(rec, Record):
-            self._refused.append(f"{path.name}: not a record")
-            return None
-        located = tuple(located)
-        if rec.located != located:
-            old = {w.rsplit(":", 2)[0] for w in rec.located}
-            rest = pickle.dumps(replace(rec, located=()), protocol=pickle.HIGHEST_PROTOCOL)
-            if any(name.encode("utf-8") in rest for name in old):
-                return None  # the record says where its form was (an unread claim's message): proved again
-            rec = replace(rec, located=located)
-        try:
             os.utime(path)  # recently used: pruned last
         except OSError:
             pass
-        self.hits.add(rec.id)
-        return rec
+        return payload
 
-    def put(self, key: str, rec: Record) -> None:
-        """Store ``rec`` under ``key``: written to a temporary file, then renamed into place (never half)."""
-        if not cacheable(rec):
-            return
+    def _write(self, key: str, suffix: str, payload: bytes) -> bool:
+        """Write the entry ``key`` to a temporary file, then rename it into place (never half written)."""
         secret = self._open()
         if secret is None:
-            return
-        payload = pickle.dumps(rec, protocol=pickle.HIGHEST_PROTOCOL)
-        data = MAGIC + f"{FORMAT}\n".encode() + key.encode() + b"\n" + self._mac(secret, key, payload) + payload
+            return False
+        data = MAGIC + f"{FORMAT}\n{key}\n".encode() + self._mac(secret, key, payload) + payload
         try:
             fd, tmp = tempfile.mkstemp(dir=self.folder, prefix=".entry-", suffix=".tmp")
             try:
                 with os.fdopen(fd, "wb") as f:
                     f.write(data)
-                os.replace(tmp, self._path(key))
+                os.replace(tmp, self._path(key, suffix))
             except BaseException:
                 os.unlink(tmp)
                 raise
         except OSError as exc:
             self._refused.append(f"cannot write an entry: {exc.strerror or exc}")
+            return False
+        return True
+
+    def get(self, key: str, located: Sequence[str] = ()) -> Record | None:
+        """The record stored under ``key`` (None when there is none or it is refused), with ``located`` as the
+        claim's printed forms are placed now; None too when the record names its old place elsewhere."""
+        payload = self._read(key, ".proof")
+        if payload is None:
+            return None
+        name = self._path(key).name
+        try:
+            rec = pickle.loads(payload)  # signed with the user's secret: written by this cache
+        except Exception as exc:  # signed by us but unreadable here (a class changed shape)
+            self._refused.append(f"{name}: cannot be read ({type(exc).__name__})")
+            return None
+        from derivations.claims import Record
+
+        if not isinstance(rec, Record):
+            self._refused.append(f"{name}: not a record")
+            return None
+        located = tuple(located)
+        if rec.located != located:
+            old = {w.rsplit(":", 2)[0] for w in rec.located}
+            rest = pickle.dumps(replace(rec, located=()), protocol=pickle.HIGHEST_PROTOCOL)
+            if any(where.encode("utf-8") in rest for where in old):
+                return None  # the record says where its form was (an unread claim's message): proved again
+            rec = replace(rec, located=located)
+        self.hits.add(rec.id)
+        self._entries[rec.id] = (key, len(rec.memo))
+        return rec
+
+    def put(self, key: str, rec: Record) -> None:
+        """Store ``rec`` under ``key`` (not a record :func:`cacheable` refuses)."""
+        if not cacheable(rec):
             return
-        self.stored.add(rec.id)
+        memo = {k: v for k, v in rec.memo.items() if _current(k)}  # typeset by the renderers as they are now
+        stored = replace(rec, _derived_latex=None, memo=memo)  # the LaTeX is kept in the memo, with its code
+        if self._write(key, ".proof", pickle.dumps(stored, protocol=pickle.HIGHEST_PROTOCOL)):
+            self.stored.add(rec.id)
+            self._entries[rec.id] = (key, len(rec.memo))
+
+    def key_of(self, claim_id: str) -> str | None:
+        """The key under which this cache read or stored the record of a claim (None: neither)."""
+        entry = self._entries.get(claim_id)
+        return entry[0] if entry else None
+
+    def get_bytes(self, key: str) -> bytes | None:
+        """An output file stored under ``key`` (see :meth:`put_bytes`), or None."""
+        return self._read(key, ".out")
+
+    def put_bytes(self, key: str, data: bytes) -> None:
+        """Store an output file made from records of this cache, under a key made from theirs."""
+        self._write(key, ".out", data)
+
+    def refresh(self, records: Iterable[Record]) -> None:
+        """Store again the records read or stored by this cache whose memo the renderers have added to since."""
+        for rec in records:
+            entry = self._entries.get(rec.id)
+            if entry is not None and len(rec.memo) != entry[1]:
+                self.put(entry[0], rec)
 
     def prune(self, keep: int = MAX_ENTRIES) -> None:
         """Remove the least recently used entries beyond ``keep`` (and temporary files of runs that died)."""
         if self._secret is None:
             return
         try:
-            entries = sorted(self.folder.glob("*.proof"), key=lambda p: p.stat().st_mtime, reverse=True)
+            entries = sorted(
+                [*self.folder.glob("*.proof"), *self.folder.glob("*.out")],
+                key=lambda p: p.stat().st_mtime,
+                reverse=True,
+            )
             for p in entries[keep:]:
                 p.unlink(missing_ok=True)
         except OSError:

@@ -14,6 +14,7 @@ words what a matrix too long to print holds.
 
 from __future__ import annotations
 
+import functools
 import os
 import re
 import shutil
@@ -31,6 +32,7 @@ from derivations.core.algebra import B_ as _B
 from derivations.core.algebra import I4 as _I4
 from derivations.core.algebra import coefficients_in_basis, left_coefficients, right_coefficients
 from derivations.core.units import signed_unit, unit, units
+from derivations.render._memo import memoized
 
 __all__ = [
     "derived_latex",
@@ -94,11 +96,15 @@ def record_latex(rec: Any) -> str:
     True
     """
     if rec._derived_latex is None:
-        try:
-            rec._derived_latex = derived_latex(rec.derived) if rec.derived is not None else ""
-        except Exception as exc:  # pragma: no cover - printing must not hide a result
-            rec._derived_latex = f"\\text{{unprintable: {type(exc).__name__}}}"
+        rec._derived_latex = memoized(rec, "record_latex", __name__, lambda: _record_latex(rec))
     return rec._derived_latex
+
+
+def _record_latex(rec: Any) -> str:
+    try:
+        return derived_latex(rec.derived) if rec.derived is not None else ""
+    except Exception as exc:  # pragma: no cover - printing must not hide a result
+        return f"\\text{{unprintable: {type(exc).__name__}}}"
 
 
 def derived_latex(obj: Any) -> str:
@@ -1298,11 +1304,14 @@ def _heading(command: str, title: str, lines: int = 10) -> str:
 
 def _claim_block(rec: Any, keep: bool = True) -> str:
     """A claim's entry; ``keep``: the conditional page break before it (not after a heading)."""
+    return (_KEEP_TOGETHER if keep else "") + memoized(rec, "claim_block", __name__, lambda: _claim_body(rec))
+
+
+def _claim_body(rec: Any) -> str:
     marks = _marks(rec)
     derived = display(rec.derived, marks) if rec.derived is not None else "\\ (nothing derived)\n"
     return (
-        (_KEEP_TOGETHER if keep else "")
-        + f"\\item[{{{label_tex(rec.label)}}}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
+        f"\\item[{{{label_tex(rec.label)}}}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
         f"\\emph{{({escape(rec.method)})}}\n"
         + (f"\\\\ {{\\small {text_tex(rec.note)}}}\n" if rec.note else "")
         + (f"\\\\ {{\\small \\emph{{Correction:}} {text_tex(rec.correction)}}}\n" if rec.correction else "")
@@ -1388,23 +1397,28 @@ def _group(records: Sequence[Any], lo: int, hi: int) -> str:
     )
 
 
+def _erratum_item(r: Any) -> str:
+    """An erratum's entry in errata.tex."""
+    marks = _marks(r)
+    printed = _printed_block(r, marks) or "\\emph{Printed:} see the paper.\n"
+    return (
+        _KEEP_TOGETHER + f"\\item[{{{label_tex(r.label)}}}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
+        f"\\emph{{Correction:}} {text_tex(r.correction)}\n\\par\\nopagebreak"
+        + (
+            _decimals_block(r)
+            or _side_by_side(r, marks)
+            or printed + "\\emph{Derived:}\n" + (display(r.derived, marks) if r.derived is not None else "")
+        )
+        + _counterexample(r)
+    )
+
+
 def _errata(records: Sequence[Any]) -> str:
     items = []
     for r in records:
         if r.status != "erratum":
             continue
-        marks = _marks(r)
-        printed = _printed_block(r, marks) or "\\emph{Printed:} see the paper.\n"
-        items.append(
-            _KEEP_TOGETHER + f"\\item[{{{label_tex(r.label)}}}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
-            f"\\emph{{Correction:}} {text_tex(r.correction)}\n\\par\\nopagebreak"
-            + (
-                _decimals_block(r)
-                or _side_by_side(r, marks)
-                or printed + "\\emph{Derived:}\n" + (display(r.derived, marks) if r.derived is not None else "")
-            )
-            + _counterexample(r)
-        )
+        items.append(memoized(r, "erratum_item", __name__, functools.partial(_erratum_item, r)))
     if not items:  # an empty description environment is a LaTeX error ("perhaps a missing \item")
         unread = sum(1 for r in records if r.status in ("unread", "failed"))
         rest = (

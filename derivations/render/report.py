@@ -26,6 +26,7 @@ from typing import Any
 from derivations import __version__
 from derivations.claims import Record, summary
 from derivations.paper import Manuscript, shipped
+from derivations.render._memo import memoized
 from derivations.render.latex import record_latex
 
 __all__ = ["REPORT_FIELDS", "record_json", "report_json", "provenance"]
@@ -66,8 +67,8 @@ def record_json(rec: Record) -> dict[str, Any]:
         "correction": rec.correction,
         "counterexample": _counterexample(rec.counterexample),
         "certificate": rec.certificate,
-        "printed_srepr": _srepr(rec.printed),
-        "derived_srepr": _srepr(rec.derived),
+        "printed_srepr": memoized(rec, "printed_srepr", __name__, lambda: _srepr(rec.printed)),
+        "derived_srepr": memoized(rec, "derived_srepr", __name__, lambda: _srepr(rec.derived)),
         "no_printed_form": (rec.no_print or "no reason given") if rec.printed_latex is None else None,
         "located": list(rec.located),
         "relocated": list(rec.relocated),
