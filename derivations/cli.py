@@ -5,8 +5,12 @@ Usage (``derivations`` is the installed command; ``python -m derivations`` and `
 run the same)::
 
     derivations [build] [--paper FILE] [--out DIR] [--only LABEL ...] [--check] [--quiet] [--no-pdf]
-                        [--fail-on-errata] [--list]
-    derivations check [PAPER] [--format text|json|github|sarif] [--only LABEL ...] [--list]
+                        [--fail-on-errata] [--list] [--no-cache]
+    derivations check [PAPER] [--format text|json|github|sarif] [--only LABEL ...] [--list] [--no-cache]
+
+Both reuse the records of claims proved before against the same printed forms by the same code, from the
+proof cache in the user's cache folder (:mod:`derivations.claims.cache`); ``--no-cache`` (or
+``$DERIVATIONS_NO_CACHE``) proves every claim and neither reads nor writes it.
 
 ``derivations check PAPER`` proves every claim against that manuscript (default: the shipped transcription),
 writes nothing, and prints one line per erratum, unread or failed claim at the manuscript's file, line and column,
@@ -43,7 +47,9 @@ Files in DIR that the build does not write are kept, in the folders it writes
 into too (``proofs/mine.v``); only the files it writes are replaced, and a
 ``paper_tables.pdf`` of an earlier build never survives a build without one.
 The ``.tex`` files are byte-identical from run to run; times appear only in
-``report.json``.
+``report.json``.  A file the build writes with the bytes DIR holds already is
+carried over with its modification time (``make`` in ``proofs/`` re-checks only
+what changed).
 
 The claims and the renderers run in forked workers
 (:func:`derivations.core._parallel.fork_map`): a worker that dies (``kill -9``,
