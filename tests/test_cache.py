@@ -311,3 +311,14 @@ def test_the_cache_in_a_manuscript_copy_is_keyed_by_content_not_name(folder: Pat
     c = ProofCache(folder)
     found, _ = lookup(c, select(list(LABELS)), m)
     assert sorted(found) == sorted(c.id for c in select(list(LABELS)))
+
+
+def test_the_memoized_renderers_do_not_read_where_the_forms_are() -> None:
+    """The memo's key leaves out located and relocated (a moved display is not typeset again): the renderers
+    whose results it keeps must not read them."""
+    for rel in ("render/latex.py", "render/coq.py", "render/_memo.py"):
+        source = (ROOT / "derivations" / rel).read_text(encoding="utf-8")
+        assert "located" not in source.replace("``located``", "").replace("``relocated``", ""), rel
+    from derivations.render._memo import _FIELDS
+
+    assert "located" not in _FIELDS and "relocated" not in _FIELDS

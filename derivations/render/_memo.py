@@ -3,8 +3,10 @@ cache (:mod:`derivations.claims.cache`): a record reused from the cache is not t
 
 An entry is keyed by the function, the source of its module and of what that imports (:func:`code_hash`) and
 the record's own fields that are text or numbers (a status or a note changed in a copy is another entry); the
-record's sympy objects are taken as unchanged once it is proved.  The value is what the function returns, so
-an entry can only save time, never change an output.
+record's sympy objects are taken as unchanged once it is proved.  Where its printed forms are (``located``,
+``relocated``) is not in the key: no memoized renderer reads it (``tests/test_cache.py`` checks), so a display
+that only moved, or a manuscript read under another name, is not typeset again.  The value is what the
+function returns, so an entry can only save time, never change an output.
 """
 
 from __future__ import annotations
@@ -33,8 +35,6 @@ _FIELDS = (
     "residual",
     "no_print",
     "comparisons",
-    "located",
-    "relocated",
     "printed_keys",
     "counterexample",
     "fixes",
