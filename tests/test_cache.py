@@ -322,3 +322,46 @@ def test_the_memoized_renderers_do_not_read_where_the_forms_are() -> None:
     from derivations.render._memo import _FIELDS
 
     assert "located" not in _FIELDS and "relocated" not in _FIELDS
+
+
+def test_a_write_that_fails_leaves_no_entry_and_no_temporary_file(
+    folder: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def fail(src: object, dst: object) -> None:
+        raise OSError(28, "No space left on device")
+
+    c, said = _warm(folder)
+    monkeypatch.setattr(cache_mod.os, "replace", fail)
+    (rec,) = verify_all("(9)", jobs=1, cache=c)
+    monkeypatch.undo()
+    assert rec.status == "verified" and c.stored == set()
+    assert sorted(p.name for p in folder.iterdir()) == ["secret"]
+    assert said == [
+        f"could not write 1 proof cache entry to {folder}: No space left on device; the records were not stored"
+    ]
+
+
+def test_concurrent_runs_sharing_the_folder_leave_valid_entries(folder: Path) -> None:
+    import subprocess
+
+    env = {**os.environ, "PYTHONPATH": str(ROOT), "DERIVATIONS_CACHE_DIR": str(folder)}
+    env.pop("DERIVATIONS_NO_CACHE", None)
+    argv = [sys.executable, "-m", "derivations", "check", "--only", *LABELS]
+    runs = [subprocess.Popen(argv, cwd=ROOT, env=env, stdout=subprocess.PIPE, stderr=subprocess.PIPE) for _ in range(3)]
+    for p in runs:
+        out, err = p.communicate(timeout=600)
+        assert p.returncode == 0 and b"proof cache" not in err, err
+    c, said = _warm(folder)
+    verify_all(LABELS, jobs=1, cache=c)
+    assert c.hits == {r.id for r in select(list(LABELS))} and not said
+    assert not [p.name for p in folder.iterdir() if p.name.startswith(".")]
+
+
+def test_a_record_that_took_longer_than_the_time_limit_now_is_proved_again(folder: Path) -> None:
+    """With a time limit below the time its proof took, the claim is run again under it, as without the cache."""
+    (first,) = verify_all("(9)", jobs=1, cache=ProofCache(folder))
+    c, _ = _warm(folder)
+    limit = first.seconds / 2
+    (again,) = verify_all("(9)", jobs=1, cache=c, timeout=limit)
+    assert c.hits == set()
+    assert again.status == "unread" or again.seconds < limit  # run under the limit: stopped, or within it

@@ -691,7 +691,7 @@ def verify_all(
     if store is not None:
         from .cache import lookup
 
-        found, keys = lookup(store, claims, m)
+        found, keys = lookup(store, claims, m, timeout)
     ids = [c.id for c in claims if c.id not in found]
     jobs = default_jobs(len(ids), jobs)
     proved = fork_map(lambda cid: run_claim(_REGISTRY[cid], m), ids, jobs=jobs, timeout=timeout)

@@ -259,6 +259,7 @@ class ProofCache:
         self._secret: bytes | None = None
         self._disabled = ""
         self._refused: list[str] = []
+        self._unwritten: list[str] = []
         self.hits: set[str] = set()
         self.stored: set[str] = set()
         self._entries: dict[str, tuple[str, int]] = {}  # claim id -> (key, entries of its memo when read or stored)
@@ -348,7 +349,7 @@ class ProofCache:
                 os.unlink(tmp)
                 raise
         except OSError as exc:
-            self._refused.append(f"cannot write an entry: {exc.strerror or exc}")
+            self._unwritten.append(exc.strerror or str(exc))
             return False
         return True
 
@@ -426,7 +427,8 @@ class ProofCache:
             pass
 
     def report(self) -> None:
-        """Say, in one line, which entries were refused (they were ignored: the claims were proved)."""
+        """Say, in one line each, which entries were refused (ignored: the claims were proved) and which could not
+        be written."""
         if self._refused:
             n = len(self._refused)
             more = f" (and {n - 1} more)" if n > 1 else ""
@@ -435,12 +437,20 @@ class ProofCache:
                 f"{self._refused[0]}{more}; proved again"
             )
             self._refused.clear()
+        if self._unwritten:
+            n = len(self._unwritten)
+            self._warn(
+                f"could not write {n} proof cache entr{'y' if n == 1 else 'ies'} to {self.folder}: "
+                f"{self._unwritten[0]}; the records were not stored"
+            )
+            self._unwritten.clear()
 
 
 def lookup(
-    cache: ProofCache, claims: Iterable[Claim], manuscript: Manuscript
+    cache: ProofCache, claims: Iterable[Claim], manuscript: Manuscript, timeout: float | None = None
 ) -> tuple[dict[str, Record], dict[str, str]]:
-    """The records of ``claims`` found in ``cache`` (by id), and the keys of all that could be keyed."""
+    """The records of ``claims`` found in ``cache`` (by id), and the keys of all that could be keyed.  A record
+    whose proof took ``timeout`` seconds or more is not taken: proved again, it would be stopped."""
     found: dict[str, Record] = {}
     keys: dict[str, str] = {}
     for c in claims:
@@ -453,6 +463,8 @@ def lookup(
         unread = any(isinstance(it, str) for _, it in resolved)
         located = () if unread else tuple(it.where() for _, it in resolved)
         rec = cache.get(key, located)
-        if rec is not None:
+        if rec is not None and (timeout is None or rec.seconds < timeout):
             found[c.id] = rec
+        elif rec is not None:
+            cache.hits.discard(rec.id)
     return found, keys
