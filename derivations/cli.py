@@ -5,8 +5,12 @@ Usage (``derivations`` is the installed command; ``python -m derivations`` and `
 run the same)::
 
     derivations [build] [--paper FILE] [--out DIR] [--only LABEL ...] [--check] [--quiet] [--no-pdf]
-                        [--fail-on-errata] [--list]
-    derivations check [PAPER] [--format text|json|github|sarif] [--only LABEL ...] [--list]
+                        [--fail-on-errata] [--list] [--no-cache]
+    derivations check [PAPER] [--format text|json|github|sarif] [--only LABEL ...] [--list] [--no-cache]
+
+Both reuse the records of claims proved before against the same printed forms by the same code, from the
+proof cache in the user's cache folder (:mod:`derivations.claims.cache`); ``--no-cache`` (or
+``$DERIVATIONS_NO_CACHE``) proves every claim and neither reads nor writes it.
 
 ``derivations check PAPER`` proves every claim against that manuscript (default: the shipped transcription),
 writes nothing, and prints one line per erratum, unread or failed claim at the manuscript's file, line and column,
@@ -43,7 +47,9 @@ Files in DIR that the build does not write are kept, in the folders it writes
 into too (``proofs/mine.v``); only the files it writes are replaced, and a
 ``paper_tables.pdf`` of an earlier build never survives a build without one.
 The ``.tex`` files are byte-identical from run to run; times appear only in
-``report.json``.
+``report.json``.  A file the build writes with the bytes DIR holds already is
+carried over with its modification time (``make`` in ``proofs/`` re-checks only
+what changed).
 
 The claims and the renderers run in forked workers
 (:func:`derivations.core.parallel.fork_map`): a worker that dies (``kill -9``,
@@ -64,6 +70,7 @@ import argparse
 import contextlib
 import errno
 import fcntl
+import hashlib
 import os
 import shutil
 import signal
@@ -74,9 +81,11 @@ import threading
 import time
 from collections.abc import Callable, Iterator, Sequence
 from pathlib import Path
-from typing import NoReturn
+from typing import Any, NoReturn
 
 from .claims import CLAIM_SECONDS, STATUSES, Record, labels, registry, select, summary, verify_all
+from .claims.cache import ProofCache
+from .claims.cache import default_dir as default_cache_dir
 from .core.parallel import WorkerDiedError, default_jobs, fork_map
 from .paper import Manuscript, UnreadError, read_manuscript, shipped
 from .render import diagnostics
@@ -194,7 +203,23 @@ def _parser(prog: str | None = None) -> argparse.ArgumentParser:
         action="store_true",
         help="print every claim (label, id, place of its printed forms in the manuscript, title); prove nothing",
     )
+    _cache_option(p)
     return p
+
+
+def _cache_option(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--no-cache",
+        action="store_true",
+        help="prove every claim: neither read nor write the proof cache (default: reuse the records of claims "
+        f"proved before against the same printed forms by the same code, kept in {_cache_dir_shown()})",
+    )
+
+
+def _cache_dir_shown() -> str:
+    home = os.path.expanduser("~")
+    where = str(default_cache_dir())
+    return "~" + where[len(home) :] if home not in ("", "/") and where.startswith(home + os.sep) else where
 
 
 def _check_parser(prog: str) -> argparse.ArgumentParser:
@@ -233,6 +258,7 @@ def _check_parser(prog: str) -> argparse.ArgumentParser:
         action="store_true",
         help="print every claim (label, id, place of its printed forms in PAPER, title); prove nothing",
     )
+    _cache_option(p)
     return p
 
 
@@ -243,6 +269,7 @@ def render(
     manuscript: Manuscript | None = None,
     jobs: int | None = None,
     original: str | None = None,
+    cache: ProofCache | None = None,
 ) -> dict[str, bytes]:
     """Every output file (name -> bytes) except the PDF: LaTeX, report.json, the Coq files and the corrected
     manuscript.  The files are independent, so ``jobs`` forked workers share them (default as for the
@@ -251,6 +278,9 @@ def render(
     ``original`` is the manuscript's text as its file holds it (default: read again from the file when it
     still matches, see :func:`~derivations.render.correct.read_as_written`): the corrected manuscript keeps
     its line endings, and ``paper_corrected.diff`` (naming the input file) applies to it with ``patch -p1``.
+
+    With ``cache`` (the proof cache the records came from or went to), a section's Coq file made from the same
+    records by the same code is taken from it, and what the renderers typeset is kept in the records' memos.
     """
     m = manuscript if manuscript is not None else shipped()
     if original is None:
@@ -260,14 +290,32 @@ def render(
     sections = {section_file(s): s for s in coq_sections(records)}  # proofs/section_II.v -> "II"
     names = ["report.json", *sections, *FRAGMENT_ORDER]
 
-    def one(name: str) -> bytes:
+    stored = {name: _section_key(cache, records, name, section) for name, section in sections.items()}
+    kept = {name: cache.get_bytes(key) for name, key in stored.items() if cache is not None and key is not None}
+
+    def output(name: str) -> bytes:
         if name == "report.json":
             return report_json(records, manuscript=m, total_seconds=total_seconds, paper=PAPER)
         if name.startswith(PROOFS_DIR + "/"):
-            return coq_section(records, sections[name])
+            return kept.get(name) or coq_section(records, sections[name])
         return fragment(records, name).encode("utf-8")
 
-    built = dict(zip(names, fork_map(one, names, jobs=default_jobs(len(records), jobs))))
+    def one(name: str) -> tuple[bytes, dict[int, dict[str, Any]]]:
+        """The file, and what its renderer typeset into the records' memos (sent back from a worker)."""
+        memos = [getattr(r, "memo", None) for r in records]
+        before = [set(memo or ()) for memo in memos]
+        data = output(name)
+        added = {k: {e: memo[e] for e in set(memo) - before[k]} for k, memo in enumerate(memos) if memo}
+        return data, {k: v for k, v in added.items() if v}
+
+    built = {}
+    for name, (data, added) in zip(names, fork_map(one, names, jobs=default_jobs(len(records), jobs))):
+        built[name] = data
+        for k, entries in added.items():
+            records[k].memo.update(entries)  # type: ignore[attr-defined]
+    for name, key in stored.items():
+        if cache is not None and key is not None and kept.get(name) is None:
+            cache.put_bytes(key, built[name])
     files = {name: built[name] for name in FRAGMENT_ORDER}
     files["paper_tables.tex"] = document(PAPER).encode("utf-8")
     corrected, uncorrected = corrected_manuscript(m, records, original=original)
@@ -281,6 +329,24 @@ def render(
     files.update(coq_library(records))
     files.update(coq_project(list(sections.values())))
     return files
+
+
+def _section_key(cache: ProofCache | None, records: Sequence[Record], name: str, section: str) -> str | None:
+    """The key of a section's Coq file in the proof cache: its name, the exporter's code and the keys and
+    fingerprints of the section's records (None unless the cache holds every one of them)."""
+    if cache is None:
+        return None
+    from .claims.cache import code_hash
+    from .render.memo import fingerprint
+
+    parts = [name, code_hash("derivations.render.coq")]
+    for r in records:
+        if r.section == section:
+            key = cache.key_of(r.id)
+            if key is None:
+                return None
+            parts += [key, fingerprint(r)]
+    return hashlib.sha256("\0".join(parts).encode("utf-8")).hexdigest()
 
 
 def _sibling(out: Path, what: str) -> Path:
@@ -462,7 +528,8 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
     """Build every output in ``.build-NAME.new`` beside out, compile the PDF there, then swap it in.
 
     Files of out that the build does not write are kept (hard links), in the folders it writes into too
-    (``proofs/``); the old ``paper_tables.pdf`` is not.
+    (``proofs/``); the old ``paper_tables.pdf`` is not.  A file whose bytes are those out holds already is the
+    old file, linked (its modification time kept: ``make`` in ``proofs/`` re-checks only the files that changed).
     Returns whether a PDF was written.  On any exception (KeyboardInterrupt included) out is as it was.
     Call it holding :func:`output_lock`.
     """
@@ -475,7 +542,8 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
             shutil.copymode(real, new)
         for name, data in files.items():
             (new / name).parent.mkdir(parents=True, exist_ok=True)
-            (new / name).write_bytes(data)
+            if not _same_file(real / name, data, new / name):
+                (new / name).write_bytes(data)
         wrote_pdf = False
         if pdf:
             msg = compile_pdf(new, keep_log=failed_log_path(out))
@@ -493,6 +561,18 @@ def write_outputs(files: dict[str, bytes], out: Path, *, pdf: bool, say: Callabl
         return wrote_pdf
     finally:
         shutil.rmtree(new, ignore_errors=True)
+
+
+def _same_file(old: Path, data: bytes, target: Path) -> bool:
+    """Put ``old`` at ``target`` (a hard link, else a copy with its times) when it is a regular file holding
+    exactly ``data``; whether it did."""
+    try:
+        if old.is_symlink() or not old.is_file() or old.stat().st_size != len(data) or old.read_bytes() != data:
+            return False
+        _link_or_copy(old, target)
+    except OSError:
+        return False
+    return True
 
 
 def _check(files: dict[str, bytes], out: Path) -> list[str]:
@@ -659,10 +739,18 @@ def _main_check(argv: Sequence[str]) -> int:
     if args.list:
         sys.stdout.write(list_claims(manuscript))
         return EXIT_OK
-    records = verify_all(args.only, paper=manuscript, timeout=args.claim_seconds)
+    records = verify_all(args.only, paper=manuscript, timeout=args.claim_seconds, cache=_cache(args))
     sys.stdout.write(diagnostics.render(records, args.format, manuscript))
     sys.stdout.flush()
     return EXIT_FAILED if diagnostics.findings(records, manuscript) else EXIT_OK
+
+
+def _cache(args: argparse.Namespace) -> ProofCache | bool:
+    """The proof cache of a run (False with --no-cache or when $DERIVATIONS_NO_CACHE is set); what it refuses
+    is said on stderr, after the program's name."""
+    if args.no_cache or os.environ.get("DERIVATIONS_NO_CACHE"):
+        return False
+    return ProofCache(warn=lambda msg: print(f"{_prog}: {msg}", file=sys.stderr, flush=True))
 
 
 def _main(argv: Sequence[str] | None, prog: str | None = None) -> int:
@@ -730,14 +818,19 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
     def notice(msg: str) -> None:  # what the user must know even with --quiet
         print(f"{_prog}: {msg}", file=sys.stderr, flush=True)
 
+    cache = _cache(args)
+    hits = cache.hits if isinstance(cache, ProofCache) else set()
+
     def progress(rec: Record) -> None:
-        say(f"{rec.label:>22}  {rec.status:<10} {rec.seconds * 1000:8.1f} ms  {rec.id}")
+        how = "  (proof cache)" if rec.id in hits else ""
+        say(f"{rec.label:>22}  {rec.status:<10} {rec.seconds * 1000:8.1f} ms  {rec.id}{how}")
 
     start = time.perf_counter()
-    records = verify_all(args.only, progress=progress, paper=manuscript, timeout=args.claim_seconds)
+    records = verify_all(args.only, progress=progress, paper=manuscript, timeout=args.claim_seconds, cache=cache)
     total = time.perf_counter() - start
     counts = summary(records)["counts"]
-    tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES))
+    reused = f" ({len(hits)} from the proof cache)" if hits else ""
+    tell(f"\n{len(records)} claims in {total:.2f} s: " + ", ".join(f"{counts[k]} {k}" for k in STATUSES) + reused)
     detail = not args.quiet or bool(args.only) or args.fail_on_errata  # errata in detail; unread always
     for f in diagnostics.findings(records, manuscript):  # as file:line:col: message
         if f.status == "unread" or (f.status == "erratum" and detail):
@@ -758,7 +851,10 @@ def _run(args: argparse.Namespace, out: Path, manuscript: Manuscript, original: 
     if args.only:
         tell("(--only: proofs run; tables need every claim, so nothing is written)")
         return EXIT_FAILED if failed else errata_exit
-    files = render(records, total_seconds=total, manuscript=manuscript, original=original)
+    stored = cache if isinstance(cache, ProofCache) else None
+    files = render(records, total_seconds=total, manuscript=manuscript, original=original, cache=stored)
+    if isinstance(cache, ProofCache):
+        cache.refresh(records)  # what was typeset is reused with the records
     if args.check:
         differ = _check(files, out)
         for name in differ:

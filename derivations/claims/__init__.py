@@ -35,8 +35,8 @@ import importlib
 import os
 import pkgutil
 import time
-from collections.abc import Callable, Iterable, Sequence
-from dataclasses import dataclass, field, replace
+from collections.abc import Callable, Iterable
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -47,6 +47,9 @@ from derivations.paper.forms import PrintedForms
 from derivations.proof import Proof, ShapeError, prove_equal
 from derivations.proof.certificate import claim_certificate
 from derivations.proof.counterexample import Hypotheses, find_counterexample
+
+from .cache import ProofCache
+from .contract import Claim, Comparison, Fix, Outcome, Record
 
 __all__ = [
     "CLAIM_SECONDS",
@@ -86,43 +89,6 @@ def section_modules() -> list[str]:
     return sorted(
         f"{sections.__name__}.{m.name}" for m in pkgutil.iter_modules(sections.__path__) if not m.name.startswith("_")
     )
-
-
-@dataclass
-class Comparison:
-    """Derived versus printed, decided exactly: the proof, and both sides kept for a counterexample.
-
-    Made by :func:`compare`; ``printed`` and ``derived`` are the objects compared, ``options`` the
-    keyword arguments of :func:`~derivations.proof.prove_equal` (constraints, angles, small).
-    """
-
-    proof: Proof
-    printed: Any
-    derived: Any
-    options: dict[str, Any] = field(default_factory=dict)
-    counterexample: dict[str, Any] | None = None
-    #: the comparison as terms (printed term, derived term, the environment that defines their names), when it
-    #: was made from terms: what the certificate states (:mod:`derivations.render.coq`)
-    terms: tuple[Any, Any, Any] | None = None
-    #: how the printed and derived lists were matched: in order, or as multisets (the layout of (61) is lost
-    #: in extraction); a multiset erratum is refuted by one printed entry that differs from every derived one
-    matching: str = "ordered"
-
-    @property
-    def holds(self) -> bool:
-        return self.proof.holds
-
-    @property
-    def method(self) -> str:
-        return self.proof.method
-
-    @property
-    def where(self) -> Any:
-        return self.proof.where
-
-    @property
-    def residual(self) -> Any:
-        return self.proof.residual
 
 
 #: The hypotheses of the claim being proved (set by :func:`run_claim`): every comparison decides under them.
@@ -287,122 +253,10 @@ def up_to_sign(lhs: Any, rhs: Any, method: str, **options: Any) -> tuple[Proof, 
     return proof, 1
 
 
-@dataclass(frozen=True)
-class Fix:
-    """How an erratum's printed form is corrected in the manuscript (see :mod:`derivations.render.correct`).
-
-    In the claim's printed form number ``form``: either the ``matrix``-th pmatrix takes the entries of
-    ``derived / factor`` where they differ from the printed ones (the other cells keep their printed text;
-    ``factor`` is the scalar printed in front of the matrix), or the text at ``span`` (offsets in the form's
-    text, as :meth:`~derivations.paper.forms.PrintedForm.span_of` gives them) is replaced by ``new``, LaTeX
-    printed from the derived objects.
-    """
-
-    form: int = 0
-    matrix: int | None = None
-    derived: Any = None
-    span: tuple[int, int] | None = None
-    new: str = ""
-    factor: Any = 1  # the printed scalar in front of the matrix: its cells are derived / factor
-
-
 def _negate(x: Any) -> Any:
     if isinstance(x, (list, tuple)):
         return type(x)(_negate(v) for v in x)
     return -x
-
-
-class Outcome:
-    """What a check returns.
-
-    ``checks``: proofs that the derivation itself holds (any failure: status ``failed``).
-    ``against_print``: comparisons of derived with printed (any failure: ``erratum``, with a counterexample);
-    refused when the claim has no printed form.  Either may be given as one item or a sequence.
-    ``printed``: the printed form as read, for display.  ``correction``: for an erratum, what it should read.
-    ``fixes``: how the erratum's display is corrected in the manuscript.
-    """
-
-    def __init__(
-        self,
-        derived: Any,
-        checks: Proof | Sequence[Proof] = (),
-        against_print: Comparison | Sequence[Comparison] = (),
-        printed: Any = None,
-        note: str = "",
-        correction: str = "",
-        fixes: Sequence[Fix] = (),
-    ) -> None:
-        self.derived = derived
-        self.checks: list[Proof] = [checks] if isinstance(checks, Proof) else list(checks)
-        self.against_print: list[Comparison] = (
-            [against_print] if isinstance(against_print, Comparison) else list(against_print)
-        )
-        self.printed = printed
-        self.note = note
-        self.correction = correction
-        self.fixes: list[Fix] = list(fixes)
-        for c in self.against_print:
-            if not isinstance(c, Comparison):
-                raise TypeError(f"against_print takes comparisons made by compare(), got {type(c).__name__}")
-        for p in self.checks:
-            if not isinstance(p, Proof):
-                raise TypeError(f"checks takes proofs, got {type(p).__name__}")
-
-
-@dataclass(frozen=True)
-class Claim:
-    """A registered claim of the paper: its check receives the printed forms of ``printed_keys``."""
-
-    id: str
-    label: str
-    section: str
-    title: str
-    printed_keys: tuple[str, ...]
-    check: Callable[[PrintedForms], Outcome]
-    kind: str  # "identity" or "definition"
-    expect: str
-    no_print: str = ""
-    given: Hypotheses = field(default_factory=Hypotheses)
-    #: printed keys the claim reads only in part, whose displays their own claims read whole
-    auxiliary: tuple[str, ...] = ()
-
-    @property
-    def printed_key(self) -> str | None:
-        """The first printed key (None for a claim with no printed form)."""
-        return self.printed_keys[0] if self.printed_keys else None
-
-
-@dataclass
-class Record:
-    """The result of proving one claim: what report.json, LaTeX, tests and notebooks read."""
-
-    id: str
-    label: str
-    section: str
-    title: str
-    status: str
-    method: str
-    seconds: float
-    printed_latex: str | None
-    note: str
-    correction: str
-    expect: str
-    derived: Any = field(default=None, repr=False)
-    printed: Any = field(default=None, repr=False)
-    residual: str = ""
-    counterexample: dict[str, Any] | None = None
-    printed_keys: tuple[str, ...] = ()
-    no_print: str = ""
-    comparisons: int = 0
-    fixes: list[Fix] = field(default_factory=list, repr=False)
-    _derived_latex: str | None = field(default=None, repr=False)  # filled by derivations.render.latex.record_latex
-    #: {"kind": "coq", "lemmas": [...]} or {"kind": "none", "reason": ...} (derivations.render.coq.claim_certificate)
-    certificate: dict[str, Any] = field(default_factory=lambda: {"kind": "none", "reason": "not proved"})
-    lemmas: tuple[Any, ...] = field(default=(), repr=False)  # (name, Certificate, role) for derivations.render.coq
-    #: where the claim's printed forms are in the manuscript (``source:line:column``, one per form)
-    located: tuple[str, ...] = ()
-    #: the printed forms found under another number than the transcription's: "(8) is now (9)"
-    relocated: tuple[str, ...] = ()
 
 
 _REGISTRY: dict[str, Claim] = {}
@@ -671,6 +525,7 @@ def verify_all(
     jobs: int | None = None,
     paper: str | os.PathLike[str] | Manuscript | None = None,
     timeout: float | None = CLAIM_SECONDS,
+    cache: ProofCache | bool = False,
 ) -> list[Record]:
     """Prove every claim (or those labelled), in the paper's order, calling ``progress(record)`` after each.
 
@@ -681,20 +536,48 @@ def verify_all(
     workers at once.  A claim still running after ``timeout`` seconds (None: no limit) is stopped and
     ``unread`` (a printed form too large to read).
 
+    ``cache`` reuses the records of claims proved before against the same printed forms by the same code
+    (:mod:`derivations.claims.cache`): a :class:`~derivations.claims.cache.ProofCache`, True for the one in the
+    user's cache folder, False (the default) to prove every claim.  The records are the same either way (a
+    record from the cache keeps the time its proof took).
+
     >>> sorted({r.status for r in verify_all("(23)")})  # (23) and its K_1..K_4, E_i R
     ['verified']
     """
     claims = select(labels)
     m = manuscript_of(paper)
-    jobs = default_jobs(len(claims), jobs)
+    store = ProofCache() if cache is True else cache or None
+    found: dict[str, Record] = {}
+    keys: dict[str, str] = {}
+    if store is not None:
+        from .cache import lookup
+
+        found, keys = lookup(store, claims, m, timeout)
+    ids = [c.id for c in claims if c.id not in found]
+    jobs = default_jobs(len(ids), jobs)
+    proved = fork_map(lambda cid: run_claim(_REGISTRY[cid], m), ids, jobs=jobs, timeout=timeout)
     out: list[Record] = []
-    ids = [c.id for c in claims]
-    for rec in fork_map(lambda cid: run_claim(_REGISTRY[cid], m), ids, jobs=jobs, timeout=timeout):
-        if isinstance(rec, TimedOut):
-            rec = timed_out(_REGISTRY[rec.item], rec.seconds)
-        if progress is not None:
-            progress(rec)
-        out.append(rec)
+    try:
+        for c in claims:
+            rec = found.get(c.id)
+            if rec is None:
+                result = next(proved)
+                if isinstance(result, TimedOut):
+                    result = timed_out(_REGISTRY[result.item], result.seconds)
+                elif store is not None and c.id in keys:
+                    store.put(keys[c.id], result)
+                rec = result
+            if progress is not None:
+                progress(rec)
+            out.append(rec)
+    finally:
+        close = getattr(proved, "close", None)
+        if close is not None:
+            close()
+        if store is not None:
+            store.report()
+            if store.stored:
+                store.prune()
     return out
 
 

@@ -2,11 +2,14 @@
 
 from __future__ import annotations
 
+import functools
 import re
 from collections.abc import Sequence
 from typing import TYPE_CHECKING, Any
 
 import sympy as sp
+
+from derivations.render.memo import memoized
 
 from .layout import LINE_WIDTH, _width, display, display_rows
 from .marks import _marks, _printed_marks
@@ -170,11 +173,14 @@ _KEEP_TOGETHER = "\\par\\vspace{0pt plus 6\\baselineskip}\\penalty-100\\vspace{0
 
 def _claim_block(rec: Record, keep: bool = True) -> str:
     """A claim's entry; ``keep``: the conditional page break before it (not after a heading)."""
+    return (_KEEP_TOGETHER if keep else "") + memoized(rec, "claim_block", __name__, lambda: _claim_body(rec))
+
+
+def _claim_body(rec: Record) -> str:
     marks = _marks(rec)
     derived = display(rec.derived, marks) if rec.derived is not None else "\\ (nothing derived)\n"
     return (
-        (_KEEP_TOGETHER if keep else "")
-        + f"\\item[{{{label_tex(rec.label)}}}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
+        f"\\item[{{{label_tex(rec.label)}}}] {text_tex(rec.title)} --- {_STATUS_MARK[rec.status]} "
         f"\\emph{{({escape(rec.method)})}}\n"
         + (f"\\\\ {{\\small {text_tex(rec.note)}}}\n" if rec.note else "")
         + (f"\\\\ {{\\small \\emph{{Correction:}} {text_tex(rec.correction)}}}\n" if rec.correction else "")
@@ -190,4 +196,24 @@ def _claim_block(rec: Record, keep: bool = True) -> str:
             or _printed_block(rec, marks) + "\\emph{Derived:}\n" + derived
         )
         + _counterexample(rec)
+    )
+
+
+def erratum_item(r: Record) -> str:
+    """An erratum's entry in errata.tex (typeset once per record)."""
+    return memoized(r, "erratum_item", __name__, functools.partial(_erratum_item, r))
+
+
+def _erratum_item(r: Record) -> str:
+    marks = _marks(r)
+    printed = _printed_block(r, marks) or "\\emph{Printed:} see the paper.\n"
+    return (
+        _KEEP_TOGETHER + f"\\item[{{{label_tex(r.label)}}}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
+        f"\\emph{{Correction:}} {text_tex(r.correction)}\n\\par\\nopagebreak"
+        + (
+            _decimals_block(r)
+            or _side_by_side(r, marks)
+            or printed + "\\emph{Derived:}\n" + (display(r.derived, marks) if r.derived is not None else "")
+        )
+        + _counterexample(r)
     )

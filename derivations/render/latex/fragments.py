@@ -9,9 +9,12 @@ from typing import TYPE_CHECKING
 from derivations.core.algebra import left_coefficients, right_coefficients
 from derivations.core.units import unit
 
-from .blocks import _KEEP_TOGETHER, _claim_block, _counterexample, _decimals_block, _printed_block, _side_by_side
-from .layout import _matrix_rows, display
-from .marks import _marks, differing
+from .blocks import (
+    _claim_block,
+    erratum_item,
+)
+from .layout import _matrix_rows
+from .marks import differing
 from .objects import _tex, escape, matrix_latex, quaternion_latex, unit_name
 from .prose import _prose, label_tex, text_tex
 
@@ -272,18 +275,7 @@ def _errata(records: Sequence[Record]) -> str:
     for r in records:
         if r.status != "erratum":
             continue
-        marks = _marks(r)
-        printed = _printed_block(r, marks) or "\\emph{Printed:} see the paper.\n"
-        items.append(
-            _KEEP_TOGETHER + f"\\item[{{{label_tex(r.label)}}}] {text_tex(r.title.removeprefix(r.label + ', '))}.\\\\\n"
-            f"\\emph{{Correction:}} {text_tex(r.correction)}\n\\par\\nopagebreak"
-            + (
-                _decimals_block(r)
-                or _side_by_side(r, marks)
-                or printed + "\\emph{Derived:}\n" + (display(r.derived, marks) if r.derived is not None else "")
-            )
-            + _counterexample(r)
-        )
+        items.append(erratum_item(r))
     if not items:  # an empty description environment is a LaTeX error ("perhaps a missing \item")
         unread = sum(1 for r in records if r.status in ("unread", "failed"))
         rest = (

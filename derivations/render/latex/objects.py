@@ -19,6 +19,7 @@ import sympy as sp
 
 from derivations.core.algebra import left_coefficients, right_coefficients
 from derivations.core.units import signed_unit, unit
+from derivations.render.memo import memoized
 
 if TYPE_CHECKING:
     from derivations.claims import Record
@@ -51,11 +52,15 @@ def record_latex(rec: Record) -> str:
     True
     """
     if rec._derived_latex is None:
-        try:
-            rec._derived_latex = derived_latex(rec.derived) if rec.derived is not None else ""
-        except Exception as exc:  # pragma: no cover - printing must not hide a result
-            rec._derived_latex = f"\\text{{unprintable: {type(exc).__name__}}}"
+        rec._derived_latex = memoized(rec, "record_latex", __name__, lambda: _record_latex(rec))
     return rec._derived_latex
+
+
+def _record_latex(rec: Record) -> str:
+    try:
+        return derived_latex(rec.derived) if rec.derived is not None else ""
+    except Exception as exc:  # pragma: no cover - printing must not hide a result
+        return f"\\text{{unprintable: {type(exc).__name__}}}"
 
 
 def derived_latex(obj: Any) -> str:
