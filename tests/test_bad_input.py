@@ -46,6 +46,7 @@ from derivations.core.motions import (
     translation,
 )
 from derivations.proof import is_provably_zero, prove_equal
+from derivations.render import outputs
 
 x = sp.Symbol("x", real=True)
 M46 = sp.Matrix([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])
@@ -1196,9 +1197,9 @@ def test_a_latex_error_leaves_every_output_as_it_was(previous, records, monkeypa
         pytest.skip("pdflatex not on PATH: cannot provoke a LaTeX error")
     out, snapshot = previous
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records, fail=False))
-    real = build.fragment
+    real = outputs.fragment
     monkeypatch.setattr(
-        build, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
+        outputs, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
     )
     assert main(["--out", str(out), "--quiet"]) == 1
     assert "pdflatex failed on paper_tables.tex" in capsys.readouterr().err

@@ -15,8 +15,10 @@ import sympy
 
 from derivations import cli as build
 from derivations.claims import Record
-from derivations.cli import main, render
+from derivations.cli import main
+from derivations.render import outputs
 from derivations.render.latex import FRAGMENT_ORDER
+from derivations.render.outputs import render
 from derivations.render.report import REPORT_FIELDS
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -137,9 +139,9 @@ def test_a_latex_error_leaves_outputs(tmp_path, records, monkeypatch):
     out.mkdir()
     (out / "table_I.tex").write_text("previous")
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _fake_records(records, fail=False))
-    real = build.fragment
+    real = outputs.fragment
     monkeypatch.setattr(
-        build, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
+        outputs, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
     )
     assert main(["--out", str(out), "--quiet"]) == 1
     assert (out / "table_I.tex").read_text() == "previous"
@@ -158,7 +160,7 @@ def test_successful_write_and_check(tmp_path, records, monkeypatch, capsys):
 
 #: One fresh proof run: the digest of every .tex and proofs/ file, and of report.json without its times.
 _DIGESTS = (
-    "import hashlib, json; from derivations.claims import verify_all; from derivations.cli import render;"
+    "import hashlib, json; from derivations.claims import verify_all; from derivations.render.outputs import render;"
     "f = render(verify_all(), total_seconds=0.0);"
     "print(hashlib.sha256(b''.join(f[k] for k in sorted(f)"
     " if k.endswith('.tex') or k.startswith('proofs/'))).hexdigest());"

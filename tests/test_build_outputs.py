@@ -22,6 +22,7 @@ from derivations import cli as build
 from derivations.claims import Record, verify
 from derivations.cli import main
 from derivations.paper import read_manuscript, shipped
+from derivations.render import outputs
 from derivations.render.correct import corrected_manuscript, unified_diff
 
 GOLDEN = Path(__file__).resolve().parent / "golden"
@@ -41,9 +42,9 @@ def proving(records, monkeypatch):  # noqa: ANN001, ANN201
     fragments, report.json and the Coq sections by stand-ins (the same file names, a line each).  The
     corrected manuscript and its diff are the real ones."""
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: _copies(records))
-    monkeypatch.setattr(build, "fragment", lambda recs, name: f"% {name}\n")
-    monkeypatch.setattr(build, "report_json", lambda recs, **kw: b"{}\n")
-    monkeypatch.setattr(build, "coq_section", lambda recs, section: f"(* section {section} *)\n".encode())
+    monkeypatch.setattr(outputs, "fragment", lambda recs, name: f"% {name}\n")
+    monkeypatch.setattr(outputs, "report_json", lambda recs, **kw: b"{}\n")
+    monkeypatch.setattr(outputs, "coq_section", lambda recs, section: f"(* section {section} *)\n".encode())
 
 
 def _tree(folder: Path) -> dict[str, bytes]:
@@ -235,7 +236,7 @@ def test_a_latex_manuscript_with_crlf(tmp_path, proving) -> None:
 
 
 def test_the_shipped_transcription_keeps_its_fixed_name(records, proving) -> None:
-    files = build.render(_copies(records), total_seconds=0.0)
+    files = outputs.render(_copies(records), total_seconds=0.0)
     assert files["paper_corrected.diff"].startswith(b"--- a/paper.md\n+++ b/paper.md\n")
 
 

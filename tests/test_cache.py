@@ -22,6 +22,7 @@ from derivations import cli
 from derivations.claims import registry, select, verify_all
 from derivations.claims.cache import MAGIC, ProofCache, claim_key, lookup
 from derivations.paper import SHIPPED, read_manuscript, shipped
+from derivations.render import folder as output_folder
 
 ROOT = Path(__file__).resolve().parents[1]
 LABELS = ("(9)", "(14)")  # two quick claims that read two different displays
@@ -257,12 +258,12 @@ def test_a_corrupted_entry_on_the_command_line_is_one_warning(folder: Path, caps
 def test_unchanged_output_files_keep_their_modification_time(tmp_path: Path) -> None:
     out = tmp_path / "out"
     files = {"proofs/section_II.v": b"Lemma a.\n", "proofs/Defs.v": b"Definition b.\n", "report.json": b"{}\n"}
-    with cli.output_lock(out):
-        cli.write_outputs(files, out, pdf=False, say=print)
+    with output_folder.output_lock(out):
+        output_folder.write_outputs(files, out, pdf=False, say=print)
     for p in (out / "proofs").iterdir():
         os.utime(p, ns=(10**18, 10**18))
-    with cli.output_lock(out):
-        cli.write_outputs({**files, "proofs/Defs.v": b"Definition c.\n"}, out, pdf=False, say=print)
+    with output_folder.output_lock(out):
+        output_folder.write_outputs({**files, "proofs/Defs.v": b"Definition c.\n"}, out, pdf=False, say=print)
     assert (out / "proofs" / "section_II.v").stat().st_mtime_ns == 10**18
     assert (out / "proofs" / "Defs.v").stat().st_mtime_ns != 10**18
     assert (out / "proofs" / "Defs.v").read_bytes() == b"Definition c.\n"

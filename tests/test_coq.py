@@ -12,7 +12,6 @@ from pathlib import Path
 
 import pytest
 
-from derivations.cli import render
 from derivations.render.coq import (
     PRELUDE,
     PROOFS_DIR,
@@ -22,6 +21,7 @@ from derivations.render.coq import (
     lemma_base,
     section_file,
 )
+from derivations.render.outputs import render
 
 COQC = shutil.which("coqc")
 needs_coq = pytest.mark.skipif(COQC is None, reason="coqc not on PATH (.ci/run installs Debian's coq)")

@@ -7,9 +7,10 @@ from pathlib import Path
 import pytest
 
 from derivations.claims import verify_all
-from derivations.cli import main, render
+from derivations.cli import main
 from derivations.paper import read_manuscript, shipped, to_latex
 from derivations.render.correct import corrected_manuscript
+from derivations.render.outputs import render
 
 GOLDEN = Path(__file__).resolve().parent / "golden"
 

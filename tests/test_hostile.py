@@ -16,10 +16,11 @@ from pathlib import Path
 import pytest
 
 from derivations import verify_all
-from derivations.cli import main, render
+from derivations.cli import main
 from derivations.paper import ManuscriptError, parse_manuscript, read_manuscript, shipped
 from derivations.paper.formulas import read
 from derivations.paper.tex import LIMITS, TexError, parse
+from derivations.render.outputs import render
 
 ROOT = Path(__file__).resolve().parents[1]
 PACKAGE = ROOT / "derivations"

@@ -13,7 +13,8 @@ import sympy as sp
 
 from derivations import cli as build
 from derivations.claims import Record
-from derivations.cli import main, render
+from derivations.cli import main
+from derivations.render import outputs
 from derivations.render.latex import (
     LINE_WIDTH,
     compile_pdf,
@@ -24,6 +25,7 @@ from derivations.render.latex import (
 )
 from derivations.render.latex.blocks import _counterexample
 from derivations.render.latex.layout import _width
+from derivations.render.outputs import render
 
 ROOT = Path(__file__).resolve().parents[1]
 GOLDEN = ROOT / "tests" / "golden"
@@ -274,9 +276,9 @@ def test_a_latex_error_keeps_the_log_and_prints_the_error(tmp_path, records, mon
     _pdflatex_or_skip()
     out = tmp_path / "out"
     monkeypatch.setattr(build, "verify_all", lambda *a, **k: [Record(**{**r.__dict__}) for r in records.values()])
-    real = build.fragment
+    real = outputs.fragment
     monkeypatch.setattr(
-        build, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
+        outputs, "fragment", lambda recs, name: "\\undefinedcommand\n" if name == "errata.tex" else real(recs, name)
     )
     assert main(["--out", str(out), "--quiet"]) == 1
     err = capsys.readouterr().err
