@@ -363,3 +363,16 @@ def test_the_arrow_labels_of_33_are_read():
 
 def test_shipped_file_is_the_one_read():
     assert shipped().name == str(SHIPPED)
+
+
+def test_a_path_is_told_from_a_text_by_one_rule(tmp_path: Path) -> None:
+    """read_manuscript and verify_all(paper=...) read a one-line str naming a file as that file, whatever its
+    suffix, and any other str as the manuscript's text."""
+    from derivations.claims import manuscript_of
+
+    draft = tmp_path / "draft"  # no suffix
+    draft.write_text("$$x = 1 \\quad (1)$$\n", encoding="utf-8")
+    for m in (read_manuscript(str(draft)), manuscript_of(str(draft))):
+        assert m.name == str(draft) and m.display("(1)") is not None
+    text = manuscript_of("$$x = 1 \\quad (1)$$")
+    assert text.name == "<text>" and text.display("(1)") is not None

@@ -37,7 +37,6 @@ import pkgutil
 import time
 from collections.abc import Callable, Iterable
 from dataclasses import replace
-from pathlib import Path
 from typing import Any
 
 from derivations.core.cayley_steps import equal_up_to_sign
@@ -500,12 +499,8 @@ def manuscript_of(paper: str | os.PathLike[str] | Manuscript | None) -> Manuscri
         return shipped()
     if isinstance(paper, Manuscript):
         return paper
-    if isinstance(paper, os.PathLike):
-        return read_manuscript(Path(paper))
-    if isinstance(paper, str):
-        if "\n" in paper or "$" in paper or "\\" in paper:
-            return read_manuscript(paper)
-        return read_manuscript(Path(paper))
+    if isinstance(paper, (str, os.PathLike)):  # a path or a text, told apart by read_manuscript's one rule
+        return read_manuscript(paper)
     raise TypeError(f"paper must be a path, the manuscript's text or a Manuscript, got {type(paper).__name__}")
 
 

@@ -823,8 +823,9 @@ def parse_manuscript(text: str, *, format: str | None = None, name: str = "<text
 
 
 def read_manuscript(source: str | os.PathLike[str], *, format: str | None = None) -> Manuscript:
-    """Read a manuscript from a path (a ``str`` naming a file that ends in .md, .txt, .tex or .markdown, or a
-    ``Path``) or from its text (any other ``str``); see :func:`parse_manuscript`.
+    """Read a manuscript from a path (a ``Path``, or a one-line ``str`` that ends in .md, .txt, .tex or .markdown
+    or names an existing file) or from its text (any other ``str``); see :func:`parse_manuscript`.  This is the
+    one rule by which a path is told from a text (``verify_all(paper=...)`` follows it too).
 
     >>> m = read_manuscript(r"\\begin{equation} x = y \\tag{7} \\end{equation} and $a = b$")
     >>> [(it.kind, it.number) for it in m.items]
@@ -834,7 +835,7 @@ def read_manuscript(source: str | os.PathLike[str], *, format: str | None = None
         isinstance(source, str)
         and "\n" not in source
         and len(source) < 4096
-        and Path(source).suffix in (".md", ".txt", ".tex", ".markdown")
+        and (Path(source).suffix in (".md", ".txt", ".tex", ".markdown") or os.path.isfile(source))
     ):
         path = Path(source)
         if not path.is_file():
