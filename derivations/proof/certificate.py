@@ -567,7 +567,8 @@ def claim_certificate(
     refuted comparison has a lemma; ``{"kind": "partial", "lemmas": [...], "reason": ...}`` when some have and
     the reason names the others; else ``{"kind": "none", "reason": ...}``.
     """
-    from derivations.proof.coq_terms import NoCoqFormError, refutation, term_statement
+    from derivations.proof.coq_terms import refutation, term_statement
+    from derivations.proof.coq_text import NoCoqFormError
 
     base = lemma_base(claim_id, label)
     proofs: list[tuple[str, Any, str, Any]] = [
