@@ -142,7 +142,9 @@ def compare_terms(
     :func:`compare` (after ``transform``, applied to both: a change of variable such as delta = 1/x), the terms
     kept for the certificate.
 
-    >>> from derivations.core.terms import Env, Term
+    >>> from derivations.core.evaluate import Env
+
+    >>> from derivations.core.terms import Term
     >>> from derivations.paper import shipped
     >>> from derivations.paper.forms import PrintedForm
     >>> f = PrintedForm("(9)", shipped().resolve("(9)"))
@@ -151,7 +153,8 @@ def compare_terms(
     >>> cmp.holds, len(cmp.terms[0])
     (True, 5)
     """
-    from derivations.core.terms import Env, Term, evaluate, walk
+    from derivations.core.evaluate import Env, evaluate
+    from derivations.core.terms import Term, walk
 
     e = env if env is not None else Env()
 
@@ -197,7 +200,7 @@ def prove_terms(lhs: Any, rhs: Any, method: str, env: Any = None, **options: Any
     >>> p.holds, p.terms[0] == a[0] * a[1]
     (True, True)
     """
-    from derivations.core.terms import Env, evaluate
+    from derivations.core.evaluate import Env, evaluate
 
     e = env if env is not None else Env()
 

@@ -4,7 +4,7 @@ The runner resolves a claim's printed keys once (:meth:`derivations.paper.Manusc
 :class:`PrintedForms` to the check: the check never names a key again, it reads ``p.members()`` (the terms of
 the first key's display), ``p.read(1)`` (a member's value), ``p[1].table()`` (the second key's table), and so
 on.  A formula is parsed once, by the grammar of :mod:`derivations.paper.tex`, into terms, and evaluated under
-an :class:`~derivations.core.terms.Env` that says what the paper's named objects stand for.  Anything the
+an :class:`~derivations.core.evaluate.Env` that says what the paper's named objects stand for.  Anything the
 reader cannot read raises :class:`derivations.paper.UnreadError` (with the manuscript's line and column), which
 the runner records as the claim's status ``unread``.
 
@@ -28,7 +28,8 @@ from typing import Any
 import sympy as sp
 from sympy import ImmutableMatrix
 
-from derivations.core.terms import Env, EvaluationError, Term, evaluate, key, leaves, walk
+from derivations.core.evaluate import Env, evaluate
+from derivations.core.terms import EvaluationError, Term, key, leaves, walk
 
 from . import Item, UnreadError
 from .tex import TexError, latex, parse_expression, parse_with_extents

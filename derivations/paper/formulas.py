@@ -27,7 +27,8 @@ from typing import Any
 import sympy as sp
 
 from derivations.core.dual import dual_product, truncate
-from derivations.core.terms import SYMBOLS, Env, evaluate, real_symbol
+from derivations.core.evaluate import Env, evaluate
+from derivations.core.terms import SYMBOLS, real_symbol
 from derivations.core.units import Unit, units
 
 from .tex import TexError, parse, parse_expression

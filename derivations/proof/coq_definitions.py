@@ -3,7 +3,7 @@ of (2), (3), B_i^-1 by its witness, D_i and E_k by their defining formulas, and 
 environment (R^L, R^R, the motions of Table I, the map F of (33), W of (61)) written as the matrix of its value at
 fresh parameters; and the Coq type of a value (:func:`kind_of`).
 
->>> from derivations.core.terms import Env
+>>> from derivations.core.evaluate import Env
 >>> defs = Definitions(Env())
 >>> defs.unit("A_1"), sorted(defs.used)
 ('A_1', ['A_1', 'RL'])
@@ -20,7 +20,8 @@ import sympy as sp
 
 from derivations.core.algebra import E_SIGNS, left_isoclinic, right_isoclinic
 from derivations.core.dual import has_eps, split_dual
-from derivations.core.terms import Env, EvaluationError
+from derivations.core.evaluate import Env
+from derivations.core.terms import EvaluationError
 
 from .coq_text import NoCoqFormError, coq_ident, coq_term
 

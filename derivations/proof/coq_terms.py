@@ -12,7 +12,9 @@ Each 4 x 4 matrix is Matrices.v's ``M4``, each 3 x 3 ``M3``, each scalar Coq's `
 component by component.  What has no Coq form here (dual numbers, an inverse without a witness, a block matrix,
 a matrix of another shape) raises :class:`NoCoqFormError`, with what it is.
 
->>> from derivations.core.terms import Env, Term
+>>> from derivations.core.evaluate import Env
+
+>>> from derivations.core.terms import Term
 >>> defs = Definitions(Env())
 >>> statement(Term.named("A", 1) * Term.named("A", 2), Term.named("A", 3), Env(), defs)
 ('(A_1 *m A_2) = A_3', 'M4')
@@ -28,7 +30,8 @@ from typing import Any
 
 import sympy as sp
 
-from derivations.core.terms import Env, Term, real_symbol
+from derivations.core.evaluate import Env
+from derivations.core.terms import Term, real_symbol
 
 from .coq_definitions import Definitions
 from .coq_text import _RESERVED, NoCoqFormError, _ident, coq_term

@@ -1,7 +1,9 @@
 """One term written as Coq text over the definitions, typed by its value under the claim's environment: the
 statement ``printed = derived`` of a comparison made from terms.
 
->>> from derivations.core.terms import Env, Term
+>>> from derivations.core.evaluate import Env
+
+>>> from derivations.core.terms import Term
 >>> from derivations.proof.coq_definitions import Definitions
 >>> statement(Term.named("A", 1) * Term.named("A", 2), Term.named("A", 3), Env(), Definitions(Env()))
 ('(A_1 *m A_2) = A_3', 'M4')
@@ -15,7 +17,8 @@ from typing import Any
 import sympy as sp
 
 from derivations.core.dual import eps, split_dual
-from derivations.core.terms import Env, EvaluationError, Term, evaluate, key, real_symbol, symbol_name
+from derivations.core.evaluate import Env, evaluate
+from derivations.core.terms import EvaluationError, Term, key, real_symbol, symbol_name
 
 from .coq_definitions import Definitions, _literal, kind_of
 from .coq_text import _RESERVED, NoCoqFormError, _ident, coq_term

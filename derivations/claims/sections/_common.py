@@ -1,7 +1,7 @@
 """What the section modules share: the paper's named objects as an environment, and readers of whole displays.
 
 A claim reads its display as terms (:mod:`derivations.paper.tex`) and evaluates every part of it under an
-:class:`~derivations.core.terms.Env` that says what the paper's names stand for: the units A_i, B_i, D_i, E_i
+:class:`~derivations.core.evaluate.Env` that says what the paper's names stand for: the units A_i, B_i, D_i, E_i
 (by default), the isoclinic matrices of (2), (3) as the functions ``RL``, ``RR`` of their coefficients, the
 motions of Table I, and whatever the claim defines (``R := R^L R^R`` in (6)).  The derivation is written as
 terms over the same names, so the certificate can state it (:mod:`derivations.render.coq`).
@@ -26,8 +26,9 @@ from derivations.core.algebra import (
     quaternion_product,
     right_isoclinic,
 )
+from derivations.core.evaluate import Env
 from derivations.core.motions import ELEMENTARY_MOTIONS, translation
-from derivations.core.terms import Env, Term, real_symbol
+from derivations.core.terms import Term, real_symbol
 from derivations.paper import UnreadError
 from derivations.paper.forms import PrintedForm, PrintedForms
 from derivations.paper.formulas import evaluate_units
@@ -124,7 +125,7 @@ def prove_terms(lhs: Any, rhs: Any, method: str, env: Env | None = None, **kw: A
 def term_of(e: Any) -> Term:
     """A sympy polynomial (the Hamilton product of (1)'s quaternions, say) as a term over the paper's symbols.
 
-    >>> from derivations.core.terms import evaluate
+    >>> from derivations.core.evaluate import evaluate
     >>> a, b = L_SYMS[:2]
     >>> evaluate(term_of(a * b - 2 * a**2), Env()) == a * b - 2 * a**2
     True

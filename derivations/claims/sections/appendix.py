@@ -8,7 +8,8 @@ from sympy import ImmutableMatrix
 from derivations.claims import Comparison, Fix, claim
 from derivations.core.algebra import left_isoclinic, right_isoclinic
 from derivations.core.cayley import S_SYMS, bilinear_inverse, cayley_factor, cayley_w, cayley_w_matrix
-from derivations.core.terms import Env, Term, substitute
+from derivations.core.evaluate import Env
+from derivations.core.terms import Term, substitute
 from derivations.paper import UnreadError
 from derivations.paper.tex import latex
 

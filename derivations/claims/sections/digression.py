@@ -7,7 +7,8 @@ from sympy import ImmutableMatrix
 
 from derivations.claims import Fix, claim
 from derivations.core.algebra import D_, E_, E_SIGNS, K_, L_SYMS, R_SYMS, Z4, d_in_e_basis, q_terms
-from derivations.core.terms import Term, evaluate
+from derivations.core.evaluate import evaluate
+from derivations.core.terms import Term
 
 from ._common import (
     PAPER,

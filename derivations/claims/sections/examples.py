@@ -13,6 +13,7 @@ from derivations.claims import Fix, claim
 from derivations.core.algebra import A_, B_, I4, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from derivations.core.cayley import cayley_factor
 from derivations.core.dual import Dual, dacos, dcos, dsin, dual_product, eps, split_dual, truncate
+from derivations.core.evaluate import Env
 from derivations.core.motions import (
     ELEMENTARY_MOTIONS,
     general_screw,
@@ -25,7 +26,7 @@ from derivations.core.motions import (
     translation_along,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
-from derivations.core.terms import Env, Term, key
+from derivations.core.terms import Term, key
 from derivations.paper import UnreadError
 
 from ._common import (

@@ -15,7 +15,8 @@ from derivations.core.algebra import (
     right_coefficients,
     right_isoclinic,
 )
-from derivations.core.terms import Env, Term, key, substitute
+from derivations.core.evaluate import Env
+from derivations.core.terms import Term, key, substitute
 
 from ._common import (
     L_SYMS,
@@ -112,7 +113,7 @@ def _isoclinic_definition(p: PrintedForms, core: Term, name: str) -> Outcome:
 
 
 def _value(t: Term) -> ImmutableMatrix:
-    from derivations.core.terms import evaluate
+    from derivations.core.evaluate import evaluate
 
     return ImmutableMatrix(evaluate(t, ISOCLINIC))
 

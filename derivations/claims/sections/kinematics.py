@@ -11,6 +11,7 @@ from derivations.claims import Comparison, claim
 from derivations.core.algebra import B_, I4, left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor, isoclinic_factors
 from derivations.core.dual import Dual, dcos, dsin, dual_product, eps, split_dual, truncate
+from derivations.core.evaluate import Env
 from derivations.core.motions import (
     homogeneous,
     homogeneous_from_unit_quaternion,
@@ -19,7 +20,6 @@ from derivations.core.motions import (
     translation_along,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
-from derivations.core.terms import Env
 from derivations.paper import UnreadError
 from derivations.paper.forms import preorder
 

@@ -15,8 +15,9 @@ from sympy import ImmutableMatrix
 from derivations.claims import Fix, claim
 from derivations.core.algebra import A_, B_, I4, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from derivations.core.cayley import cayley_factor, isoclinic_factors
+from derivations.core.evaluate import evaluate
 from derivations.core.motions import ELEMENTARY_MOTIONS, homogeneous_from_unit_quaternion, rotation_about_axis
-from derivations.core.terms import Term, evaluate
+from derivations.core.terms import Term
 
 from ._common import (
     PAPER,

@@ -17,6 +17,7 @@ from derivations.claims import Comparison, Fix, claim
 from derivations.core.algebra import A_, B_, I4, left_isoclinic, right_isoclinic
 from derivations.core.cayley import cayley_factor
 from derivations.core.dual import DualMatrix, dual_product, eps, truncate
+from derivations.core.evaluate import Env, evaluate
 from derivations.core.motions import (
     homogeneous,
     homogeneous_from_rotation4d,
@@ -25,7 +26,7 @@ from derivations.core.motions import (
     translation_along,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
-from derivations.core.terms import Env, Term, evaluate
+from derivations.core.terms import Term
 from derivations.paper import UnreadError
 from derivations.paper.tex import latex
 
