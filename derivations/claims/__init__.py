@@ -44,8 +44,8 @@ from derivations.core.parallel import TimedOut, default_jobs, fork_map
 from derivations.paper import Manuscript, UnreadError, read_manuscript, shipped
 from derivations.paper.forms import PrintedForms
 from derivations.proof import Proof, ShapeError, prove_equal
-from derivations.proof.certificate import claim_certificate
 from derivations.proof.counterexample import Hypotheses, find_counterexample
+from derivations.proof.lemmas import claim_certificate
 
 from .cache import ProofCache
 from .contract import Claim, Comparison, Fix, Outcome, Record

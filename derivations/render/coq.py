@@ -27,10 +27,11 @@ from typing import Any
 
 import sympy as sp
 
-from derivations.proof.certificate import Certificate, claim_certificate, lemma_base
+from derivations.proof.certificate import Certificate
 from derivations.proof.coq_definitions import UNIT_ORDER
 from derivations.proof.coq_terms import Refutation, TermStatement, coq_names
 from derivations.proof.coq_text import coq_term
+from derivations.proof.lemmas import claim_certificate, lemma_base
 
 __all__ = [
     "lemma_base",
