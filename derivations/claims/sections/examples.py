@@ -12,21 +12,15 @@ from sympy import ImmutableMatrix
 from derivations.claims import Fix, claim
 from derivations.core.algebra import A_, B_, I4, left_coefficients, left_isoclinic, right_coefficients, right_isoclinic
 from derivations.core.cayley import cayley_factor
-from derivations.core.dual import Dual, dacos, dcos, dsin, dual_product, eps, split_dual, truncate
+from derivations.core.dual import eps, truncate
 from derivations.core.evaluate import Env
 from derivations.core.motions import (
     ELEMENTARY_MOTIONS,
-    general_screw,
     homogeneous_from_unit_quaternion,
     rotation4d_approximation,
-    rotation_about_axis,
-    rotation_y,
-    rotation_z,
-    translation,
-    translation_along,
 )
 from derivations.core.motions import rotation4d_from_homogeneous as F
-from derivations.core.terms import Term, key
+from derivations.core.terms import Term
 from derivations.paper import UnreadError
 
 from ._common import (
@@ -40,35 +34,21 @@ from ._common import (
     members,
     prove,
     prove_equal,
-    screw_factors,
-    sym,
-    syms,
 )
-
-SEC = "VII"
-theta, d, q, delta = sym("theta"), sym("d"), sym("q"), sym("delta")
-theta_hat = sym("thetahat")  # the dual angle theta + eps d of (54), as the reader names it
-cq = syms("c_0", "c_1", "c_2", "c_3")  # the quaternion of C
-pv = syms("p_x", "p_y", "p_z")
-nv = syms("n_x", "n_y", "n_z")
-C_, S_ = syms("C", "S")  # cos(theta), sin(theta)
-ch, sh = syms("c", "s")  # cos(theta/2), sin(theta/2)
-UNIT_C = sum(v**2 for v in cq) - 1
-UNIT_P = sum(v**2 for v in pv) - 1
-UNIT_N = sum(v**2 for v in nv) - 1
-#: the general screw of (53)-(55): |n| = 1, c = cos(theta/2), s = sin(theta/2)
-GENERAL_SCREW = Hypotheses(
-    constraints=(UNIT_N, ch**2 + sh**2 - 1), trig=((ch, sp.cos(theta / 2)), (sh, sp.sin(theta / 2)))
+from ._examples import (
+    C_,
+    S_,
+    SEC,
+    UNIT_C,
+    UNIT_P,
+    _rodrigues,
+    _rodrigues_at,
+    cq,
+    delta,
+    example_factors,
+    example_m,
+    pv,
 )
-
-
-def _rodrigues(axis: tuple, cos_: sp.Expr, sin_: sp.Expr) -> ImmutableMatrix:
-    return ImmutableMatrix(rotation_about_axis(axis, theta).subs({sp.cos(theta): cos_, sp.sin(theta): sin_}))
-
-
-def _rodrigues_at(axis: tuple, angle: sp.Expr) -> ImmutableMatrix:
-    """The rotation about ``axis`` by the printed angle, cos(theta) and sin(theta) written C and S."""
-    return ImmutableMatrix(rotation_about_axis(axis, angle).subs({sp.cos(theta): C_, sp.sin(theta): S_}))
 
 
 @claim(
@@ -142,12 +122,6 @@ def _eq45(p: PrintedForms) -> Outcome:
     return _sandwich(p, False)
 
 
-@cache
-def example_m() -> ImmutableMatrix:
-    """M of (46), derived: T_x(4) T_y(-3) T_z(7) R_y(pi/2) R_z(pi/2)."""
-    return ImmutableMatrix(translation((4, -3, 7)) * rotation_y(sp.pi / 2) * rotation_z(sp.pi / 2))
-
-
 #: M of (46) as a term: the translation T(4, -3, 7) of Table II's motions, then R_y(pi/2) R_z(pi/2)
 EXAMPLE_M = call("T", 4, -3, 7) * call("R_y", Term("const", (), "pi") / 2) * call("R_z", Term("const", (), "pi") / 2)
 
@@ -209,12 +183,6 @@ def _eq47(p: PrintedForms) -> Outcome:
         fixes=[Fix(matrix=0, derived=derived)],
         printed=printed,
     )
-
-
-@cache
-def example_factors() -> tuple[tuple, tuple]:
-    lq, rq = cayley_factor(F(example_m()))
-    return tuple(lq), tuple(rq)
 
 
 @cache
@@ -413,254 +381,3 @@ def _eq51(p: PrintedForms) -> Outcome:
 )
 def _eq52(p: PrintedForms) -> Outcome:
     return _delta_claim(p, False)
-
-
-@claim(
-    "(53)",
-    section=SEC,
-    title="The general screw S = T_p(q) R_n(theta) T_n(d) T_p(-q)",
-    kind="definition",
-    given=Hypotheses(constraints=(UNIT_N, C_**2 + S_**2 - 1)),
-)
-def _eq53(p: PrintedForms) -> Outcome:
-    s_ = general_screw(nv, pv, q, theta, d).subs({sp.cos(theta): C_, sp.sin(theta): S_})
-    point = sp.Matrix([q * pv[0], q * pv[1], q * pv[2], 1])
-    moved = s_ * point
-    want = point + sp.Matrix([d * nv[0], d * nv[1], d * nv[2], 0])
-    env = Env(
-        names={
-            "S": ImmutableMatrix(s_),
-            "T_p": lambda a: translation_along(pv, a),
-            "R_n": lambda a: _rodrigues_at(nv, a),
-            "T_n": lambda a: translation_along(nv, a),
-        }
-    )
-    printed = [p.read(k, env) for k in range(2)]
-    return Outcome(
-        ImmutableMatrix(s_),
-        checks=[prove(moved, want, "reduce")],
-        against_print=compare(printed, [ImmutableMatrix(s_)] * 2, "expand"),
-        printed=printed,
-        note="checked: the point q p of the axis slides by d along n (Chasles); C = cos(theta), S = sin(theta), "
-        "|n| = 1",
-    )
-
-
-NB = nv[0] * B_[1] + nv[1] * B_[2] + nv[2] * B_[3]
-PB = pv[0] * B_[1] + pv[1] * B_[2] + pv[2] * B_[3]
-
-
-@cache
-def screw_right_factor() -> ImmutableMatrix:
-    """The right factor of F(S), S of (53), as the product of the right factors by (39), (34), (42)."""
-    half = Dual(theta / 2, d / 2)
-    core = dcos(half).expr * I4 + dsin(half).expr * NB
-    return dual_product(I4 + eps * q / 2 * PB, core, I4 - eps * q / 2 * PB)
-
-
-def _half(e: object) -> object:
-    return sp.expand(sp.sympify(e, strict=True).subs({sp.cos(theta / 2): ch, sp.sin(theta / 2): sh}))
-
-
-def dual_angle(p: PrintedForms, k: int) -> dict[sp.Expr, sp.Expr]:
-    """cos and sin of theta_hat/2 as dual numbers, with theta_hat read from the printed definition
-    theta_hat = theta + eps d (form ``k`` of the claim), by f(a + eps b) = f(a) + eps b f'(a)."""
-    if p[k].member(0).op != "sym" or key(p[k].member(0)) != "thetahat":
-        raise UnreadError(f"{p[k].key}: expected a definition of theta_hat")
-    p[k].mark_read(p[k].member(0))
-    value = sp.expand(p[k].read(1))
-    half = Dual(*(sp.expand(v / 2) for v in split_dual(value)))
-    return {sp.cos(theta_hat / 2): dcos(half).expr, sp.sin(theta_hat / 2): dsin(half).expr}
-
-
-@claim(
-    "(54)",
-    section=SEC,
-    title="S^R as the product of three right factors",
-    printed=("(54)", "theta hat (54)"),
-    given=GENERAL_SCREW,
-)
-def _eq54(p: PrintedForms) -> Outcome:
-    members(p[0], 2, "S~^R = a bracket of three factors")
-    raw = p.read(1)
-    printed = truncate(ImmutableMatrix(raw).subs(dual_angle(p, 1)))
-    derived = screw_right_factor()
-    rq = right_coefficients(derived)
-    lq = [sp.expand(x).subs(eps, -eps) for x in rq]
-    rebuilt = dual_product(left_isoclinic(lq), derived).applyfunc(_half)
-    target = F(general_screw(nv, pv, q, theta, d), check=False).subs(
-        {sp.cos(theta): ch**2 - sh**2, sp.sin(theta): 2 * sh * ch}
-    )
-    named_ = ImmutableMatrix(p.read(0, Env(names=screw_factors(derived), dual=True)))
-    return Outcome(
-        derived,
-        checks=[prove(rebuilt, target, "dual")],
-        against_print=compare([named_, printed], [derived, derived], "dual"),
-        printed=printed,
-        note="T_p(q) and T_p(-q) by (34), the screw of (40) by (42), multiplied in the order of (53) by (39)",
-    )
-
-
-@claim(
-    "(55)",
-    section=SEC,
-    title="S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat.B), n_hat = n + eps q p x n",
-    printed=("(55)", "n hat (55)", "theta hat (54)"),
-    given=GENERAL_SCREW,
-    auxiliary=("theta hat (54)",),
-)
-def _eq55(p: PrintedForms) -> Outcome:
-    members(p[0], 2, "S~^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat.B)")
-    # n_hat as the text defines it after (55): its components named, then their value in vector notation
-    names_of = p[1].member(1)
-    components = (
-        [key(x) if x.op == "sym" else "" for x in names_of.args[0].args]
-        if names_of.op == "T" and names_of.args[0].op == "tuple"
-        else []
-    )
-    if components != ["nhat_x", "nhat_y", "nhat_z"] or p[1].member(0).op != "name" or key(p[1].member(0)) != "nhat":
-        raise UnreadError("n hat (55): expected n_hat = (n_x hat, n_y hat, n_z hat)^T = ...")
-    p[1].mark_read(p[1].member(0))
-    p[1].mark_read(names_of)
-    value = p[1].read(2, Env(names={"p": ImmutableMatrix(pv), "n": ImmutableMatrix(nv)}))
-    nhat = {sym(c): value[k] for k, c in enumerate(components)}
-    raw = ImmutableMatrix(p.read(1))
-    printed = truncate(raw.subs(nhat).subs(dual_angle(p, 2)))
-    derived = screw_right_factor()
-    named_ = ImmutableMatrix(p.read(0, Env(names=screw_factors(derived), dual=True)))
-    return Outcome(
-        derived,
-        against_print=compare(
-            [named_.applyfunc(_half), printed.applyfunc(_half)], [derived.applyfunc(_half)] * 2, "dual"
-        ),
-        printed=printed,
-        note="(54) = (55) modulo |n| = 1 and cos^2 + sin^2 = 1; it rests on (p.B)(n.B) - (n.B)(p.B) = 2 (p x n).B",
-    )
-
-
-@cache
-def screw_parameters() -> dict[str, Any]:
-    """theta_hat, n, and the moment q p x n read off (49) through (55)."""
-    _, rq = example_factors()
-    r0 = Dual.from_expr(rq[0])
-    vec = [Dual.from_expr(x) for x in rq[1:]]
-    half = dacos(r0)  # theta_hat / 2
-    thetahat = Dual(2 * half.real, 2 * half.dual)
-    s_half = dsin(half)
-    n_dir = [sp.radsimp(v.real / s_half.real) for v in vec]
-    # n_hat sin(theta_hat/2) = vec  =>  n_hat = vec / sin(theta_hat/2) = n + eps m
-    nhat = [v / s_half for v in vec]
-    moment = [sp.radsimp(sp.nsimplify(x.dual)) for x in nhat]
-    return {"theta_hat": thetahat, "n": n_dir, "moment": moment, "theta": thetahat.real, "d": thetahat.dual}
-
-
-#: The coefficients of I, B_1, B_2, B_3 in (55), S^R = cos(theta_hat/2) I + sin(theta_hat/2) (n_hat . B): what
-#: the left-hand sides of (56)-(59) name.
-COEFFICIENTS_55 = (sp.cos(theta_hat / 2), *(sym(f"nhat_{a}") * sp.sin(theta_hat / 2) for a in "xyz"))
-
-
-def _identification(p: PrintedForms, k: int) -> Outcome:
-    _, rq = example_factors()
-    printed = p.read(1)
-    return Outcome(
-        rq[k],
-        against_print=[
-            compare(p.read(0), COEFFICIENTS_55[k], "dual"),  # the left-hand side names coefficient k of (55)
-            compare(printed, rq[k], "dual"),
-        ],
-        printed=printed,
-        note="the coefficient of " + ("I" if k == 0 else f"B_{k}") + " in (49), identified with (55)",
-    )
-
-
-for _k in range(4):
-    claim(
-        f"({56 + _k})",
-        label=f"({56 + _k})",
-        section=SEC,
-        title=f"Identification of (49) with (55), coefficient {_k}",
-        printed=f"({56 + _k})",
-    )((lambda k: lambda p: _identification(p, k))(_k))
-
-
-def _vector(p: PrintedForms, index: int) -> list:
-    m = p.member(index)
-    if m.op != "T" or m.args[0].op != "tuple":
-        raise UnreadError(f"{p[0].key}: expected a column vector (...)^T as member {index}")
-    return list(p.value(m))
-
-
-@claim(
-    "screw theta",
-    label="(56)",
-    section=SEC,
-    title="theta_hat = 2 pi/3 + eps 8/sqrt(3) from (56)",
-    printed="screw theta (56)",
-)
-def _screw_theta(p: PrintedForms) -> Outcome:
-    par = screw_parameters()
-    members(p[0], 3, "theta_hat = theta + eps d = value")
-    derived = par["theta_hat"].expr
-    # theta_hat, theta and d are the screw parameters of (46), as derived from (49) and (55)
-    env = Env(scalars={"thetahat": derived, "theta": par["theta"], "d": par["d"]}, dual=True)
-    printed = p.read(2, env)
-    return Outcome(
-        derived,
-        against_print=compare([p.read(k, env) for k in range(3)], [derived] * 3, "dual"),
-        printed=printed,
-        note="theta_hat / 2 = acos(1/2 - 2 eps) in dual arithmetic",
-    )
-
-
-@claim(
-    "screw n",
-    label="(57)-(59)",
-    section=SEC,
-    title="n = (1, 1, 1)/sqrt(3) from (57)-(59)",
-    printed="screw n (57)-(59)",
-)
-def _screw_n(p: PrintedForms) -> Outcome:
-    par = screw_parameters()
-    members(p[0], 2, "n = (...)^T")
-    printed = _vector(p, 1)
-    named_ = list(p.read(0, Env(names={"n": ImmutableMatrix(par["n"])})))
-    return Outcome(par["n"], against_print=compare([named_, printed], [par["n"], par["n"]], "cancel"), printed=printed)
-
-
-@claim(
-    "screw moment",
-    label="(57)-(59)",
-    section=SEC,
-    title="The moment q p x n of the screw axis of (46)",
-    printed="screw moment (57)-(59)",
-    expect="erratum",
-)
-def _screw_moment(p: PrintedForms) -> Outcome:
-    par = screw_parameters()
-    m = par["moment"]
-    n_ = par["n"]
-    members(p[0], 2, "q p x n = (...)^T")
-    printed = _vector(p, 1)
-    # independent check: the screw with this axis (point n x m, closest to the origin) rebuilds M exactly
-    foot = sp.Matrix(n_).cross(sp.Matrix(m))
-    qq = sp.sqrt(sum(x**2 for x in foot))
-    pp = [sp.radsimp(x / qq) for x in foot]
-    # q p x n with the axis point q p = n x m: the printed left-hand side names the derived moment
-    env = Env(scalars={"q": qq}, names={"p": ImmutableMatrix(pp), "n": ImmutableMatrix(n_)})
-    named_ = [sp.radsimp(x) for x in p.read(0, env)]
-    rebuilt = general_screw(n_, pp, qq, par["theta"], par["d"]).applyfunc(sp.radsimp)
-    orth = sp.radsimp(sum(a * b for a, b in zip(m, n_)))
-    printed_orth = sp.radsimp(sp.expand(sum(a * b for a, b in zip(printed, n_))))
-    return Outcome(
-        m,
-        checks=[prove(rebuilt, example_m(), "cancel"), prove(orth, 0, "cancel")],
-        against_print=[compare(named_, m, "cancel"), compare(printed, m, "cancel")],
-        printed=printed,
-        note="the derived moment is orthogonal to n and the screw through the point n x m = (7/3, -10/3, 1) with "
-        f"theta = 2 pi/3, d = 8/sqrt(3) rebuilds (46) exactly; the printed moment has m.n = {printed_orth} != 0",
-        correction="q p x n = (-13 sqrt(3)/9, -4 sqrt(3)/9, 17 sqrt(3)/9) = (-13, -4, 17)/(3 sqrt(3))",
-        fixes=[Fix(span=p[0].span_of(p.member(1)), new=r"\left(" + ", ".join(sp.latex(x) for x in m) + r"\right)^T")],
-    )
-
-
-__all__: list[str] = ["example_m", "example_factors", "screw_parameters", "translation_along", "split_dual"]

@@ -37,6 +37,7 @@ from ._common import (
     syms,
     up_to_sign,
 )
+from ._examples import dual_angle
 
 SEC = "VI"
 theta, d = sym("theta"), sym("d")
@@ -314,8 +315,6 @@ def _eq41(p: PrintedForms) -> Outcome:
     given=SCREW,
 )
 def _eq42(p: PrintedForms) -> Outcome:
-    from .examples import dual_angle
-
     half = Dual(theta / 2, d / 2)
     cosd, sind = dcos(half), dsin(half)
     derived = ImmutableMatrix(cosd.expr * I4 + sind.expr * NB).applyfunc(lambda e: _cs(sp.expand(e)))
