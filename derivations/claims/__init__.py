@@ -280,6 +280,7 @@ def claim(
     no_print: str = "",
     given: Hypotheses | None = None,
     auxiliary: tuple[str, ...] = (),
+    cell: tuple[str, str, str] | None = None,
 ) -> Callable[[Callable[[PrintedForms], Outcome]], Callable[[PrintedForms], Outcome]]:
     """Register a check function as a claim of the paper.
 
@@ -290,6 +291,7 @@ def claim(
     are the claim's hypotheses (unit norms, c^2 + s^2 = 1, t = tan(phi/2)): every comparison of the claim
     decides under them, and a counterexample is a point where they hold.  ``auxiliary`` names printed keys the
     claim reads in part (the expansions of K_1..K_4 in (23)): their displays are read whole by their own claims.
+    ``cell`` is the claim's cell of a table of the paper, (table, row, column): what the table is typeset from.
     """
     if kind not in ("identity", "definition"):
         raise ValueError(f"kind must be 'identity' or 'definition', got {kind!r}")
@@ -312,7 +314,18 @@ def claim(
         if set(auxiliary) - set(keys):
             raise ValueError(f"claim {id!r}: auxiliary keys {sorted(set(auxiliary) - set(keys))} are not printed keys")
         _REGISTRY[id] = Claim(
-            id, label, section, title, keys, fn, kind, str(expect), no_print, given or Hypotheses(), tuple(auxiliary)
+            id,
+            label,
+            section,
+            title,
+            keys,
+            fn,
+            kind,
+            str(expect),
+            no_print,
+            given or Hypotheses(),
+            tuple(auxiliary),
+            cell,
         )
         return fn
 
@@ -456,6 +469,7 @@ def run_claim(c: Claim, manuscript: Manuscript | None = None) -> Record:
         lemmas=lemmas,
         located=located,
         relocated=relocated,
+        cell=c.cell,
     )
 
 
@@ -476,6 +490,7 @@ def timed_out(c: Claim, seconds: float) -> Record:
         residual=f"too large to read: stopped after its time limit of {seconds:g} s",
         printed_keys=c.printed_keys,
         no_print=c.no_print,
+        cell=c.cell,
     )
 
 

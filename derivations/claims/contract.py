@@ -129,6 +129,8 @@ class Claim:
     given: Hypotheses = field(default_factory=Hypotheses)
     #: printed keys the claim reads only in part, whose displays their own claims read whole
     auxiliary: tuple[str, ...] = ()
+    #: the cell of a table of the paper the claim is (table, row, column): ("Table I", "R_x", "left"), or None
+    cell: tuple[str, str, str] | None = None
 
     @property
     def printed_key(self) -> str | None:
@@ -167,5 +169,7 @@ class Record:
     located: tuple[str, ...] = ()
     #: the printed forms found under another number than the transcription's: "(8) is now (9)"
     relocated: tuple[str, ...] = ()
+    #: the claim's cell of a table of the paper (table, row, column), as registered
+    cell: tuple[str, str, str] | None = None
     #: what the renderers typeset from this record, kept to be reused (derivations.render.memo)
     memo: dict[str, Any] = field(default_factory=dict, repr=False, compare=False)

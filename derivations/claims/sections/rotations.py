@@ -212,6 +212,7 @@ for _axis in ("x", "y", "z"):
             given=TABLE_I,
             # each column's claim reads its own cells of the row (the four together read all of it)
             auxiliary=(f"Table I R_{_axis}",),
+            cell=("Table I", f"R_{_axis}", _col),
         )((lambda a, col: lambda p: _table_i(p, a, col))(_axis, _col))
 
 

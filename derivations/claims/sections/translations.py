@@ -247,6 +247,7 @@ for _axis in ("x", "y", "z"):
             given=FIRST_ORDER,
             # each column's claim reads its own cells of the row (the four together read all of it)
             auxiliary=(f"Table II T_{_axis}",),
+            cell=("Table II", f"T_{_axis}", _col),
         )((lambda a, col: lambda p: _table_ii(p, a, col))(_axis, _col))
 
 

@@ -61,12 +61,18 @@ def _by_id(records: Iterable[Record]) -> dict[str, Record]:
     return {r.id: r for r in records}
 
 
+def _cells(recs: dict[str, Record], table: str) -> dict[tuple[str, str], Record]:
+    """The records of a table of the paper by (row, column), as their claims registered their cells."""
+    return {(r.cell[1], r.cell[2]): r for r in recs.values() if r.cell is not None and r.cell[0] == table}
+
+
 def _table_rows(recs: dict[str, Record], table: str, letter_pair: tuple[str, str], names: Sequence[str]) -> str:
     rows = []
+    cells = _cells(recs, table)
     for name in names:
-        t = recs[f"{table} {name} transformation"]
-        left = recs[f"{table} {name} left"]
-        right = recs[f"{table} {name} right"]
+        t = cells[name, "transformation"]
+        left = cells[name, "left"]
+        right = cells[name, "right"]
         lq = left_coefficients(left.derived)
         rq = right_coefficients(right.derived)
         sym_name = name.replace("_", "_{", 1) + "}"
@@ -74,7 +80,7 @@ def _table_rows(recs: dict[str, Record], table: str, letter_pair: tuple[str, str
         cell = matrix_latex(t.derived)
         if t.status == "erratum":
             cell = _matrix_rows(t.derived, differing(t.printed, t.derived) or set())
-        row_claims = (t, left, right, recs[f"{table} {name} double quaternion"])
+        row_claims = (t, left, right, cells[name, "double quaternion"])
         rows.append(
             "".join(_place_mark(r) for r in row_claims)
             + rf"$\mathbf{{{sym_name[0]}}}{sym_name[1:]}{arg}$"
@@ -95,7 +101,7 @@ def _paren(q: str) -> str:
 
 def _table(recs: dict[str, Record], table: str, caption: str, names: Sequence[str]) -> str:
     first = "Transformation" if table == "Table I" else r"Transformation ($\simeq$ nearest rotation)"
-    errata = [r for r in recs.values() if r.label == table and r.status == "erratum"]
+    errata = [r for r in _cells(recs, table).values() if r.status == "erratum"]
     cells = "; ".join(text_tex(r.title.removeprefix(f"{table}, ")) for r in errata)
     erratum_note = (
         f" Erratum cells (the highlighted entries differ from the printed table; see the errata): {cells}."
@@ -324,8 +330,8 @@ def _products(cid: str, names: tuple[str, ...], caption: str) -> Callable[[dict[
 
 #: each table fragment: the claims it is typeset from (by id or id prefix), and the function that typesets it
 _TABLES: dict[str, tuple[tuple[str, ...], Callable[[dict[str, Record]], str]]] = {
-    "table_I.tex": (("Table I ",), _table_I),
-    "table_II.tex": (("Table II ",), _table_II),
+    "table_I.tex": (("Table I",), _table_I),
+    "table_II.tex": (("Table II",), _table_II),
     "product_table_12.tex": (
         ("(12)",),
         _products("(12)", ("I", "A1", "A2", "A3"), "Products of $\\mathbf{I}, \\mathbf{A}_i$"),
@@ -351,7 +357,7 @@ def _tables(recs: dict[str, Record], name: str) -> str:
     """The fragment of a table: Tables I, II, the product tables, the K_i, the D_i and E_i.  A table whose claims
     were not all read from the manuscript (unread, failed) is not typeset: a line says which claims are missing."""
     claims, typeset = _TABLES[name]
-    wanted = [r for cid, r in recs.items() if any(cid == k or cid.startswith(k) for k in claims)]
+    wanted = [r for cid, r in recs.items() if cid in claims or (r.cell is not None and r.cell[0] in claims)]
     missing = [r for r in wanted if r.derived is None or r.status in ("unread", "failed")]
     if missing or not wanted:
         what = ", ".join(escape(r.id) for r in missing) or "its claims"
