@@ -17,7 +17,7 @@ True
 >>> read("__import__('os')")
 Traceback (most recent call last):
 ...
-derivations.paper.tex.TexError: column 1: unexpected '_'
+derivations.paper.lexer.TexError: column 1: unexpected '_'
 """
 
 from __future__ import annotations
@@ -49,7 +49,7 @@ def read(latex: str) -> Any:
     >>> read(r"\unknown{x}")
     Traceback (most recent call last):
     ...
-    derivations.paper.tex.TexError: column 1: \unknown is not a command of the paper's notation
+    derivations.paper.lexer.TexError: column 1: \unknown is not a command of the paper's notation
     """
     if not isinstance(latex, str):
         raise TypeError(f"read takes the formula's text, got {type(latex).__name__}")
