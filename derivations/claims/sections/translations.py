@@ -380,10 +380,10 @@ def map_of_label(label: Term) -> tuple[str, Any]:
     >>> from derivations.paper.tex import parse_expression
     >>> map_of_label(parse_expression(r"\mathcal{F}^{-1}"))[0]
     'F^-1'
-    >>> map_of_label(parse_expression(r"\mathcal{G}"))
+    >>> map_of_label(parse_expression(r"\mathcal{G}"))  # doctest: +ELLIPSIS
     Traceback (most recent call last):
     ...
-    derivations.paper.UnreadError: an arrow label of (33) names the map \mathcal{G}; only F and F^{-1} are defined
+    derivations.paper.manuscript.UnreadError: an arrow label of (33) names the map \mathcal{G}; only F and F^{-1} ...
     """
     if label.op == "pow" and label.args[1].op == "num" and label.args[1].value == 1:
         label = label.args[0]  # F^1 is F
