@@ -108,7 +108,8 @@ def test_comparison_keeps_both_sides():
 
 
 def test_a_claim_is_labelled_by_its_id_and_reads_the_form_of_its_label_unless_told():
-    from derivations.claims import _REGISTRY, claim
+    from derivations.claims import claim
+    from derivations.claims.registry import _REGISTRY
 
     def check(p):  # never run
         raise AssertionError

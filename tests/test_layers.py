@@ -138,6 +138,7 @@ def test_the_layer_test_sees_an_upward_import() -> None:
     )
     assert upward(PKG / "core" / "example.py", source) == [
         "line 4: derivations.claims (claims)",
+        "line 4: derivations.claims.registry (claims)",
         "line 5: derivations.render (render)",
         "line 5: derivations.render.latex (render)",
     ]
