@@ -1438,6 +1438,7 @@ def _run_until_pdflatex(previous, records, tmp_path):  # noqa: ANN001, ANN202
     return proc
 
 
+@pytest.mark.slow
 def test_sigterm_during_pdflatex_leaves_no_partial_pdf(previous, records, tmp_path) -> None:
     import signal
 
@@ -1450,6 +1451,7 @@ def test_sigterm_during_pdflatex_leaves_no_partial_pdf(previous, records, tmp_pa
     _unchanged(out, snapshot)
 
 
+@pytest.mark.slow
 def test_sigkill_during_pdflatex_is_repaired_by_the_next_build(previous, records, tmp_path, monkeypatch) -> None:
     import signal
 
@@ -1592,8 +1594,8 @@ FOOTER = """
 ## Hostile input: what is guaranteed
 
 A manuscript is untrusted input (an author's CI checks pull requests from anyone).  The guarantees, each kept by
-tests in `tests/test_hostile.py` (a corpus of code-execution and TeX-injection attempts, a canary file that must
-never appear) and `tests/test_no_false_verdict.py`:
+tests in `tests/paper/test_hostile.py` (a corpus of code-execution and TeX-injection attempts, a canary file that must
+never appear) and `tests/claims/test_no_false_verdict.py`:
 
 1. **Nothing from a manuscript is evaluated.** A formula is tokenized and parsed by the reader's own grammar of
    the paper's LaTeX (`derivations/paper/tex.py`) into terms, which are evaluated exactly

@@ -132,7 +132,7 @@ def test_every_erratum_differs_exactly_where_it_is_known_to(records, claim_id):
 
     A second wrong sign in a display that already holds an erratum keeps the status 'erratum' and the first
     differing entry (which the note reports); only comparing every entry catches it.  ((61), whose printed
-    layout is scrambled, is pinned by its count of matching entries in tests/test_claims.py.)
+    layout is scrambled, is pinned by its count of matching entries in tests/claims/test_claims.py.)
     """
     rec = records[claim_id]
     printed, derived = dict(_entries(rec.printed)), dict(_entries(rec.derived))

@@ -131,6 +131,7 @@ def executions() -> Iterator[dict[Path, Future[tuple[float, Any]]]]:
         yield {path: pool.submit(_execute, path) for path in NOTEBOOKS}
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_notebook_executes(path: Path, executions: dict[Path, Future[tuple[float, Any]]]) -> None:
     seconds, _ = executions[path].result()  # re-raises the notebook's CellExecutionError here
@@ -144,6 +145,7 @@ def _render_tool() -> Any:
     return module
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("path", NOTEBOOKS, ids=lambda p: p.stem)
 def test_rendered_page(path: Path, executions: dict[Path, Future[tuple[float, Any]]]) -> None:
     """tools/render_notebooks.py's page: figures embedded, links to the sibling pages, no helper code shown."""
@@ -157,6 +159,7 @@ def test_rendered_page(path: Path, executions: dict[Path, Future[tuple[float, An
     assert not has_figure or "data:image/png;base64," in html
 
 
+@pytest.mark.slow
 def test_every_notebook_has_its_exercises_probed(executions: dict[Path, Future[tuple[float, Any]]]) -> None:
     """The probe ran in each notebook with exercises and found their checks (so the odd answers were tried)."""
     found = {}
@@ -180,6 +183,7 @@ OTHER_MATRICES = {
 }
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("name", sorted(OTHER_MATRICES))
 def test_notebook_07_works_for_other_matrices(name: str) -> None:
     """Every step, exercise and solution of the appendix notebook holds for a matrix other than the default."""
@@ -263,6 +267,7 @@ def _dom(browser: str, page: Path) -> _Page:
     return parsed
 
 
+@pytest.mark.slow
 def test_offline_site_renders_its_formulas_and_every_link_resolves(
     tmp_path: Path, executions: dict[Path, Future[tuple[float, Any]]]
 ) -> None:

@@ -94,30 +94,36 @@ REFUSALS = (
 #: The tests run for a mutant, by the kind of its target (in this order; ``-x`` stops at the first failure).
 TESTS: dict[str, tuple[str, ...]] = {
     "core": (
-        "tests/test_core.py",
-        "tests/test_units.py",
+        "tests/core/test_core.py",
+        "tests/core/test_units.py",
         KILLERS,
-        "tests/test_claims.py",
+        "tests/claims/test_claims.py",
         *REFUSALS,
-        "tests/test_properties.py",
+        "tests/core/test_properties.py",
     ),
-    "proof": ("tests/test_core.py", KILLERS, "tests/test_claims.py", *REFUSALS, "tests/test_certificates.py"),
-    "paper": (KILLERS, "tests/test_manuscript.py", "tests/test_claims.py"),
+    "proof": (
+        "tests/core/test_core.py",
+        KILLERS,
+        "tests/claims/test_claims.py",
+        *REFUSALS,
+        "tests/proof/test_certificates.py",
+    ),
+    "paper": (KILLERS, "tests/paper/test_manuscript.py", "tests/claims/test_claims.py"),
     "numeric": (
         "tests/test_numeric_hardening.py",
-        "tests/test_numeric_generated.py",
-        "tests/test_numeric.py",
-        "tests/test_numeric_dq.py",
+        "tests/numeric/test_codegen.py",
+        "tests/numeric/test_numeric.py",
+        "tests/numeric/test_dq.py",
         KILLERS,
     ),
-    "manuscript": ("tests/test_claims.py", "tests/test_manuscript.py"),
+    "manuscript": ("tests/claims/test_claims.py", "tests/paper/test_manuscript.py"),
 }
 #: Tests left out per kind: the generated module compared with what the generator writes (a string
 #: comparison that kills every mutant of it, like the verbatim check of the transcription).
 DESELECTED: dict[str, tuple[str, ...]] = {
     "numeric": (
-        "tests/test_numeric_generated.py::test_generated_module_is_current",
-        "tests/test_numeric_generated.py::test_gen_numeric_check_mode",
+        "tests/numeric/test_codegen.py::test_generated_module_is_current",
+        "tests/numeric/test_codegen.py::test_gen_numeric_check_mode",
     ),
 }
 #: The Python targets of the generic AST mutator and the kind of tests each one runs.

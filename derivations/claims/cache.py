@@ -16,7 +16,7 @@ verdict depends on (:func:`claim_key`):
 
 A record stopped at its time limit, or ended by RecursionError or MemoryError (which depend on the machine),
 is never stored.  So the cache cannot change a verdict: a record is reused only where proving it again would
-run the same code on the same input (``tests/test_cache.py`` builds with and without it and compares the
+run the same code on the same input (``tests/claims/test_cache.py`` builds with and without it and compares the
 outputs byte for byte).
 
 The entries live in one folder (default ``~/.cache/derivations/proofs``, or ``$XDG_CACHE_HOME/derivations/

@@ -269,7 +269,7 @@ def check_outputs(files: dict[str, bytes], out: Path) -> list[str]:
     differ = []
     for name, data in files.items():
         if name == "report.json" or name.startswith(PROOFS_DIR + "/"):
-            continue  # report.json carries the times; proofs/ is checked by coqc in tests/test_coq.py
+            continue  # report.json carries the times; proofs/ is checked by coqc in tests/render/test_coq.py
         target = out / name
         if not target.is_file() or target.read_bytes() != data:
             differ.append(name)

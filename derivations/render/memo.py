@@ -4,7 +4,7 @@ cache (:mod:`derivations.claims.cache`): a record reused from the cache is not t
 An entry is keyed by the function, the source of its module and of what that imports (:func:`code_hash`) and
 the record's own fields that are text or numbers (a status or a note changed in a copy is another entry); the
 record's sympy objects are taken as unchanged once it is proved.  Where its printed forms are (``located``,
-``relocated``) is not in the key: no memoized renderer reads it (``tests/test_cache.py`` checks), so a display
+``relocated``) is not in the key: no memoized renderer reads it (``tests/claims/test_cache.py`` checks), so a display
 that only moved, or a manuscript read under another name, is not typeset again.  The value is what the
 function returns, so an entry can only save time, never change an output.
 """

@@ -23,8 +23,8 @@ from derivations.paper import read_manuscript, shipped
 from derivations.render import diagnostics
 from derivations.render.report import record_json
 
-ROOT = Path(__file__).resolve().parents[1]
-SCHEMA = Path(__file__).parent / "data" / "sarif-schema-2.1.0.json"
+ROOT = Path(__file__).resolve().parents[2]
+SCHEMA = Path(__file__).resolve().parents[1] / "data" / "sarif-schema-2.1.0.json"
 ROW = r"0 & t & 1 & 0"  # the third row of (26)'s matrix: its (3,2) entry is t / sqrt(t^2 + 1)
 
 

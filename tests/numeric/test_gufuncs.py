@@ -32,7 +32,7 @@ from derivations.numeric.chain import (
     homogeneous_sclerp,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 RNG = np.random.default_rng(7)
 
 

@@ -18,7 +18,7 @@ BAD = prove_equal(x, x + 1, "expand")
 
 def _claim(check, *, printed=("(9)",), kind="identity") -> Claim:
     # the display is auxiliary: these claims test the contract's other rules, not that a claim reads all of
-    # its display (tests/test_no_false_verdict.py)
+    # its display (tests/claims/test_no_false_verdict.py)
     return Claim(
         "test",
         "(9)",

@@ -253,4 +253,4 @@ def test_exact_and_numeric_dual_quaternions_agree(t, p):
 
 
 # Determinism (report.json across hash seeds and fresh runs) is one test with the .tex files:
-# tests/test_build.py::test_outputs_are_identical_across_hash_seeds_and_runs.
+# tests/cli/test_build.py::test_outputs_are_identical_across_hash_seeds_and_runs.

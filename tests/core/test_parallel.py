@@ -21,7 +21,7 @@ import sympy as sp
 
 from derivations.core.parallel import TimedOut, WorkerDiedError, fork_map
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 HANG_GUARD = 120  # seconds: only a hang comes near it
 
 pytestmark = pytest.mark.skipif(not hasattr(os, "fork"), reason="fork_map's workers are forked")

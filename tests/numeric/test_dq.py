@@ -5,7 +5,7 @@
 (c) edge cases: identity, half-turns, angles below 1e-8 (series branches), pure translations, |t| = 1e8,
     both sides of the series thresholds;
 (d) broadcasting and bad input (the zero dual quaternion is refused).
-The peers (pytransform3d, dqrobotics) are in tests/test_pytransform3d_adapted.py.
+The peers (pytransform3d, dqrobotics) are in tests/numeric/test_pytransform3d_adapted.py.
 """
 
 from __future__ import annotations
@@ -34,7 +34,7 @@ from derivations.numeric.dual_quaternion import (
     pq_from_dual_quaternion,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 M46 = sp.Matrix([[0, 0, 1, 4], [1, 0, 0, -3], [0, 1, 0, 7], [0, 0, 0, 1]])
 
 

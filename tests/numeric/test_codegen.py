@@ -21,7 +21,7 @@ from derivations.numeric import _backend, _transforms
 from derivations.numeric import _generated as gen
 from derivations.numeric.codegen import module_source
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 
 
 def test_generated_module_is_current() -> None:

@@ -24,7 +24,7 @@ from derivations.claims.cache import MAGIC, ProofCache, claim_key, lookup
 from derivations.paper import SHIPPED, read_manuscript, shipped
 from derivations.render import folder as output_folder
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 LABELS = ("(9)", "(14)")  # two quick claims that read two different displays
 
 

@@ -22,7 +22,7 @@ from derivations.paper.formulas import read
 from derivations.paper.tex import LIMITS, TexError, parse
 from derivations.render.outputs import render
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 PACKAGE = ROOT / "derivations"
 SOURCE = shipped().source
 FOUR = r"l_0^2 + l_1^2 + l_2^2 + l_3^2 = 1 \quad (4)"

@@ -147,10 +147,11 @@ def test_search_tactics_only_in_closed_statements(proofs):
 
 
 def test_the_exported_library_is_the_checked_in_one(proofs):
-    library = Path(__file__).resolve().parents[1] / "derivations" / "render" / "coq_lib" / "Matrices.v"
+    library = Path(__file__).resolve().parents[2] / "derivations" / "render" / "coq_lib" / "Matrices.v"
     assert proofs[f"{PROOFS_DIR}/Matrices.v"] == library.read_bytes()
 
 
+@pytest.mark.slow
 @needs_coq
 def test_every_exported_file_compiles(compiled, proofs):
     folder, result, seconds = compiled
@@ -203,6 +204,7 @@ def _one_lemma(proofs: dict[str, bytes], records, claim_id: str) -> tuple[str, s
     return name, text[start : text.index("Qed.", start) + len("Qed.")] + "\n"
 
 
+@pytest.mark.slow
 @needs_coq
 @pytest.mark.parametrize("claim_id", ["K2", "(30)"])  # over the definitions of E_j; with the cofactors of (4)
 def test_a_flipped_sign_in_one_lemma_is_rejected(compiled, proofs, records, claim_id):
@@ -243,6 +245,7 @@ def _tampered_defs(defs: str, with_entries: bool = False) -> str:
     return new
 
 
+@pytest.mark.slow
 @needs_coq
 def test_a_changed_definition_is_rejected(tmp_path, proofs):
     """One entry of R^L changed in Defs.v: Coq rejects the lemma of what is checked about the definitions (the
@@ -289,6 +292,7 @@ print(json.dumps({r.id: [r.status, [n for n, *_ in r.lemmas], r.section] for r i
 FAULT_CLAIMS = ("(9)", "(10)", "(11)", "(12)", "(13)", "(14)", "B from D", "K2", "E table", "(19)")
 
 
+@pytest.mark.slow
 @needs_coq
 def test_the_kernel_rejects_every_verdict_a_wrong_product_changed(tmp_path, records):
     """Whatever the faulty build reports, coqc rejects the certificate of every claim whose verdict the fault
@@ -301,7 +305,7 @@ def test_the_kernel_rejects_every_verdict_a_wrong_product_changed(tmp_path, reco
         capture_output=True,
         text=True,
         timeout=TIMEOUT,
-        cwd=Path(__file__).resolve().parents[1],
+        cwd=Path(__file__).resolve().parents[2],
     )
     assert proc.returncode == 0, proc.stderr[-3000:]
     faulty = json.loads(proc.stdout.strip().splitlines()[-1])

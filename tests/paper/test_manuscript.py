@@ -27,7 +27,7 @@ from derivations.paper import (
     to_latex,
 )
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CLAIMS = registry()
 
 

@@ -25,7 +25,7 @@ from derivations.paper import read_manuscript, shipped
 from derivations.render import outputs
 from derivations.render.correct import corrected_manuscript, unified_diff
 
-GOLDEN = Path(__file__).resolve().parent / "golden"
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 
 
 def _copies(records) -> list[Record]:  # noqa: ANN001

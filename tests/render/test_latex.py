@@ -27,7 +27,7 @@ from derivations.render.latex.blocks import _counterexample
 from derivations.render.latex.layout import _width
 from derivations.render.outputs import render
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden"
 
 

@@ -17,7 +17,7 @@ import pytest
 COQC = shutil.which("coqc")
 needs_coq = pytest.mark.skipif(COQC is None, reason="coqc not on PATH (Debian's coq package provides it)")
 
-LIBRARY = Path(__file__).resolve().parents[1] / "derivations" / "render" / "coq_lib" / "Paper.v"
+LIBRARY = Path(__file__).resolve().parents[2] / "derivations" / "render" / "coq_lib" / "Paper.v"
 #: the matrix operations and dual numbers Paper.v is stated over (compiled first)
 MATRICES = LIBRARY.with_name("Matrices.v")
 TIMEOUT = 120

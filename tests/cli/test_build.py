@@ -21,7 +21,7 @@ from derivations.render.latex import FRAGMENT_ORDER
 from derivations.render.outputs import render
 from derivations.render.report import REPORT_FIELDS
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 GOLDEN = ROOT / "tests" / "golden"
 REGENERATE = (
     "python build_paper_tables.py --out tests/golden --no-pdf && rm -r tests/golden/report.json tests/golden/proofs"

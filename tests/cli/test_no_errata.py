@@ -16,7 +16,7 @@ import pytest
 from derivations.cli import main
 from derivations.render.latex import fragment
 
-GOLDEN = Path(__file__).parent / "golden"
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 
 
 def test_errata_tex_without_errata_is_no_empty_list(records) -> None:

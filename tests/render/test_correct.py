@@ -12,7 +12,7 @@ from derivations.paper import read_manuscript, shipped, to_latex
 from derivations.render.correct import corrected_manuscript
 from derivations.render.outputs import render
 
-GOLDEN = Path(__file__).resolve().parent / "golden"
+GOLDEN = Path(__file__).resolve().parents[1] / "golden"
 
 
 def _planted(key: str, old: str, new: str) -> str:
