@@ -84,7 +84,19 @@ COPIED = ("derivations", "tests", "tools", "pyproject.toml", "build_paper_tables
 IGNORED = shutil.ignore_patterns("__pycache__", "*.pyc", ".hypothesis", ".pytest_cache", ".ipynb_checkpoints")
 TARGET = 0.95
 
-KILLERS = "tests/test_mutation_killers.py"
+#: The files that hold the tests written to kill the mutants the rest of the suite let survive, each beside the
+#: tests of the module it kills mutants of (a test's docstring names the mutants).
+KILLERS = (
+    "tests/core/test_dual.py",
+    "tests/core/test_cayley.py",
+    "tests/core/test_decide.py",
+    "tests/proof/test_methods.py",
+    "tests/paper/test_formulas.py",
+    "tests/claims/test_errata.py",
+    "tests/numeric/test_checks.py",
+    "tests/numeric/test_transforms.py",
+    "tests/numeric/test_backend.py",
+)
 #: From test_bad_input.py (whose rest is mostly the CLI, slow): the table of refused inputs with their messages,
 #: and the factorization with constraints.
 REFUSALS = (
@@ -96,25 +108,25 @@ TESTS: dict[str, tuple[str, ...]] = {
     "core": (
         "tests/core/test_core.py",
         "tests/core/test_units.py",
-        KILLERS,
+        *KILLERS,
         "tests/claims/test_claims.py",
         *REFUSALS,
         "tests/core/test_properties.py",
     ),
     "proof": (
         "tests/core/test_core.py",
-        KILLERS,
+        *KILLERS,
         "tests/claims/test_claims.py",
         *REFUSALS,
         "tests/proof/test_certificates.py",
     ),
-    "paper": (KILLERS, "tests/paper/test_manuscript.py", "tests/claims/test_claims.py"),
+    "paper": (*KILLERS, "tests/paper/test_manuscript.py", "tests/claims/test_claims.py"),
     "numeric": (
-        "tests/test_numeric_hardening.py",
+        "tests/numeric/test_hostile_floats.py",
         "tests/numeric/test_codegen.py",
         "tests/numeric/test_numeric.py",
         "tests/numeric/test_dq.py",
-        KILLERS,
+        *KILLERS,
     ),
     "manuscript": ("tests/claims/test_claims.py", "tests/paper/test_manuscript.py"),
 }
@@ -1000,7 +1012,7 @@ def summarize(results: list[Result], seconds: float, report: str | None) -> int:
         if m.id in EQUIVALENT:  # type: ignore[union-attr]
             print(f"      EQUIVALENT: {EQUIVALENT[m.id]}")  # type: ignore[union-attr]
         else:
-            print("      NOT EXPLAINED: add a killing test to tests/test_mutation_killers.py, or explain it")
+            print("      NOT EXPLAINED: add a killing test beside the tests of its module, or explain it")
     for r in wrongly_listed:
         print(f"  {r.mutant.id} is listed as equivalent but was killed by {r.by}: the explanation is wrong")  # type: ignore[union-attr]
     if report:

@@ -188,3 +188,67 @@ def test_sparse_dual_product_is_the_expanded_sympy_product() -> None:
     assert sparse is not None
     assert [sp.srepr(e) for e in sparse] == [sp.srepr(e) for e in want]
     assert _dual_product_sparse((sp.ImmutableMatrix([[sp.cos(x)]]), a[:1, :1])) is None
+
+
+def test_a_decimal_that_rounds_differently_is_refused_at_its_entry():
+    """Kills proof/_prove_decimal/return#1: the failing decimal comparison names the entry and the roundings."""
+    wrong = prove_equal((1.0, sp.pi), (1.0, 3.15), "decimal", decimals=2)
+    assert not wrong.holds
+    assert wrong.where == (1,)
+    assert abs(float(wrong.residual) + 0.01) < 1e-12
+    assert "rounds to 3.14, printed 3.15" in wrong.detail
+    assert prove_equal((1.0, sp.pi), (1.0, 3.14), "decimal", decimals=2).holds
+
+
+def test_expand_proves_identities_with_roots():
+    """Kills proof/_decide_expand/cond#1: a residual with a root is no polynomial over QQ, so the fast ring test
+    cannot decide it and expand must (sqrt(3) appears throughout (55)-(59))."""
+    x = sp.Symbol("x")
+    assert prove_equal(sp.sqrt(3) * (x + 1), sp.sqrt(3) * x + sp.sqrt(3), "expand").holds
+    assert not prove_equal(sp.sqrt(3) * (x + 1), sp.sqrt(3) * x + sp.sqrt(2), "expand").holds
+
+
+def test_reduce_modulo_constraints_that_share_a_variable():
+    """The Groebner route of method 'reduce' through prove_equal (both constraints lead with x^2)."""
+    x, y = sp.symbols("x y")
+    cons = [x**2 + y**2 - 1, x**2 - y**2]
+    assert prove_equal(2 * y**2, 1, "reduce", constraints=cons).holds
+    assert not prove_equal(2 * y**2, 2, "reduce", constraints=cons).holds
+
+
+def test_a_method_has_a_zero_test_or_a_proof_not_both():
+    from derivations.proof import Method
+
+    with pytest.raises(ValueError, match="exactly one of decide= and prove="):
+        Method("nothing", None)
+    with pytest.raises(ValueError, match="exactly one of decide= and prove="):
+        Method("both", lambda e, p: True, prove=lambda a, b, p: None)  # type: ignore[arg-type,return-value]
+
+
+def test_trig_expand_with_constraints_still_needs_the_reduction():
+    """Kills proof/_decide_trig_expand/bool#2: with constraints, a residual cancel cannot clear is zero only if
+    it reduces to 0 modulo them."""
+    x, y = sp.symbols("x y")
+    assert not prove_equal(sp.sin(x), sp.cos(x), "trig-expand", constraints=[y**2 - 1]).holds
+    assert prove_equal(sp.sin(x) * y**2, sp.sin(x), "trig-expand", constraints=[y**2 - 1]).holds
+
+
+def test_a_shape_mismatch_names_both_shapes():
+    """Kills proof/_shape/return#2: the refusal names the lengths of two lists."""
+    x, y = sp.symbols("x y")
+    with pytest.raises(ValueError, match=r"different shapes: \(2,\) vs \(1,\)"):
+        prove_equal([x, y], [x], "expand")
+
+
+def test_proofs_compare_and_print_by_verdict_not_by_certificate_or_parts():
+    """Kills proof/Proof/truth#2 and truth#5: a proof prints and compares by what it says (holds, method,
+    residual, where, detail); its certificate and the parts it was made of are neither printed nor compared."""
+    from derivations.claims import all_of
+    from derivations.proof import Proof
+
+    x = sp.Symbol("x")
+    p = prove_equal(x, x, "expand")
+    assert p.certificate is not None
+    assert repr(p) == "Proof(holds=True, method='expand', residual=None, where=None, detail='')"
+    both = all_of(p, p)
+    assert both.parts and both == Proof(True, "expand", detail="all 2 parts hold (expand)")
