@@ -84,7 +84,19 @@ COPIED = ("derivations", "tests", "tools", "pyproject.toml", "build_paper_tables
 IGNORED = shutil.ignore_patterns("__pycache__", "*.pyc", ".hypothesis", ".pytest_cache", ".ipynb_checkpoints")
 TARGET = 0.95
 
-KILLERS = "tests/test_mutation_killers.py"
+#: The files that hold the tests written to kill the mutants the rest of the suite let survive, each beside the
+#: tests of the module it kills mutants of (a test's docstring names the mutants).
+KILLERS = (
+    "tests/core/test_dual.py",
+    "tests/core/test_cayley.py",
+    "tests/core/test_decide.py",
+    "tests/proof/test_methods.py",
+    "tests/paper/test_formulas.py",
+    "tests/claims/test_errata.py",
+    "tests/numeric/test_checks.py",
+    "tests/numeric/test_transforms.py",
+    "tests/numeric/test_backend.py",
+)
 #: From test_bad_input.py (whose rest is mostly the CLI, slow): the table of refused inputs with their messages,
 #: and the factorization with constraints.
 REFUSALS = (
@@ -94,30 +106,36 @@ REFUSALS = (
 #: The tests run for a mutant, by the kind of its target (in this order; ``-x`` stops at the first failure).
 TESTS: dict[str, tuple[str, ...]] = {
     "core": (
-        "tests/test_core.py",
-        "tests/test_units.py",
-        KILLERS,
-        "tests/test_claims.py",
+        "tests/core/test_core.py",
+        "tests/core/test_units.py",
+        *KILLERS,
+        "tests/claims/test_claims.py",
         *REFUSALS,
-        "tests/test_properties.py",
+        "tests/core/test_properties.py",
     ),
-    "proof": ("tests/test_core.py", KILLERS, "tests/test_claims.py", *REFUSALS, "tests/test_certificates.py"),
-    "paper": (KILLERS, "tests/test_manuscript.py", "tests/test_claims.py"),
+    "proof": (
+        "tests/core/test_core.py",
+        *KILLERS,
+        "tests/claims/test_claims.py",
+        *REFUSALS,
+        "tests/proof/test_certificates.py",
+    ),
+    "paper": (*KILLERS, "tests/paper/test_manuscript.py", "tests/claims/test_claims.py"),
     "numeric": (
-        "tests/test_numeric_hardening.py",
-        "tests/test_numeric_generated.py",
-        "tests/test_numeric.py",
-        "tests/test_numeric_dq.py",
-        KILLERS,
+        "tests/numeric/test_hostile_floats.py",
+        "tests/numeric/test_codegen.py",
+        "tests/numeric/test_numeric.py",
+        "tests/numeric/test_dq.py",
+        *KILLERS,
     ),
-    "manuscript": ("tests/test_claims.py", "tests/test_manuscript.py"),
+    "manuscript": ("tests/claims/test_claims.py", "tests/paper/test_manuscript.py"),
 }
 #: Tests left out per kind: the generated module compared with what the generator writes (a string
 #: comparison that kills every mutant of it, like the verbatim check of the transcription).
 DESELECTED: dict[str, tuple[str, ...]] = {
     "numeric": (
-        "tests/test_numeric_generated.py::test_generated_module_is_current",
-        "tests/test_numeric_generated.py::test_gen_numeric_check_mode",
+        "tests/numeric/test_codegen.py::test_generated_module_is_current",
+        "tests/numeric/test_codegen.py::test_gen_numeric_check_mode",
     ),
 }
 #: The Python targets of the generic AST mutator and the kind of tests each one runs.
@@ -996,7 +1014,7 @@ def summarize(results: list[Result], seconds: float, report: str | None) -> int:
         if m.id in EQUIVALENT:  # type: ignore[union-attr]
             print(f"      EQUIVALENT: {EQUIVALENT[m.id]}")  # type: ignore[union-attr]
         else:
-            print("      NOT EXPLAINED: add a killing test to tests/test_mutation_killers.py, or explain it")
+            print("      NOT EXPLAINED: add a killing test beside the tests of its module, or explain it")
     for r in wrongly_listed:
         print(f"  {r.mutant.id} is listed as equivalent but was killed by {r.by}: the explanation is wrong")  # type: ignore[union-attr]
     if report:
