@@ -60,16 +60,27 @@ def _real(out: Path) -> Path:
 
 @contextlib.contextmanager
 def _signals_held() -> Iterator[None]:
-    """Hold SIGINT and SIGTERM back (delivered on exit) so that a pair of renames is not cut in two."""
+    """Hold SIGINT and SIGTERM back (delivered on exit) so that a pair of renames is not cut in two.
+
+    The Python handlers are replaced for the while by one that notes the signal: Python runs a handler in the
+    main thread whichever thread the kernel gave the signal to (a mask of the main thread alone would let one
+    through another thread), and the first signal noted is raised again once the renames are done."""
     if threading.current_thread() is not threading.main_thread():
         yield
         return
-    held = {signal.SIGINT, signal.SIGTERM}
-    before = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    noted: list[int] = []
+
+    def note(signum: int, frame: object) -> None:
+        noted.append(signum)
+
+    before = {s: signal.signal(s, note) for s in (signal.SIGINT, signal.SIGTERM)}
     try:
         yield
     finally:
-        signal.pthread_sigmask(signal.SIG_SETMASK, before)
+        for s, handler in before.items():
+            signal.signal(s, handler)
+        if noted:
+            signal.raise_signal(noted[0])
 
 
 @contextlib.contextmanager

@@ -218,6 +218,7 @@ def test_a_dead_worker_in_a_real_build_is_an_error_not_a_hang(tmp_path) -> None:
         f"""
         import os, sys
         import derivations.claims as claims
+        import derivations.claims.runner as runner
         from derivations import cli
         real, target = claims.run_claim, claims.select(None)[3].id
         print(target, flush=True)
@@ -225,7 +226,7 @@ def test_a_dead_worker_in_a_real_build_is_an_error_not_a_hang(tmp_path) -> None:
             if claim.id == target:
                 os._exit(9)
             return real(claim, m)
-        claims.run_claim = run_claim
+        runner.run_claim = run_claim  # verify_all runs the runner's
         sys.exit(cli.main(["--out", {str(out)!r}, "--quiet", "--no-pdf"]))
         """,
         tmp_path,
@@ -246,12 +247,13 @@ def test_the_first_signal_stops_a_build_whose_workers_hang(tmp_path, signame) ->
         f"""
         import os, sys, time
         import derivations.claims as claims
+        import derivations.claims.runner as runner
         from derivations import cli
         def run_claim(claim, m):
             with open({str(pids)!r}, "a") as f:
                 f.write(f"{{os.getpid()}}\\n")
             time.sleep({HANG_GUARD * 2})
-        claims.run_claim = run_claim
+        runner.run_claim = run_claim  # verify_all runs the runner's
         sys.exit(cli.main(["--out", {str(tmp_path / "out")!r}, "--quiet", "--no-pdf"]))
         """,
         tmp_path,
