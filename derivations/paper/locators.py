@@ -33,7 +33,7 @@ LOCATORS: dict[str, Locator] = {
     "B from D": Locator("display", "(17)", _al(r"\mathbf{B}_1 =")),
     "D inverse": Locator("inline", "(17)", _al(r"\mathbf{D}_i =")),
     "Q of (18)": Locator("display", "(18)", _al(r"\mathbf{Q}_0 &=")),
-    "E table": Locator("table", "(22)", _al(r"\mathbf{E}_1 \mathbf{E}_2")),
+    "E-basis table": Locator("table", "(22)", _al(r"\mathbf{E}_1 \mathbf{E}_2")),
     "inversion of (19)-(22)": Locator("display", "(22)", _al(r"\mathbf{I} &=")),
     "K1": Locator("display", "(23)", _al(r"\mathbf{K}_1 &=")),
     "K2": Locator("display", "(23)", _al(r"\mathbf{K}_2 &=")),

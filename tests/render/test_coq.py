@@ -289,7 +289,7 @@ for name, data in export(records).items():
     (pathlib.Path(sys.argv[1]) / pathlib.Path(name).name).write_bytes(data)
 print(json.dumps({r.id: [r.status, [n for n, *_ in r.lemmas], r.section] for r in records}))
 """
-FAULT_CLAIMS = ("(9)", "(10)", "(11)", "(12)", "(13)", "(14)", "B from D", "K2", "E table", "(19)")
+FAULT_CLAIMS = ("(9)", "(10)", "(11)", "(12)", "(13)", "(14)", "B from D", "K2", "E-basis table", "(19)")
 
 
 @pytest.mark.slow

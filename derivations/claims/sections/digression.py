@@ -196,7 +196,7 @@ for _k in range(4):
     )((lambda k: lambda p: _e_claim(p, k))(_k))
 
 
-@claim("E table", label="E-basis table", section=SEC, title="E_i E_j = delta_ij E_i", printed="E table")
+@claim("E-basis table", section=SEC, title="E_i E_j = delta_ij E_i")
 def _e_table(p: PrintedForms) -> Outcome:
     table = p.table()
     names = [f"E_{i}" for i in (1, 2, 3, 4)]
@@ -204,7 +204,7 @@ def _e_table(p: PrintedForms) -> Outcome:
     if set(keys) != set(table):
         from derivations.paper import UnreadError
 
-        raise UnreadError(f"E table: the table has entries {sorted(table)}, expected {sorted(keys)}")
+        raise UnreadError(f"E-basis table: the table has entries {sorted(table)}, expected {sorted(keys)}")
     products = [named("E", int(a[2])) * named("E", int(b[2])) for a, b in keys]
     return Outcome(
         {f"{a}{b}".replace("_", ""): E_[int(a[2])] * E_[int(b[2])] for a, b in keys},

@@ -219,7 +219,7 @@ _TABLE_FRAGMENTS = {
     "(12)": "product_table_12.tex",
     "(13)": "product_table_13.tex",
     "(17)": "product_table_17.tex",
-    "E table": "e_basis_table.tex",
+    "E-basis table": "e_basis_table.tex",
 }
 
 
@@ -345,8 +345,8 @@ _TABLES: dict[str, tuple[tuple[str, ...], Callable[[dict[str, Record]], str]]] =
         _products("(17)", ("I", "D1", "D2", "D3"), "Products of $\\mathbf{I}, \\mathbf{D}_i$"),
     ),
     "e_basis_table.tex": (
-        ("E table",),
-        _products("E table", ("E1", "E2", "E3", "E4"), "Products of the $\\mathbf{E}_i$"),
+        ("E-basis table",),
+        _products("E-basis table", ("E1", "E2", "E3", "E4"), "Products of the $\\mathbf{E}_i$"),
     ),
     "k_basis_23.tex": (("K1", "K2", "K3", "K4"), _k_basis),
     "d_e_matrices.tex": (("D_i", "(19)", "(20)", "(21)", "(22)"), _d_e),
