@@ -89,16 +89,7 @@ def _cayley_packed(
     S: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise", out: np.ndarray | None = None
 ) -> Any:
     """(l, r) packed, (..., 8): the kernel for ``on_drift="raise"``, else the numpy path."""
-    if on_drift == "raise":
-        try:
-            return _gu.run(_SPEC_CAYLEY, (S,), tol=tol, out=out, numpy_impl=_cayley_numpy, public=_cayley_packed)
-        except ValueError:  # the numpy path words the refusal as ever
-            _cayley_numpy(_gu._to_numpy(S), tol)  # type: ignore[arg-type]
-            raise
-    other = _gu.elsewhere(_cayley_packed, _SPEC_CAYLEY, (S,), {"tol": tol, "on_drift": on_drift})
-    if other is not None:
-        return other
-    return _gu._into(out, _cayley_numpy(S, tol, on_drift), S, "cayley_factors_from_rotation4d")
+    return _gu.packed(_SPEC_CAYLEY, S, _cayley_numpy, _cayley_packed, tol=tol, on_drift=on_drift, out=out)
 
 
 def _cayley_numpy(S: ArrayLike, tol: float, on_drift: DriftPolicy = "raise") -> FloatArray:

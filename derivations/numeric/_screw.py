@@ -94,16 +94,7 @@ def _screw_packed(
     dq: ArrayLike, *, tol: float = DEFAULT_TOL, on_drift: DriftPolicy = "raise", out: np.ndarray | None = None
 ) -> Any:
     """(q, s_axis, h, theta) packed, (..., 8): the kernel for ``on_drift="raise"``, else the numpy path."""
-    if on_drift == "raise":
-        try:
-            return _gu.run(_SPEC_SCREW, (dq,), tol=tol, out=out, numpy_impl=_screw_numpy, public=_screw_packed)
-        except ValueError:  # the numpy path words the refusal as ever
-            _screw_numpy(_gu._to_numpy(dq), tol)  # type: ignore[arg-type]
-            raise
-    other = _gu.elsewhere(_screw_packed, _SPEC_SCREW, (dq,), {"tol": tol, "on_drift": on_drift})
-    if other is not None:
-        return other
-    return _gu._into(out, _screw_numpy(dq, tol, on_drift), dq, "screw_parameters_from_dual_quaternion")
+    return _gu.packed(_SPEC_SCREW, dq, _screw_numpy, _screw_packed, tol=tol, on_drift=on_drift, out=out)
 
 
 def _screw_numpy(dq: ArrayLike, tol: float, on_drift: DriftPolicy = "raise") -> FloatArray:

@@ -334,6 +334,30 @@ def elsewhere(public: Callable[..., Any], spec: Spec, args: Sequence[object], kw
     return _from_numpy(xp, public(*(_to_numpy(a) for a in args), **kwargs), args)
 
 
+def packed(
+    spec: Spec,
+    x: Any,
+    numpy_impl: Callable[..., FloatArray],
+    public: Callable[..., Any],
+    *,
+    tol: float,
+    on_drift: str,
+    out: np.ndarray | None,
+) -> Any:
+    """The packed result of a one-input kernel: the generated kernel for ``on_drift="raise"`` (its refusal worded
+    by the numpy path), else the numpy path; ``public`` on dask or another library's arrays (:func:`elsewhere`)."""
+    if on_drift == "raise":
+        try:
+            return run(spec, (x,), tol=tol, out=out, numpy_impl=numpy_impl, public=public)
+        except ValueError:  # the numpy path words the refusal as ever
+            numpy_impl(_to_numpy(x), tol)
+            raise
+    other = elsewhere(public, spec, (x,), {"tol": tol, "on_drift": on_drift})
+    if other is not None:
+        return other
+    return _into(out, numpy_impl(x, tol, on_drift), x, spec.func)
+
+
 def float_dtype(x: np.ndarray, func: str) -> type:
     """float32 for float32 input, float64 for other real input; TypeError for float16 and longdouble."""
     return _dtype_of([x], func)
